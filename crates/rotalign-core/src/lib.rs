@@ -1,0 +1,30 @@
+//! rotalign-core: the physics of initial alignment for rotation-modulated strapdown INS.
+//!
+//! Frames: n = East-North-Up; carrier b and IMU p = right-front-up; the IMU turns about z
+//! (up) by the encoder angle θ, C_p^b = Rz(θ). SI everywhere; [`units`] converts.
+//!
+//! Modules, one concern each:
+//! * [`units`] — datasheet units ↔ SI
+//! * [`attitude`] — DCM, quaternion, rotation vector, Euler angles, φ-angle
+//! * [`earth`] — WGS-84 gravity, Earth rate, radii
+//! * [`scheme`] — rotation schedules, exact θ(t), θ̇(t), θ̈(t)
+//! * [`truth`] — exact increments for a still carrier with a turning IMU
+//! * [`sensor`] — the gyro/accelerometer error model, seeded streams
+//! * [`modulation`] — period and window averages of each error term, predicted effects
+//! * [`strapdown`] — attitude and velocity update with coning/sculling
+//! * [`kalman`] — the error-state filter with named state blocks
+//! * [`align`] — coarse (analytic, inertial-frame) and fine alignment, multi-pass
+//! * [`montecarlo`] — parallel seeded simulate+align runs
+//! * [`logfmt`] — the IMU log CSV text format (parse and write bytes; no file I/O)
+
+pub mod attitude;
+pub mod earth;
+pub mod error;
+pub mod modulation;
+pub mod quadrature;
+pub mod scheme;
+pub mod sensor;
+pub mod truth;
+pub mod units;
+
+pub use error::{CoreError, CoreResult};

@@ -1,0 +1,1 @@
+//! Modulation analysis (stub: being written).
