@@ -15,15 +15,22 @@
 //! * [`kalman`] — the error-state filter with named state blocks
 //! * [`align`] — coarse (analytic, inertial-frame) and fine alignment, multi-pass
 //! * [`montecarlo`] — parallel seeded simulate+align runs
+//! * [`allan`] — overlapping Allan deviation (noise identification and tests)
 //! * [`logfmt`] — the IMU log CSV text format (parse and write bytes; no file I/O)
 
+pub mod align;
+pub mod allan;
 pub mod attitude;
 pub mod earth;
 pub mod error;
+pub mod kalman;
+pub mod logfmt;
 pub mod modulation;
+pub mod montecarlo;
 pub mod quadrature;
 pub mod scheme;
 pub mod sensor;
+pub mod strapdown;
 pub mod truth;
 pub mod units;
 
