@@ -1,1 +1,365 @@
-//! (stub: being written)
+//! Alignment: coarse (analytic or inertial-frame) then fine (error-state Kalman filter), with
+//! optional forward–backward passes; IMU and carrier attitude with 1σ.
+//!
+//! Sub-modules: [`coarse`] (the two coarse methods and their error estimate), [`model`] (F, Q
+//! of the stationary error model and their discretisation), [`fine`] (one filter pass).
+//!
+//! API: [`AlignConfig`] = [`coarse::CoarseConfig`] + [`FineConfig`] + site; [`align`] runs the
+//! lot on an [`ImuLog`] and returns an [`AlignResult`] (final attitude of the IMU and, when the
+//! log has θ, of the carrier, each with 1σ; estimated sensor errors with 1σ; the history).
+//!
+//! Multi-pass (theory.md §2.6): passes = 1, 3, 5 … run forward, backward, forward … over the
+//! stored data; each pass starts from the previous one's attitude and sensor-error estimates
+//! with the prior covariance P0 again, so the reported covariance is that of a single pass over
+//! the window — honest, never the over-optimistic P of re-used data.
+
+pub mod coarse;
+pub mod fine;
+pub mod model;
+
+use crate::attitude::{heading_pitch_roll_from_dcm, quat_from_rotvec, rz};
+use crate::earth::Site;
+use crate::error::{positive, CoreError, CoreResult};
+use crate::kalman::{Block, Kalman};
+use crate::strapdown::Compensation;
+use crate::truth::ImuLog;
+use coarse::{coarse_align, CoarseConfig, CoarseResult};
+use fine::{new_filter, run_pass, Corrections, PassStart};
+pub use model::ProcessNoise;
+use nalgebra::{Matrix3, Vector3};
+
+/// Encoder aiding of the fine filter (theory.md §2.4).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum EncoderAid {
+    /// No encoder measurement.
+    Off,
+    /// Heading constancy of the carrier: φ_U − φ_U(0), with the encoder error 1σ (rad).
+    Heading {
+        /// Encoder-measurement 1σ, rad.
+        sigma: f64,
+    },
+    /// Constancy of the whole carrier attitude: φ − φ(0).
+    Attitude {
+        /// Encoder-measurement 1σ, rad.
+        sigma: f64,
+    },
+}
+
+/// Fine-alignment settings, SI.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FineConfig {
+    /// Kalman step, s (decoupled from the IMU rate).
+    pub kf_dt: f64,
+    /// Coning/sculling compensation of the strapdown.
+    pub compensation: Compensation,
+    /// Keep the Coriolis block of the δv equation.
+    pub coriolis: bool,
+    /// Initial 1σ of the level angles, rad.
+    pub sigma_level: f64,
+    /// Initial 1σ of the heading, rad.
+    pub sigma_heading: f64,
+    /// Initial 1σ of each velocity component, m/s.
+    pub sigma_velocity: f64,
+    /// Initial 1σ of the gyro biases (turn-on repeatability), rad/s.
+    pub sigma_gyro_bias: [f64; 3],
+    /// Initial 1σ of the accelerometer biases, m/s².
+    pub sigma_accel_bias: [f64; 3],
+    /// Initial 1σ of δK_z (optional block).
+    pub sigma_gyro_scale_z: f64,
+    /// Initial 1σ of δK_a,z (optional block).
+    pub sigma_gyro_asymmetry_z: f64,
+    /// Initial 1σ of M_xz, M_yz, rad (optional block).
+    pub sigma_axis_misalignment: f64,
+    /// Initial 1σ of each lever-arm component, m (optional block).
+    pub sigma_lever_arm: f64,
+    /// Process noise.
+    pub noise: ProcessNoise,
+    /// Zero-velocity measurement 1σ per update, m/s.
+    pub velocity_noise: f64,
+    /// Optional state blocks beyond φ, δv, ε, ∇.
+    pub optional: Vec<Block>,
+    /// Known lever arm of the accelerometers from the axis (compensated), p frame, m.
+    pub lever_arm: Vector3<f64>,
+    /// Encoder aiding.
+    pub encoder: EncoderAid,
+    /// Number of passes (odd).
+    pub passes: usize,
+    /// Interval between history records, s (0 = every filter step).
+    pub history_every: f64,
+}
+
+/// Everything alignment needs besides the data.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AlignConfig {
+    /// Where the carrier stands.
+    pub site: Site,
+    /// Coarse stage.
+    pub coarse: CoarseConfig,
+    /// Fine stage.
+    pub fine: FineConfig,
+    /// A known C_p^n at the start of the log; when given, the coarse stage only reports.
+    pub initial_c_pn: Option<Matrix3<f64>>,
+}
+
+/// An attitude with 1σ.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AttitudeEstimate {
+    /// C_x^n of the frame (p for the IMU, b for the carrier).
+    pub c_n: Matrix3<f64>,
+    /// Heading, rad, clockwise from north in [0, 2π).
+    pub heading: f64,
+    /// Pitch, rad.
+    pub pitch: f64,
+    /// Roll, rad.
+    pub roll: f64,
+    /// 1σ of heading, pitch, roll, rad.
+    pub sigma: [f64; 3],
+}
+
+/// One estimated sensor-error block with 1σ (SI; names as [`Block::name`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Estimate {
+    /// Block name.
+    pub name: &'static str,
+    /// Values.
+    pub value: Vec<f64>,
+    /// 1σ.
+    pub sigma: Vec<f64>,
+}
+
+/// The filter history, one row per record (columns as arrays).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct History {
+    /// Time, s.
+    pub t: Vec<f64>,
+    /// IMU heading, pitch, roll, rad.
+    pub attitude: Vec<[f64; 3]>,
+    /// 1σ of IMU heading, pitch, roll, rad.
+    pub sigma: Vec<[f64; 3]>,
+    /// 1σ of φ (E, N, U), rad.
+    pub phi_sigma: Vec<[f64; 3]>,
+    /// Velocity innovations (E, N, U), m/s.
+    pub innovation_velocity: Vec<[f64; 3]>,
+    /// Encoder innovation, rad (NaN when not used).
+    pub innovation_encoder: Vec<f64>,
+}
+
+/// Jacobian of (heading, pitch, roll) of Ĉ = exp(−[φ×])·C with respect to φ, numerically.
+fn euler_jacobian(c: &Matrix3<f64>) -> Matrix3<f64> {
+    let e = 1e-7;
+    let mut j = Matrix3::zeros();
+    let angles = |m: &Matrix3<f64>| {
+        let (h, p, r) = heading_pitch_roll_from_dcm(m);
+        Vector3::new(h, p, r)
+    };
+    for i in 0..3 {
+        let mut d = Vector3::zeros();
+        d[i] = e;
+        let plus = quat_from_rotvec(&(-d)).to_rotation_matrix().into_inner() * c;
+        let minus = quat_from_rotvec(&d).to_rotation_matrix().into_inner() * c;
+        let mut diff = angles(&plus) - angles(&minus);
+        // Heading wraps at 0/2π.
+        diff[0] = crate::attitude::wrap_pi(diff[0]);
+        j.set_column(i, &(diff / (2.0 * e)));
+    }
+    j
+}
+
+/// 1σ of heading, pitch, roll from the φ covariance (rad), plus an extra heading variance.
+fn euler_sigma(c: &Matrix3<f64>, p_phi: &Matrix3<f64>, extra_heading_var: f64) -> [f64; 3] {
+    let j = euler_jacobian(c);
+    let pe = j * p_phi * j.transpose();
+    [
+        (pe[(0, 0)] + extra_heading_var).max(0.0).sqrt(),
+        pe[(1, 1)].max(0.0).sqrt(),
+        pe[(2, 2)].max(0.0).sqrt(),
+    ]
+}
+
+fn phi_covariance(kf: &Kalman) -> Matrix3<f64> {
+    let i = kf.layout.index(Block::Attitude).unwrap_or(0);
+    Matrix3::from_fn(|r, c| kf.p.get(i + r, i + c))
+}
+
+fn estimate_of(c: &Matrix3<f64>, p_phi: &Matrix3<f64>, extra_heading_var: f64) -> AttitudeEstimate {
+    let (heading, pitch, roll) = heading_pitch_roll_from_dcm(c);
+    AttitudeEstimate {
+        c_n: *c,
+        heading,
+        pitch,
+        roll,
+        sigma: euler_sigma(c, p_phi, extra_heading_var),
+    }
+}
+
+impl History {
+    fn push(
+        &mut self,
+        t: f64,
+        c_pn: &Matrix3<f64>,
+        kf: &Kalman,
+        i_phi: usize,
+        innov_v: [f64; 3],
+        innov_enc: f64,
+    ) {
+        let p_phi = phi_covariance(kf);
+        let (h, p, r) = heading_pitch_roll_from_dcm(c_pn);
+        self.t.push(t);
+        self.attitude.push([h, p, r]);
+        self.sigma.push(euler_sigma(c_pn, &p_phi, 0.0));
+        self.phi_sigma
+            .push([kf.sigma(i_phi), kf.sigma(i_phi + 1), kf.sigma(i_phi + 2)]);
+        self.innovation_velocity.push(innov_v);
+        self.innovation_encoder.push(innov_enc);
+    }
+}
+
+/// Result of an alignment.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AlignResult {
+    /// IMU attitude at the end of the log.
+    pub imu: AttitudeEstimate,
+    /// Carrier attitude at the end (needs θ): Ĉ_b^n = Ĉ_p^n·Rz(θ)ᵀ; its heading σ adds the
+    /// encoder error.
+    pub carrier: Option<AttitudeEstimate>,
+    /// Covariance of φ at the end, rad².
+    pub phi_covariance: Matrix3<f64>,
+    /// Estimated sensor errors (SI) with 1σ.
+    pub estimates: Vec<Estimate>,
+    /// Coarse stage.
+    pub coarse: CoarseResult,
+    /// History of the last (forward) pass.
+    pub history: History,
+    /// Time of the answer, s.
+    pub t_end: f64,
+    /// Encoder angle at the end, rad.
+    pub theta_end: Option<f64>,
+    /// Filter steps in the last pass.
+    pub steps: usize,
+}
+
+fn validate(cfg: &FineConfig) -> CoreResult<()> {
+    positive("kf step", cfg.kf_dt)?;
+    positive("velocity noise", cfg.velocity_noise)?;
+    if cfg.passes == 0 || cfg.passes % 2 == 0 {
+        return Err(CoreError::invalid(
+            "passes",
+            "an odd number of passes (1, 3, 5, ...)",
+        ));
+    }
+    let all = [
+        cfg.sigma_level,
+        cfg.sigma_heading,
+        cfg.sigma_velocity,
+        cfg.sigma_gyro_scale_z,
+        cfg.sigma_gyro_asymmetry_z,
+        cfg.sigma_axis_misalignment,
+        cfg.sigma_lever_arm,
+    ];
+    if !all
+        .iter()
+        .chain(cfg.sigma_gyro_bias.iter())
+        .chain(cfg.sigma_accel_bias.iter())
+        .all(|x| x.is_finite() && *x >= 0.0)
+    {
+        return Err(CoreError::invalid("initial sigma", "finite values >= 0"));
+    }
+    let n = &cfg.noise;
+    if ![
+        n.gyro_white,
+        n.accel_white,
+        n.gyro_bias_walk,
+        n.accel_bias_walk,
+    ]
+    .iter()
+    .flatten()
+    .all(|x| x.is_finite() && *x >= 0.0)
+    {
+        return Err(CoreError::invalid("process noise", "finite values >= 0"));
+    }
+    Ok(())
+}
+
+/// Align: coarse on the first seconds, then the fine filter over the whole log.
+pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
+    validate(&cfg.fine)?;
+    if log.len() < 10 {
+        return Err(CoreError::data(
+            "log",
+            "too short: at least 10 samples are needed",
+        ));
+    }
+    let coarse = coarse_align(log, &cfg.site, &cfg.coarse, &cfg.fine.lever_arm)?;
+    let with_theta = log.theta.is_some();
+    // Initial velocity of the accelerometer point: C (ω × r) with the first sample's rate.
+    let omega0 = Vector3::new(0.0, 0.0, log.dtheta[0][2] / log.dt(0));
+    let corrections = Corrections {
+        lever_arm: cfg.fine.lever_arm,
+        ..Corrections::default()
+    };
+    let c0 = cfg.initial_c_pn.unwrap_or(coarse.c_pn_start);
+    let mut start = PassStart {
+        c_pn: c0,
+        v_n: c0 * omega0.cross(&cfg.fine.lever_arm),
+        corrections,
+    };
+    let mut last = None;
+    for pass in 0..cfg.fine.passes {
+        let backward = pass % 2 == 1;
+        let kf = new_filter(&cfg.fine, with_theta)?;
+        let end = run_pass(log, &cfg.site, &cfg.fine, &start, backward, kf)?;
+        start = PassStart {
+            c_pn: end.c_pn,
+            v_n: end.v_n,
+            corrections: end.corrections,
+        };
+        last = Some(end);
+    }
+    let end = last.ok_or_else(|| CoreError::invalid("passes", "at least one pass"))?;
+    let p_phi = phi_covariance(&end.kf);
+    let imu = estimate_of(&end.c_pn, &p_phi, 0.0);
+    let enc_var = match cfg.fine.encoder {
+        EncoderAid::Heading { sigma } | EncoderAid::Attitude { sigma } => sigma * sigma,
+        EncoderAid::Off => 0.0,
+    };
+    let carrier = end
+        .theta_end
+        .map(|th| estimate_of(&(end.c_pn * rz(th).transpose()), &p_phi, enc_var));
+    let estimates = collect_estimates(&end.kf, &end.corrections);
+    Ok(AlignResult {
+        imu,
+        carrier,
+        phi_covariance: p_phi,
+        estimates,
+        coarse,
+        history: end.history,
+        t_end: *log.t.last().unwrap_or(&log.t_start),
+        theta_end: end.theta_end,
+        steps: end.steps,
+    })
+}
+
+fn collect_estimates(kf: &Kalman, c: &Corrections) -> Vec<Estimate> {
+    let mut out = Vec::new();
+    for &(b, i) in kf.layout.blocks() {
+        let value: Vec<f64> = match b {
+            Block::GyroBias => c.gyro_bias.iter().copied().collect(),
+            Block::AccelBias => c.accel_bias.iter().copied().collect(),
+            Block::GyroScaleZ => vec![c.gyro_scale_z],
+            Block::GyroAsymmetryZ => vec![c.gyro_asymmetry_z],
+            Block::GyroAxisMisalignment => c.gyro_axis_misalignment.to_vec(),
+            Block::GyroMarkov => c.gyro_markov.iter().copied().collect(),
+            Block::LeverArm => c.lever_arm.iter().copied().collect(),
+            Block::Attitude | Block::Velocity | Block::HeadingClone | Block::AttitudeClone => {
+                continue
+            }
+        };
+        let sigma = (0..b.size()).map(|j| kf.sigma(i + j)).collect();
+        out.push(Estimate {
+            name: b.name(),
+            value,
+            sigma,
+        });
+    }
+    out
+}

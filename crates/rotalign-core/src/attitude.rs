@@ -7,7 +7,7 @@
 //!
 //! API: [`skew`], [`rx`], [`ry`], [`rz`], [`dcm_from_euler`], [`euler_from_dcm`],
 //! [`dcm_from_heading_pitch_roll`], [`heading_pitch_roll_from_dcm`], [`quat_from_rotvec`],
-//! [`rotvec_from_dcm`], [`phi_from_dcms`], [`orthonormalize`].
+//! [`quat_from_dcm`], [`rotvec_from_dcm`], [`phi_from_dcms`], [`orthonormalize`].
 
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use std::f64::consts::PI;
@@ -85,8 +85,13 @@ pub fn heading_pitch_roll_from_dcm(c: &Matrix3<f64>) -> (f64, f64, f64) {
 pub fn quat_from_rotvec(v: &Vector3<f64>) -> UnitQuaternion<f64> {
     let angle2 = v.norm_squared();
     // Series for small angles keeps full precision where sin(|v|/2)/|v| would cancel.
-    let (w, k) = if angle2 < 1e-8 {
-        (1.0 - angle2 / 8.0 + angle2 * angle2 / 384.0, 0.5 - angle2 / 48.0)
+    // Taylor series below 0.01 rad (every sample of a turning IMU): truncation < 1e-22, and no
+    // trigonometry in the strapdown's inner loop.
+    let (w, k) = if angle2 < 1e-4 {
+        let a2 = angle2 / 4.0; // (|v|/2)²
+        let w = 1.0 - a2 / 2.0 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0 * (1.0 - a2 / 56.0)));
+        let k = 0.5 * (1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0 * (1.0 - a2 / 72.0))));
+        (w, k)
     } else {
         let angle = angle2.sqrt();
         let (s, c) = (0.5 * angle).sin_cos();
@@ -95,10 +100,57 @@ pub fn quat_from_rotvec(v: &Vector3<f64>) -> UnitQuaternion<f64> {
     UnitQuaternion::new_unchecked(Quaternion::new(w, k * v.x, k * v.y, k * v.z))
 }
 
+/// Unit quaternion of a DCM by Shepperd's method (closed form, stable for every rotation;
+/// nalgebra's `from_matrix` is iterative and slow far from the identity).
+pub fn quat_from_dcm(c: &Matrix3<f64>) -> UnitQuaternion<f64> {
+    let tr = c[(0, 0)] + c[(1, 1)] + c[(2, 2)];
+    // Pick the largest of 4w², 4x², 4y², 4z² to divide by.
+    let cands = [tr, c[(0, 0)], c[(1, 1)], c[(2, 2)]];
+    let big = (0..4).fold(0, |b, i| if cands[i] > cands[b] { i } else { b });
+    let q = match big {
+        0 => {
+            let s = 2.0 * (1.0 + tr).sqrt();
+            Quaternion::new(
+                0.25 * s,
+                (c[(2, 1)] - c[(1, 2)]) / s,
+                (c[(0, 2)] - c[(2, 0)]) / s,
+                (c[(1, 0)] - c[(0, 1)]) / s,
+            )
+        }
+        1 => {
+            let s = 2.0 * (1.0 + c[(0, 0)] - c[(1, 1)] - c[(2, 2)]).sqrt();
+            Quaternion::new(
+                (c[(2, 1)] - c[(1, 2)]) / s,
+                0.25 * s,
+                (c[(0, 1)] + c[(1, 0)]) / s,
+                (c[(0, 2)] + c[(2, 0)]) / s,
+            )
+        }
+        2 => {
+            let s = 2.0 * (1.0 - c[(0, 0)] + c[(1, 1)] - c[(2, 2)]).sqrt();
+            Quaternion::new(
+                (c[(0, 2)] - c[(2, 0)]) / s,
+                (c[(0, 1)] + c[(1, 0)]) / s,
+                0.25 * s,
+                (c[(1, 2)] + c[(2, 1)]) / s,
+            )
+        }
+        _ => {
+            let s = 2.0 * (1.0 - c[(0, 0)] - c[(1, 1)] + c[(2, 2)]).sqrt();
+            Quaternion::new(
+                (c[(1, 0)] - c[(0, 1)]) / s,
+                (c[(0, 2)] + c[(2, 0)]) / s,
+                (c[(1, 2)] + c[(2, 1)]) / s,
+                0.25 * s,
+            )
+        }
+    };
+    UnitQuaternion::new_normalize(q)
+}
+
 /// Rotation vector (rad) of a DCM, the inverse of `quat_from_rotvec(v).to_rotation_matrix()`.
 pub fn rotvec_from_dcm(c: &Matrix3<f64>) -> Vector3<f64> {
-    let q = UnitQuaternion::from_matrix(c);
-    q.scaled_axis()
+    quat_from_dcm(c).scaled_axis()
 }
 
 /// φ-angle between an estimated and a true DCM of the same pair of frames (rad):
@@ -107,11 +159,9 @@ pub fn phi_from_dcms(c_est: &Matrix3<f64>, c_true: &Matrix3<f64>) -> Vector3<f64
     -rotvec_from_dcm(&(c_est * c_true.transpose()))
 }
 
-/// Nearest orthonormal matrix (one Newton step of the polar decomposition is enough after a
-/// small perturbation).
+/// An orthonormal matrix near a slightly perturbed DCM (through its quaternion).
 pub fn orthonormalize(c: &Matrix3<f64>) -> Matrix3<f64> {
-    let q = UnitQuaternion::from_matrix(c);
-    q.to_rotation_matrix().into_inner()
+    quat_from_dcm(c).to_rotation_matrix().into_inner()
 }
 
 #[cfg(test)]
@@ -120,7 +170,11 @@ mod tests {
 
     #[test]
     fn euler_round_trip_and_heading_sense() {
-        let c = dcm_from_heading_pitch_roll(30f64.to_radians(), 0.5f64.to_radians(), -0.3f64.to_radians());
+        let c = dcm_from_heading_pitch_roll(
+            30f64.to_radians(),
+            0.5f64.to_radians(),
+            -0.3f64.to_radians(),
+        );
         let (h, p, r) = heading_pitch_roll_from_dcm(&c);
         assert!((h - 30f64.to_radians()).abs() < 1e-14);
         assert!((p - 0.5f64.to_radians()).abs() < 1e-14);
@@ -142,14 +196,40 @@ mod tests {
         assert!((phi_from_dcms(&c_est, &c) - phi).norm() < 1e-9);
         // A positive φ_U makes the computed heading larger: heading error = +φ_U.
         let c0 = dcm_from_heading_pitch_roll(0.3, 0.0, 0.0);
-        let c_est = quat_from_rotvec(&Vector3::new(0.0, 0.0, -1e-4)).to_rotation_matrix().into_inner() * c0;
+        let c_est = quat_from_rotvec(&Vector3::new(0.0, 0.0, -1e-4))
+            .to_rotation_matrix()
+            .into_inner()
+            * c0;
         let (h, _, _) = heading_pitch_roll_from_dcm(&c_est);
         assert!((h - 0.3 - 1e-4).abs() < 1e-10);
     }
 
     #[test]
+    fn shepperd_matches_the_rotation_in_every_branch() {
+        // Rotations near 0 and near π about each axis exercise the four branches.
+        for v in [
+            Vector3::new(0.1, -0.2, 0.3),
+            Vector3::new(3.1, 0.05, -0.02),
+            Vector3::new(0.02, 3.1, 0.05),
+            Vector3::new(-0.05, 0.02, 3.1),
+        ] {
+            let c = UnitQuaternion::from_scaled_axis(v)
+                .to_rotation_matrix()
+                .into_inner();
+            let q = quat_from_dcm(&c);
+            assert!(
+                (q.to_rotation_matrix().into_inner() - c).norm() < 1e-14,
+                "{v:?}"
+            );
+        }
+    }
+
+    #[test]
     fn quaternion_small_and_large_angles() {
-        for v in [Vector3::new(1e-9, -2e-9, 3e-9), Vector3::new(0.3, -1.2, 2.0)] {
+        for v in [
+            Vector3::new(1e-9, -2e-9, 3e-9),
+            Vector3::new(0.3, -1.2, 2.0),
+        ] {
             let q = quat_from_rotvec(&v);
             let expect = UnitQuaternion::from_scaled_axis(v);
             assert!((q.quaternion() - expect.quaternion()).norm() < 1e-15);

@@ -1,1 +1,488 @@
-//! (stub: being written)
+//! Error-state Kalman filter with named state blocks.
+//!
+//! The state is a concatenation of [`Block`]s chosen at run time ([`StateLayout`]); every index
+//! is looked up by name, never written as a number. The base blocks of fine alignment are
+//! φ(3), δv(3), ε^p(3), ∇^p(3) (PSINS `alignvn`'s 12 states); the optional ones follow
+//! theory.md §2.3–§2.4.
+//!
+//! Numerics: time update P ← Φ P Φᵀ + Q_d; measurement update one scalar at a time (R is
+//! diagonal) in Joseph form, P ← (I − k h)P(I − k h)ᵀ + k r kᵀ, written as
+//! P − k aᵀ − a kᵀ + s k kᵀ with a = P hᵀ and s = h P hᵀ + r (O(n²), valid for any gain), then
+//! symmetrised; the diagonal is floored at zero variance and a non-positive innovation variance
+//! is refused, so P stays symmetric positive definite.
+//!
+//! API: [`Block`], [`StateLayout`], [`Kalman::new`], [`Kalman::predict`],
+//! [`Kalman::update_scalar`], [`Kalman::sigma`].
+
+use crate::error::{CoreError, CoreResult};
+
+/// A named block of states.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Block {
+    /// Attitude error φ in n (E, N, U), rad.
+    Attitude,
+    /// Velocity error δv in n, m/s.
+    Velocity,
+    /// Gyro bias ε in p, rad/s.
+    GyroBias,
+    /// Accelerometer bias ∇ in p, m/s².
+    AccelBias,
+    /// Rotation-axis (z) gyro symmetric scale-factor error δK_z.
+    GyroScaleZ,
+    /// Rotation-axis gyro asymmetric scale-factor error δK_a,z (error δK_a,z·|ω_z|).
+    GyroAsymmetryZ,
+    /// Sensitivity of the x and y gyros to the rotation rate: M_xz, M_yz, rad.
+    GyroAxisMisalignment,
+    /// First-order Gauss–Markov gyro bias in p, rad/s.
+    GyroMarkov,
+    /// Accelerometer lever arm from the rotation axis in p, m.
+    LeverArm,
+    /// Clone of φ_U at the start (the encoder heading-constancy reference), rad.
+    HeadingClone,
+    /// Clone of the whole φ at the start (three-axis encoder constancy), rad.
+    AttitudeClone,
+}
+
+impl Block {
+    /// Number of states in the block.
+    pub fn size(self) -> usize {
+        match self {
+            Block::Attitude | Block::Velocity | Block::GyroBias | Block::AccelBias => 3,
+            Block::GyroMarkov | Block::LeverArm | Block::AttitudeClone => 3,
+            Block::GyroAxisMisalignment => 2,
+            Block::GyroScaleZ | Block::GyroAsymmetryZ | Block::HeadingClone => 1,
+        }
+    }
+
+    /// Name used in results and configuration.
+    pub fn name(self) -> &'static str {
+        match self {
+            Block::Attitude => "phi",
+            Block::Velocity => "dv",
+            Block::GyroBias => "gyro_bias",
+            Block::AccelBias => "accel_bias",
+            Block::GyroScaleZ => "gyro_scale_z",
+            Block::GyroAsymmetryZ => "gyro_asymmetry_z",
+            Block::GyroAxisMisalignment => "gyro_axis_misalignment",
+            Block::GyroMarkov => "gyro_markov",
+            Block::LeverArm => "lever_arm",
+            Block::HeadingClone => "heading_clone",
+            Block::AttitudeClone => "attitude_clone",
+        }
+    }
+
+    /// Parse a configuration name of an optional block.
+    pub fn parse_optional(name: &str) -> CoreResult<Self> {
+        const OPTIONAL: [Block; 5] = [
+            Block::GyroScaleZ,
+            Block::GyroAsymmetryZ,
+            Block::GyroAxisMisalignment,
+            Block::GyroMarkov,
+            Block::LeverArm,
+        ];
+        OPTIONAL
+            .into_iter()
+            .find(|b| b.name() == name)
+            .ok_or_else(|| {
+                let names: Vec<&str> = OPTIONAL.iter().map(|b| b.name()).collect();
+                CoreError::invalid(
+                    "states",
+                    format!(
+                        "optional state blocks among {}, got '{name}'",
+                        names.join(", ")
+                    ),
+                )
+            })
+    }
+}
+
+/// Which blocks the state holds, in order, and where each starts.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StateLayout {
+    blocks: Vec<(Block, usize)>,
+    n: usize,
+}
+
+impl StateLayout {
+    /// Layout of the given blocks in order; duplicates are an error.
+    pub fn new(blocks: &[Block]) -> CoreResult<Self> {
+        let mut out = Vec::with_capacity(blocks.len());
+        let mut n = 0;
+        for &b in blocks {
+            if out.iter().any(|&(x, _)| x == b) {
+                return Err(CoreError::invalid(
+                    "states",
+                    format!("each block once, got '{}' twice", b.name()),
+                ));
+            }
+            out.push((b, n));
+            n += b.size();
+        }
+        Ok(Self { blocks: out, n })
+    }
+    /// Total number of states.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+    /// True for an empty layout.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+    /// Start index of a block, if present.
+    pub fn index(&self, block: Block) -> Option<usize> {
+        self.blocks
+            .iter()
+            .find(|(b, _)| *b == block)
+            .map(|&(_, i)| i)
+    }
+    /// Whether the block is present.
+    pub fn has(&self, block: Block) -> bool {
+        self.index(block).is_some()
+    }
+    /// The blocks in order with their start index.
+    pub fn blocks(&self) -> &[(Block, usize)] {
+        &self.blocks
+    }
+}
+
+/// Dense row-major square matrix of the filter's size.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mat {
+    n: usize,
+    data: Vec<f64>,
+}
+
+impl Mat {
+    /// n×n zeros.
+    pub fn zeros(n: usize) -> Self {
+        Self {
+            n,
+            data: vec![0.0; n * n],
+        }
+    }
+    /// n×n identity.
+    pub fn identity(n: usize) -> Self {
+        let mut m = Self::zeros(n);
+        for i in 0..n {
+            m.data[i * n + i] = 1.0;
+        }
+        m
+    }
+    /// Size.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+    /// Row-major elements.
+    pub fn data(&self) -> &[f64] {
+        &self.data
+    }
+    /// Row-major elements, mutable.
+    pub fn data_mut(&mut self) -> &mut [f64] {
+        &mut self.data
+    }
+    /// Element (i, j).
+    #[inline]
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        self.data[i * self.n + j]
+    }
+    /// Set element (i, j).
+    #[inline]
+    pub fn set(&mut self, i: usize, j: usize, v: f64) {
+        self.data[i * self.n + j] = v;
+    }
+    /// Add to element (i, j).
+    #[inline]
+    pub fn add(&mut self, i: usize, j: usize, v: f64) {
+        self.data[i * self.n + j] += v;
+    }
+    /// out = a·b.
+    pub fn mul_into(a: &Mat, b: &Mat, out: &mut Mat) {
+        let n = a.n;
+        out.data.iter_mut().for_each(|x| *x = 0.0);
+        for i in 0..n {
+            for k in 0..n {
+                let aik = a.data[i * n + k];
+                if aik == 0.0 {
+                    continue;
+                }
+                let (row_out, row_b) = (
+                    &mut out.data[i * n..(i + 1) * n],
+                    &b.data[k * n..(k + 1) * n],
+                );
+                for (o, bv) in row_out.iter_mut().zip(row_b) {
+                    *o += aik * bv;
+                }
+            }
+        }
+    }
+    /// out = selfᵀ.
+    pub fn transpose_into(&self, out: &mut Mat) {
+        let n = self.n;
+        for i in 0..n {
+            for j in 0..n {
+                out.data[j * n + i] = self.data[i * n + j];
+            }
+        }
+    }
+    /// Set every element to zero.
+    pub fn clear(&mut self) {
+        self.data.iter_mut().for_each(|x| *x = 0.0);
+    }
+    /// Symmetrise in place: (M + Mᵀ)/2.
+    pub fn symmetrize(&mut self) {
+        let n = self.n;
+        for i in 0..n {
+            for j in i + 1..n {
+                let m = 0.5 * (self.data[i * n + j] + self.data[j * n + i]);
+                self.data[i * n + j] = m;
+                self.data[j * n + i] = m;
+            }
+        }
+    }
+}
+
+/// A matrix stored by rows of its non-zeros (compressed sparse rows), rebuilt in place each step.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SparseRows {
+    n: usize,
+    row_start: Vec<usize>,
+    cols: Vec<usize>,
+    vals: Vec<f64>,
+}
+
+impl SparseRows {
+    /// Load the non-zeros of a dense matrix (reusing the buffers).
+    pub fn load(&mut self, m: &Mat) {
+        let n = m.n;
+        self.n = n;
+        self.row_start.clear();
+        self.cols.clear();
+        self.vals.clear();
+        for i in 0..n {
+            self.row_start.push(self.cols.len());
+            for j in 0..n {
+                let v = m.data[i * n + j];
+                if v != 0.0 {
+                    self.cols.push(j);
+                    self.vals.push(v);
+                }
+            }
+        }
+        self.row_start.push(self.cols.len());
+    }
+
+    /// out = S·b for a dense b.
+    pub fn mul_into(&self, b: &Mat, out: &mut Mat) {
+        let n = self.n;
+        out.data.iter_mut().for_each(|x| *x = 0.0);
+        for i in 0..n {
+            let row_out = &mut out.data[i * n..(i + 1) * n];
+            for idx in self.row_start[i]..self.row_start[i + 1] {
+                let (k, a) = (self.cols[idx], self.vals[idx]);
+                for (o, bv) in row_out.iter_mut().zip(&b.data[k * n..(k + 1) * n]) {
+                    *o += a * bv;
+                }
+            }
+        }
+    }
+
+    /// y = S·x.
+    pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
+        for (i, yi) in y.iter_mut().enumerate().take(self.n) {
+            *yi = (self.row_start[i]..self.row_start[i + 1])
+                .map(|idx| self.vals[idx] * x[self.cols[idx]])
+                .sum();
+        }
+    }
+
+    /// Φ·M·Φᵀ for symmetric M into `out`, with two n×n scratch buffers. Both products are
+    /// row-axpy loops over the non-zeros of Φ (contiguous inner loops that vectorise):
+    /// A = Φ·M, then Φ·Aᵀ = (A·Φᵀ)ᵀ, which is the result because it is symmetric.
+    pub fn sandwich(&self, m: &Mat, scratch: &mut Mat, scratch_t: &mut Mat, out: &mut Mat) {
+        self.mul_into(m, scratch);
+        scratch.transpose_into(scratch_t);
+        self.mul_into(scratch_t, out);
+    }
+}
+
+/// Result of one scalar measurement update.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Innovation {
+    /// z − h·x̂.
+    pub value: f64,
+    /// h P hᵀ + r.
+    pub variance: f64,
+}
+
+/// The filter: state estimate and covariance.
+#[derive(Clone, Debug)]
+pub struct Kalman {
+    /// State layout.
+    pub layout: StateLayout,
+    /// State estimate.
+    pub x: Vec<f64>,
+    /// Covariance.
+    pub p: Mat,
+    scratch: Mat,
+    scratch_t: Mat,
+    p_next: Mat,
+    gain: Vec<f64>,
+    pht: Vec<f64>,
+}
+
+impl Kalman {
+    /// Filter with x = 0 and P = diag(σ0²).
+    pub fn new(layout: StateLayout, sigma0: &[f64]) -> CoreResult<Self> {
+        let n = layout.len();
+        if sigma0.len() != n {
+            return Err(CoreError::invalid("initial sigma", format!("{n} values")));
+        }
+        let mut p = Mat::zeros(n);
+        for (i, s) in sigma0.iter().enumerate() {
+            if !(s.is_finite() && *s >= 0.0) {
+                return Err(CoreError::invalid("initial sigma", "finite values >= 0"));
+            }
+            p.set(i, i, s * s);
+        }
+        Ok(Self {
+            layout,
+            x: vec![0.0; n],
+            p,
+            scratch: Mat::zeros(n),
+            scratch_t: Mat::zeros(n),
+            p_next: Mat::zeros(n),
+            gain: vec![0.0; n],
+            pht: vec![0.0; n],
+        })
+    }
+
+    /// Time update with transition Φ and discrete process noise Q_d.
+    pub fn predict(&mut self, phi: &Mat, q: &Mat) {
+        let mut sparse = SparseRows::default();
+        sparse.load(phi);
+        self.predict_sparse(&sparse, q);
+    }
+
+    /// Time update with Φ given by its non-zeros.
+    pub fn predict_sparse(&mut self, phi: &SparseRows, q: &Mat) {
+        let mut x = std::mem::take(&mut self.gain);
+        x.resize(self.x.len(), 0.0);
+        phi.mul_vec(&self.x, &mut x);
+        std::mem::swap(&mut self.x, &mut x);
+        self.gain = x;
+        phi.sandwich(
+            &self.p,
+            &mut self.scratch,
+            &mut self.scratch_t,
+            &mut self.p_next,
+        );
+        for (pv, qv) in self.p_next.data.iter_mut().zip(&q.data) {
+            *pv += qv;
+        }
+        self.p_next.symmetrize();
+        std::mem::swap(&mut self.p, &mut self.p_next);
+    }
+
+    /// Scalar update with a sparse measurement row `h` ((index, coefficient) pairs), value z and
+    /// noise variance r. Returns the innovation, or None if its variance is not positive.
+    pub fn update_scalar(&mut self, h: &[(usize, f64)], z: f64, r: f64) -> Option<Innovation> {
+        let n = self.x.len();
+        for i in 0..n {
+            self.pht[i] = h.iter().map(|&(j, c)| self.p.get(i, j) * c).sum();
+        }
+        let s = h.iter().map(|&(j, c)| c * self.pht[j]).sum::<f64>() + r;
+        if !(s.is_finite() && s > 0.0) {
+            return None;
+        }
+        let innovation = z - h.iter().map(|&(j, c)| c * self.x[j]).sum::<f64>();
+        for i in 0..n {
+            self.gain[i] = self.pht[i] / s;
+            self.x[i] += self.gain[i] * innovation;
+        }
+        let (k, a) = (&self.gain, &self.pht);
+        for i in 0..n {
+            let row = &mut self.p.data[i * n..(i + 1) * n];
+            let (ki, ai) = (k[i], a[i]);
+            for j in 0..n {
+                row[j] += -ki * a[j] - ai * k[j] + s * ki * k[j];
+            }
+        }
+        self.p.symmetrize();
+        for i in 0..n {
+            if self.p.get(i, i) < 0.0 {
+                self.p.set(i, i, 0.0);
+            }
+        }
+        Some(Innovation {
+            value: innovation,
+            variance: s,
+        })
+    }
+
+    /// 1σ of state i.
+    pub fn sigma(&self, i: usize) -> f64 {
+        self.p.get(i, i).max(0.0).sqrt()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn layout_indices_are_by_name() {
+        let l = StateLayout::new(&[
+            Block::Attitude,
+            Block::Velocity,
+            Block::GyroBias,
+            Block::AccelBias,
+            Block::GyroScaleZ,
+        ])
+        .unwrap();
+        assert_eq!(l.len(), 13);
+        assert_eq!(l.index(Block::AccelBias), Some(9));
+        assert_eq!(l.index(Block::GyroScaleZ), Some(12));
+        assert!(l.index(Block::LeverArm).is_none());
+        assert!(StateLayout::new(&[Block::Attitude, Block::Attitude]).is_err());
+        assert!(Block::parse_optional("warp")
+            .unwrap_err()
+            .to_string()
+            .contains("gyro_scale_z"));
+    }
+
+    // A scalar random constant observed N times with noise r: the posterior variance is the
+    // closed form 1/(1/p0 + N/r) and the estimate is the precision-weighted mean.
+    #[test]
+    fn scalar_updates_match_closed_form() {
+        let l = StateLayout::new(&[Block::GyroScaleZ]).unwrap();
+        let mut kf = Kalman::new(l, &[2.0]).unwrap();
+        let zs = [1.0, 1.4, 0.7, 1.2, 0.9];
+        let r = 0.25;
+        for z in zs {
+            kf.update_scalar(&[(0, 1.0)], z, r).unwrap();
+        }
+        let p = 1.0 / (1.0 / 4.0 + zs.len() as f64 / r);
+        assert!((kf.p.get(0, 0) - p).abs() < 1e-15);
+        let mean = p * zs.iter().sum::<f64>() / r;
+        assert!((kf.x[0] - mean).abs() < 1e-14);
+    }
+
+    // Random walk x_{k+1} = x_k + w, Q = q, observed with R = r: the steady-state prior
+    // variance solves P = P − P²/(P + r) + q, i.e. P = (q + √(q² + 4qr))/2.
+    #[test]
+    fn riccati_steady_state() {
+        let l = StateLayout::new(&[Block::GyroScaleZ]).unwrap();
+        let mut kf = Kalman::new(l, &[1.0]).unwrap();
+        let (q, r) = (0.01, 0.5);
+        let phi = Mat::identity(1);
+        let mut qm = Mat::zeros(1);
+        qm.set(0, 0, q);
+        for _ in 0..2000 {
+            kf.predict(&phi, &qm);
+            kf.update_scalar(&[(0, 1.0)], 0.0, r).unwrap();
+        }
+        kf.predict(&phi, &qm);
+        let expect = (q + (q * q + 4.0 * q * r).sqrt()) / 2.0;
+        assert!((kf.p.get(0, 0) - expect).abs() < 1e-12);
+    }
+}

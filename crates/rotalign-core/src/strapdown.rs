@@ -1,1 +1,162 @@
-//! (stub: being written)
+//! Strapdown attitude and velocity update for a still site (position held), forward or backward.
+//!
+//! Attitude (quaternion q = C_p^n): C_p^n(k) = exp(−[ζ×])·C_p^n(k−1)·exp([φ_k×]) with the body
+//! rotation vector φ_k (coning-corrected) and the navigation-frame rotation ζ = ω_in^n·h
+//! (ω_in = ω_ie on a still site; the transport rate is zero).
+//! Velocity: v_k = v_{k−1} + (I − ½[ζ×])·C_p^n(k−1)·(Δv + ½Δθ×Δv + scull) + (g^n − 2ω_ie^n×v)·h.
+//!
+//! Coning/sculling ([`Compensation`]): none; one-plus-previous-sample (φ = Δθ_k +
+//! Δθ_{k−1}×Δθ_k/12, scull = (Δθ_{k−1}×Δv_k + Δv_{k−1}×Δθ_k)/12); or the classic two-sample
+//! algorithm over sample pairs (φ = Δθ₁+Δθ₂ + ⅔Δθ₁×Δθ₂, scull = ⅔(Δθ₁×Δv₂ + Δv₁×Δθ₂)), in which
+//! case the state advances every second sample.
+//!
+//! Backward processing (multi-pass alignment, theory.md §2.6): feed the samples in reverse order
+//! with Δθ, Δv negated and set `direction = −1`; ζ and the gravity/Coriolis term then change
+//! sign and the update is the inverse of the forward one to second order.
+//!
+//! API: [`Compensation`], [`Strapdown::new`], [`Strapdown::update`], [`Strapdown::c_pn`],
+//! [`Strapdown::correct_attitude`].
+
+use crate::attitude::{quat_from_dcm, quat_from_rotvec, skew};
+use crate::earth::Site;
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
+/// Coning/sculling compensation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Compensation {
+    /// Single sample, no correction.
+    None,
+    /// One sample plus the previous one (the default).
+    OnePlusPrevious,
+    /// Classic two-sample algorithm over pairs; the solution advances every second sample.
+    TwoSample,
+}
+
+impl Compensation {
+    /// Parse a name: "none", "one-plus-previous", "two-sample".
+    pub fn parse(name: &str) -> Option<Self> {
+        match name {
+            "none" => Some(Self::None),
+            "one-plus-previous" | "previous" => Some(Self::OnePlusPrevious),
+            "two-sample" => Some(Self::TwoSample),
+            _ => None,
+        }
+    }
+}
+
+/// Strapdown solution on a still site.
+#[derive(Clone, Debug)]
+pub struct Strapdown {
+    q_pn: UnitQuaternion<f64>,
+    /// Velocity in n, m/s.
+    pub v_n: Vector3<f64>,
+    omega_ie_n: Vector3<f64>,
+    g_n: Vector3<f64>,
+    mode: Compensation,
+    direction: f64,
+    prev: Option<(Vector3<f64>, Vector3<f64>)>,
+    pending: Option<(Vector3<f64>, Vector3<f64>, f64)>,
+    /// Navigation-frame rotation exp(−[ζ×]) of the last interval length (h, q): logs are
+    /// regular, so the trigonometry is done once.
+    frame_turn: (f64, UnitQuaternion<f64>),
+}
+
+impl Strapdown {
+    /// Start from attitude C_p^n and velocity v^n.
+    pub fn new(
+        c_pn: &Matrix3<f64>,
+        v_n: Vector3<f64>,
+        site: &Site,
+        mode: Compensation,
+        direction: f64,
+    ) -> Self {
+        Self {
+            q_pn: quat_from_dcm(c_pn),
+            v_n,
+            omega_ie_n: site.omega_ie_n(),
+            g_n: site.gravity_n(),
+            mode,
+            direction: if direction < 0.0 { -1.0 } else { 1.0 },
+            prev: None,
+            pending: None,
+            frame_turn: (f64::NAN, UnitQuaternion::identity()),
+        }
+    }
+
+    /// Current C_p^n.
+    pub fn c_pn(&self) -> Matrix3<f64> {
+        self.q_pn.to_rotation_matrix().into_inner()
+    }
+
+    /// Current attitude quaternion.
+    pub fn q_pn(&self) -> UnitQuaternion<f64> {
+        self.q_pn
+    }
+
+    /// Process one sample over an interval h; returns true when the solution advanced (always,
+    /// except on the first sample of a two-sample pair).
+    pub fn update(&mut self, dtheta: &Vector3<f64>, dv: &Vector3<f64>, h: f64) -> bool {
+        let (phi, dv_body, h_total) = match self.mode {
+            Compensation::None => (*dtheta, dv + 0.5 * dtheta.cross(dv), h),
+            Compensation::OnePlusPrevious => {
+                let (cone, scull) = match self.prev {
+                    Some((th0, v0)) => (
+                        th0.cross(dtheta) / 12.0,
+                        (th0.cross(dv) + v0.cross(dtheta)) / 12.0,
+                    ),
+                    None => (Vector3::zeros(), Vector3::zeros()),
+                };
+                self.prev = Some((*dtheta, *dv));
+                (dtheta + cone, dv + 0.5 * dtheta.cross(dv) + scull, h)
+            }
+            Compensation::TwoSample => match self.pending.take() {
+                None => {
+                    self.pending = Some((*dtheta, *dv, h));
+                    return false;
+                }
+                Some((th1, v1, h1)) => {
+                    let th = th1 + dtheta;
+                    let v = v1 + dv;
+                    let phi = th + th1.cross(dtheta) * (2.0 / 3.0);
+                    let scull = (th1.cross(dv) + v1.cross(dtheta)) * (2.0 / 3.0);
+                    (phi, v + 0.5 * th.cross(&v) + scull, h1 + h)
+                }
+            },
+        };
+        self.advance(&phi, &dv_body, h_total);
+        true
+    }
+
+    fn advance(&mut self, phi: &Vector3<f64>, dv_body: &Vector3<f64>, h: f64) {
+        let zeta = self.direction * self.omega_ie_n * h;
+        let c_prev = self.c_pn();
+        let dv_sf = (Matrix3::identity() - 0.5 * skew(&zeta)) * (c_prev * dv_body);
+        // Mid-step velocity for the Coriolis term: half of the whole change (specific force plus
+        // gravity), not of the specific-force part alone, which holds half a step of g.
+        let v_mid = self.v_n + 0.5 * (dv_sf + self.direction * self.g_n * h);
+        let dv_g = self.direction * (self.g_n - 2.0 * self.omega_ie_n.cross(&v_mid)) * h;
+        self.v_n += dv_sf + dv_g;
+        if self.frame_turn.0 != h {
+            self.frame_turn = (h, quat_from_rotvec(&(-zeta)));
+        }
+        self.q_pn = self.frame_turn.1 * self.q_pn * quat_from_rotvec(phi);
+        // Keep the quaternion unit-norm: renormalising each step costs little and removes drift.
+        self.q_pn = UnitQuaternion::new_normalize(self.q_pn.into_inner());
+    }
+
+    /// Closed-loop attitude correction by an estimated φ: Ĉ ← exp([φ×])·Ĉ (undoes Ĉ = (I−[φ×])C).
+    pub fn correct_attitude(&mut self, phi: &Vector3<f64>) {
+        self.q_pn = quat_from_rotvec(phi) * self.q_pn;
+    }
+
+    /// Set the attitude.
+    pub fn set_attitude(&mut self, c_pn: &Matrix3<f64>) {
+        self.q_pn = quat_from_dcm(c_pn);
+    }
+
+    /// Forget the coning/sculling history (after a time reversal or a gap).
+    pub fn reset_history(&mut self) {
+        self.prev = None;
+        self.pending = None;
+    }
+}
