@@ -1,1 +1,174 @@
-//! (stub: being written)
+//! Monte Carlo: N seeded simulate + align runs in parallel, with per-run final errors and the
+//! error/σ histories.
+//!
+//! Run i draws its sensor errors from seed [`run_seed`](base, i) — a SplitMix64 mix of the base
+//! seed and the run index — so a run's result does not depend on the thread count, on the
+//! batch it was computed in, or on the other runs. The truth log is exact and the same for every
+//! run; it is generated once.
+//!
+//! Errors are estimate − truth: heading clockwise-positive (= +φ_U for a level IMU), pitch and
+//! roll as Euler-angle differences, all in rad, wrapped to (−π, π].
+//!
+//! API: [`Scenario`], [`RunOutcome`], [`McResult`] (with [`McResult::rms`] and
+//! [`McResult::mean_sigma`]), [`run`], [`run_seed`].
+
+use crate::align::{align, AlignConfig};
+use crate::attitude::{heading_pitch_roll_from_dcm, wrap_pi};
+use crate::error::{CoreError, CoreResult};
+use crate::scheme::Scheme;
+use crate::sensor::{apply, SensorModel};
+use crate::truth::{generate, true_attitude_pn, Carrier, ImuLog, TruthConfig};
+use nalgebra::Matrix3;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// One Monte Carlo study.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    /// Rotation scheme.
+    pub scheme: Scheme,
+    /// Still carrier.
+    pub carrier: Carrier,
+    /// Sampling of the truth.
+    pub truth: TruthConfig,
+    /// Sensor errors of the simulated IMU.
+    pub sensor: SensorModel,
+    /// Alignment configuration (its tuning may differ from the simulated sensor).
+    pub align: AlignConfig,
+    /// Base seed.
+    pub seed: u64,
+}
+
+/// The seed of run `index` of a study with base seed `base` (SplitMix64 finaliser).
+pub fn run_seed(base: u64, index: u64) -> u64 {
+    let mut z = base ^ index.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(0x632B_E59B_D9B4_E019);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// One run's outcome.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunOutcome {
+    /// Run index.
+    pub index: usize,
+    /// Seed of its sensor errors.
+    pub seed: u64,
+    /// Final IMU (heading, pitch, roll) error, rad.
+    pub imu_error: [f64; 3],
+    /// Final IMU 1σ, rad.
+    pub imu_sigma: [f64; 3],
+    /// Final carrier error (needs θ), rad.
+    pub carrier_error: Option<[f64; 3]>,
+    /// IMU error at each history time, rad.
+    pub history_error: Vec<[f64; 3]>,
+    /// IMU 1σ at each history time, rad.
+    pub history_sigma: Vec<[f64; 3]>,
+    /// Coarse-alignment IMU error at the log start (heading, pitch, roll), rad.
+    pub coarse_error: [f64; 3],
+    /// Coarse-alignment estimated 1σ (level, heading), rad.
+    pub coarse_sigma: [f64; 2],
+}
+
+/// All runs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct McResult {
+    /// History times, s (common to all runs).
+    pub history_t: Vec<f64>,
+    /// Runs in index order.
+    pub runs: Vec<RunOutcome>,
+}
+
+impl McResult {
+    /// RMS over runs of the final IMU errors (heading, pitch, roll), rad.
+    pub fn rms(&self) -> [f64; 3] {
+        let n = self.runs.len().max(1) as f64;
+        let mut s = [0.0; 3];
+        for r in &self.runs {
+            for (si, e) in s.iter_mut().zip(r.imu_error) {
+                *si += e * e;
+            }
+        }
+        s.map(|v| (v / n).sqrt())
+    }
+    /// Root-mean-square over runs of the final filter σ (heading, pitch, roll), rad.
+    pub fn mean_sigma(&self) -> [f64; 3] {
+        let n = self.runs.len().max(1) as f64;
+        let mut s = [0.0; 3];
+        for r in &self.runs {
+            for (si, e) in s.iter_mut().zip(r.imu_sigma) {
+                *si += e * e;
+            }
+        }
+        s.map(|v| (v / n).sqrt())
+    }
+}
+
+fn angle_errors(est: &Matrix3<f64>, truth: &Matrix3<f64>) -> [f64; 3] {
+    let (he, pe, re) = heading_pitch_roll_from_dcm(est);
+    let (ht, pt, rt) = heading_pitch_roll_from_dcm(truth);
+    [wrap_pi(he - ht), wrap_pi(pe - pt), wrap_pi(re - rt)]
+}
+
+/// One run: the outcome and the history times.
+fn one_run(sc: &Scenario, truth_log: &ImuLog, index: usize) -> CoreResult<(RunOutcome, Vec<f64>)> {
+    let seed = run_seed(sc.seed, index as u64);
+    let mut log = truth_log.clone();
+    apply(&sc.sensor, seed, &mut log)?;
+    let res = align(&log, &sc.align)?;
+    let t_end = res.t_end;
+    let truth_end = true_attitude_pn(&sc.scheme, &sc.carrier, t_end);
+    let imu_error = angle_errors(&res.imu.c_n, &truth_end);
+    let carrier_error = res.carrier.map(|c| angle_errors(&c.c_n, &sc.carrier.c_bn));
+    let history_error = res
+        .history
+        .t
+        .iter()
+        .zip(&res.history.attitude)
+        .map(|(&t, a)| {
+            let (ht, pt, rt) = heading_pitch_roll_from_dcm(&true_attitude_pn(&sc.scheme, &sc.carrier, t));
+            [wrap_pi(a[0] - ht), wrap_pi(a[1] - pt), wrap_pi(a[2] - rt)]
+        })
+        .collect();
+    let coarse_error = angle_errors(&res.coarse.c_pn_start, &true_attitude_pn(&sc.scheme, &sc.carrier, log.t_start));
+    let outcome = RunOutcome {
+        index,
+        seed,
+        imu_error,
+        imu_sigma: res.imu.sigma,
+        carrier_error,
+        history_error,
+        history_sigma: res.history.sigma,
+        coarse_error,
+        coarse_sigma: [res.coarse.sigma_level, res.coarse.sigma_heading],
+    };
+    Ok((outcome, res.history.t))
+}
+
+/// Runs `first .. first + count` of a study, in parallel; `done` counts finished runs (for a
+/// progress display).
+pub fn run(sc: &Scenario, first: usize, count: usize, done: &AtomicUsize) -> CoreResult<McResult> {
+    if count == 0 {
+        return Err(CoreError::invalid("runs", "at least one run"));
+    }
+    let truth_log = generate(&sc.scheme, &sc.carrier, &sc.truth);
+    let outcomes: Vec<CoreResult<(RunOutcome, Vec<f64>)>> = (first..first + count)
+        .into_par_iter()
+        .map(|i| {
+            let r = one_run(sc, &truth_log, i);
+            done.fetch_add(1, Ordering::Relaxed);
+            r
+        })
+        .collect();
+    let mut history_t = Vec::new();
+    let mut runs = Vec::with_capacity(count);
+    for (k, r) in outcomes.into_iter().enumerate() {
+        let (outcome, t) = r?;
+        // Every run shares the schedule and the filter rate, so the history times are common.
+        if k == 0 {
+            history_t = t;
+        }
+        runs.push(outcome);
+    }
+    Ok(McResult { history_t, runs })
+}

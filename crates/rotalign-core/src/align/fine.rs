@@ -243,7 +243,6 @@ pub fn run_pass(
     let mut steps = 0usize;
     // Mean z rate of the previous sample, to extrapolate the rate to the sample instant.
     let mut prev_rate_z: Option<f64> = None;
-    let mut rate_z_now = 0.0;
     let order: Box<dyn Iterator<Item = usize>> = if backward {
         Box::new((0..n).rev())
     } else {
@@ -265,7 +264,7 @@ pub fn run_pass(
         let mean_rate_z = dth.z / h;
         // Rate at the end of the interval (the instant the velocity refers to): the interval mean
         // extrapolated by half a step, so the lever-arm velocity is right during accelerations.
-        rate_z_now = mean_rate_z + prev_rate_z.map_or(0.0, |p| 0.5 * (mean_rate_z - p));
+        let rate_z_now = mean_rate_z + prev_rate_z.map_or(0.0, |p| 0.5 * (mean_rate_z - p));
         prev_rate_z = Some(mean_rate_z);
         elapsed += h;
         if acc.c_mid.is_none() && acc.time >= 0.5 * cfg.kf_dt - 0.25 * h {
