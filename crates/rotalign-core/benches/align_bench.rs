@@ -1,2 +1,187 @@
-//! Benchmark (stub).
-fn main() {}
+//! Alignment benchmarks (harness = false): prints medians, throughput and the ratio to each
+//! budget of the issue.
+//!
+//! * align 480 s at 100 Hz, 12-state filter at 10 Hz, one core — budget 20 ms (> 2.4 M samples/s),
+//!   simulation excluded;
+//! * the same with the encoder measurement and the rotation-axis states (15 + clone);
+//! * align a 2-hour 100 Hz log (720,000 samples) in the core (the CLI adds reading; see
+//!   bench/align_cli.py);
+//! * 1,000-run Monte Carlo of the improved scheme (simulate + align, 480 s, 100 Hz) on all
+//!   cores — budget 30 s on this 2-core machine.
+
+use nalgebra::Vector3;
+use rotalign_core::align::coarse::{CoarseConfig, CoarseMethod};
+use rotalign_core::align::{align, AlignConfig, EncoderAid, FineConfig, ProcessNoise};
+use rotalign_core::attitude::dcm_from_heading_pitch_roll;
+use rotalign_core::earth::Site;
+use rotalign_core::kalman::Block;
+use rotalign_core::montecarlo::{run, Scenario};
+use rotalign_core::scheme::{Scheme, SchemeKind, SchemeParams};
+use rotalign_core::sensor::{apply, SensorModel};
+use rotalign_core::strapdown::Compensation;
+use rotalign_core::truth::{generate, Carrier, ImuLog, TruthConfig};
+use rotalign_core::units::*;
+use std::sync::atomic::AtomicUsize;
+use std::time::{Duration, Instant};
+
+fn median(mut v: Vec<Duration>) -> Duration {
+    v.sort();
+    v[v.len() / 2]
+}
+
+fn fine() -> FineConfig {
+    FineConfig {
+        kf_dt: 0.1,
+        compensation: Compensation::OnePlusPrevious,
+        coriolis: true,
+        sigma_level: 60.0 * ARCSEC,
+        sigma_heading: 0.5 * DEG,
+        sigma_velocity: 0.1,
+        sigma_gyro_bias: [0.02 * DEG_PER_HOUR; 3],
+        sigma_accel_bias: [50.0 * MICRO_G; 3],
+        sigma_gyro_scale_z: 20.0 * PPM,
+        sigma_gyro_asymmetry_z: 10.0 * PPM,
+        sigma_axis_misalignment: 20.0 * ARCSEC,
+        sigma_lever_arm: 0.01,
+        noise: ProcessNoise {
+            gyro_white: [0.001 * DEG_PER_SQRT_HOUR; 3],
+            accel_white: [10.0 * MICRO_G_PER_SQRT_HZ; 3],
+            gyro_bias_walk: [0.0; 3],
+            accel_bias_walk: [0.0; 3],
+            gyro_markov: None,
+        },
+        velocity_noise: 0.001,
+        optional: vec![],
+        lever_arm: Vector3::zeros(),
+        encoder: EncoderAid::Off,
+        passes: 1,
+        history_every: 1.0,
+    }
+}
+
+fn config(site: Site) -> AlignConfig {
+    AlignConfig {
+        site,
+        coarse: CoarseConfig {
+            method: CoarseMethod::Inertial,
+            duration: 60.0,
+            gyro_white: 0.001 * DEG_PER_SQRT_HOUR,
+            accel_white: 10.0 * MICRO_G_PER_SQRT_HZ,
+            gyro_bias: 0.02 * DEG_PER_HOUR,
+            accel_bias: 50.0 * MICRO_G,
+        },
+        fine: fine(),
+        initial_c_pn: None,
+    }
+}
+
+/// Noise and biases of the §7 tuning (white noise, constant biases).
+fn sensor() -> SensorModel {
+    let mut m = SensorModel::ideal();
+    m.gyro.bias = [0.02 * DEG_PER_HOUR; 3];
+    m.gyro.white = [0.001 * DEG_PER_SQRT_HOUR; 3];
+    m.accel.bias = [50.0 * MICRO_G; 3];
+    m.accel.white = [10.0 * MICRO_G_PER_SQRT_HZ; 3];
+    m
+}
+
+fn report(name: &str, t: Duration, samples: usize, budget: Duration) {
+    println!(
+        "{name:<58} median {:>9.3} ms  {:>7.2} M samples/s  ratio to budget {:.2} (budget {:.0} ms)",
+        t.as_secs_f64() * 1e3,
+        samples as f64 / t.as_secs_f64() / 1e6,
+        t.as_secs_f64() / budget.as_secs_f64(),
+        budget.as_secs_f64() * 1e3
+    );
+}
+
+fn time_align(log: &ImuLog, cfg: &AlignConfig, reps: usize) -> Duration {
+    let _ = align(log, cfg).expect("warm-up");
+    median(
+        (0..reps)
+            .map(|_| {
+                let t = Instant::now();
+                let r = align(log, cfg).expect("align");
+                std::hint::black_box(r);
+                t.elapsed()
+            })
+            .collect(),
+    )
+}
+
+fn main() {
+    let site = Site::new(39.9 * DEG, 50.0).expect("site");
+    let carrier = Carrier {
+        site,
+        c_bn: dcm_from_heading_pitch_roll(30.0 * DEG, 0.0, 0.0),
+    };
+    let scheme = Scheme::builtin(SchemeKind::Improved, &SchemeParams::paper()).expect("scheme");
+    let truth_cfg = TruthConfig::new(100.0, 480.0, Vector3::zeros()).expect("truth");
+    let mut log = generate(&scheme, &carrier, &truth_cfg);
+    apply(&sensor(), 7, &mut log).expect("sensor");
+    let cfg = config(site);
+    println!("rotalign-core alignment benchmarks (single thread unless noted)");
+    report(
+        "align 480 s @100 Hz, 12 states @10 Hz",
+        time_align(&log, &cfg, 21),
+        log.len(),
+        Duration::from_millis(20),
+    );
+    let mut rich = cfg.clone();
+    rich.fine.encoder = EncoderAid::Heading {
+        sigma: 2.0 * ARCSEC,
+    };
+    rich.fine.optional = vec![
+        Block::GyroScaleZ,
+        Block::GyroAsymmetryZ,
+        Block::GyroAxisMisalignment,
+    ];
+    report(
+        "align 480 s @100 Hz, 16 states + encoder clone @10 Hz",
+        time_align(&log, &rich, 21),
+        log.len(),
+        Duration::from_millis(20),
+    );
+    let mut three = cfg.clone();
+    three.fine.passes = 3;
+    report(
+        "align 480 s @100 Hz, 12 states, 3 passes",
+        time_align(&log, &three, 11),
+        log.len(),
+        Duration::from_millis(60),
+    );
+
+    let long_cfg = TruthConfig::new(100.0, 7200.0, Vector3::zeros()).expect("truth");
+    let mut long_log = generate(&scheme, &carrier, &long_cfg);
+    apply(&sensor(), 8, &mut long_log).expect("sensor");
+    report(
+        "align 2 h @100 Hz (720,000 samples), core only",
+        time_align(&long_log, &cfg, 5),
+        long_log.len(),
+        Duration::from_millis(720),
+    );
+
+    let sc = Scenario {
+        scheme,
+        carrier,
+        truth: truth_cfg,
+        sensor: sensor(),
+        turn_on: Default::default(),
+        align: cfg,
+        seed: 1,
+    };
+    let runs = 1000;
+    let done = AtomicUsize::new(0);
+    let t = Instant::now();
+    let res = run(&sc, 0, runs, &done).expect("monte carlo");
+    let el = t.elapsed();
+    let threads = rayon::current_num_threads();
+    println!(
+        "{:<58} total {:>9.2} s   {:>7.1} runs/s on {threads} threads  ratio to budget {:.2} (budget 30 s)",
+        "Monte Carlo 1000 runs improved, simulate + align 480 s",
+        el.as_secs_f64(),
+        runs as f64 / el.as_secs_f64(),
+        el.as_secs_f64() / 30.0
+    );
+    std::hint::black_box(res);
+}

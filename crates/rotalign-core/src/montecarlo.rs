@@ -9,7 +9,7 @@
 //! Errors are estimate − truth: heading clockwise-positive (= +φ_U for a level IMU), pitch and
 //! roll as Euler-angle differences, all in rad, wrapped to (−π, π].
 //!
-//! API: [`Scenario`], [`RunOutcome`], [`McResult`] (with [`McResult::rms`] and
+//! API: [`Scenario`], [`TurnOnSpread`], [`RunOutcome`], [`McResult`] (with [`McResult::rms`] and
 //! [`McResult::mean_sigma`]), [`run`], [`run_seed`].
 
 use crate::align::{align, AlignConfig};
@@ -19,8 +19,42 @@ use crate::scheme::Scheme;
 use crate::sensor::{apply, SensorModel};
 use crate::truth::{generate, true_attitude_pn, Carrier, ImuLog, TruthConfig};
 use nalgebra::Matrix3;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Run-to-run (turn-on) spread of the constant biases: each run adds a fresh N(0, σ²) constant
+/// to every axis's bias, drawn from its own stream of the run seed. Zero σ = off.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TurnOnSpread {
+    /// Gyro bias 1σ per axis, rad/s.
+    pub gyro_bias: [f64; 3],
+    /// Accelerometer bias 1σ per axis, m/s².
+    pub accel_bias: [f64; 3],
+}
+
+/// ChaCha stream of the turn-on draws (the sensor model's streams are numbered below 1024).
+const TURN_ON_STREAM: u64 = 4096;
+
+impl TurnOnSpread {
+    /// The sensor model of one run: `base` with this run's turn-on biases added.
+    pub fn draw(&self, base: &SensorModel, seed: u64) -> SensorModel {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(TURN_ON_STREAM);
+        let mut m = *base;
+        for i in 0..3 {
+            let n: f64 = StandardNormal.sample(&mut rng);
+            m.gyro.bias[i] += self.gyro_bias[i] * n;
+        }
+        for i in 0..3 {
+            let n: f64 = StandardNormal.sample(&mut rng);
+            m.accel.bias[i] += self.accel_bias[i] * n;
+        }
+        m
+    }
+}
 
 /// One Monte Carlo study.
 #[derive(Clone, Debug)]
@@ -33,6 +67,8 @@ pub struct Scenario {
     pub truth: TruthConfig,
     /// Sensor errors of the simulated IMU.
     pub sensor: SensorModel,
+    /// Run-to-run spread of the constant biases.
+    pub turn_on: TurnOnSpread,
     /// Alignment configuration (its tuning may differ from the simulated sensor).
     pub align: AlignConfig,
     /// Base seed.
@@ -41,7 +77,10 @@ pub struct Scenario {
 
 /// The seed of run `index` of a study with base seed `base` (SplitMix64 finaliser).
 pub fn run_seed(base: u64, index: u64) -> u64 {
-    let mut z = base ^ index.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(0x632B_E59B_D9B4_E019);
+    let mut z = base
+        ^ index
+            .wrapping_mul(0x9E37_79B9_7F4A_7C15)
+            .wrapping_add(0x632B_E59B_D9B4_E019);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
@@ -54,6 +93,10 @@ pub struct RunOutcome {
     pub index: usize,
     /// Seed of its sensor errors.
     pub seed: u64,
+    /// Its turn-on gyro bias (the scenario's constant plus the drawn spread), rad/s.
+    pub gyro_bias: [f64; 3],
+    /// Its turn-on accelerometer bias, m/s².
+    pub accel_bias: [f64; 3],
     /// Final IMU (heading, pitch, roll) error, rad.
     pub imu_error: [f64; 3],
     /// Final IMU 1σ, rad.
@@ -114,7 +157,8 @@ fn angle_errors(est: &Matrix3<f64>, truth: &Matrix3<f64>) -> [f64; 3] {
 fn one_run(sc: &Scenario, truth_log: &ImuLog, index: usize) -> CoreResult<(RunOutcome, Vec<f64>)> {
     let seed = run_seed(sc.seed, index as u64);
     let mut log = truth_log.clone();
-    apply(&sc.sensor, seed, &mut log)?;
+    let sensor = sc.turn_on.draw(&sc.sensor, seed);
+    apply(&sensor, seed, &mut log)?;
     let res = align(&log, &sc.align)?;
     let t_end = res.t_end;
     let truth_end = true_attitude_pn(&sc.scheme, &sc.carrier, t_end);
@@ -126,14 +170,20 @@ fn one_run(sc: &Scenario, truth_log: &ImuLog, index: usize) -> CoreResult<(RunOu
         .iter()
         .zip(&res.history.attitude)
         .map(|(&t, a)| {
-            let (ht, pt, rt) = heading_pitch_roll_from_dcm(&true_attitude_pn(&sc.scheme, &sc.carrier, t));
+            let (ht, pt, rt) =
+                heading_pitch_roll_from_dcm(&true_attitude_pn(&sc.scheme, &sc.carrier, t));
             [wrap_pi(a[0] - ht), wrap_pi(a[1] - pt), wrap_pi(a[2] - rt)]
         })
         .collect();
-    let coarse_error = angle_errors(&res.coarse.c_pn_start, &true_attitude_pn(&sc.scheme, &sc.carrier, log.t_start));
+    let coarse_error = angle_errors(
+        &res.coarse.c_pn_start,
+        &true_attitude_pn(&sc.scheme, &sc.carrier, log.t_start),
+    );
     let outcome = RunOutcome {
         index,
         seed,
+        gyro_bias: sensor.gyro.bias,
+        accel_bias: sensor.accel.bias,
         imu_error,
         imu_sigma: res.imu.sigma,
         carrier_error,

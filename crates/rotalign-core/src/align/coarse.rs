@@ -11,6 +11,14 @@
 //! t0. The constant C_{ib0}^{i0} is the Wahba (SVD) solution over epochs every second; at t0
 //! it is C_p^n(t0) itself.
 //!
+//! The accelerometer bias enters V^{ib0} as A(t)·∇ with A(t) = ∫C_p^{ib0} dt, known from the
+//! gyros. While the IMU turns, its horizontal part does not grow with t and spoils the tiny
+//! cross-gravity component of V that carries the heading (a 50 µg bias costs ≈ 1° after 60 s
+//! of scheme (c)). So ∇ is estimated jointly with the attitude: Gauss–Newton on (δ, ∇) from
+//! the plain Wahba solution, with the prior N(0, σ_∇²) on ∇. On a still IMU A = t·I and the
+//! horizontal ∇ is unobservable (absorbed by the tilt as in any static method), so the joint
+//! estimate is used only when the window's modulation residual |⟨Rz(θ)⟩| is below ½.
+//!
 //! **Error estimate.** The heading information of the i0 solution is the slow turn of gravity
 //! in inertial space, i.e. the gyrocompass signal over the window T. Its white-noise floor is
 //! the least-squares bound of the tilt-drift fit: σ²_ψ,noise = (N_g²/T + 12 N_a²/(g²T³))/(Ω cos L)²
@@ -20,11 +28,11 @@
 //! the horizontal gyro bias times the modulation residual |⟨Rz(θ)⟩| of the window (1 when still)
 //! gives −ε/(Ω cos L); the accelerometer bias gives level ∇/g and heading tan L·∇/g.
 
-use crate::attitude::quat_from_rotvec;
+use crate::attitude::{quat_from_rotvec, skew};
 use crate::earth::Site;
 use crate::error::{CoreError, CoreResult};
 use crate::truth::ImuLog;
-use nalgebra::{Matrix3, UnitQuaternion, Vector3, SVD};
+use nalgebra::{Matrix3, Matrix3x6, Matrix6, UnitQuaternion, Vector3, Vector6, SVD};
 
 /// Which coarse method.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -151,6 +159,8 @@ pub fn coarse_align(
     let g = site.gravity();
     let f_n = site.specific_force_n();
     let mut pairs = Vec::new();
+    let mut a_mats = Vec::new();
+    let mut a_int = Matrix3::zeros();
     let mut next_epoch = t0 + 5.0f64.min(0.2 * window);
     let mut prev_rate_z: Option<f64> = None;
     for k in 0..end {
@@ -159,6 +169,8 @@ pub fn coarse_align(
         let dv = Vector3::from(log.dv[k]);
         let c_prev = q.to_rotation_matrix().into_inner();
         v_ib0 += c_prev * (dv + 0.5 * dth.cross(&dv));
+        // A(t) = ∫C_p^{ib0} dt, midpoint rule (C changes by ≤ 0.2° per sample at 18 °/s).
+        a_int += quat_mid(&q, &dth) * h;
         q *= quat_from_rotvec(&(dth + prev_th.cross(&dth) / 12.0));
         prev_th = dth;
         sum_w += dth;
@@ -180,6 +192,7 @@ pub fn coarse_align(
             let v_axis = v_ib0
                 - q.to_rotation_matrix() * Vector3::new(0.0, 0.0, rate_z_now).cross(lever_arm);
             pairs.push((gravity_integral(&omega_ie, &f_n, tau), v_axis));
+            a_mats.push(a_int);
             next_epoch += 1.0;
         }
     }
@@ -201,7 +214,13 @@ pub fn coarse_align(
                     "at least two epochs (a window of several seconds)",
                 ));
             }
-            wahba(&pairs)?
+            // Only a turning IMU separates ∇ from the tilt; on a still one the joint estimate
+            // would only wander along the unobservable tilt/∇ direction.
+            if residual < 0.5 {
+                solve_with_accel_bias(&pairs, &a_mats, cfg, window)?
+            } else {
+                wahba(&pairs)?
+            }
         }
     };
     let a = omega_ie.y; // Ω cos L
@@ -224,6 +243,65 @@ pub fn coarse_align(
         sigma_heading,
         modulation_residual: residual,
     })
+}
+
+/// C_p^{ib0} at the middle of a sample, from the attitude at its start.
+fn quat_mid(q: &UnitQuaternion<f64>, dth: &Vector3<f64>) -> Matrix3<f64> {
+    (q * quat_from_rotvec(&(0.5 * dth)))
+        .to_rotation_matrix()
+        .into_inner()
+}
+
+/// Wahba with the accelerometer bias estimated jointly: Gauss–Newton on the six unknowns
+/// (δ, ∇) of b_k ≈ Ĉᵀr_k + [u_k×]δ + A_k∇ with u_k = Ĉᵀr_k and Ĉ ← Ĉ·exp([δ×]), started from
+/// the plain Wahba solution (the model is linear in ∇ and nearly linear in δ: three steps).
+fn solve_with_accel_bias(
+    pairs: &[(Vector3<f64>, Vector3<f64>)],
+    a_mats: &[Matrix3<f64>],
+    cfg: &CoarseConfig,
+    window: f64,
+) -> CoreResult<Matrix3<f64>> {
+    // Weights: velocity noise of an epoch ~ VRW·√T; prior of each bias component σ_∇.
+    let sigma_v2 = (cfg.accel_white * window.sqrt()).powi(2).max(1e-12);
+    let prior = if cfg.accel_bias > 0.0 {
+        sigma_v2 / cfg.accel_bias.powi(2)
+    } else {
+        1e30
+    };
+    let mut c = wahba(pairs)?;
+    let mut bias = Vector3::zeros();
+    for _ in 0..4 {
+        let mut normal = Matrix6::<f64>::zeros();
+        let mut rhs = Vector6::<f64>::zeros();
+        for ((r, b), a) in pairs.iter().zip(a_mats) {
+            let u = c.transpose() * r;
+            let e = b - u - a * bias;
+            let mut j = Matrix3x6::<f64>::zeros();
+            j.fixed_view_mut::<3, 3>(0, 0).copy_from(&skew(&u));
+            j.fixed_view_mut::<3, 3>(0, 3).copy_from(a);
+            normal += j.transpose() * j;
+            rhs += j.transpose() * e;
+        }
+        for i in 3..6 {
+            normal[(i, i)] += prior;
+        }
+        // The prior pulls ∇ (not its increment) to zero.
+        let pull = prior * bias;
+        for i in 0..3 {
+            rhs[3 + i] -= pull[i];
+        }
+        let step = normal
+            .cholesky()
+            .ok_or_else(|| {
+                CoreError::data("coarse alignment", "the attitude/bias problem is singular")
+            })?
+            .solve(&rhs);
+        let delta = Vector3::new(step[0], step[1], step[2]);
+        // b ≈ (Ĉ exp([δ×]))ᵀ r = exp(−[δ×])Ĉᵀr = u − δ×u = u + [u×]δ.
+        c *= quat_from_rotvec(&delta).to_rotation_matrix().into_inner();
+        bias += Vector3::new(step[3], step[4], step[5]);
+    }
+    Ok(c)
 }
 
 /// V^{i0}(τ) = ∫₀^τ C_n^{i0}(s) f^n ds for a still site: the n frame turns at ω_ie about its own

@@ -82,3 +82,38 @@ pub fn truth(s: &Scheme, car: &Carrier, duration: f64, rate_hz: f64) -> ImuLog {
         &TruthConfig::new(rate_hz, duration, Vector3::zeros()).unwrap(),
     )
 }
+
+/// The §7 tuning's truth model: white ARW/VRW and run-to-run constant biases of the filter's
+/// prior (0.02 °/h, 50 µg), so the filter model is exactly the simulated one.
+pub fn matched_study(kind: SchemeKind, seed: u64) -> rotalign_core::montecarlo::Scenario {
+    use rotalign_core::montecarlo::{Scenario, TurnOnSpread};
+    use rotalign_core::sensor::SensorModel;
+    let mut sensor = SensorModel::ideal();
+    sensor.gyro.white = [0.001 * DEG_PER_SQRT_HOUR; 3];
+    sensor.accel.white = [10.0 * MICRO_G_PER_SQRT_HZ; 3];
+    Scenario {
+        scheme: scheme(kind),
+        carrier: carrier(39.9, 0.0),
+        truth: TruthConfig::new(100.0, 480.0, Vector3::zeros()).unwrap(),
+        sensor,
+        turn_on: TurnOnSpread {
+            gyro_bias: [0.02 * DEG_PER_HOUR; 3],
+            accel_bias: [50.0 * MICRO_G; 3],
+        },
+        align: theory_align(39.9),
+        seed,
+    }
+}
+
+/// Two-sided χ² band of the ratio RMS/σ for n independent N(0, σ²) errors at confidence `conf`,
+/// from the Wilson–Hilferty approximation χ²_p ≈ n(1 − 2/(9n) + z_p√(2/(9n)))³ (accurate to
+/// < 0.5% of the quantile for n ≥ 10).
+pub fn chi_ratio_band(n: usize, z: f64) -> (f64, f64) {
+    let n = n as f64;
+    let a = 2.0 / (9.0 * n);
+    let q = |z: f64| n * (1.0 - a + z * a.sqrt()).powi(3);
+    ((q(-z) / n).sqrt(), (q(z) / n).sqrt())
+}
+
+/// z of the two-sided 99% band.
+pub const Z99: f64 = 2.575_829;
