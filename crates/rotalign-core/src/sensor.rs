@@ -29,8 +29,8 @@
 //! * White noise of density N (ARW rad/√s, VRW m/s/√s): N·√h·n, n ~ N(0, 1).
 //! * Quantisation with step q: round-off of the ACCUMULATED increment (pulse counting). The
 //!   running sum S of the unquantised output is kept; sample k emits
-//!   round(S_k/q)·q − round(S_{k−1}/q)·q, so the emitted sum never differs from S by more
-//!   than q/2.
+//!   round(S_k/q)·q − round(S_{k−1}/q)·q (nearest, ties to even), so the emitted sum never
+//!   differs from S by more than q/2.
 //!
 //! # Random streams
 //! Every random term of every axis has its own ChaCha8 stream: key =
@@ -511,11 +511,25 @@ impl TriadStream {
         if q > 0.0 {
             for ((xi, sum), count) in x.iter_mut().zip(&mut self.sum).zip(&mut self.count) {
                 *sum += *xi;
-                let n = (*sum / q).round();
+                let n = round_to_count(*sum / q);
                 *xi = (n - *count) * q;
                 *count = n;
             }
         }
+    }
+}
+
+/// Nearest integer, ties to even, as an f64. Below 2^51 adding and removing 1.5·2^52 rounds
+/// in the FPU (IEEE round-to-nearest-even, the same on every platform) without the libm call
+/// that `f64::round` costs on baseline x86-64; pulse counts are far below that.
+#[inline]
+fn round_to_count(x: f64) -> f64 {
+    const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5·2^52
+    if x.abs() < 2_251_799_813_685_248.0 {
+        // 2^51
+        (x + SHIFT) - SHIFT
+    } else {
+        x.round_ties_even()
     }
 }
 
