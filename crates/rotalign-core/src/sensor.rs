@@ -1,7 +1,8 @@
 //! Gyro and accelerometer error model, applied to exact increments, with seeded streams.
 //!
 //! API: the model types [`SensorModel`] (both triads) → [`TriadErrors`] (one triad) with
-//! [`Misalignment`], [`Ramp`], [`Warmup`], [`GaussMarkov`]; [`SensorModel::validate`];
+//! [`Misalignment`] ([`Misalignment::matrix`]), [`Ramp`], [`Warmup`], [`GaussMarkov`]
+//! (`ideal()` = `Default` = no error); [`SensorModel::validate`];
 //! [`SensorStream`] (streaming corruption of one sample at a time, memory independent of the
 //! log length) with [`SensorStream::new`], [`SensorStream::corrupt`], [`SensorStream::state`]
 //! ([`SensorState`], [`TriadState`]: the current random biases, for tests and filter truth);
@@ -17,9 +18,9 @@
 //! * Scale factor k, asymmetry k_a and misalignment M act on the TRUE increment only, so
 //!   switching any term off removes exactly its contribution. The asymmetry uses |Δ| of the
 //!   interval: exact (= ∫k_a|ω|dt) while the rate keeps its sign inside the interval. Where
-//!   it changes sign (the sample holding the start or end of a table move against the Earth
-//!   rate, whose dwell part turns the other way) it is short by 2k_a∫|ω| over the part of
-//!   opposite sign: at most 2k_a·|ω_dwell|·h per such sample.
+//!   it changes sign it is short by 2k_a × the smaller of the positive and negative parts of
+//!   ∫ω: for a gyro on the table axis, the samples holding the start or end of a move against
+//!   the Earth rate (whose dwell part turns the other way), at most 2k_a·|ω_dwell|·h each.
 //! * The deterministic terms are integrated in closed form over the interval (not sampled).
 //!   Their time t is the log's time: drift, ramp and warm-up start at t = 0.
 //! * Bias random walk b = K·W(t), b = 0 at the start of the first interval: the exact joint
@@ -251,7 +252,7 @@ impl Default for SensorModel {
     }
 }
 
-/// Stream layout: triads and terms that draw random numbers.
+// Stream layout: triads and terms that draw random numbers.
 const TRIAD_GYRO: u64 = 0;
 const TRIAD_ACCEL: u64 = 1;
 const TERM_WHITE: u64 = 1;
