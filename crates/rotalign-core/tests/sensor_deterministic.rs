@@ -130,6 +130,23 @@ fn vertical_totals(truth: &ImuLog) -> (f64, f64) {
     (scheme.theta(t_end) - scheme.theta(0.0) + OMEGA_IE * site.lat.sin() * t_end, site.gravity() * t_end)
 }
 
+/// Σ_j(Δ̃_j − Δ_j) of axis i over the first `k_end` samples, and its round-off budget
+/// against a closed form c·X of the input's total X: the per-sample and running-sum budget of
+/// [`assert_cumulative`], plus |c| times how far the truth's own sum may sit from X (each
+/// sample Δ = w·h + (θ_b − θ_a) rounds by ≤ 3ε|Δ| + 2ε·max|θ|, max|θ| = π for (c)).
+fn total_with_budget(truth: &ImuLog, out: &ImuLog, t: Triad, i: usize, k_end: usize, c: f64) -> (f64, f64) {
+    let (tr, ou) = (samples(truth, t), samples(out, t));
+    let (mut s, mut budget) = (0.0f64, 0.0f64);
+    for k in 0..k_end {
+        let a = ou[k][i] - tr[k][i];
+        s += a;
+        budget += 2.0 * EPS * ou[k][i].abs() + 8.0 * EPS * a.abs() + EPS * s.abs();
+        let input = tr[k].iter().fold(0.0f64, |m, v| m.max(v.abs())); // whichever axis X sums
+        budget += c.abs() * EPS * (3.0 * input + 2.0 * std::f64::consts::PI);
+    }
+    (s, budget + 4.0 * EPS * s.abs())
+}
+
 #[test]
 fn scale_factor_scales_the_true_increment() {
     let truth = truth_log(100.0, 480.0);
@@ -138,19 +155,14 @@ fn scale_factor_scales_the_true_increment() {
     for t in TRIADS {
         let out = corrupted(&only(t, |e| e.scale_factor = k), 4, &truth);
         assert_on_true(&truth, &out, t, |d| [k[0] * d[0], k[1] * d[1], k[2] * d[2]], "scale factor");
-        // Physics total on the vertical axis: k_z·(θ(T) − θ(0) + Ω sin L·T) and k_z·g·T, to the
-        // round-off of a 48000-term sum of values up to |Δ| (≤ n·ε·Σ|Δ̃| is far looser).
-        let sum: f64 = samples(&out, t).iter().zip(samples(&truth, t)).map(|(o, r)| o[2] - r[2]).sum();
+        // Physics total on the vertical axis: k_z·(θ(T) − θ(0) + Ω sin L·T) and k_z·g·T.
+        let (sum, tol) = total_with_budget(&truth, &out, t, 2, truth.len(), k[2]);
         let expected = k[2]
             * match t {
                 Triad::Gyro => theta_z,
                 Triad::Accel => v_z,
             };
-        let abs_sum: f64 = samples(&out, t).iter().map(|o| o[2].abs()).sum();
-        assert!(
-            (sum - expected).abs() <= 4.0 * EPS * abs_sum + 1e-12 * expected.abs(),
-            "{t:?}: {sum:e} vs {expected:e}"
-        );
+        assert!((sum - expected).abs() <= tol, "{t:?}: {sum:e} vs {expected:e} (tol {tol:e})");
     }
 }
 
@@ -195,13 +207,13 @@ fn asymmetry_adds_ka_times_the_travelled_angle_on_the_rotation_axis() {
         }
     }
     let expected = 40.0 * std::f64::consts::PI + w * dwell_time - 2.0 * lost;
-    let sum: f64 = (0..k_end).map(|k| out.dtheta[k][2] - truth.dtheta[k][2]).sum();
-    let tol = 40.0 * w * w / (2.0 * alpha) + 1e-12 * expected;
+    let (sum, budget) = total_with_budget(&truth, &out, Triad::Gyro, 2, k_end, ka[2]);
+    let tol = 40.0 * w * w / (2.0 * alpha) + budget / ka[2];
     assert!((sum / ka[2] - expected).abs() <= tol, "Σ|Δθz| = {} vs {expected} (tol {tol:e})", sum / ka[2]);
     // The accelerometer z axis sees +g throughout: k_a,z·g·T.
     let out = corrupted(&only(Triad::Accel, |e| e.asymmetry = ka), 5, &truth);
-    let sum: f64 = out.dv.iter().zip(&truth.dv).map(|(o, r)| o[2] - r[2]).sum();
-    assert!((sum - ka[2] * v_z).abs() <= 1e-12 * ka[2] * v_z + 4.0 * EPS * 48_000.0 * 0.1, "accel: {sum:e}");
+    let (sum, tol) = total_with_budget(&truth, &out, Triad::Accel, 2, truth.len(), ka[2]);
+    assert!((sum - ka[2] * v_z).abs() <= tol, "accel: {sum:e} vs {:e}", ka[2] * v_z);
 }
 
 #[test]
@@ -231,10 +243,13 @@ fn misalignment_couples_each_sensor_to_the_named_input_axis() {
             // and x, y inputs that average out over the window; check the z share in total:
             // Σ(Δ̃_x − Δ_x) − xy·ΣΔθ_y = xz·(θ(T) − θ(0) + Ω sin L·T).
             let sum_y: f64 = truth.dtheta.iter().map(|d| d[1]).sum();
-            let sum_x: f64 = out.dtheta.iter().zip(&truth.dtheta).map(|(o, r)| o[0] - r[0]).sum();
+            let (sum_x, budget) = total_with_budget(&truth, &out, t, 0, truth.len(), mis.xz);
             let got = sum_x - mis.xy * sum_y;
             let expected = mis.xz * theta_z;
-            assert!((got - expected).abs() <= 1e-12 * expected.abs() + 1e-16, "{got:e} vs {expected:e}");
+            // Plus the rounding of xy·ΣΔθ_y: n·ε·Σ|Δθ_y| times |xy|.
+            let tol =
+                budget + mis.xy.abs() * truth.len() as f64 * EPS * truth.dtheta.iter().map(|d| d[1].abs()).sum::<f64>();
+            assert!((got - expected).abs() <= tol, "{got:e} vs {expected:e} (tol {tol:e})");
         }
     }
 }
