@@ -40,8 +40,9 @@
 //! 2 = random walk, 3 = Gauss–Markov. Normals are `rand_distr::StandardNormal` (ziggurat).
 //! Nothing depends on usize width, hash order or threads, so a seed gives the same draws on
 //! every platform, and switching one term (or axis) off leaves every other realisation
-//! bit-identical. Derived values go through `exp`/`expm1` of the platform's libm, which may
-//! differ from another platform's in the last bit.
+//! bit-identical. The libm is the one caveat: derived values go through `exp`/`expm1`, which
+//! may differ in the last bit between platforms, and the ziggurat's rare wedge test compares
+//! against an `exp` (a last-bit difference flips a draw with probability ~1e-16).
 
 use crate::error::{finite, non_negative, positive, CoreError, CoreResult};
 use crate::truth::ImuLog;
