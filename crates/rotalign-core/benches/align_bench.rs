@@ -111,31 +111,17 @@ fn time_align(log: &ImuLog, cfg: &AlignConfig, reps: usize) -> Duration {
 
 fn main() {
     let site = Site::new(39.9 * DEG, 50.0).expect("site");
-    let carrier = Carrier {
-        site,
-        c_bn: dcm_from_heading_pitch_roll(30.0 * DEG, 0.0, 0.0),
-    };
+    let carrier = Carrier { site, c_bn: dcm_from_heading_pitch_roll(30.0 * DEG, 0.0, 0.0) };
     let scheme = Scheme::builtin(SchemeKind::Improved, &SchemeParams::paper()).expect("scheme");
     let truth_cfg = TruthConfig::new(100.0, 480.0, Vector3::zeros()).expect("truth");
     let mut log = generate(&scheme, &carrier, &truth_cfg);
     apply(&sensor(), 7, &mut log).expect("sensor");
     let cfg = config(site);
     println!("rotalign-core alignment benchmarks (single thread unless noted)");
-    report(
-        "align 480 s @100 Hz, 12 states @10 Hz",
-        time_align(&log, &cfg, 21),
-        log.len(),
-        Duration::from_millis(20),
-    );
+    report("align 480 s @100 Hz, 12 states @10 Hz", time_align(&log, &cfg, 21), log.len(), Duration::from_millis(20));
     let mut rich = cfg.clone();
-    rich.fine.encoder = EncoderAid::Heading {
-        sigma: 2.0 * ARCSEC,
-    };
-    rich.fine.optional = vec![
-        Block::GyroScaleZ,
-        Block::GyroAsymmetryZ,
-        Block::GyroAxisMisalignment,
-    ];
+    rich.fine.encoder = EncoderAid::Heading { sigma: 2.0 * ARCSEC };
+    rich.fine.optional = vec![Block::GyroScaleZ, Block::GyroAsymmetryZ, Block::GyroAxisMisalignment];
     report(
         "align 480 s @100 Hz, 16 states + encoder clone @10 Hz",
         time_align(&log, &rich, 21),

@@ -169,11 +169,7 @@ fn euler_jacobian(c: &Matrix3<f64>) -> Matrix3<f64> {
 fn euler_sigma(c: &Matrix3<f64>, p_phi: &Matrix3<f64>, extra_heading_var: f64) -> [f64; 3] {
     let j = euler_jacobian(c);
     let pe = j * p_phi * j.transpose();
-    [
-        (pe[(0, 0)] + extra_heading_var).max(0.0).sqrt(),
-        pe[(1, 1)].max(0.0).sqrt(),
-        pe[(2, 2)].max(0.0).sqrt(),
-    ]
+    [(pe[(0, 0)] + extra_heading_var).max(0.0).sqrt(), pe[(1, 1)].max(0.0).sqrt(), pe[(2, 2)].max(0.0).sqrt()]
 }
 
 fn phi_covariance(kf: &Kalman) -> Matrix3<f64> {
@@ -183,32 +179,17 @@ fn phi_covariance(kf: &Kalman) -> Matrix3<f64> {
 
 fn estimate_of(c: &Matrix3<f64>, p_phi: &Matrix3<f64>, extra_heading_var: f64) -> AttitudeEstimate {
     let (heading, pitch, roll) = heading_pitch_roll_from_dcm(c);
-    AttitudeEstimate {
-        c_n: *c,
-        heading,
-        pitch,
-        roll,
-        sigma: euler_sigma(c, p_phi, extra_heading_var),
-    }
+    AttitudeEstimate { c_n: *c, heading, pitch, roll, sigma: euler_sigma(c, p_phi, extra_heading_var) }
 }
 
 impl History {
-    fn push(
-        &mut self,
-        t: f64,
-        c_pn: &Matrix3<f64>,
-        kf: &Kalman,
-        i_phi: usize,
-        innov_v: [f64; 3],
-        innov_enc: f64,
-    ) {
+    fn push(&mut self, t: f64, c_pn: &Matrix3<f64>, kf: &Kalman, i_phi: usize, innov_v: [f64; 3], innov_enc: f64) {
         let p_phi = phi_covariance(kf);
         let (h, p, r) = heading_pitch_roll_from_dcm(c_pn);
         self.t.push(t);
         self.attitude.push([h, p, r]);
         self.sigma.push(euler_sigma(c_pn, &p_phi, 0.0));
-        self.phi_sigma
-            .push([kf.sigma(i_phi), kf.sigma(i_phi + 1), kf.sigma(i_phi + 2)]);
+        self.phi_sigma.push([kf.sigma(i_phi), kf.sigma(i_phi + 1), kf.sigma(i_phi + 2)]);
         self.innovation_velocity.push(innov_v);
         self.innovation_encoder.push(innov_enc);
     }
@@ -242,10 +223,7 @@ fn validate(cfg: &FineConfig) -> CoreResult<()> {
     positive("kf step", cfg.kf_dt)?;
     positive("velocity noise", cfg.velocity_noise)?;
     if cfg.passes == 0 || cfg.passes % 2 == 0 {
-        return Err(CoreError::invalid(
-            "passes",
-            "an odd number of passes (1, 3, 5, ...)",
-        ));
+        return Err(CoreError::invalid("passes", "an odd number of passes (1, 3, 5, ...)"));
     }
     let all = [
         cfg.sigma_level,
@@ -265,15 +243,10 @@ fn validate(cfg: &FineConfig) -> CoreResult<()> {
         return Err(CoreError::invalid("initial sigma", "finite values >= 0"));
     }
     let n = &cfg.noise;
-    if ![
-        n.gyro_white,
-        n.accel_white,
-        n.gyro_bias_walk,
-        n.accel_bias_walk,
-    ]
-    .iter()
-    .flatten()
-    .all(|x| x.is_finite() && *x >= 0.0)
+    if ![n.gyro_white, n.accel_white, n.gyro_bias_walk, n.accel_bias_walk]
+        .iter()
+        .flatten()
+        .all(|x| x.is_finite() && *x >= 0.0)
     {
         return Err(CoreError::invalid("process noise", "finite values >= 0"));
     }
@@ -284,35 +257,21 @@ fn validate(cfg: &FineConfig) -> CoreResult<()> {
 pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     validate(&cfg.fine)?;
     if log.len() < 10 {
-        return Err(CoreError::data(
-            "log",
-            "too short: at least 10 samples are needed",
-        ));
+        return Err(CoreError::data("log", "too short: at least 10 samples are needed"));
     }
     let coarse = coarse_align(log, &cfg.site, &cfg.coarse, &cfg.fine.lever_arm)?;
     let with_theta = log.theta.is_some();
     // Initial velocity of the accelerometer point: C (ω × r) with the first sample's rate.
     let omega0 = Vector3::new(0.0, 0.0, log.dtheta[0][2] / log.dt(0));
-    let corrections = Corrections {
-        lever_arm: cfg.fine.lever_arm,
-        ..Corrections::default()
-    };
+    let corrections = Corrections { lever_arm: cfg.fine.lever_arm, ..Corrections::default() };
     let c0 = cfg.initial_c_pn.unwrap_or(coarse.c_pn_start);
-    let mut start = PassStart {
-        c_pn: c0,
-        v_n: c0 * omega0.cross(&cfg.fine.lever_arm),
-        corrections,
-    };
+    let mut start = PassStart { c_pn: c0, v_n: c0 * omega0.cross(&cfg.fine.lever_arm), corrections };
     let mut last = None;
     for pass in 0..cfg.fine.passes {
         let backward = pass % 2 == 1;
         let kf = new_filter(&cfg.fine, with_theta)?;
         let end = run_pass(log, &cfg.site, &cfg.fine, &start, backward, kf)?;
-        start = PassStart {
-            c_pn: end.c_pn,
-            v_n: end.v_n,
-            corrections: end.corrections,
-        };
+        start = PassStart { c_pn: end.c_pn, v_n: end.v_n, corrections: end.corrections };
         last = Some(end);
     }
     let end = last.ok_or_else(|| CoreError::invalid("passes", "at least one pass"))?;
@@ -322,9 +281,7 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
         EncoderAid::Heading { sigma } | EncoderAid::Attitude { sigma } => sigma * sigma,
         EncoderAid::Off => 0.0,
     };
-    let carrier = end
-        .theta_end
-        .map(|th| estimate_of(&(end.c_pn * rz(th).transpose()), &p_phi, enc_var));
+    let carrier = end.theta_end.map(|th| estimate_of(&(end.c_pn * rz(th).transpose()), &p_phi, enc_var));
     let estimates = collect_estimates(&end.kf, &end.corrections);
     Ok(AlignResult {
         imu,
@@ -350,16 +307,10 @@ fn collect_estimates(kf: &Kalman, c: &Corrections) -> Vec<Estimate> {
             Block::GyroAxisMisalignment => c.gyro_axis_misalignment.to_vec(),
             Block::GyroMarkov => c.gyro_markov.iter().copied().collect(),
             Block::LeverArm => c.lever_arm.iter().copied().collect(),
-            Block::Attitude | Block::Velocity | Block::HeadingClone | Block::AttitudeClone => {
-                continue
-            }
+            Block::Attitude | Block::Velocity | Block::HeadingClone | Block::AttitudeClone => continue,
         };
         let sigma = (0..b.size()).map(|j| kf.sigma(i + j)).collect();
-        out.push(Estimate {
-            name: b.name(),
-            value,
-            sigma,
-        });
+        out.push(Estimate { name: b.name(), value, sigma });
     }
     out
 }

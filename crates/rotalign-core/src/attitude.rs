@@ -170,11 +170,7 @@ mod tests {
 
     #[test]
     fn euler_round_trip_and_heading_sense() {
-        let c = dcm_from_heading_pitch_roll(
-            30f64.to_radians(),
-            0.5f64.to_radians(),
-            -0.3f64.to_radians(),
-        );
+        let c = dcm_from_heading_pitch_roll(30f64.to_radians(), 0.5f64.to_radians(), -0.3f64.to_radians());
         let (h, p, r) = heading_pitch_roll_from_dcm(&c);
         assert!((h - 30f64.to_radians()).abs() < 1e-14);
         assert!((p - 0.5f64.to_radians()).abs() < 1e-14);
@@ -196,10 +192,7 @@ mod tests {
         assert!((phi_from_dcms(&c_est, &c) - phi).norm() < 1e-9);
         // A positive φ_U makes the computed heading larger: heading error = +φ_U.
         let c0 = dcm_from_heading_pitch_roll(0.3, 0.0, 0.0);
-        let c_est = quat_from_rotvec(&Vector3::new(0.0, 0.0, -1e-4))
-            .to_rotation_matrix()
-            .into_inner()
-            * c0;
+        let c_est = quat_from_rotvec(&Vector3::new(0.0, 0.0, -1e-4)).to_rotation_matrix().into_inner() * c0;
         let (h, _, _) = heading_pitch_roll_from_dcm(&c_est);
         assert!((h - 0.3 - 1e-4).abs() < 1e-10);
     }
@@ -213,23 +206,15 @@ mod tests {
             Vector3::new(0.02, 3.1, 0.05),
             Vector3::new(-0.05, 0.02, 3.1),
         ] {
-            let c = UnitQuaternion::from_scaled_axis(v)
-                .to_rotation_matrix()
-                .into_inner();
+            let c = UnitQuaternion::from_scaled_axis(v).to_rotation_matrix().into_inner();
             let q = quat_from_dcm(&c);
-            assert!(
-                (q.to_rotation_matrix().into_inner() - c).norm() < 1e-14,
-                "{v:?}"
-            );
+            assert!((q.to_rotation_matrix().into_inner() - c).norm() < 1e-14, "{v:?}");
         }
     }
 
     #[test]
     fn quaternion_small_and_large_angles() {
-        for v in [
-            Vector3::new(1e-9, -2e-9, 3e-9),
-            Vector3::new(0.3, -1.2, 2.0),
-        ] {
+        for v in [Vector3::new(1e-9, -2e-9, 3e-9), Vector3::new(0.3, -1.2, 2.0)] {
             let q = quat_from_rotvec(&v);
             let expect = UnitQuaternion::from_scaled_axis(v);
             assert!((q.quaternion() - expect.quaternion()).norm() < 1e-15);

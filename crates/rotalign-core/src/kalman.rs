@@ -73,26 +73,12 @@ impl Block {
 
     /// Parse a configuration name of an optional block.
     pub fn parse_optional(name: &str) -> CoreResult<Self> {
-        const OPTIONAL: [Block; 5] = [
-            Block::GyroScaleZ,
-            Block::GyroAsymmetryZ,
-            Block::GyroAxisMisalignment,
-            Block::GyroMarkov,
-            Block::LeverArm,
-        ];
-        OPTIONAL
-            .into_iter()
-            .find(|b| b.name() == name)
-            .ok_or_else(|| {
-                let names: Vec<&str> = OPTIONAL.iter().map(|b| b.name()).collect();
-                CoreError::invalid(
-                    "states",
-                    format!(
-                        "optional state blocks among {}, got '{name}'",
-                        names.join(", ")
-                    ),
-                )
-            })
+        const OPTIONAL: [Block; 5] =
+            [Block::GyroScaleZ, Block::GyroAsymmetryZ, Block::GyroAxisMisalignment, Block::GyroMarkov, Block::LeverArm];
+        OPTIONAL.into_iter().find(|b| b.name() == name).ok_or_else(|| {
+            let names: Vec<&str> = OPTIONAL.iter().map(|b| b.name()).collect();
+            CoreError::invalid("states", format!("optional state blocks among {}, got '{name}'", names.join(", ")))
+        })
     }
 }
 
@@ -110,10 +96,7 @@ impl StateLayout {
         let mut n = 0;
         for &b in blocks {
             if out.iter().any(|&(x, _)| x == b) {
-                return Err(CoreError::invalid(
-                    "states",
-                    format!("each block once, got '{}' twice", b.name()),
-                ));
+                return Err(CoreError::invalid("states", format!("each block once, got '{}' twice", b.name())));
             }
             out.push((b, n));
             n += b.size();
@@ -130,10 +113,7 @@ impl StateLayout {
     }
     /// Start index of a block, if present.
     pub fn index(&self, block: Block) -> Option<usize> {
-        self.blocks
-            .iter()
-            .find(|(b, _)| *b == block)
-            .map(|&(_, i)| i)
+        self.blocks.iter().find(|(b, _)| *b == block).map(|&(_, i)| i)
     }
     /// Whether the block is present.
     pub fn has(&self, block: Block) -> bool {
@@ -155,10 +135,7 @@ pub struct Mat {
 impl Mat {
     /// n×n zeros.
     pub fn zeros(n: usize) -> Self {
-        Self {
-            n,
-            data: vec![0.0; n * n],
-        }
+        Self { n, data: vec![0.0; n * n] }
     }
     /// n×n identity.
     pub fn identity(n: usize) -> Self {
@@ -205,10 +182,7 @@ impl Mat {
                 if aik == 0.0 {
                     continue;
                 }
-                let (row_out, row_b) = (
-                    &mut out.data[i * n..(i + 1) * n],
-                    &b.data[k * n..(k + 1) * n],
-                );
+                let (row_out, row_b) = (&mut out.data[i * n..(i + 1) * n], &b.data[k * n..(k + 1) * n]);
                 for (o, bv) in row_out.iter_mut().zip(row_b) {
                     *o += aik * bv;
                 }
@@ -289,9 +263,7 @@ impl SparseRows {
     /// y = S·x.
     pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
         for (i, yi) in y.iter_mut().enumerate().take(self.n) {
-            *yi = (self.row_start[i]..self.row_start[i + 1])
-                .map(|idx| self.vals[idx] * x[self.cols[idx]])
-                .sum();
+            *yi = (self.row_start[i]..self.row_start[i + 1]).map(|idx| self.vals[idx] * x[self.cols[idx]]).sum();
         }
     }
 
@@ -370,12 +342,7 @@ impl Kalman {
         phi.mul_vec(&self.x, &mut x);
         std::mem::swap(&mut self.x, &mut x);
         self.gain = x;
-        phi.sandwich(
-            &self.p,
-            &mut self.scratch,
-            &mut self.scratch_t,
-            &mut self.p_next,
-        );
+        phi.sandwich(&self.p, &mut self.scratch, &mut self.scratch_t, &mut self.p_next);
         for (pv, qv) in self.p_next.data.iter_mut().zip(&q.data) {
             *pv += qv;
         }
@@ -413,10 +380,7 @@ impl Kalman {
                 self.p.set(i, i, 0.0);
             }
         }
-        Some(Innovation {
-            value: innovation,
-            variance: s,
-        })
+        Some(Innovation { value: innovation, variance: s })
     }
 
     /// 1σ of state i.
@@ -431,23 +395,15 @@ mod tests {
 
     #[test]
     fn layout_indices_are_by_name() {
-        let l = StateLayout::new(&[
-            Block::Attitude,
-            Block::Velocity,
-            Block::GyroBias,
-            Block::AccelBias,
-            Block::GyroScaleZ,
-        ])
-        .unwrap();
+        let l =
+            StateLayout::new(&[Block::Attitude, Block::Velocity, Block::GyroBias, Block::AccelBias, Block::GyroScaleZ])
+                .unwrap();
         assert_eq!(l.len(), 13);
         assert_eq!(l.index(Block::AccelBias), Some(9));
         assert_eq!(l.index(Block::GyroScaleZ), Some(12));
         assert!(l.index(Block::LeverArm).is_none());
         assert!(StateLayout::new(&[Block::Attitude, Block::Attitude]).is_err());
-        assert!(Block::parse_optional("warp")
-            .unwrap_err()
-            .to_string()
-            .contains("gyro_scale_z"));
+        assert!(Block::parse_optional("warp").unwrap_err().to_string().contains("gyro_scale_z"));
     }
 
     // A scalar random constant observed N times with noise r: the posterior variance is the

@@ -77,10 +77,7 @@ pub struct Scenario {
 
 /// The seed of run `index` of a study with base seed `base` (SplitMix64 finaliser).
 pub fn run_seed(base: u64, index: u64) -> u64 {
-    let mut z = base
-        ^ index
-            .wrapping_mul(0x9E37_79B9_7F4A_7C15)
-            .wrapping_add(0x632B_E59B_D9B4_E019);
+    let mut z = base ^ index.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(0x632B_E59B_D9B4_E019);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
@@ -170,15 +167,11 @@ fn one_run(sc: &Scenario, truth_log: &ImuLog, index: usize) -> CoreResult<(RunOu
         .iter()
         .zip(&res.history.attitude)
         .map(|(&t, a)| {
-            let (ht, pt, rt) =
-                heading_pitch_roll_from_dcm(&true_attitude_pn(&sc.scheme, &sc.carrier, t));
+            let (ht, pt, rt) = heading_pitch_roll_from_dcm(&true_attitude_pn(&sc.scheme, &sc.carrier, t));
             [wrap_pi(a[0] - ht), wrap_pi(a[1] - pt), wrap_pi(a[2] - rt)]
         })
         .collect();
-    let coarse_error = angle_errors(
-        &res.coarse.c_pn_start,
-        &true_attitude_pn(&sc.scheme, &sc.carrier, log.t_start),
-    );
+    let coarse_error = angle_errors(&res.coarse.c_pn_start, &true_attitude_pn(&sc.scheme, &sc.carrier, log.t_start));
     let outcome = RunOutcome {
         index,
         seed,

@@ -9,13 +9,8 @@
 pub const MAX_PANEL_PHASE: f64 = 0.05;
 
 /// Five-point Gauss–Legendre nodes on [−1, 1].
-const NODES: [f64; 5] = [
-    -0.906_179_845_938_664,
-    -0.538_469_310_105_683_1,
-    0.0,
-    0.538_469_310_105_683_1,
-    0.906_179_845_938_664,
-];
+const NODES: [f64; 5] =
+    [-0.906_179_845_938_664, -0.538_469_310_105_683_1, 0.0, 0.538_469_310_105_683_1, 0.906_179_845_938_664];
 /// Matching weights.
 const WEIGHTS: [f64; 5] = [
     0.236_926_885_056_189_08,
@@ -26,12 +21,7 @@ const WEIGHTS: [f64; 5] = [
 ];
 
 /// ∫_a^b f(t) dt for a vector-valued `f`, on `panels` equal panels.
-pub fn gauss_legendre<const N: usize>(
-    a: f64,
-    b: f64,
-    panels: usize,
-    mut f: impl FnMut(f64) -> [f64; N],
-) -> [f64; N] {
+pub fn gauss_legendre<const N: usize>(a: f64, b: f64, panels: usize, mut f: impl FnMut(f64) -> [f64; N]) -> [f64; N] {
     let mut sum = [0.0; N];
     let panels = panels.max(1);
     let h = (b - a) / panels as f64;

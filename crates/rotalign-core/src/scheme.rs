@@ -83,9 +83,7 @@ impl Piece {
     }
     /// Number of quadrature panels that resolve the phase over [ta, tb].
     pub fn panels(&self, ta: f64, tb: f64) -> usize {
-        ((self.max_abs_rate(ta, tb) * (tb - ta)) / MAX_PANEL_PHASE)
-            .ceil()
-            .max(1.0) as usize
+        ((self.max_abs_rate(ta, tb) * (tb - ta)) / MAX_PANEL_PHASE).ceil().max(1.0) as usize
     }
 }
 
@@ -111,10 +109,7 @@ pub struct MoveLimits {
 impl MoveLimits {
     /// Validated limits.
     pub fn new(rate: f64, accel: f64) -> CoreResult<Self> {
-        Ok(Self {
-            rate: positive("rate", rate)?,
-            accel: positive("accel", accel)?,
-        })
+        Ok(Self { rate: positive("rate", rate)?, accel: positive("accel", accel)? })
     }
     /// Acceleration limit from the IMU inertia (kg·m²) and motor torque (N·m): α = τ/J.
     pub fn accel_from_motor(inertia: f64, torque: f64) -> CoreResult<f64> {
@@ -151,13 +146,7 @@ pub enum Step {
 }
 
 /// Pieces of one rest-to-rest move starting at (t0, θ0).
-fn move_pieces(
-    t0: f64,
-    theta0: f64,
-    angle: f64,
-    limits: MoveLimits,
-    out: &mut Vec<Piece>,
-) -> (f64, f64) {
+fn move_pieces(t0: f64, theta0: f64, angle: f64, limits: MoveLimits, out: &mut Vec<Piece>) -> (f64, f64) {
     let dir = angle.signum();
     let a = angle.abs();
     if a == 0.0 {
@@ -178,41 +167,11 @@ fn move_pieces(
         *th = p.theta_end();
         out.push(p);
     };
-    push(
-        Piece {
-            t0: t,
-            duration: t_acc,
-            theta0: th,
-            rate0: 0.0,
-            accel: dir * alpha,
-        },
-        &mut t,
-        &mut th,
-    );
+    push(Piece { t0: t, duration: t_acc, theta0: th, rate0: 0.0, accel: dir * alpha }, &mut t, &mut th);
     if t_cruise > 0.0 {
-        push(
-            Piece {
-                t0: t,
-                duration: t_cruise,
-                theta0: th,
-                rate0: dir * w_peak,
-                accel: 0.0,
-            },
-            &mut t,
-            &mut th,
-        );
+        push(Piece { t0: t, duration: t_cruise, theta0: th, rate0: dir * w_peak, accel: 0.0 }, &mut t, &mut th);
     }
-    push(
-        Piece {
-            t0: t,
-            duration: t_acc,
-            theta0: th,
-            rate0: dir * w_peak,
-            accel: -dir * alpha,
-        },
-        &mut t,
-        &mut th,
-    );
+    push(Piece { t0: t, duration: t_acc, theta0: th, rate0: dir * w_peak, accel: -dir * alpha }, &mut t, &mut th);
     // Land exactly on the commanded angle; the polynomial end differs only by round-off.
     (t, theta0 + angle)
 }
@@ -231,9 +190,8 @@ fn expand_steps(
             Step::Move { angle, rate } => {
                 finite(&format!("step {}: move angle", i + 1), angle)?;
                 let lim = match rate {
-                    Some(r) => MoveLimits::new(r, limits.accel).map_err(|_| {
-                        CoreError::invalid(format!("step {}: rate", i + 1), "a finite rate > 0")
-                    })?,
+                    Some(r) => MoveLimits::new(r, limits.accel)
+                        .map_err(|_| CoreError::invalid(format!("step {}: rate", i + 1), "a finite rate > 0"))?,
                     None => limits,
                 };
                 (t, th) = move_pieces(t, th, angle, lim, out);
@@ -241,13 +199,7 @@ fn expand_steps(
             Step::Dwell { duration } => {
                 non_negative(&format!("step {}: dwell", i + 1), duration)?;
                 if duration > 0.0 {
-                    out.push(Piece {
-                        t0: t,
-                        duration,
-                        theta0: th,
-                        rate0: 0.0,
-                        accel: 0.0,
-                    });
+                    out.push(Piece { t0: t, duration, theta0: th, rate0: 0.0, accel: 0.0 });
                     t += duration;
                 }
             }
@@ -272,41 +224,20 @@ pub struct AxisSchedule {
 impl AxisSchedule {
     /// Build from pieces already laid end to end (lead from t = 0; cycle from τ = 0, θ = 0).
     pub fn from_pieces(theta_start: f64, lead: Vec<Piece>, cycle: Vec<Piece>) -> Self {
-        let (lead_end, theta_lead_end) = lead
-            .last()
-            .map(|p| (p.t_end(), p.theta_end()))
-            .unwrap_or((0.0, theta_start));
-        let (period, advance) = cycle
-            .last()
-            .map(|p| (p.t_end(), p.theta_end()))
-            .unwrap_or((0.0, 0.0));
-        Self {
-            lead,
-            cycle,
-            lead_end,
-            theta_lead_end,
-            period,
-            advance,
-        }
+        let (lead_end, theta_lead_end) = lead.last().map(|p| (p.t_end(), p.theta_end())).unwrap_or((0.0, theta_start));
+        let (period, advance) = cycle.last().map(|p| (p.t_end(), p.theta_end())).unwrap_or((0.0, 0.0));
+        Self { lead, cycle, lead_end, theta_lead_end, period, advance }
     }
 
     /// Build from steps; `cycle` empty means hold after the lead.
-    pub fn from_steps(
-        theta_start: f64,
-        lead: &[Step],
-        cycle: &[Step],
-        limits: MoveLimits,
-    ) -> CoreResult<Self> {
+    pub fn from_steps(theta_start: f64, lead: &[Step], cycle: &[Step], limits: MoveLimits) -> CoreResult<Self> {
         finite("start angle", theta_start)?;
         let mut lead_pieces = Vec::new();
         let (t_lead, th_lead) = expand_steps(0.0, theta_start, lead, limits, &mut lead_pieces)?;
         let mut cycle_pieces = Vec::new();
         let (period, advance) = expand_steps(0.0, 0.0, cycle, limits, &mut cycle_pieces)?;
         if !cycle.is_empty() && period <= 0.0 {
-            return Err(CoreError::invalid(
-                "cycle",
-                "a repeated cycle that lasts longer than 0 s",
-            ));
+            return Err(CoreError::invalid("cycle", "a repeated cycle that lasts longer than 0 s"));
         }
         let mut s = Self::from_pieces(theta_start, lead_pieces, cycle_pieces);
         // Snap the bookkeeping to the commanded values (round-off free).
@@ -370,10 +301,7 @@ impl AxisSchedule {
         let rel = t - self.lead_end;
         let n = (rel / self.period).floor().max(0.0);
         let tau = rel - n * self.period;
-        let i = self
-            .cycle
-            .partition_point(|p| p.t_end() < tau)
-            .min(self.cycle.len() - 1);
+        let i = self.cycle.partition_point(|p| p.t_end() < tau).min(self.cycle.len() - 1);
         self.lead.len() + n as usize * self.cycle.len() + i
     }
 
@@ -465,17 +393,13 @@ impl SchemeKind {
     pub fn description(self) -> &'static str {
         match self {
             SchemeKind::Static => "IMU held at its start angle (single-position alignment)",
-            SchemeKind::TwoPosition => {
-                "dwell (index time), one move to the second azimuth (default 180 deg), dwell"
-            }
+            SchemeKind::TwoPosition => "dwell (index time), one move to the second azimuth (default 180 deg), dwell",
             SchemeKind::Continuous => "(a) one-way rotation at the cruise rate after a spin-up",
             SchemeKind::Typical => {
                 "(b) 0->180->360 one way, 360->180->0 back; a dwell after each move (at 0 and 180 deg)"
             }
             SchemeKind::Typical4 => "(b4) as (b) in 90 deg moves, dwelling at 0, 90, 180 and 270 deg",
-            SchemeKind::Improved => {
-                "(c) 0->180->0->-180->0; a dwell after each move (at 0 and 180 deg)"
-            }
+            SchemeKind::Improved => "(c) 0->180->0->-180->0; a dwell after each move (at 0 and 180 deg)",
             SchemeKind::NPosition => "n-position indexing one way: dwell at each of n azimuths 360/n apart",
             SchemeKind::Custom => "moves and dwells read from a TOML/JSON schedule file",
         }
@@ -490,13 +414,7 @@ impl SchemeKind {
             }
         }
         let names: Vec<&str> = Self::BUILTIN.iter().map(|k| k.name()).collect();
-        Err(CoreError::invalid(
-            "scheme",
-            format!(
-                "one of {} or a schedule file, got '{name}'",
-                names.join(", ")
-            ),
-        ))
+        Err(CoreError::invalid("scheme", format!("one of {} or a schedule file, got '{name}'", names.join(", "))))
     }
 }
 
@@ -557,35 +475,16 @@ impl Scheme {
     pub fn builtin(kind: SchemeKind, p: &SchemeParams) -> CoreResult<Self> {
         finite("start angle", p.theta_start)?;
         if kind == SchemeKind::Static {
-            let azimuth = AxisSchedule::from_steps(
-                p.theta_start,
-                &[],
-                &[],
-                MoveLimits {
-                    rate: 1.0,
-                    accel: 1.0,
-                },
-            )?;
-            return Ok(Self {
-                name: kind.name().into(),
-                kind,
-                azimuth,
-                limits: None,
-            });
+            let azimuth = AxisSchedule::from_steps(p.theta_start, &[], &[], MoveLimits { rate: 1.0, accel: 1.0 })?;
+            return Ok(Self { name: kind.name().into(), kind, azimuth, limits: None });
         }
         let limits = MoveLimits::new(p.rate, p.accel)?;
         if !(p.sense == 1.0 || p.sense == -1.0) {
-            return Err(CoreError::invalid(
-                "sense",
-                "+1 (counter-clockwise first) or -1",
-            ));
+            return Err(CoreError::invalid("sense", "+1 (counter-clockwise first) or -1"));
         }
         let s = p.sense;
         let dwell = non_negative("dwell", p.dwell)?;
-        let mv = |deg: f64| Step::Move {
-            angle: s * deg.to_radians(),
-            rate: None,
-        };
+        let mv = |deg: f64| Step::Move { angle: s * deg.to_radians(), rate: None };
         let dw = Step::Dwell { duration: dwell };
         let (lead, cycle): (Vec<Step>, Vec<Step>) = match kind {
             SchemeKind::Static | SchemeKind::Custom => {
@@ -593,24 +492,12 @@ impl Scheme {
             }
             SchemeKind::TwoPosition => {
                 let az = finite("second azimuth", p.second_azimuth)?;
-                (
-                    vec![
-                        dw,
-                        Step::Move {
-                            angle: s * az,
-                            rate: None,
-                        },
-                    ],
-                    vec![],
-                )
+                (vec![dw, Step::Move { angle: s * az, rate: None }], vec![])
             }
             SchemeKind::Continuous => {
                 return Self::continuous(p.theta_start, s, limits);
             }
-            SchemeKind::Typical => (
-                vec![],
-                vec![mv(180.0), dw, mv(180.0), dw, mv(-180.0), dw, mv(-180.0), dw],
-            ),
+            SchemeKind::Typical => (vec![], vec![mv(180.0), dw, mv(180.0), dw, mv(-180.0), dw, mv(-180.0), dw]),
             SchemeKind::Typical4 => {
                 let mut c = Vec::new();
                 for sign in [1.0, -1.0] {
@@ -621,48 +508,25 @@ impl Scheme {
                 }
                 (vec![], c)
             }
-            SchemeKind::Improved => (
-                vec![],
-                vec![mv(180.0), dw, mv(-180.0), dw, mv(-180.0), dw, mv(180.0), dw],
-            ),
+            SchemeKind::Improved => (vec![], vec![mv(180.0), dw, mv(-180.0), dw, mv(-180.0), dw, mv(180.0), dw]),
             SchemeKind::NPosition => {
                 if p.positions < 2 {
                     return Err(CoreError::invalid("positions", "an integer >= 2"));
                 }
                 let step = 360.0 / p.positions as f64;
-                (
-                    vec![],
-                    (0..p.positions).flat_map(|_| [mv(step), dw]).collect(),
-                )
+                (vec![], (0..p.positions).flat_map(|_| [mv(step), dw]).collect())
             }
         };
         let azimuth = AxisSchedule::from_steps(p.theta_start, &lead, &cycle, limits)?;
-        Ok(Self {
-            name: kind.name().into(),
-            kind,
-            azimuth,
-            limits: Some(limits),
-        })
+        Ok(Self { name: kind.name().into(), kind, azimuth, limits: Some(limits) })
     }
 
     /// Continuous one-way rotation: spin up at the acceleration limit, then constant rate.
     fn continuous(theta_start: f64, sense: f64, limits: MoveLimits) -> CoreResult<Self> {
         let t_acc = limits.rate / limits.accel;
-        let spin_up = Piece {
-            t0: 0.0,
-            duration: t_acc,
-            theta0: theta_start,
-            rate0: 0.0,
-            accel: sense * limits.accel,
-        };
+        let spin_up = Piece { t0: 0.0, duration: t_acc, theta0: theta_start, rate0: 0.0, accel: sense * limits.accel };
         let turn = 2.0 * PI / limits.rate;
-        let cruise = Piece {
-            t0: 0.0,
-            duration: turn,
-            theta0: 0.0,
-            rate0: sense * limits.rate,
-            accel: 0.0,
-        };
+        let cruise = Piece { t0: 0.0, duration: turn, theta0: 0.0, rate0: sense * limits.rate, accel: 0.0 };
         let mut azimuth = AxisSchedule::from_pieces(theta_start, vec![spin_up], vec![cruise]);
         azimuth.advance = sense * 2.0 * PI;
         azimuth.period = turn;
@@ -676,13 +540,7 @@ impl Scheme {
 
     /// A user schedule. With `repeat`, the steps form the cycle and must close: their net angle
     /// must be a whole number of turns.
-    pub fn custom(
-        name: &str,
-        theta_start: f64,
-        steps: &[Step],
-        repeat: bool,
-        limits: MoveLimits,
-    ) -> CoreResult<Self> {
+    pub fn custom(name: &str, theta_start: f64, steps: &[Step], repeat: bool, limits: MoveLimits) -> CoreResult<Self> {
         if steps.is_empty() {
             return Err(CoreError::invalid("steps", "at least one move or dwell"));
         }
@@ -707,12 +565,7 @@ impl Scheme {
         }
         let (lead, cycle): (&[Step], &[Step]) = if repeat { (&[], steps) } else { (steps, &[]) };
         let azimuth = AxisSchedule::from_steps(theta_start, lead, cycle, limits)?;
-        Ok(Self {
-            name: name.to_string(),
-            kind: SchemeKind::Custom,
-            azimuth,
-            limits: Some(limits),
-        })
+        Ok(Self { name: name.to_string(), kind: SchemeKind::Custom, azimuth, limits: Some(limits) })
     }
 
     /// Encoder angle θ(t), rad.
@@ -759,11 +612,8 @@ impl Scheme {
     ) -> [f64; N] {
         let mut total = [0.0; N];
         self.pieces_in(ta, tb, |p, a, b| {
-            let by_time = if t_scale.is_finite() && t_scale > 0.0 {
-                ((b - a) / (0.2 * t_scale)).ceil() as usize
-            } else {
-                1
-            };
+            let by_time =
+                if t_scale.is_finite() && t_scale > 0.0 { ((b - a) / (0.2 * t_scale)).ceil() as usize } else { 1 };
             let panels = p.panels(a, b).max(by_time).max(1);
             let v = gauss_legendre(a, b, panels, |t| g(t, p.theta(t), p.rate(t)));
             for (s, x) in total.iter_mut().zip(v) {
@@ -840,33 +690,18 @@ mod tests {
     #[test]
     fn custom_schedules_must_close_when_repeated() {
         let lim = MoveLimits::new(0.3, 1.0).unwrap();
-        let steps = [
-            Step::Move {
-                angle: PI,
-                rate: None,
-            },
-            Step::Dwell { duration: 1.0 },
-        ];
+        let steps = [Step::Move { angle: PI, rate: None }, Step::Dwell { duration: 1.0 }];
         let err = Scheme::custom("x", 0.0, &steps, true, lim).unwrap_err();
         assert!(err.to_string().contains("closes"), "{err}");
         let ok = [
-            Step::Move {
-                angle: PI,
-                rate: None,
-            },
+            Step::Move { angle: PI, rate: None },
             Step::Dwell { duration: 1.0 },
-            Step::Move {
-                angle: -PI,
-                rate: None,
-            },
+            Step::Move { angle: -PI, rate: None },
         ];
         assert!(Scheme::custom("x", 0.0, &ok, true, lim).is_ok());
         assert!(Scheme::custom("x", 0.0, &steps, false, lim).is_ok());
         let bad = [Step::Dwell { duration: -1.0 }];
-        assert!(Scheme::custom("x", 0.0, &bad, false, lim)
-            .unwrap_err()
-            .to_string()
-            .contains("step 1: dwell"));
+        assert!(Scheme::custom("x", 0.0, &bad, false, lim).unwrap_err().to_string().contains("step 1: dwell"));
     }
 
     #[test]
@@ -874,17 +709,7 @@ mod tests {
         let lim = MoveLimits::new(1.0, 1.0).unwrap();
         // θ_ramp = ω²/α = 1 rad; a 0.25 rad move peaks at √(0.25) = 0.5 rad/s after 0.5 s.
         assert!((lim.move_duration(0.25) - 1.0).abs() < 1e-15);
-        let s = Scheme::custom(
-            "tri",
-            0.0,
-            &[Step::Move {
-                angle: 0.25,
-                rate: None,
-            }],
-            false,
-            lim,
-        )
-        .unwrap();
+        let s = Scheme::custom("tri", 0.0, &[Step::Move { angle: 0.25, rate: None }], false, lim).unwrap();
         assert!((s.rate(0.5) - 0.5).abs() < 1e-15);
         assert!((s.theta(1.0) - 0.25).abs() < 1e-15);
     }
@@ -894,10 +719,7 @@ mod tests {
         assert_eq!(SchemeKind::parse("c").unwrap(), SchemeKind::Improved);
         assert_eq!(SchemeKind::parse("Typical").unwrap(), SchemeKind::Typical);
         let e = SchemeKind::parse("spinny").unwrap_err().to_string();
-        assert!(
-            e.starts_with("scheme: expected one of static, two-position"),
-            "{e}"
-        );
+        assert!(e.starts_with("scheme: expected one of static, two-position"), "{e}");
     }
 
     #[test]
@@ -905,9 +727,7 @@ mod tests {
         let mut p = SchemeParams::paper();
         p.rate = 0.0;
         assert_eq!(
-            Scheme::builtin(SchemeKind::Improved, &p)
-                .unwrap_err()
-                .to_string(),
+            Scheme::builtin(SchemeKind::Improved, &p).unwrap_err().to_string(),
             "rate: expected a finite number > 0"
         );
         p.rate = -1.0;
@@ -915,9 +735,7 @@ mod tests {
         let mut p = SchemeParams::paper();
         p.dwell = f64::NAN;
         assert_eq!(
-            Scheme::builtin(SchemeKind::Typical, &p)
-                .unwrap_err()
-                .to_string(),
+            Scheme::builtin(SchemeKind::Typical, &p).unwrap_err().to_string(),
             "dwell: expected a finite number >= 0"
         );
     }

@@ -1,7 +1,8 @@
 //! Gyro and accelerometer error model, applied to exact increments, with seeded streams.
 //!
 //! API: the model types [`SensorModel`] (both triads) → [`TriadErrors`] (one triad) with
-//! [`Misalignment`], [`Ramp`], [`Warmup`], [`GaussMarkov`]; [`SensorModel::validate`];
+//! [`Misalignment`] ([`Misalignment::matrix`]), [`Ramp`], [`Warmup`], [`GaussMarkov`]
+//! (`ideal()` = `Default` = no error); [`SensorModel::validate`];
 //! [`SensorStream`] (streaming corruption of one sample at a time, memory independent of the
 //! log length) with [`SensorStream::new`], [`SensorStream::corrupt`], [`SensorStream::state`]
 //! ([`SensorState`], [`TriadState`]: the current random biases, for tests and filter truth);
@@ -17,9 +18,9 @@
 //! * Scale factor k, asymmetry k_a and misalignment M act on the TRUE increment only, so
 //!   switching any term off removes exactly its contribution. The asymmetry uses |Δ| of the
 //!   interval: exact (= ∫k_a|ω|dt) while the rate keeps its sign inside the interval. Where
-//!   it changes sign (the sample holding the start or end of a table move against the Earth
-//!   rate, whose dwell part turns the other way) it is short by 2k_a∫|ω| over the part of
-//!   opposite sign: at most 2k_a·|ω_dwell|·h per such sample.
+//!   it changes sign it is short by 2k_a × the smaller of the positive and negative parts of
+//!   ∫ω: for a gyro on the table axis, the samples holding the start or end of a move against
+//!   the Earth rate (whose dwell part turns the other way), at most 2k_a·|ω_dwell|·h each.
 //! * The deterministic terms are integrated in closed form over the interval (not sampled).
 //!   Their time t is the log's time: drift, ramp and warm-up start at t = 0.
 //! * Bias random walk b = K·W(t), b = 0 at the start of the first interval: the exact joint
@@ -29,8 +30,8 @@
 //! * White noise of density N (ARW rad/√s, VRW m/s/√s): N·√h·n, n ~ N(0, 1).
 //! * Quantisation with step q: round-off of the ACCUMULATED increment (pulse counting). The
 //!   running sum S of the unquantised output is kept; sample k emits
-//!   round(S_k/q)·q − round(S_{k−1}/q)·q, so the emitted sum never differs from S by more
-//!   than q/2.
+//!   round(S_k/q)·q − round(S_{k−1}/q)·q (nearest, ties to even), so the emitted sum never
+//!   differs from S by more than q/2.
 //!
 //! # Random streams
 //! Every random term of every axis has its own ChaCha8 stream: key =
@@ -39,8 +40,9 @@
 //! 2 = random walk, 3 = Gauss–Markov. Normals are `rand_distr::StandardNormal` (ziggurat).
 //! Nothing depends on usize width, hash order or threads, so a seed gives the same draws on
 //! every platform, and switching one term (or axis) off leaves every other realisation
-//! bit-identical. Derived values go through `exp`/`expm1` of the platform's libm, which may
-//! differ from another platform's in the last bit.
+//! bit-identical. The libm is the one caveat: derived values go through `exp`/`expm1`, which
+//! may differ in the last bit between platforms, and the ziggurat's rare wedge test compares
+//! against an `exp` (a last-bit difference flips a draw with probability ~1e-16).
 
 use crate::error::{finite, non_negative, positive, CoreError, CoreResult};
 use crate::truth::ImuLog;
@@ -251,7 +253,7 @@ impl Default for SensorModel {
     }
 }
 
-/// Stream layout: triads and terms that draw random numbers.
+// Stream layout: triads and terms that draw random numbers.
 const TRIAD_GYRO: u64 = 0;
 const TRIAD_ACCEL: u64 = 1;
 const TERM_WHITE: u64 = 1;
@@ -511,11 +513,25 @@ impl TriadStream {
         if q > 0.0 {
             for ((xi, sum), count) in x.iter_mut().zip(&mut self.sum).zip(&mut self.count) {
                 *sum += *xi;
-                let n = (*sum / q).round();
+                let n = round_to_count(*sum / q);
                 *xi = (n - *count) * q;
                 *count = n;
             }
         }
+    }
+}
+
+/// Nearest integer, ties to even, as an f64. Below 2^51 adding and removing 1.5·2^52 rounds
+/// in the FPU (IEEE round-to-nearest-even, the same on every platform) without the libm call
+/// that `f64::round` costs on baseline x86-64; pulse counts are far below that.
+#[inline]
+fn round_to_count(x: f64) -> f64 {
+    const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5·2^52
+    if x.abs() < 2_251_799_813_685_248.0 {
+        // 2^51
+        (x + SHIFT) - SHIFT
+    } else {
+        x.round_ties_even()
     }
 }
 

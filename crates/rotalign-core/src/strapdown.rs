@@ -73,13 +73,7 @@ pub struct Strapdown {
 
 impl Strapdown {
     /// Start from attitude C_p^n and velocity v^n.
-    pub fn new(
-        c_pn: &Matrix3<f64>,
-        v_n: Vector3<f64>,
-        site: &Site,
-        mode: Compensation,
-        direction: f64,
-    ) -> Self {
+    pub fn new(c_pn: &Matrix3<f64>, v_n: Vector3<f64>, site: &Site, mode: Compensation, direction: f64) -> Self {
         Self {
             q_pn: quat_from_dcm(c_pn),
             v_n,
@@ -110,18 +104,11 @@ impl Strapdown {
             Compensation::None => (*dtheta, dv + rotation_compensation(dtheta, dv), h),
             Compensation::OnePlusPrevious => {
                 let (cone, scull) = match self.prev {
-                    Some((th0, v0)) => (
-                        th0.cross(dtheta) / 12.0,
-                        (th0.cross(dv) + v0.cross(dtheta)) / 12.0,
-                    ),
+                    Some((th0, v0)) => (th0.cross(dtheta) / 12.0, (th0.cross(dv) + v0.cross(dtheta)) / 12.0),
                     None => (Vector3::zeros(), Vector3::zeros()),
                 };
                 self.prev = Some((*dtheta, *dv));
-                (
-                    dtheta + cone,
-                    dv + rotation_compensation(dtheta, dv) + scull,
-                    h,
-                )
+                (dtheta + cone, dv + rotation_compensation(dtheta, dv) + scull, h)
             }
             Compensation::TwoSample => match self.pending.take() {
                 None => {

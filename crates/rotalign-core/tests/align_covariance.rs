@@ -15,11 +15,7 @@ use rotalign_core::earth::OMEGA_IE;
 use rotalign_core::scheme::SchemeKind;
 use rotalign_core::units::*;
 
-fn run(
-    kind: SchemeKind,
-    lat: f64,
-    tweak: impl Fn(&mut rotalign_core::align::AlignConfig),
-) -> AlignResult {
+fn run(kind: SchemeKind, lat: f64, tweak: impl Fn(&mut rotalign_core::align::AlignConfig)) -> AlignResult {
     let s = scheme(kind);
     let log = truth(&s, &carrier(lat, 0.0), 480.0, 100.0);
     let mut cfg = theory_align(lat);
@@ -32,11 +28,7 @@ fn crb(arw_dpsh: f64, lat: f64, t: f64) -> f64 {
 }
 
 fn assert_close(got: f64, want: f64, rel: f64, what: &str) {
-    assert!(
-        (got - want).abs() <= rel * want,
-        "{what}: got {got:.2}, theory {want:.2} (tolerance {:.0}%)",
-        rel * 100.0
-    );
+    assert!((got - want).abs() <= rel * want, "{what}: got {got:.2}, theory {want:.2} (tolerance {:.0}%)", rel * 100.0);
 }
 
 const TOL: f64 = 0.03;
@@ -53,11 +45,7 @@ fn noise_bound_values_of_theory_section_1_3() {
         (0.001, 39.9, 300.0, 61.9),
         (0.001, 39.9, 600.0, 43.8),
     ] {
-        assert!(
-            (crb(arw, lat, t) - want).abs() < 0.06,
-            "{arw} {lat} {t}: {}",
-            crb(arw, lat, t)
-        );
+        assert!((crb(arw, lat, t) - want).abs() < 0.06, "{arw} {lat} {t}: {}", crb(arw, lat, t));
     }
 }
 
@@ -71,34 +59,20 @@ fn acceptance_table_section_7() {
     assert_close(r.imu.sigma[0] / ARCSEC, 59.1, TOL, "2-position heading σ");
     // Level 0.5" is printed to one figure: ±0.05".
     assert!((r.imu.sigma[1] / ARCSEC - 0.5).abs() < 0.05);
-    for kind in [
-        SchemeKind::Continuous,
-        SchemeKind::Typical,
-        SchemeKind::Improved,
-        SchemeKind::Typical4,
-    ] {
+    for kind in [SchemeKind::Continuous, SchemeKind::Typical, SchemeKind::Improved, SchemeKind::Typical4] {
         let r = run(kind, 39.9, |_| {});
         let s = r.imu.sigma[0] / ARCSEC;
         assert_close(s, 53.5, TOL, kind.name());
         assert!(s > bound, "{}: σ {s} below the CRB {bound}", kind.name());
-        assert!(
-            (r.imu.sigma[1] / ARCSEC - 0.38).abs() < 0.02,
-            "{} level σ",
-            kind.name()
-        );
-        assert!(
-            (r.imu.sigma[2] / ARCSEC - 0.38).abs() < 0.02,
-            "{} level σ",
-            kind.name()
-        );
+        assert!((r.imu.sigma[1] / ARCSEC - 0.38).abs() < 0.02, "{} level σ", kind.name());
+        assert!((r.imu.sigma[2] / ARCSEC - 0.38).abs() < 0.02, "{} level σ", kind.name());
     }
 }
 
 #[test]
 fn acceptance_table_arw_latitude_and_priors() {
-    let half_arw = |c: &mut rotalign_core::align::AlignConfig| {
-        c.fine.noise.gyro_white = [0.0005 * DEG_PER_SQRT_HOUR; 3]
-    };
+    let half_arw =
+        |c: &mut rotalign_core::align::AlignConfig| c.fine.noise.gyro_white = [0.0005 * DEG_PER_SQRT_HOUR; 3];
     let r = run(SchemeKind::Improved, 39.9, half_arw);
     assert_close(r.imu.sigma[0] / ARCSEC, 29.6, TOL, "ARW 0.0005");
     assert!(r.imu.sigma[0] / ARCSEC > crb(0.0005, 39.9, 480.0));
@@ -115,17 +89,13 @@ fn acceptance_table_arw_latitude_and_priors() {
     assert_close(r.imu.sigma[0] / ARCSEC, 50.5, TOL, "VRW→0, ε_U known");
     assert!(r.imu.sigma[0] / ARCSEC > crb(0.001, 39.9, 480.0));
     // ε_U prior 1 °/h: the end-point penalty (×2 in the limit) gives 112.6".
-    let r = run(SchemeKind::Improved, 39.9, |c| {
-        c.fine.sigma_gyro_bias[2] = 1.0 * DEG_PER_HOUR
-    });
+    let r = run(SchemeKind::Improved, 39.9, |c| c.fine.sigma_gyro_bias[2] = 1.0 * DEG_PER_HOUR);
     assert_close(r.imu.sigma[0] / ARCSEC, 112.6, TOL, "ε_U prior 1 °/h");
     // The encoder measurement (2") removes the penalty whatever the ε_U prior: 53.3".
     for prior in [0.02, 1.0] {
         let r = run(SchemeKind::Improved, 39.9, |c| {
             c.fine.sigma_gyro_bias[2] = prior * DEG_PER_HOUR;
-            c.fine.encoder = EncoderAid::Heading {
-                sigma: 2.0 * ARCSEC,
-            };
+            c.fine.encoder = EncoderAid::Heading { sigma: 2.0 * ARCSEC };
         });
         assert_close(r.imu.sigma[0] / ARCSEC, 53.3, TOL, "encoder-aided");
     }
@@ -136,15 +106,9 @@ fn sigma_history_of_scheme_c() {
     // theory.md §1.3 regression values for (c), ARW 0.001: 360" at 60 s … 53.5" at 480 s.
     let r = run(SchemeKind::Improved, 39.9, |_| {});
     let h = &r.history;
-    for (t, want) in [
-        (60.0, 360.0),
-        (120.0, 152.0),
-        (180.0, 104.0),
-        (240.0, 84.0),
-        (300.0, 72.0),
-        (360.0, 64.0),
-        (480.0, 53.5),
-    ] {
+    for (t, want) in
+        [(60.0, 360.0), (120.0, 152.0), (180.0, 104.0), (240.0, 84.0), (300.0, 72.0), (360.0, 64.0), (480.0, 53.5)]
+    {
         let i = h.t.iter().position(|&x| x >= t - 1e-6).unwrap();
         // The early values are printed to 2–3 figures: 3% again.
         assert_close(h.sigma[i][0] / ARCSEC, want, TOL, &format!("σ at {t} s"));
@@ -161,16 +125,7 @@ fn two_position_second_azimuth() {
         p.dwell = 240.0 - 0.5 * 10.3151;
         p.second_azimuth = az * DEG;
         let s = rotalign_core::scheme::Scheme::builtin(SchemeKind::TwoPosition, &p).unwrap();
-        let r = align(
-            &truth(&s, &carrier(39.9, 0.0), 480.0, 100.0),
-            &theory_align(39.9),
-        )
-        .unwrap();
-        assert_close(
-            r.imu.sigma[0] / ARCSEC,
-            want,
-            TOL,
-            &format!("second azimuth {az}"),
-        );
+        let r = align(&truth(&s, &carrier(39.9, 0.0), 480.0, 100.0), &theory_align(39.9)).unwrap();
+        assert_close(r.imu.sigma[0] / ARCSEC, want, TOL, &format!("second azimuth {az}"));
     }
 }

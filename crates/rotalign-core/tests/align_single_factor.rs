@@ -24,11 +24,7 @@ fn response(
     tweak: &dyn Fn(&mut AlignConfig),
 ) -> Vector3<f64> {
     let s = scheme(kind);
-    let mut log = generate(
-        &s,
-        car,
-        &TruthConfig::new(100.0, 480.0, Vector3::zeros()).unwrap(),
-    );
+    let mut log = generate(&s, car, &TruthConfig::new(100.0, 480.0, Vector3::zeros()).unwrap());
     inject(&mut log);
     let mut cfg = theory_align(car.site.lat / DEG);
     tweak(&mut cfg);
@@ -41,24 +37,12 @@ fn plain(kind: SchemeKind, inject: &dyn Fn(&mut ImuLog)) -> Vector3<f64> {
 }
 
 fn near(got: f64, want: f64, what: &str) {
-    let tol = if want.abs() < 2.0 {
-        1.0
-    } else {
-        0.1 * want.abs()
-    };
-    assert!(
-        (got - want).abs() <= tol,
-        "{what}: got {got:.2}\", theory {want:.2}\""
-    );
+    let tol = if want.abs() < 2.0 { 1.0 } else { 0.1 * want.abs() };
+    assert!((got - want).abs() <= tol, "{what}: got {got:.2}\", theory {want:.2}\"");
 }
 
 /// Add rate(t)-integrals to the gyro (g) and accelerometer (a) axes of every sample.
-fn add_integrals(
-    log: &mut ImuLog,
-    gyro: [bool; 3],
-    accel: [bool; 3],
-    integral: impl Fn(f64, f64) -> (f64, f64),
-) {
+fn add_integrals(log: &mut ImuLog, gyro: [bool; 3], accel: [bool; 3], integral: impl Fn(f64, f64) -> (f64, f64)) {
     for k in 0..log.len() {
         let (t0, t1) = (log.t[k] - log.dt(k), log.t[k]);
         let (g, a) = integral(t0, t1);
@@ -103,20 +87,14 @@ fn static_bias_limit_s1() {
     // bias-limited) coarse solution, which moves the result towards −349"; both are within 10%.
     let (eps, nab) = (0.02 * DEG_PER_HOUR, 50.0 * MICRO_G);
     let phi = plain(SchemeKind::Static, &|l| {
-        add_integrals(l, [true; 3], [true; 3], |t0, t1| {
-            (eps * (t1 - t0), nab * (t1 - t0))
-        })
+        add_integrals(l, [true; 3], [true; 3], |t0, t1| (eps * (t1 - t0), nab * (t1 - t0)))
     });
     near(phi.y, 10.0, "S1 φ_N");
     near(phi.x, -10.2, "S1 φ_E");
     near(phi.z, -341.0, "S1 heading");
     let g = carrier(39.9, 0.0).site.gravity();
     let limit = (-eps / (OMEGA_IE * (39.9 * DEG).cos()) + (39.9 * DEG).tan() * nab / g) / ARCSEC;
-    assert!(
-        (phi.z - limit).abs() < 0.05 * limit.abs(),
-        "{} vs {limit}",
-        phi.z
-    );
+    assert!((phi.z - limit).abs() < 0.05 * limit.abs(), "{} vs {limit}", phi.z);
 }
 
 #[test]
@@ -147,16 +125,9 @@ fn rotation_axis_asymmetry_with_and_without_encoder() {
         let phi = plain(kind, &inject);
         near(phi.z, want, kind.name());
         let aided = response(kind, &carrier(39.9, 0.0), &inject, &|c| {
-            c.fine.encoder = EncoderAid::Heading {
-                sigma: 2.0 * ARCSEC,
-            }
+            c.fine.encoder = EncoderAid::Heading { sigma: 2.0 * ARCSEC }
         });
-        assert!(
-            aided.z.abs() < 5.0,
-            "{} with encoder: {:.2}\"",
-            kind.name(),
-            aided.z
-        );
+        assert!(aided.z.abs() < 5.0, "{} with encoder: {:.2}\"", kind.name(), aided.z);
     }
 }
 
@@ -165,11 +136,9 @@ fn misalignment_to_the_rotation_axis_becomes_level_error() {
     // §3.6: M_xz = M_yz = 10" (theory's M_zy, M_xy): level (φ_N, φ_E) = (11.1", 8.7") for (b),
     // (11.2", 8.8") for (c), (10.5", −9.5") for (a); 2-position ±10" (half the 2|m| path at 180°).
     let m = 10.0 * ARCSEC;
-    for (kind, n, e) in [
-        (SchemeKind::Typical, 11.1, 8.7),
-        (SchemeKind::Improved, 11.2, 8.8),
-        (SchemeKind::Continuous, 10.5, -9.5),
-    ] {
+    for (kind, n, e) in
+        [(SchemeKind::Typical, 11.1, 8.7), (SchemeKind::Improved, 11.2, 8.8), (SchemeKind::Continuous, 10.5, -9.5)]
+    {
         let phi = plain(kind, &|l| rotation_axis_terms(l, 0.0, 0.0, m, m));
         near(phi.y, n, &format!("{} φ_N", kind.name()));
         near(phi.x, e, &format!("{} φ_E", kind.name()));
@@ -189,23 +158,15 @@ fn unmodelled_ramps_and_warm_up() {
         (SchemeKind::Improved, 0.1, -1.0, 0.0),
     ];
     for (kind, ramp_h, ramp_3, warm) in cases {
-        let r = plain(kind, &|l| {
-            add_integrals(l, horizontal, [false; 3], |t0, t1| {
-                (ramp_integral(t0, t1, d, 200.0), 0.0)
-            })
-        });
+        let r =
+            plain(kind, &|l| add_integrals(l, horizontal, [false; 3], |t0, t1| (ramp_integral(t0, t1, d, 200.0), 0.0)));
         near(r.z, ramp_h, &format!("{} horizontal ramp", kind.name()));
-        let r = plain(kind, &|l| {
-            add_integrals(l, [true; 3], [false; 3], |t0, t1| {
-                (ramp_integral(t0, t1, d, 200.0), 0.0)
-            })
-        });
+        let r =
+            plain(kind, &|l| add_integrals(l, [true; 3], [false; 3], |t0, t1| (ramp_integral(t0, t1, d, 200.0), 0.0)));
         near(r.z, ramp_3, &format!("{} 3-axis ramp", kind.name()));
         let (w, tau) = (0.01 * DEG_PER_HOUR, 300.0);
         let r = plain(kind, &|l| {
-            add_integrals(l, horizontal, [false; 3], |t0, t1| {
-                (w * tau * ((-t0 / tau).exp() - (-t1 / tau).exp()), 0.0)
-            })
+            add_integrals(l, horizontal, [false; 3], |t0, t1| (w * tau * ((-t0 / tau).exp() - (-t1 / tau).exp()), 0.0))
         });
         near(r.z, warm, &format!("{} warm-up", kind.name()));
     }
@@ -223,17 +184,8 @@ fn vertical_gyro_bias_lags_by_half() {
         SchemeKind::Typical4,
         SchemeKind::TwoPosition,
     ] {
-        let phi = plain(kind, &|l| {
-            add_integrals(l, [false, false, true], [false; 3], |t0, t1| {
-                (eps * (t1 - t0), 0.0)
-            })
-        });
-        assert!(
-            (-5.0..=-4.5).contains(&phi.z),
-            "{}: {:.2}",
-            kind.name(),
-            phi.z
-        );
+        let phi = plain(kind, &|l| add_integrals(l, [false, false, true], [false; 3], |t0, t1| (eps * (t1 - t0), 0.0)));
+        assert!((-5.0..=-4.5).contains(&phi.z), "{}: {:.2}", kind.name(), phi.z);
     }
 }
 
@@ -244,68 +196,23 @@ fn tilted_axis_leaks_rotation_axis_drift_into_heading() {
     // a positive roll tips the carrier z axis to [sin β, 0, cos β], an east drift ε sin β, and
     // heading error −ε_E/(Ω cos L)); towards west +76.1"; a north tilt shifts nothing.
     let eps = 0.364 * DEG_PER_HOUR;
-    let inject = |l: &mut ImuLog| {
-        add_integrals(l, [false, false, true], [false; 3], |t0, t1| {
-            (eps * (t1 - t0), 0.0)
-        })
-    };
+    let inject = |l: &mut ImuLog| add_integrals(l, [false, false, true], [false; 3], |t0, t1| (eps * (t1 - t0), 0.0));
     let site = carrier(39.9, 0.0).site;
-    let tilted = |h: f64, p: f64, r: f64| Carrier {
-        site,
-        c_bn: dcm_from_heading_pitch_roll(h * DEG, p * DEG, r * DEG),
-    };
-    let level = response(
-        SchemeKind::Improved,
-        &tilted(0.0, 0.0, 0.0),
-        &inject,
-        &|_| {},
-    )
-    .z;
+    let tilted =
+        |h: f64, p: f64, r: f64| Carrier { site, c_bn: dcm_from_heading_pitch_roll(h * DEG, p * DEG, r * DEG) };
+    let level = response(SchemeKind::Improved, &tilted(0.0, 0.0, 0.0), &inject, &|_| {}).z;
     near(level, -87.1, "level carrier");
     let shift = eps * (0.67 * DEG).sin() / (OMEGA_IE * site.lat.cos()) / ARCSEC;
     assert!((shift - 76.1).abs() < 0.1);
-    let east = response(
-        SchemeKind::Improved,
-        &tilted(0.0, 0.0, 0.67),
-        &inject,
-        &|_| {},
-    )
-    .z;
-    let west = response(
-        SchemeKind::Improved,
-        &tilted(0.0, 0.0, -0.67),
-        &inject,
-        &|_| {},
-    )
-    .z;
-    let north = response(
-        SchemeKind::Improved,
-        &tilted(0.0, 0.67, 0.0),
-        &inject,
-        &|_| {},
-    )
-    .z;
+    let east = response(SchemeKind::Improved, &tilted(0.0, 0.0, 0.67), &inject, &|_| {}).z;
+    let west = response(SchemeKind::Improved, &tilted(0.0, 0.0, -0.67), &inject, &|_| {}).z;
+    let north = response(SchemeKind::Improved, &tilted(0.0, 0.67, 0.0), &inject, &|_| {}).z;
     // Facing east, a pitch-up tips the axis west: the same physics through another Euler angle.
-    let facing_east = response(
-        SchemeKind::Improved,
-        &tilted(90.0, 0.67, 0.0),
-        &inject,
-        &|_| {},
-    )
-    .z;
-    assert!(
-        (east - level + shift).abs() < 0.05 * shift,
-        "east tilt {east:.1}"
-    );
-    assert!(
-        (west - level - shift).abs() < 0.05 * shift,
-        "west tilt {west:.1}"
-    );
+    let facing_east = response(SchemeKind::Improved, &tilted(90.0, 0.67, 0.0), &inject, &|_| {}).z;
+    assert!((east - level + shift).abs() < 0.05 * shift, "east tilt {east:.1}");
+    assert!((west - level - shift).abs() < 0.05 * shift, "west tilt {west:.1}");
     assert!((north - level).abs() < 2.0, "north tilt {north:.1}");
-    assert!(
-        (facing_east - level - shift).abs() < 0.05 * shift,
-        "facing east {facing_east:.1}"
-    );
+    assert!((facing_east - level - shift).abs() < 0.05 * shift, "facing east {facing_east:.1}");
 }
 
 #[test]
@@ -315,17 +222,8 @@ fn lever_arm_compensation() {
     // the 2-position move's velocity transient (ω·r = 16 mm/s against σ_v = 1 mm/s) wrecks the
     // heading (theory: −723"), and (b)/(c) lose tens of arcseconds (theory −53").
     let car = carrier(39.9, 0.0);
-    for kind in [
-        SchemeKind::TwoPosition,
-        SchemeKind::Typical,
-        SchemeKind::Improved,
-        SchemeKind::Continuous,
-    ] {
-        for r in [
-            Vector3::new(0.05, 0.0, 0.0),
-            Vector3::new(0.0, 0.05, 0.0),
-            Vector3::new(0.03, -0.04, 0.01),
-        ] {
+    for kind in [SchemeKind::TwoPosition, SchemeKind::Typical, SchemeKind::Improved, SchemeKind::Continuous] {
+        for r in [Vector3::new(0.05, 0.0, 0.0), Vector3::new(0.0, 0.05, 0.0), Vector3::new(0.03, -0.04, 0.01)] {
             let s = scheme(kind);
             let log = generate(&s, &car, &TruthConfig::new(100.0, 480.0, r).unwrap());
             let mut cfg = theory_align(39.9);
@@ -336,11 +234,7 @@ fn lever_arm_compensation() {
         }
     }
     let s = scheme(SchemeKind::TwoPosition);
-    let log = generate(
-        &s,
-        &car,
-        &TruthConfig::new(100.0, 480.0, Vector3::new(0.0, 0.05, 0.0)).unwrap(),
-    );
+    let log = generate(&s, &car, &TruthConfig::new(100.0, 480.0, Vector3::new(0.0, 0.05, 0.0)).unwrap());
     let res = align(&log, &theory_align(39.9)).unwrap();
     let phi = phi_from_dcms(&res.imu.c_n, &true_attitude_pn(&s, &car, 480.0)) / ARCSEC;
     assert!(phi.z < -500.0, "uncompensated 2-position: {:.1}", phi.z);

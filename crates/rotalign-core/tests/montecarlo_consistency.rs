@@ -11,11 +11,7 @@ use std::sync::atomic::AtomicUsize;
 
 const RUNS: usize = 60;
 
-fn study(
-    kind: SchemeKind,
-    seed: u64,
-    tweak: impl Fn(&mut rotalign_core::montecarlo::Scenario),
-) -> McResult {
+fn study(kind: SchemeKind, seed: u64, tweak: impl Fn(&mut rotalign_core::montecarlo::Scenario)) -> McResult {
     let mut sc = matched_study(kind, seed);
     tweak(&mut sc);
     run(&sc, 0, RUNS, &AtomicUsize::new(0)).unwrap()
@@ -25,20 +21,13 @@ fn study(
 fn chi_square_band_itself() {
     // Tabulated χ² quantiles for 50 degrees of freedom: 27.991 (0.005) and 79.490 (0.995).
     let (lo, hi) = chi_ratio_band(50, Z99);
-    assert!(
-        (lo * lo * 50.0 - 27.991).abs() < 0.1 && (hi * hi * 50.0 - 79.490).abs() < 0.2,
-        "{lo} {hi}"
-    );
+    assert!((lo * lo * 50.0 - 27.991).abs() < 0.1 && (hi * hi * 50.0 - 79.490).abs() < 0.2, "{lo} {hi}");
 }
 
 #[test]
 fn heading_rms_inside_the_99_percent_band_of_sigma() {
     let (lo, hi) = chi_ratio_band(RUNS, Z99);
-    for (kind, seed) in [
-        (SchemeKind::Static, 11),
-        (SchemeKind::TwoPosition, 12),
-        (SchemeKind::Improved, 13),
-    ] {
+    for (kind, seed) in [(SchemeKind::Static, 11), (SchemeKind::TwoPosition, 12), (SchemeKind::Improved, 13)] {
         let r = study(kind, seed, |_| {});
         let (rms, sigma) = (r.rms()[0], r.mean_sigma()[0]);
         let ratio = rms / sigma;
@@ -52,11 +41,7 @@ fn heading_rms_inside_the_99_percent_band_of_sigma() {
         // Level too (tilt errors are estimated, not bias-limited, under rotation).
         for axis in [1, 2] {
             let ratio = r.rms()[axis] / r.mean_sigma()[axis];
-            assert!(
-                ratio > lo && ratio < hi,
-                "{} axis {axis}: ratio {ratio:.3}",
-                kind.name()
-            );
+            assert!(ratio > lo && ratio < hi, "{} axis {axis}: ratio {ratio:.3}", kind.name());
         }
     }
 }
@@ -76,11 +61,7 @@ fn multi_pass_is_not_better_than_the_information_allows() {
         three.rms()[0] / ARCSEC,
         sigma1 / ARCSEC
     );
-    assert!(
-        ratio < hi,
-        "3-pass RMS {:.1}\" too large",
-        three.rms()[0] / ARCSEC
-    );
+    assert!(ratio < hi, "3-pass RMS {:.1}\" too large", three.rms()[0] / ARCSEC);
     // The reported σ stays the single-pass one (honest covariance).
     assert!((three.mean_sigma()[0] / sigma1 - 1.0).abs() < 0.01);
 }
@@ -93,33 +74,10 @@ fn coarse_estimate_is_honest() {
     for kind in [SchemeKind::Improved, SchemeKind::Static] {
         let r = study(kind, 31, |_| {});
         let n = r.runs.len() as f64;
-        let rms = (r
-            .runs
-            .iter()
-            .map(|o| o.coarse_error[0].powi(2))
-            .sum::<f64>()
-            / n)
-            .sqrt();
-        let est = (r
-            .runs
-            .iter()
-            .map(|o| o.coarse_sigma[1].powi(2))
-            .sum::<f64>()
-            / n)
-            .sqrt();
-        assert!(
-            rms < hi * est,
-            "{}: coarse RMS {:.0}\" > estimate {:.0}\"",
-            kind.name(),
-            rms / ARCSEC,
-            est / ARCSEC
-        );
-        assert!(
-            est < 20.0 * ARCMIN,
-            "{}: estimate {:.1}'",
-            kind.name(),
-            est / ARCMIN
-        );
+        let rms = (r.runs.iter().map(|o| o.coarse_error[0].powi(2)).sum::<f64>() / n).sqrt();
+        let est = (r.runs.iter().map(|o| o.coarse_sigma[1].powi(2)).sum::<f64>() / n).sqrt();
+        assert!(rms < hi * est, "{}: coarse RMS {:.0}\" > estimate {:.0}\"", kind.name(), rms / ARCSEC, est / ARCSEC);
+        assert!(est < 20.0 * ARCMIN, "{}: estimate {:.1}'", kind.name(), est / ARCMIN);
     }
 }
 

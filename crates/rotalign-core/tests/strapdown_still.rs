@@ -14,49 +14,21 @@ use rotalign_core::units::*;
 #[test]
 fn still_carrier_stays_put_forward_and_backward() {
     let site = carrier(39.9, 0.0).site;
-    let car = Carrier {
-        site,
-        c_bn: dcm_from_heading_pitch_roll(33.0 * DEG, 0.7 * DEG, -0.5 * DEG),
-    };
+    let car = Carrier { site, c_bn: dcm_from_heading_pitch_roll(33.0 * DEG, 0.7 * DEG, -0.5 * DEG) };
     for kind in SchemeKind::BUILTIN {
         let s = scheme(kind);
-        let log = generate(
-            &s,
-            &car,
-            &TruthConfig::new(100.0, 480.0, Vector3::zeros()).unwrap(),
-        );
+        let log = generate(&s, &car, &TruthConfig::new(100.0, 480.0, Vector3::zeros()).unwrap());
         for comp in [Compensation::OnePlusPrevious, Compensation::TwoSample] {
-            let mut sd = Strapdown::new(
-                &true_attitude_pn(&s, &car, 0.0),
-                Vector3::zeros(),
-                &site,
-                comp,
-                1.0,
-            );
+            let mut sd = Strapdown::new(&true_attitude_pn(&s, &car, 0.0), Vector3::zeros(), &site, comp, 1.0);
             for k in 0..log.len() {
                 sd.update(&log.dtheta[k].into(), &log.dv[k].into(), log.dt(k));
             }
             let att = phi_from_dcms(&sd.c_pn(), &true_attitude_pn(&s, &car, 480.0)).norm() / ARCSEC;
-            assert!(
-                att < 1e-3 && sd.v_n.norm() < 1e-6,
-                "{} {comp:?}: {att:e}\" {:e} m/s",
-                kind.name(),
-                sd.v_n.norm()
-            );
+            assert!(att < 1e-3 && sd.v_n.norm() < 1e-6, "{} {comp:?}: {att:e}\" {:e} m/s", kind.name(), sd.v_n.norm());
             // Backward: negated increments in reverse order return to the start.
-            let mut back = Strapdown::new(
-                &true_attitude_pn(&s, &car, 480.0),
-                Vector3::zeros(),
-                &site,
-                comp,
-                -1.0,
-            );
+            let mut back = Strapdown::new(&true_attitude_pn(&s, &car, 480.0), Vector3::zeros(), &site, comp, -1.0);
             for k in (0..log.len()).rev() {
-                back.update(
-                    &(-Vector3::from(log.dtheta[k])),
-                    &(-Vector3::from(log.dv[k])),
-                    log.dt(k),
-                );
+                back.update(&(-Vector3::from(log.dtheta[k])), &(-Vector3::from(log.dv[k])), log.dt(k));
             }
             let att = phi_from_dcms(&back.c_pn(), &true_attitude_pn(&s, &car, 0.0)).norm() / ARCSEC;
             assert!(
@@ -77,13 +49,7 @@ fn without_coning_correction_the_turning_imu_drifts() {
     let car = carrier(39.9, 0.0);
     let s = scheme(SchemeKind::Improved);
     let log = truth(&s, &car, 480.0, 100.0);
-    let mut sd = Strapdown::new(
-        &true_attitude_pn(&s, &car, 0.0),
-        Vector3::zeros(),
-        &car.site,
-        Compensation::None,
-        1.0,
-    );
+    let mut sd = Strapdown::new(&true_attitude_pn(&s, &car, 0.0), Vector3::zeros(), &car.site, Compensation::None, 1.0);
     for k in 0..log.len() {
         sd.update(&log.dtheta[k].into(), &log.dv[k].into(), log.dt(k));
     }

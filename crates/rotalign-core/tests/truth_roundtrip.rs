@@ -68,11 +68,7 @@ fn round_trip(kind: SchemeKind, lat: f64, rate_hz: f64, lever: Vector3<f64>) -> 
     let site = Site::new(lat * DEG, 120.0).unwrap();
     let car = Carrier {
         site,
-        c_bn: rotalign_core::attitude::dcm_from_heading_pitch_roll(
-            217.0 * DEG,
-            0.4 * DEG,
-            -1.1 * DEG,
-        ),
+        c_bn: rotalign_core::attitude::dcm_from_heading_pitch_roll(217.0 * DEG, 0.4 * DEG, -1.1 * DEG),
     };
     let log = generate(&s, &car, &TruthConfig::new(rate_hz, 480.0, lever).unwrap());
     let mut sd = PlainStrapdown {
@@ -101,16 +97,8 @@ fn every_builtin_scheme_both_rates_both_hemispheres() {
         for lat in [39.9, -35.0] {
             for rate in [100.0, 1000.0] {
                 let (att, vel) = round_trip(kind, lat, rate, Vector3::zeros());
-                assert!(
-                    att < 1e-3,
-                    "{} {lat} {rate} Hz: attitude {att:e}\"",
-                    kind.name()
-                );
-                assert!(
-                    vel < 1e-4,
-                    "{} {lat} {rate} Hz: velocity {vel:e} m/s",
-                    kind.name()
-                );
+                assert!(att < 1e-3, "{} {lat} {rate} Hz: attitude {att:e}\"", kind.name());
+                assert!(vel < 1e-4, "{} {lat} {rate} Hz: velocity {vel:e} m/s", kind.name());
             }
         }
     }
@@ -118,11 +106,7 @@ fn every_builtin_scheme_both_rates_both_hemispheres() {
 
 #[test]
 fn lever_arm_centripetal_and_tangential() {
-    for kind in [
-        SchemeKind::Improved,
-        SchemeKind::Continuous,
-        SchemeKind::TwoPosition,
-    ] {
+    for kind in [SchemeKind::Improved, SchemeKind::Continuous, SchemeKind::TwoPosition] {
         let (att, vel) = round_trip(kind, 39.9, 100.0, Vector3::new(0.05, -0.03, 0.02));
         assert!(att < 1e-3, "{}: {att:e}", kind.name());
         assert!(vel < 1e-4, "{}: {vel:e}", kind.name());

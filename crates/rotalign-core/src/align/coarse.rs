@@ -49,10 +49,7 @@ impl CoarseMethod {
         match name {
             "analytic" | "static" => Ok(Self::Analytic),
             "inertial" | "i0" => Ok(Self::Inertial),
-            _ => Err(CoreError::invalid(
-                "coarse method",
-                format!("analytic or inertial, got '{name}'"),
-            )),
+            _ => Err(CoreError::invalid("coarse method", format!("analytic or inertial, got '{name}'"))),
         }
     }
 }
@@ -92,12 +89,7 @@ pub struct CoarseResult {
 }
 
 /// TRIAD: the C with C·p1 ∥ n1 exactly and C·p2 in the (n1, n2) plane.
-fn triad(
-    n1: &Vector3<f64>,
-    n2: &Vector3<f64>,
-    p1: &Vector3<f64>,
-    p2: &Vector3<f64>,
-) -> CoreResult<Matrix3<f64>> {
+fn triad(n1: &Vector3<f64>, n2: &Vector3<f64>, p1: &Vector3<f64>, p2: &Vector3<f64>) -> CoreResult<Matrix3<f64>> {
     let frame = |a: &Vector3<f64>, b: &Vector3<f64>| -> Option<Matrix3<f64>> {
         let u = a.try_normalize(1e-300)?;
         let v = a.cross(b).try_normalize(1e-300)?;
@@ -105,10 +97,7 @@ fn triad(
     };
     match (frame(n1, n2), frame(p1, p2)) {
         (Some(mn), Some(mp)) => Ok(mn * mp.transpose()),
-        _ => Err(CoreError::data(
-            "coarse alignment",
-            "specific force and angular rate are parallel or zero",
-        )),
+        _ => Err(CoreError::data("coarse alignment", "specific force and angular rate are parallel or zero")),
     }
 }
 
@@ -118,12 +107,7 @@ fn wahba(pairs: &[(Vector3<f64>, Vector3<f64>)]) -> CoreResult<Matrix3<f64>> {
     let svd = SVD::new(b, true, true);
     let (u, vt) = match (svd.u, svd.v_t) {
         (Some(u), Some(vt)) => (u, vt),
-        _ => {
-            return Err(CoreError::data(
-                "coarse alignment",
-                "the Wahba problem has no solution",
-            ))
-        }
+        _ => return Err(CoreError::data("coarse alignment", "the Wahba problem has no solution")),
     };
     let d = (u * vt).determinant().signum();
     Ok(u * Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, d)) * vt)
@@ -137,17 +121,10 @@ pub fn coarse_align(
     lever_arm: &Vector3<f64>,
 ) -> CoreResult<CoarseResult> {
     let t0 = log.t_start;
-    let end = log
-        .t
-        .partition_point(|&t| t <= t0 + cfg.duration + 1e-9)
-        .max(2)
-        .min(log.len());
+    let end = log.t.partition_point(|&t| t <= t0 + cfg.duration + 1e-9).max(2).min(log.len());
     let window = log.t[end - 1] - t0;
     if window < 5.0 {
-        return Err(CoreError::invalid(
-            "coarse duration",
-            "a window of at least 5 s of data",
-        ));
+        return Err(CoreError::invalid("coarse duration", "a window of at least 5 s of data"));
     }
     // Attitude relative to the start (ib0), integrated with the one-plus-previous coning term.
     let mut q = UnitQuaternion::identity();
@@ -189,8 +166,7 @@ pub fn coarse_align(
         if t >= next_epoch - 1e-9 || k + 1 == end {
             let tau = t - t0;
             // Axis-point velocity: remove the lever-arm velocity C (ω × r).
-            let v_axis = v_ib0
-                - q.to_rotation_matrix() * Vector3::new(0.0, 0.0, rate_z_now).cross(lever_arm);
+            let v_axis = v_ib0 - q.to_rotation_matrix() * Vector3::new(0.0, 0.0, rate_z_now).cross(lever_arm);
             pairs.push((gravity_integral(&omega_ie, &f_n, tau), v_axis));
             a_mats.push(a_int);
             next_epoch += 1.0;
@@ -209,10 +185,7 @@ pub fn coarse_align(
         }
         CoarseMethod::Inertial => {
             if pairs.len() < 2 {
-                return Err(CoreError::invalid(
-                    "coarse duration",
-                    "at least two epochs (a window of several seconds)",
-                ));
+                return Err(CoreError::invalid("coarse duration", "at least two epochs (a window of several seconds)"));
             }
             // Only a turning IMU separates ∇ from the tilt; on a still one the joint estimate
             // would only wander along the unobservable tilt/∇ direction.
@@ -225,10 +198,7 @@ pub fn coarse_align(
     };
     let a = omega_ie.y; // Ω cos L
     let t = window;
-    let noise = 2.0
-        * (cfg.gyro_white.powi(2) / t + 12.0 * cfg.accel_white.powi(2) / (g * g * t.powi(3)))
-            .sqrt()
-        / a;
+    let noise = 2.0 * (cfg.gyro_white.powi(2) / t + 12.0 * cfg.accel_white.powi(2) / (g * g * t.powi(3))).sqrt() / a;
     let gyro_part = cfg.gyro_bias * residual / a;
     let accel_level = cfg.accel_bias * residual / g;
     let tan_l = site.lat.tan();
@@ -247,9 +217,7 @@ pub fn coarse_align(
 
 /// C_p^{ib0} at the middle of a sample, from the attitude at its start.
 fn quat_mid(q: &UnitQuaternion<f64>, dth: &Vector3<f64>) -> Matrix3<f64> {
-    (q * quat_from_rotvec(&(0.5 * dth)))
-        .to_rotation_matrix()
-        .into_inner()
+    (q * quat_from_rotvec(&(0.5 * dth))).to_rotation_matrix().into_inner()
 }
 
 /// Wahba with the accelerometer bias estimated jointly: Gauss–Newton on the six unknowns
@@ -263,11 +231,7 @@ fn solve_with_accel_bias(
 ) -> CoreResult<Matrix3<f64>> {
     // Weights: velocity noise of an epoch ~ VRW·√T; prior of each bias component σ_∇.
     let sigma_v2 = (cfg.accel_white * window.sqrt()).powi(2).max(1e-12);
-    let prior = if cfg.accel_bias > 0.0 {
-        sigma_v2 / cfg.accel_bias.powi(2)
-    } else {
-        1e30
-    };
+    let prior = if cfg.accel_bias > 0.0 { sigma_v2 / cfg.accel_bias.powi(2) } else { 1e30 };
     let mut c = wahba(pairs)?;
     let mut bias = Vector3::zeros();
     for _ in 0..4 {
@@ -292,9 +256,7 @@ fn solve_with_accel_bias(
         }
         let step = normal
             .cholesky()
-            .ok_or_else(|| {
-                CoreError::data("coarse alignment", "the attitude/bias problem is singular")
-            })?
+            .ok_or_else(|| CoreError::data("coarse alignment", "the attitude/bias problem is singular"))?
             .solve(&rhs);
         let delta = Vector3::new(step[0], step[1], step[2]);
         // b ≈ (Ĉ exp([δ×]))ᵀ r = exp(−[δ×])Ĉᵀr = u − δ×u = u + [u×]δ.

@@ -36,11 +36,7 @@ impl Corrections {
     fn gyro(&self, dtheta: &Vector3<f64>, h: f64) -> Vector3<f64> {
         let z = dtheta.z;
         let m = self.gyro_axis_misalignment;
-        let sf = Vector3::new(
-            m[0] * z,
-            m[1] * z,
-            self.gyro_scale_z * z + self.gyro_asymmetry_z * z.abs(),
-        );
+        let sf = Vector3::new(m[0] * z, m[1] * z, self.gyro_scale_z * z + self.gyro_asymmetry_z * z.abs());
         dtheta - (self.gyro_bias + self.gyro_markov) * h - sf
     }
     /// Corrected accelerometer increment over h.
@@ -80,12 +76,7 @@ pub struct PassEnd {
 
 /// Build the state layout of a configuration.
 pub fn layout(cfg: &FineConfig, with_theta: bool) -> CoreResult<StateLayout> {
-    let mut blocks = vec![
-        Block::Attitude,
-        Block::Velocity,
-        Block::GyroBias,
-        Block::AccelBias,
-    ];
+    let mut blocks = vec![Block::Attitude, Block::Velocity, Block::GyroBias, Block::AccelBias];
     blocks.extend(cfg.optional.iter().copied());
     match cfg.encoder {
         EncoderAid::Off => {}
@@ -99,10 +90,7 @@ pub fn layout(cfg: &FineConfig, with_theta: bool) -> CoreResult<StateLayout> {
         EncoderAid::Attitude { .. } => blocks.push(Block::AttitudeClone),
     }
     if blocks.contains(&Block::GyroMarkov) && cfg.noise.gyro_markov.is_none() {
-        return Err(CoreError::invalid(
-            "gyro_markov",
-            "a Gauss-Markov sigma and tau in the tuning",
-        ));
+        return Err(CoreError::invalid("gyro_markov", "a Gauss-Markov sigma and tau in the tuning"));
     }
     StateLayout::new(&blocks)
 }
@@ -119,11 +107,7 @@ fn initial_sigma(layout: &StateLayout, cfg: &FineConfig) -> Vec<f64> {
             Block::GyroScaleZ => vec![cfg.sigma_gyro_scale_z],
             Block::GyroAsymmetryZ => vec![cfg.sigma_gyro_asymmetry_z],
             Block::GyroAxisMisalignment => vec![cfg.sigma_axis_misalignment; 2],
-            Block::GyroMarkov => cfg
-                .noise
-                .gyro_markov
-                .map(|(sig, _)| sig.to_vec())
-                .unwrap_or_else(|| vec![0.0; 3]),
+            Block::GyroMarkov => cfg.noise.gyro_markov.map(|(sig, _)| sig.to_vec()).unwrap_or_else(|| vec![0.0; 3]),
             Block::LeverArm => vec![cfg.sigma_lever_arm; 3],
             // Clones start fully correlated with φ: filled in after P0 is built.
             Block::HeadingClone => vec![0.0],
@@ -142,9 +126,7 @@ fn init_clones(kf: &mut Kalman) {
         if let Some(c) = kf.layout.index(Block::HeadingClone) {
             return Some((c, vec![phi + 2]));
         }
-        kf.layout
-            .index(Block::AttitudeClone)
-            .map(|c| (c, vec![phi, phi + 1, phi + 2]))
+        kf.layout.index(Block::AttitudeClone).map(|c| (c, vec![phi, phi + 1, phi + 2]))
     };
     if let Some((c0, sources)) = clone(kf) {
         let n = kf.layout.len();
@@ -181,12 +163,7 @@ struct StepAccumulator {
 
 impl StepAccumulator {
     fn new() -> Self {
-        Self {
-            time: 0.0,
-            omega_z_sum: 0.0,
-            omega_z_abs_sum: 0.0,
-            c_mid: None,
-        }
+        Self { time: 0.0, omega_z_sum: 0.0, omega_z_abs_sum: 0.0, c_mid: None }
     }
 }
 
@@ -205,16 +182,9 @@ pub fn run_pass(
     let mut corr = start.corrections;
     let theta = log.theta.as_deref();
     let idx = |b| kf.layout.index(b);
-    let (i_phi, i_dv) = (
-        idx(Block::Attitude).unwrap_or(0),
-        idx(Block::Velocity).unwrap_or(3),
-    );
+    let (i_phi, i_dv) = (idx(Block::Attitude).unwrap_or(0), idx(Block::Velocity).unwrap_or(3));
     let (i_gb, i_ab) = (idx(Block::GyroBias), idx(Block::AccelBias));
-    let (i_k, i_ka, i_m) = (
-        idx(Block::GyroScaleZ),
-        idx(Block::GyroAsymmetryZ),
-        idx(Block::GyroAxisMisalignment),
-    );
+    let (i_k, i_ka, i_m) = (idx(Block::GyroScaleZ), idx(Block::GyroAsymmetryZ), idx(Block::GyroAxisMisalignment));
     let (i_gm, i_r) = (idx(Block::GyroMarkov), idx(Block::LeverArm));
     let (i_hc, i_ac) = (idx(Block::HeadingClone), idx(Block::AttitudeClone));
     let theta_at_time_index = |k_time: Option<usize>| -> Option<f64> {
@@ -243,11 +213,7 @@ pub fn run_pass(
     let mut steps = 0usize;
     // Mean z rate of the previous sample, to extrapolate the rate to the sample instant.
     let mut prev_rate_z: Option<f64> = None;
-    let order: Box<dyn Iterator<Item = usize>> = if backward {
-        Box::new((0..n).rev())
-    } else {
-        Box::new(0..n)
-    };
+    let order: Box<dyn Iterator<Item = usize>> = if backward { Box::new((0..n).rev()) } else { Box::new(0..n) };
     for (count, k) in order.enumerate() {
         let h = log.dt(k);
         let raw_th = Vector3::from(log.dtheta[k]);
@@ -312,16 +278,13 @@ pub fn run_pass(
             let delta = -rotvec_from_dcm(&(c_now * rz(th).transpose() * r0.transpose()));
             let r_enc = sigma_enc * sigma_enc;
             if let Some(c) = i_hc {
-                if let Some(inn) = kf.update_scalar(&[(i_phi + 2, 1.0), (c, -1.0)], delta.z, r_enc)
-                {
+                if let Some(inn) = kf.update_scalar(&[(i_phi + 2, 1.0), (c, -1.0)], delta.z, r_enc) {
                     innov_enc = inn.value;
                 }
             }
             if let Some(c) = i_ac {
                 for i in 0..3 {
-                    if let Some(inn) =
-                        kf.update_scalar(&[(i_phi + i, 1.0), (c + i, -1.0)], delta[i], r_enc)
-                    {
+                    if let Some(inn) = kf.update_scalar(&[(i_phi + i, 1.0), (c + i, -1.0)], delta[i], r_enc) {
                         if i == 2 {
                             innov_enc = inn.value;
                         }
@@ -363,10 +326,7 @@ pub fn run_pass(
         if let Some(r0) = carrier_ref.as_mut() {
             if let Some(c) = i_hc {
                 let e = std::mem::take(&mut kf.x[c]);
-                *r0 = quat_from_rotvec(&Vector3::new(0.0, 0.0, e))
-                    .to_rotation_matrix()
-                    .into_inner()
-                    * *r0;
+                *r0 = quat_from_rotvec(&Vector3::new(0.0, 0.0, e)).to_rotation_matrix().into_inner() * *r0;
             }
             if let Some(c) = i_ac {
                 let e = take3(&mut kf, c);
@@ -381,18 +341,6 @@ pub fn run_pass(
         }
         acc = StepAccumulator::new();
     }
-    let theta_end = if backward {
-        theta_at_time_index(None)
-    } else {
-        theta.map(|th| th[n - 1])
-    };
-    Ok(PassEnd {
-        c_pn: sd.c_pn(),
-        v_n: sd.v_n,
-        corrections: corr,
-        kf,
-        theta_end,
-        history,
-        steps,
-    })
+    let theta_end = if backward { theta_at_time_index(None) } else { theta.map(|th| th[n - 1]) };
+    Ok(PassEnd { c_pn: sd.c_pn(), v_n: sd.v_n, corrections: corr, kf, theta_end, history, steps })
 }

@@ -114,10 +114,8 @@ pub fn system_matrix(layout: &StateLayout, s: &StepInputs, noise: &ProcessNoise,
 pub fn noise_matrix(layout: &StateLayout, s: &StepInputs, noise: &ProcessNoise, q: &mut Mat) {
     q.clear();
     let c = s.c_pn_mid;
-    let rotate = |d: &[f64; 3]| {
-        c * Matrix3::from_diagonal(&Vector3::new(d[0] * d[0], d[1] * d[1], d[2] * d[2]))
-            * c.transpose()
-    };
+    let rotate =
+        |d: &[f64; 3]| c * Matrix3::from_diagonal(&Vector3::new(d[0] * d[0], d[1] * d[1], d[2] * d[2])) * c.transpose();
     let phi = layout.index(Block::Attitude).unwrap_or(0);
     put3(q, phi, phi, &rotate(&noise.gyro_white));
     if let Some(dv) = layout.index(Block::Velocity) {
@@ -165,12 +163,7 @@ impl Discretizer {
     }
 
     /// Φ (as [`Self::phi_sparse`]) and Q_d for one step.
-    pub fn step(
-        &mut self,
-        layout: &StateLayout,
-        s: &StepInputs,
-        noise: &ProcessNoise,
-    ) -> (&SparseRows, &Mat) {
+    pub fn step(&mut self, layout: &StateLayout, s: &StepInputs, noise: &ProcessNoise) -> (&SparseRows, &Mat) {
         let n = layout.len();
         system_matrix(layout, s, noise, &mut self.f);
         // F·Δt; the Gauss–Markov decay stays forward in |Δt| (see the module notes).
@@ -184,13 +177,7 @@ impl Discretizer {
         }
         self.phi_sparse.load(&self.f);
         self.phi_sparse.mul_into(&self.f, &mut self.f2);
-        for ((p, fv), f2v) in self
-            .phi
-            .data_mut()
-            .iter_mut()
-            .zip(self.f.data())
-            .zip(self.f2.data())
-        {
+        for ((p, fv), f2v) in self.phi.data_mut().iter_mut().zip(self.f.data()).zip(self.f2.data()) {
             *p = fv + 0.5 * f2v;
         }
         for i in 0..n {
@@ -203,17 +190,14 @@ impl Discretizer {
         self.qd.clear();
         for &(block, start) in layout.blocks() {
             let k = block.size();
-            let q_is_zero =
-                (start..start + k).all(|a| (start..start + k).all(|b| self.qc.get(a, b) == 0.0));
+            let q_is_zero = (start..start + k).all(|a| (start..start + k).all(|b| self.qc.get(a, b) == 0.0));
             if q_is_zero {
                 continue;
             }
             // W = Φ[:, b]·Q_bb (n×k), kept in the first k columns of `scratch`.
             for i in 0..n {
                 for b in 0..k {
-                    let w: f64 = (0..k)
-                        .map(|a| self.phi.get(i, start + a) * self.qc.get(start + a, start + b))
-                        .sum();
+                    let w: f64 = (0..k).map(|a| self.phi.get(i, start + a) * self.qc.get(start + a, start + b)).sum();
                     self.scratch.set(i, b, w);
                 }
             }
@@ -222,9 +206,7 @@ impl Discretizer {
                     continue;
                 }
                 for j in i..n {
-                    let v: f64 = (0..k)
-                        .map(|b| self.scratch.get(i, b) * self.phi.get(j, start + b))
-                        .sum();
+                    let v: f64 = (0..k).map(|b| self.scratch.get(i, b) * self.phi.get(j, start + b)).sum();
                     if v != 0.0 {
                         self.qd.add(i, j, v);
                         if j != i {

@@ -76,11 +76,7 @@ pub fn carrier(lat_deg: f64, heading_deg: f64) -> Carrier {
 }
 
 pub fn truth(s: &Scheme, car: &Carrier, duration: f64, rate_hz: f64) -> ImuLog {
-    generate(
-        s,
-        car,
-        &TruthConfig::new(rate_hz, duration, Vector3::zeros()).unwrap(),
-    )
+    generate(s, car, &TruthConfig::new(rate_hz, duration, Vector3::zeros()).unwrap())
 }
 
 /// The §7 tuning's truth model: white ARW/VRW and run-to-run constant biases of the filter's
@@ -96,10 +92,7 @@ pub fn matched_study(kind: SchemeKind, seed: u64) -> rotalign_core::montecarlo::
         carrier: carrier(39.9, 0.0),
         truth: TruthConfig::new(100.0, 480.0, Vector3::zeros()).unwrap(),
         sensor,
-        turn_on: TurnOnSpread {
-            gyro_bias: [0.02 * DEG_PER_HOUR; 3],
-            accel_bias: [50.0 * MICRO_G; 3],
-        },
+        turn_on: TurnOnSpread { gyro_bias: [0.02 * DEG_PER_HOUR; 3], accel_bias: [50.0 * MICRO_G; 3] },
         align: theory_align(39.9),
         seed,
     }
