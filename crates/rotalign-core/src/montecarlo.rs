@@ -20,8 +20,8 @@ use crate::sensor::{apply, SensorModel};
 use crate::truth::{generate, true_attitude_pn, Carrier, ImuLog, TruthConfig};
 use nalgebra::Matrix3;
 use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
+use rand_xoshiro::Xoshiro256PlusPlus;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -35,14 +35,13 @@ pub struct TurnOnSpread {
     pub accel_bias: [f64; 3],
 }
 
-/// ChaCha stream of the turn-on draws (the sensor model's streams are numbered below 1024).
+/// Stream number of the turn-on draws (the sensor model's streams are numbered below 1024).
 const TURN_ON_STREAM: u64 = 4096;
 
 impl TurnOnSpread {
     /// The sensor model of one run: `base` with this run's turn-on biases added.
     pub fn draw(&self, base: &SensorModel, seed: u64) -> SensorModel {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        rng.set_stream(TURN_ON_STREAM);
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed ^ TURN_ON_STREAM.wrapping_mul(0x9E37_79B9_7F4A_7C15));
         let mut m = *base;
         for i in 0..3 {
             let n: f64 = StandardNormal.sample(&mut rng);

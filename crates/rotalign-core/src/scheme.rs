@@ -60,6 +60,12 @@ impl Piece {
     }
     /// ∫ cos θ dt and ∫ sin θ dt over [ta, tb] inside the piece, exact to round-off.
     pub fn trig_integrals(&self, ta: f64, tb: f64) -> (f64, f64) {
+        self.trig_integrals_cached(ta, tb, &mut (f64::NAN, 1.0))
+    }
+
+    /// As [`Piece::trig_integrals`], reusing sinc(Δθ/2) from `cache` = (Δθ/2, sinc) when the
+    /// half-angle repeats (every sample of a cruise at a regular rate).
+    pub fn trig_integrals_cached(&self, ta: f64, tb: f64, cache: &mut (f64, f64)) -> (f64, f64) {
         let h = tb - ta;
         if h <= 0.0 {
             return (0.0, 0.0);
@@ -68,8 +74,11 @@ impl Piece {
             // Constant rate: ∫cos = h·cos(θm)·sinc(Δ/2), written without cancellation.
             let th_a = self.theta(ta);
             let half = 0.5 * self.rate0 * h;
+            if half != cache.0 {
+                *cache = (half, sinc(half));
+            }
+            let k = cache.1;
             let (s, c) = (th_a + half).sin_cos();
-            let k = sinc(half);
             (h * c * k, h * s * k)
         } else {
             let phase = self.max_abs_rate(ta, tb) * h;
@@ -265,8 +274,9 @@ impl AxisSchedule {
         self.lead_end
     }
 
-    /// Piece number `index` of the infinite sequence (lead, then cycle after cycle).
-    fn nth_piece(&self, index: usize) -> Piece {
+    /// Piece number `index` of the infinite sequence (lead, then cycle after cycle); pieces are
+    /// laid end to end in time, so a sequential reader walks the indices upwards.
+    pub fn nth_piece(&self, index: usize) -> Piece {
         if index < self.lead.len() {
             return self.lead[index];
         }

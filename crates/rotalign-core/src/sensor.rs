@@ -34,21 +34,23 @@
 //!   differs from S by more than q/2.
 //!
 //! # Random streams
-//! Every random term of every axis has its own ChaCha8 stream: key =
-//! `ChaCha8Rng::seed_from_u64(seed)` (rand_core's fixed PCG32 expansion), stream number
-//! `256·triad + 16·term + axis` with triad 0 = gyro, 1 = accel and term 1 = white,
-//! 2 = random walk, 3 = Gauss–Markov. Normals are `rand_distr::StandardNormal` (ziggurat).
-//! Nothing depends on usize width, hash order or threads, so a seed gives the same draws on
-//! every platform, and switching one term (or axis) off leaves every other realisation
-//! bit-identical. The libm is the one caveat: derived values go through `exp`/`expm1`, which
-//! may differ in the last bit between platforms, and the ziggurat's rare wedge test compares
-//! against an `exp` (a last-bit difference flips a draw with probability ~1e-16).
+//! Every random term of every axis has its own Xoshiro256++ stream, seeded through
+//! `Xoshiro256PlusPlus::seed_from_u64` (SplitMix64 expansion) with the run seed mixed with the
+//! stream number `256·triad + 16·term + axis` (triad 0 = gyro, 1 = accel; term 1 = white,
+//! 2 = random walk, 3 = Gauss–Markov). Normals are `rand_distr::StandardNormal` (ziggurat).
+//! Xoshiro256++ rather than ChaCha: both are fully specified and platform-independent, and
+//! xoshiro is 2–3× faster per word, which the 30 normals per sample of the full model need to
+//! stay inside the 10 ms budget for 48,000 samples. Nothing depends on usize width, hash order
+//! or threads, so a seed gives the same draws on every platform, and switching one term (or
+//! axis) off leaves every other realisation bit-identical. Derived values go through
+//! `exp`/`expm1` of the platform's libm, which may differ from another platform's in the last
+//! bit.
 
 use crate::error::{finite, non_negative, positive, CoreError, CoreResult};
 use crate::truth::ImuLog;
 use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
+use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// Non-orthogonality of a triad: `ij` is the sensitivity of the axis-i sensor to input about
 /// axis j, rad. The output is (I + M)·input with M off-diagonal.
@@ -262,13 +264,12 @@ const TERM_MARKOV: u64 = 3;
 
 /// One independent stream of standard normal deviates.
 #[derive(Clone, Debug)]
-struct Normals(ChaCha8Rng);
+struct Normals(Xoshiro256PlusPlus);
 
 impl Normals {
     fn new(seed: u64, triad: u64, term: u64, axis: usize) -> Self {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        rng.set_stream(256 * triad + 16 * term + axis as u64);
-        Self(rng)
+        let stream = 256 * triad + 16 * term + axis as u64;
+        Self(Xoshiro256PlusPlus::seed_from_u64(seed ^ stream.wrapping_mul(0x9E37_79B9_7F4A_7C15)))
     }
 
     #[inline]

@@ -124,6 +124,9 @@ pub struct TruthStream<'a> {
     t_prev: f64,
     theta_prev: f64,
     rate_prev: f64,
+    /// Index of the schedule piece in force at t_prev (sequential cursor).
+    piece: usize,
+    sinc_cache: (f64, f64),
 }
 
 impl<'a> TruthStream<'a> {
@@ -141,6 +144,8 @@ impl<'a> TruthStream<'a> {
             t_prev: 0.0,
             theta_prev: scheme.theta(0.0),
             rate_prev: scheme.rate(0.0),
+            piece: 0,
+            sinc_cache: (f64::NAN, 1.0),
         }
     }
 
@@ -166,15 +171,29 @@ impl Iterator for TruthStream<'_> {
         // k·dt rather than accumulated sums: no drift of the time base over long logs.
         let (ta, tb) = (self.t_prev, self.k as f64 * self.dt);
         let (mut c, mut s, mut rate_sq) = (0.0, 0.0, 0.0);
-        self.scheme.pieces_in(ta, tb, |p, a, b| {
-            let (ci, si) = p.trig_integrals(a, b);
-            c += ci;
-            s += si;
-            let (ra, rb) = (p.rate(a), p.rate(b));
-            rate_sq += (b - a) * (ra * ra + ra * rb + rb * rb) / 3.0;
-        });
-        let theta_b = self.scheme.theta(tb);
-        let rate_b = self.scheme.rate(tb);
+        // Walk the pieces from the cursor: each sample overlaps one piece, or a few at corners.
+        let schedule = &self.scheme.azimuth;
+        let last = loop {
+            let p = schedule.nth_piece(self.piece);
+            if p.t_end() <= ta {
+                self.piece += 1;
+                continue;
+            }
+            let (a, b) = (ta.max(p.t0), tb.min(p.t_end()));
+            if b > a {
+                let (ci, si) = p.trig_integrals_cached(a, b, &mut self.sinc_cache);
+                c += ci;
+                s += si;
+                let (ra, rb) = (p.rate(a), p.rate(b));
+                rate_sq += (b - a) * (ra * ra + ra * rb + rb * rb) / 3.0;
+            }
+            if p.t_end() >= tb {
+                break p;
+            }
+            self.piece += 1;
+        };
+        let theta_b = last.theta(tb);
+        let rate_b = last.rate(tb);
         let h = tb - ta;
         let (w, f) = (self.w_b, self.f_b);
         let d_table = theta_b - self.theta_prev;
