@@ -86,7 +86,10 @@ pub fn quat_from_rotvec(v: &Vector3<f64>) -> UnitQuaternion<f64> {
     let angle2 = v.norm_squared();
     // Series for small angles keeps full precision where sin(|v|/2)/|v| would cancel.
     let (w, k) = if angle2 < 1e-8 {
-        (1.0 - angle2 / 8.0 + angle2 * angle2 / 384.0, 0.5 - angle2 / 48.0)
+        (
+            1.0 - angle2 / 8.0 + angle2 * angle2 / 384.0,
+            0.5 - angle2 / 48.0,
+        )
     } else {
         let angle = angle2.sqrt();
         let (s, c) = (0.5 * angle).sin_cos();
@@ -120,7 +123,11 @@ mod tests {
 
     #[test]
     fn euler_round_trip_and_heading_sense() {
-        let c = dcm_from_heading_pitch_roll(30f64.to_radians(), 0.5f64.to_radians(), -0.3f64.to_radians());
+        let c = dcm_from_heading_pitch_roll(
+            30f64.to_radians(),
+            0.5f64.to_radians(),
+            -0.3f64.to_radians(),
+        );
         let (h, p, r) = heading_pitch_roll_from_dcm(&c);
         assert!((h - 30f64.to_radians()).abs() < 1e-14);
         assert!((p - 0.5f64.to_radians()).abs() < 1e-14);
@@ -142,14 +149,20 @@ mod tests {
         assert!((phi_from_dcms(&c_est, &c) - phi).norm() < 1e-9);
         // A positive φ_U makes the computed heading larger: heading error = +φ_U.
         let c0 = dcm_from_heading_pitch_roll(0.3, 0.0, 0.0);
-        let c_est = quat_from_rotvec(&Vector3::new(0.0, 0.0, -1e-4)).to_rotation_matrix().into_inner() * c0;
+        let c_est = quat_from_rotvec(&Vector3::new(0.0, 0.0, -1e-4))
+            .to_rotation_matrix()
+            .into_inner()
+            * c0;
         let (h, _, _) = heading_pitch_roll_from_dcm(&c_est);
         assert!((h - 0.3 - 1e-4).abs() < 1e-10);
     }
 
     #[test]
     fn quaternion_small_and_large_angles() {
-        for v in [Vector3::new(1e-9, -2e-9, 3e-9), Vector3::new(0.3, -1.2, 2.0)] {
+        for v in [
+            Vector3::new(1e-9, -2e-9, 3e-9),
+            Vector3::new(0.3, -1.2, 2.0),
+        ] {
             let q = quat_from_rotvec(&v);
             let expect = UnitQuaternion::from_scaled_axis(v);
             assert!((q.quaternion() - expect.quaternion()).norm() < 1e-15);

@@ -38,10 +38,16 @@ impl Site {
     /// undefined) and height within −1 km … +20 km.
     pub fn new(lat: f64, height: f64) -> CoreResult<Self> {
         if !lat.is_finite() || lat.abs() >= 89.9f64.to_radians() {
-            return Err(CoreError::invalid("lat", "a finite latitude between -89.9 and 89.9 deg"));
+            return Err(CoreError::invalid(
+                "lat",
+                "a finite latitude between -89.9 and 89.9 deg",
+            ));
         }
         if !height.is_finite() || !(-1000.0..=20_000.0).contains(&height) {
-            return Err(CoreError::invalid("height", "a finite height between -1000 and 20000 m"));
+            return Err(CoreError::invalid(
+                "height",
+                "a finite height between -1000 and 20000 m",
+            ));
         }
         Ok(Self { lat, height })
     }
@@ -98,7 +104,10 @@ mod tests {
         // Somigliana's defining values: γ_e on the equator and γ_p at the pole (built directly,
         // since Site::new refuses the pole).
         assert!((site(0.0, 0.0).gravity() - 9.780_325_335_9).abs() < 1e-12);
-        let pole = Site { lat: std::f64::consts::FRAC_PI_2, height: 0.0 };
+        let pole = Site {
+            lat: std::f64::consts::FRAC_PI_2,
+            height: 0.0,
+        };
         assert!((pole.gravity() - 9.832_184_937_8).abs() < 1e-9);
         // ahrs' WGS normal_gravity(50°) = 9.810702135603085 (an independent implementation).
         assert!((site(50.0, 0.0).gravity() - 9.810_702_135_603).abs() < 1e-10);

@@ -26,12 +26,18 @@ pub enum CoreError {
 impl CoreError {
     /// An invalid parameter.
     pub fn invalid(field: impl Into<String>, expected: impl Into<String>) -> Self {
-        Self::Invalid { field: field.into(), expected: expected.into() }
+        Self::Invalid {
+            field: field.into(),
+            expected: expected.into(),
+        }
     }
 
     /// Malformed data at a location.
     pub fn data(location: impl Into<String>, message: impl Into<String>) -> Self {
-        Self::Data { location: location.into(), message: message.into() }
+        Self::Data {
+            location: location.into(),
+            message: message.into(),
+        }
     }
 }
 

@@ -83,7 +83,9 @@ impl Piece {
     }
     /// Number of quadrature panels that resolve the phase over [ta, tb].
     pub fn panels(&self, ta: f64, tb: f64) -> usize {
-        ((self.max_abs_rate(ta, tb) * (tb - ta)) / MAX_PANEL_PHASE).ceil().max(1.0) as usize
+        ((self.max_abs_rate(ta, tb) * (tb - ta)) / MAX_PANEL_PHASE)
+            .ceil()
+            .max(1.0) as usize
     }
 }
 
@@ -109,7 +111,10 @@ pub struct MoveLimits {
 impl MoveLimits {
     /// Validated limits.
     pub fn new(rate: f64, accel: f64) -> CoreResult<Self> {
-        Ok(Self { rate: positive("rate", rate)?, accel: positive("accel", accel)? })
+        Ok(Self {
+            rate: positive("rate", rate)?,
+            accel: positive("accel", accel)?,
+        })
     }
     /// Acceleration limit from the IMU inertia (kg·m²) and motor torque (N·m): α = τ/J.
     pub fn accel_from_motor(inertia: f64, torque: f64) -> CoreResult<f64> {
@@ -146,7 +151,13 @@ pub enum Step {
 }
 
 /// Pieces of one rest-to-rest move starting at (t0, θ0).
-fn move_pieces(t0: f64, theta0: f64, angle: f64, limits: MoveLimits, out: &mut Vec<Piece>) -> (f64, f64) {
+fn move_pieces(
+    t0: f64,
+    theta0: f64,
+    angle: f64,
+    limits: MoveLimits,
+    out: &mut Vec<Piece>,
+) -> (f64, f64) {
     let dir = angle.signum();
     let a = angle.abs();
     if a == 0.0 {
@@ -167,11 +178,41 @@ fn move_pieces(t0: f64, theta0: f64, angle: f64, limits: MoveLimits, out: &mut V
         *th = p.theta_end();
         out.push(p);
     };
-    push(Piece { t0: t, duration: t_acc, theta0: th, rate0: 0.0, accel: dir * alpha }, &mut t, &mut th);
+    push(
+        Piece {
+            t0: t,
+            duration: t_acc,
+            theta0: th,
+            rate0: 0.0,
+            accel: dir * alpha,
+        },
+        &mut t,
+        &mut th,
+    );
     if t_cruise > 0.0 {
-        push(Piece { t0: t, duration: t_cruise, theta0: th, rate0: dir * w_peak, accel: 0.0 }, &mut t, &mut th);
+        push(
+            Piece {
+                t0: t,
+                duration: t_cruise,
+                theta0: th,
+                rate0: dir * w_peak,
+                accel: 0.0,
+            },
+            &mut t,
+            &mut th,
+        );
     }
-    push(Piece { t0: t, duration: t_acc, theta0: th, rate0: dir * w_peak, accel: -dir * alpha }, &mut t, &mut th);
+    push(
+        Piece {
+            t0: t,
+            duration: t_acc,
+            theta0: th,
+            rate0: dir * w_peak,
+            accel: -dir * alpha,
+        },
+        &mut t,
+        &mut th,
+    );
     // Land exactly on the commanded angle; the polynomial end differs only by round-off.
     (t, theta0 + angle)
 }
@@ -190,8 +231,9 @@ fn expand_steps(
             Step::Move { angle, rate } => {
                 finite(&format!("step {}: move angle", i + 1), angle)?;
                 let lim = match rate {
-                    Some(r) => MoveLimits::new(r, limits.accel)
-                        .map_err(|_| CoreError::invalid(format!("step {}: rate", i + 1), "a finite rate > 0"))?,
+                    Some(r) => MoveLimits::new(r, limits.accel).map_err(|_| {
+                        CoreError::invalid(format!("step {}: rate", i + 1), "a finite rate > 0")
+                    })?,
                     None => limits,
                 };
                 (t, th) = move_pieces(t, th, angle, lim, out);
@@ -199,7 +241,13 @@ fn expand_steps(
             Step::Dwell { duration } => {
                 non_negative(&format!("step {}: dwell", i + 1), duration)?;
                 if duration > 0.0 {
-                    out.push(Piece { t0: t, duration, theta0: th, rate0: 0.0, accel: 0.0 });
+                    out.push(Piece {
+                        t0: t,
+                        duration,
+                        theta0: th,
+                        rate0: 0.0,
+                        accel: 0.0,
+                    });
                     t += duration;
                 }
             }
@@ -224,21 +272,41 @@ pub struct AxisSchedule {
 impl AxisSchedule {
     /// Build from pieces already laid end to end (lead from t = 0; cycle from τ = 0, θ = 0).
     pub fn from_pieces(theta_start: f64, lead: Vec<Piece>, cycle: Vec<Piece>) -> Self {
-        let (lead_end, theta_lead_end) =
-            lead.last().map(|p| (p.t_end(), p.theta_end())).unwrap_or((0.0, theta_start));
-        let (period, advance) = cycle.last().map(|p| (p.t_end(), p.theta_end())).unwrap_or((0.0, 0.0));
-        Self { lead, cycle, lead_end, theta_lead_end, period, advance }
+        let (lead_end, theta_lead_end) = lead
+            .last()
+            .map(|p| (p.t_end(), p.theta_end()))
+            .unwrap_or((0.0, theta_start));
+        let (period, advance) = cycle
+            .last()
+            .map(|p| (p.t_end(), p.theta_end()))
+            .unwrap_or((0.0, 0.0));
+        Self {
+            lead,
+            cycle,
+            lead_end,
+            theta_lead_end,
+            period,
+            advance,
+        }
     }
 
     /// Build from steps; `cycle` empty means hold after the lead.
-    pub fn from_steps(theta_start: f64, lead: &[Step], cycle: &[Step], limits: MoveLimits) -> CoreResult<Self> {
+    pub fn from_steps(
+        theta_start: f64,
+        lead: &[Step],
+        cycle: &[Step],
+        limits: MoveLimits,
+    ) -> CoreResult<Self> {
         finite("start angle", theta_start)?;
         let mut lead_pieces = Vec::new();
         let (t_lead, th_lead) = expand_steps(0.0, theta_start, lead, limits, &mut lead_pieces)?;
         let mut cycle_pieces = Vec::new();
         let (period, advance) = expand_steps(0.0, 0.0, cycle, limits, &mut cycle_pieces)?;
         if !cycle.is_empty() && period <= 0.0 {
-            return Err(CoreError::invalid("cycle", "a repeated cycle that lasts longer than 0 s"));
+            return Err(CoreError::invalid(
+                "cycle",
+                "a repeated cycle that lasts longer than 0 s",
+            ));
         }
         let mut s = Self::from_pieces(theta_start, lead_pieces, cycle_pieces);
         // Snap the bookkeeping to the commanded values (round-off free).
@@ -302,7 +370,10 @@ impl AxisSchedule {
         let rel = t - self.lead_end;
         let n = (rel / self.period).floor().max(0.0);
         let tau = rel - n * self.period;
-        let i = self.cycle.partition_point(|p| p.t_end() < tau).min(self.cycle.len() - 1);
+        let i = self
+            .cycle
+            .partition_point(|p| p.t_end() < tau)
+            .min(self.cycle.len() - 1);
         self.lead.len() + n as usize * self.cycle.len() + i
     }
 
@@ -421,7 +492,10 @@ impl SchemeKind {
         let names: Vec<&str> = Self::BUILTIN.iter().map(|k| k.name()).collect();
         Err(CoreError::invalid(
             "scheme",
-            format!("one of {} or a schedule file, got '{name}'", names.join(", ")),
+            format!(
+                "one of {} or a schedule file, got '{name}'",
+                names.join(", ")
+            ),
         ))
     }
 }
@@ -483,27 +557,60 @@ impl Scheme {
     pub fn builtin(kind: SchemeKind, p: &SchemeParams) -> CoreResult<Self> {
         finite("start angle", p.theta_start)?;
         if kind == SchemeKind::Static {
-            let azimuth = AxisSchedule::from_steps(p.theta_start, &[], &[], MoveLimits { rate: 1.0, accel: 1.0 })?;
-            return Ok(Self { name: kind.name().into(), kind, azimuth, limits: None });
+            let azimuth = AxisSchedule::from_steps(
+                p.theta_start,
+                &[],
+                &[],
+                MoveLimits {
+                    rate: 1.0,
+                    accel: 1.0,
+                },
+            )?;
+            return Ok(Self {
+                name: kind.name().into(),
+                kind,
+                azimuth,
+                limits: None,
+            });
         }
         let limits = MoveLimits::new(p.rate, p.accel)?;
         if !(p.sense == 1.0 || p.sense == -1.0) {
-            return Err(CoreError::invalid("sense", "+1 (counter-clockwise first) or -1"));
+            return Err(CoreError::invalid(
+                "sense",
+                "+1 (counter-clockwise first) or -1",
+            ));
         }
         let s = p.sense;
         let dwell = non_negative("dwell", p.dwell)?;
-        let mv = |deg: f64| Step::Move { angle: s * deg.to_radians(), rate: None };
+        let mv = |deg: f64| Step::Move {
+            angle: s * deg.to_radians(),
+            rate: None,
+        };
         let dw = Step::Dwell { duration: dwell };
         let (lead, cycle): (Vec<Step>, Vec<Step>) = match kind {
-            SchemeKind::Static | SchemeKind::Custom => unreachable!("handled above / by Scheme::custom"),
+            SchemeKind::Static | SchemeKind::Custom => {
+                unreachable!("handled above / by Scheme::custom")
+            }
             SchemeKind::TwoPosition => {
                 let az = finite("second azimuth", p.second_azimuth)?;
-                (vec![dw, Step::Move { angle: s * az, rate: None }], vec![])
+                (
+                    vec![
+                        dw,
+                        Step::Move {
+                            angle: s * az,
+                            rate: None,
+                        },
+                    ],
+                    vec![],
+                )
             }
             SchemeKind::Continuous => {
                 return Self::continuous(p.theta_start, s, limits);
             }
-            SchemeKind::Typical => (vec![], vec![mv(180.0), dw, mv(180.0), dw, mv(-180.0), dw, mv(-180.0), dw]),
+            SchemeKind::Typical => (
+                vec![],
+                vec![mv(180.0), dw, mv(180.0), dw, mv(-180.0), dw, mv(-180.0), dw],
+            ),
             SchemeKind::Typical4 => {
                 let mut c = Vec::new();
                 for sign in [1.0, -1.0] {
@@ -514,34 +621,68 @@ impl Scheme {
                 }
                 (vec![], c)
             }
-            SchemeKind::Improved => (vec![], vec![mv(180.0), dw, mv(-180.0), dw, mv(-180.0), dw, mv(180.0), dw]),
+            SchemeKind::Improved => (
+                vec![],
+                vec![mv(180.0), dw, mv(-180.0), dw, mv(-180.0), dw, mv(180.0), dw],
+            ),
             SchemeKind::NPosition => {
                 if p.positions < 2 {
                     return Err(CoreError::invalid("positions", "an integer >= 2"));
                 }
                 let step = 360.0 / p.positions as f64;
-                (vec![], (0..p.positions).flat_map(|_| [mv(step), dw]).collect())
+                (
+                    vec![],
+                    (0..p.positions).flat_map(|_| [mv(step), dw]).collect(),
+                )
             }
         };
         let azimuth = AxisSchedule::from_steps(p.theta_start, &lead, &cycle, limits)?;
-        Ok(Self { name: kind.name().into(), kind, azimuth, limits: Some(limits) })
+        Ok(Self {
+            name: kind.name().into(),
+            kind,
+            azimuth,
+            limits: Some(limits),
+        })
     }
 
     /// Continuous one-way rotation: spin up at the acceleration limit, then constant rate.
     fn continuous(theta_start: f64, sense: f64, limits: MoveLimits) -> CoreResult<Self> {
         let t_acc = limits.rate / limits.accel;
-        let spin_up = Piece { t0: 0.0, duration: t_acc, theta0: theta_start, rate0: 0.0, accel: sense * limits.accel };
+        let spin_up = Piece {
+            t0: 0.0,
+            duration: t_acc,
+            theta0: theta_start,
+            rate0: 0.0,
+            accel: sense * limits.accel,
+        };
         let turn = 2.0 * PI / limits.rate;
-        let cruise = Piece { t0: 0.0, duration: turn, theta0: 0.0, rate0: sense * limits.rate, accel: 0.0 };
+        let cruise = Piece {
+            t0: 0.0,
+            duration: turn,
+            theta0: 0.0,
+            rate0: sense * limits.rate,
+            accel: 0.0,
+        };
         let mut azimuth = AxisSchedule::from_pieces(theta_start, vec![spin_up], vec![cruise]);
         azimuth.advance = sense * 2.0 * PI;
         azimuth.period = turn;
-        Ok(Self { name: SchemeKind::Continuous.name().into(), kind: SchemeKind::Continuous, azimuth, limits: Some(limits) })
+        Ok(Self {
+            name: SchemeKind::Continuous.name().into(),
+            kind: SchemeKind::Continuous,
+            azimuth,
+            limits: Some(limits),
+        })
     }
 
     /// A user schedule. With `repeat`, the steps form the cycle and must close: their net angle
     /// must be a whole number of turns.
-    pub fn custom(name: &str, theta_start: f64, steps: &[Step], repeat: bool, limits: MoveLimits) -> CoreResult<Self> {
+    pub fn custom(
+        name: &str,
+        theta_start: f64,
+        steps: &[Step],
+        repeat: bool,
+        limits: MoveLimits,
+    ) -> CoreResult<Self> {
         if steps.is_empty() {
             return Err(CoreError::invalid("steps", "at least one move or dwell"));
         }
@@ -566,7 +707,12 @@ impl Scheme {
         }
         let (lead, cycle): (&[Step], &[Step]) = if repeat { (&[], steps) } else { (steps, &[]) };
         let azimuth = AxisSchedule::from_steps(theta_start, lead, cycle, limits)?;
-        Ok(Self { name: name.to_string(), kind: SchemeKind::Custom, azimuth, limits: Some(limits) })
+        Ok(Self {
+            name: name.to_string(),
+            kind: SchemeKind::Custom,
+            azimuth,
+            limits: Some(limits),
+        })
     }
 
     /// Encoder angle θ(t), rad.
@@ -613,7 +759,11 @@ impl Scheme {
     ) -> [f64; N] {
         let mut total = [0.0; N];
         self.pieces_in(ta, tb, |p, a, b| {
-            let by_time = if t_scale.is_finite() && t_scale > 0.0 { ((b - a) / (0.2 * t_scale)).ceil() as usize } else { 1 };
+            let by_time = if t_scale.is_finite() && t_scale > 0.0 {
+                ((b - a) / (0.2 * t_scale)).ceil() as usize
+            } else {
+                1
+            };
             let panels = p.panels(a, b).max(by_time).max(1);
             let v = gauss_legendre(a, b, panels, |t| g(t, p.theta(t), p.rate(t)));
             for (s, x) in total.iter_mut().zip(v) {
@@ -690,14 +840,33 @@ mod tests {
     #[test]
     fn custom_schedules_must_close_when_repeated() {
         let lim = MoveLimits::new(0.3, 1.0).unwrap();
-        let steps = [Step::Move { angle: PI, rate: None }, Step::Dwell { duration: 1.0 }];
+        let steps = [
+            Step::Move {
+                angle: PI,
+                rate: None,
+            },
+            Step::Dwell { duration: 1.0 },
+        ];
         let err = Scheme::custom("x", 0.0, &steps, true, lim).unwrap_err();
         assert!(err.to_string().contains("closes"), "{err}");
-        let ok = [Step::Move { angle: PI, rate: None }, Step::Dwell { duration: 1.0 }, Step::Move { angle: -PI, rate: None }];
+        let ok = [
+            Step::Move {
+                angle: PI,
+                rate: None,
+            },
+            Step::Dwell { duration: 1.0 },
+            Step::Move {
+                angle: -PI,
+                rate: None,
+            },
+        ];
         assert!(Scheme::custom("x", 0.0, &ok, true, lim).is_ok());
         assert!(Scheme::custom("x", 0.0, &steps, false, lim).is_ok());
         let bad = [Step::Dwell { duration: -1.0 }];
-        assert!(Scheme::custom("x", 0.0, &bad, false, lim).unwrap_err().to_string().contains("step 1: dwell"));
+        assert!(Scheme::custom("x", 0.0, &bad, false, lim)
+            .unwrap_err()
+            .to_string()
+            .contains("step 1: dwell"));
     }
 
     #[test]
@@ -705,7 +874,17 @@ mod tests {
         let lim = MoveLimits::new(1.0, 1.0).unwrap();
         // θ_ramp = ω²/α = 1 rad; a 0.25 rad move peaks at √(0.25) = 0.5 rad/s after 0.5 s.
         assert!((lim.move_duration(0.25) - 1.0).abs() < 1e-15);
-        let s = Scheme::custom("tri", 0.0, &[Step::Move { angle: 0.25, rate: None }], false, lim).unwrap();
+        let s = Scheme::custom(
+            "tri",
+            0.0,
+            &[Step::Move {
+                angle: 0.25,
+                rate: None,
+            }],
+            false,
+            lim,
+        )
+        .unwrap();
         assert!((s.rate(0.5) - 0.5).abs() < 1e-15);
         assert!((s.theta(1.0) - 0.25).abs() < 1e-15);
     }
@@ -715,18 +894,31 @@ mod tests {
         assert_eq!(SchemeKind::parse("c").unwrap(), SchemeKind::Improved);
         assert_eq!(SchemeKind::parse("Typical").unwrap(), SchemeKind::Typical);
         let e = SchemeKind::parse("spinny").unwrap_err().to_string();
-        assert!(e.starts_with("scheme: expected one of static, two-position"), "{e}");
+        assert!(
+            e.starts_with("scheme: expected one of static, two-position"),
+            "{e}"
+        );
     }
 
     #[test]
     fn bad_parameters_name_their_field() {
         let mut p = SchemeParams::paper();
         p.rate = 0.0;
-        assert_eq!(Scheme::builtin(SchemeKind::Improved, &p).unwrap_err().to_string(), "rate: expected a finite number > 0");
+        assert_eq!(
+            Scheme::builtin(SchemeKind::Improved, &p)
+                .unwrap_err()
+                .to_string(),
+            "rate: expected a finite number > 0"
+        );
         p.rate = -1.0;
         assert!(Scheme::builtin(SchemeKind::Continuous, &p).is_err());
         let mut p = SchemeParams::paper();
         p.dwell = f64::NAN;
-        assert_eq!(Scheme::builtin(SchemeKind::Typical, &p).unwrap_err().to_string(), "dwell: expected a finite number >= 0");
+        assert_eq!(
+            Scheme::builtin(SchemeKind::Typical, &p)
+                .unwrap_err()
+                .to_string(),
+            "dwell: expected a finite number >= 0"
+        );
     }
 }

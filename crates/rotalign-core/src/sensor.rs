@@ -118,7 +118,10 @@ pub struct SensorModel {
 impl SensorModel {
     /// A perfect IMU.
     pub fn ideal() -> Self {
-        Self { gyro: TriadErrors::ideal(), accel: TriadErrors::ideal() }
+        Self {
+            gyro: TriadErrors::ideal(),
+            accel: TriadErrors::ideal(),
+        }
     }
 }
 

@@ -47,16 +47,29 @@ impl TruthConfig {
     pub fn new(rate_hz: f64, duration: f64, lever_arm: Vector3<f64>) -> CoreResult<Self> {
         let rate_hz = positive("imu rate", rate_hz)?;
         if !(1.0..=10_000.0).contains(&rate_hz) {
-            return Err(CoreError::invalid("imu rate", "a rate between 1 and 10000 Hz"));
+            return Err(CoreError::invalid(
+                "imu rate",
+                "a rate between 1 and 10000 Hz",
+            ));
         }
         let duration = positive("duration", duration)?;
         if duration * rate_hz < 2.0 {
-            return Err(CoreError::invalid("duration", "at least two samples (duration x rate >= 2)"));
+            return Err(CoreError::invalid(
+                "duration",
+                "at least two samples (duration x rate >= 2)",
+            ));
         }
         if !lever_arm.iter().all(|x| x.is_finite() && x.abs() <= 10.0) {
-            return Err(CoreError::invalid("lever arm", "finite components within +-10 m"));
+            return Err(CoreError::invalid(
+                "lever arm",
+                "finite components within +-10 m",
+            ));
         }
-        Ok(Self { rate_hz, duration, lever_arm })
+        Ok(Self {
+            rate_hz,
+            duration,
+            lever_arm,
+        })
     }
     /// Number of samples: ⌊duration·rate⌉.
     pub fn samples(&self) -> usize {
@@ -188,13 +201,22 @@ impl Iterator for TruthStream<'_> {
             let (sb, cb) = theta_b.sin_cos();
             let (d_sin, d_cos) = (sb - sa, cb - ca);
             // ∫θ̇ ω_ie^p dt with ∫θ̇ cos θ = Δ sin θ, ∫θ̇ sin θ = −Δ cos θ.
-            let w_int = Vector3::new(w.x * d_sin - w.y * d_cos, w.x * d_cos + w.y * d_sin, w.z * d_table);
+            let w_int = Vector3::new(
+                w.x * d_sin - w.y * d_cos,
+                w.x * d_cos + w.y * d_sin,
+                w.z * d_table,
+            );
             dv += (rate_b - self.rate_prev) * z_x_r + rate_sq * z_z_r + 2.0 * w_int.cross(&z_x_r);
         }
         self.t_prev = tb;
         self.theta_prev = theta_b;
         self.rate_prev = rate_b;
-        Some(TruthSample { t: tb, dtheta, dv, theta: theta_b })
+        Some(TruthSample {
+            t: tb,
+            dtheta,
+            dv,
+            theta: theta_b,
+        })
     }
 }
 
@@ -225,7 +247,12 @@ pub fn true_attitude_pn(scheme: &Scheme, carrier: &Carrier, t: f64) -> Matrix3<f
 }
 
 /// True n-frame velocity of the accelerometer triad: C_p^n (θ̇ ẑ × r), m/s.
-pub fn true_velocity_n(scheme: &Scheme, carrier: &Carrier, lever_arm: &Vector3<f64>, t: f64) -> Vector3<f64> {
+pub fn true_velocity_n(
+    scheme: &Scheme,
+    carrier: &Carrier,
+    lever_arm: &Vector3<f64>,
+    t: f64,
+) -> Vector3<f64> {
     let z_x_r = Vector3::new(-lever_arm.y, lever_arm.x, 0.0);
     true_attitude_pn(scheme, carrier, t) * (scheme.rate(t) * z_x_r)
 }
@@ -244,11 +271,20 @@ mod tests {
     }
 
     /// Brute-force reference: midpoint rule with many substeps on the closed-form rates.
-    fn brute(scheme: &Scheme, car: &Carrier, r: Vector3<f64>, ta: f64, tb: f64) -> (Vector3<f64>, Vector3<f64>) {
+    fn brute(
+        scheme: &Scheme,
+        car: &Carrier,
+        r: Vector3<f64>,
+        ta: f64,
+        tb: f64,
+    ) -> (Vector3<f64>, Vector3<f64>) {
         let n = 20_000;
         let h = (tb - ta) / n as f64;
         let c_nb = car.c_bn.transpose();
-        let (w_b, f_b) = (c_nb * car.site.omega_ie_n(), c_nb * car.site.specific_force_n());
+        let (w_b, f_b) = (
+            c_nb * car.site.omega_ie_n(),
+            c_nb * car.site.specific_force_n(),
+        );
         let (mut dth, mut dv) = (Vector3::zeros(), Vector3::zeros());
         for i in 0..n {
             let t = ta + (i as f64 + 0.5) * h;
@@ -279,7 +315,11 @@ mod tests {
                 // a midpoint grid of h = 5 µs then errs by up to |r|·α·h/2 ≈ 1.4e-7 m/s.
                 // The reference's own error at a corner is α·h²/8 ≈ 3e-12 rad in Δθ_z.
                 let dv_tol = if r == Vector3::zeros() { 1e-12 } else { 3e-7 };
-                assert!((dth - s.dtheta).norm() < 1e-11, "k={k}: {}", (dth - s.dtheta).norm());
+                assert!(
+                    (dth - s.dtheta).norm() < 1e-11,
+                    "k={k}: {}",
+                    (dth - s.dtheta).norm()
+                );
                 assert!((dv - s.dv).norm() < dv_tol, "k={k}: {}", (dv - s.dv).norm());
             }
         }

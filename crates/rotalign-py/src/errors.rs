@@ -5,7 +5,12 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use rotalign_core::CoreError;
 
-create_exception!(_core, InputError, PyValueError, "Invalid input: the message names the field and what was expected.");
+create_exception!(
+    _core,
+    InputError,
+    PyValueError,
+    "Invalid input: the message names the field and what was expected."
+);
 
 /// Convert a core error into the Python exception.
 pub fn to_py(e: CoreError) -> PyErr {
