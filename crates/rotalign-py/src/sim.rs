@@ -1,7 +1,292 @@
-//! Bindings (stub: filled in by the owner of this area).
+//! `simulate`: exact truth plus the sensor model, and the sensor-model dict the Python
+//! config produces (SI; keys exactly the core's `TriadErrors` field names).
 
+use crate::errors::to_py;
+use crate::schemes::PyScheme;
+use numpy::ndarray::Array2;
+use numpy::IntoPyArray;
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rotalign_core::attitude::dcm_from_heading_pitch_roll;
+use rotalign_core::earth::Site;
+use rotalign_core::sensor::{
+    apply, GaussMarkov, Misalignment, Ramp, SensorModel, TriadErrors, Warmup,
+};
+use rotalign_core::truth::{generate, Carrier, ImuLog, TruthConfig};
 
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+const TRIAD_KEYS: [&str; 12] = [
+    "bias",
+    "drift_linear",
+    "drift_quadratic",
+    "ramp",
+    "warmup",
+    "markov",
+    "random_walk",
+    "white",
+    "scale_factor",
+    "asymmetry",
+    "misalignment",
+    "quantization",
+];
+
+fn invalid(path: &str, expected: &str) -> PyErr {
+    PyValueError::new_err(format!("{path}: expected {expected}"))
+}
+
+/// Reject keys outside `allowed`, naming the key and the accepted ones.
+fn check_keys(d: &Bound<'_, PyDict>, path: &str, allowed: &[&str]) -> PyResult<()> {
+    for k in d.keys() {
+        let key: String = k.extract().map_err(|_| invalid(path, "string keys"))?;
+        if !allowed.contains(&key.as_str()) {
+            return Err(PyValueError::new_err(format!(
+                "{path}.{key}: unknown key (expected one of {})",
+                allowed.join(", ")
+            )));
+        }
+    }
+    Ok(())
+}
+
+fn sub_dict<'py>(
+    d: &Bound<'py, PyDict>,
+    key: &str,
+    path: &str,
+) -> PyResult<Option<Bound<'py, PyDict>>> {
+    match d.get_item(key)? {
+        None => Ok(None),
+        Some(v) if v.is_none() => Ok(None),
+        Some(v) => {
+            Ok(Some(v.cast_into::<PyDict>().map_err(|_| {
+                invalid(&format!("{path}.{key}"), "a dict")
+            })?))
+        }
+    }
+}
+
+/// A number that passes `ok`, or the default when absent.
+fn scalar(
+    d: &Bound<'_, PyDict>,
+    key: &str,
+    path: &str,
+    ok: fn(f64) -> bool,
+    what: &str,
+    default: f64,
+) -> PyResult<f64> {
+    let p = format!("{path}.{key}");
+    match d.get_item(key)? {
+        None => Ok(default),
+        Some(v) => {
+            let x: f64 = v.extract().map_err(|_| invalid(&p, what))?;
+            if ok(x) {
+                Ok(x)
+            } else {
+                Err(invalid(&p, what))
+            }
+        }
+    }
+}
+
+/// Three numbers (or one, broadcast) that pass `ok`.
+fn triple(
+    d: &Bound<'_, PyDict>,
+    key: &str,
+    path: &str,
+    ok: fn(f64) -> bool,
+    what: &str,
+) -> PyResult<[f64; 3]> {
+    let p = format!("{path}.{key}");
+    let Some(v) = d.get_item(key)? else {
+        return Ok([0.0; 3]);
+    };
+    let xs: [f64; 3] = match v.extract::<f64>() {
+        Ok(x) => [x; 3],
+        Err(_) => {
+            let list: Vec<f64> = v
+                .extract()
+                .map_err(|_| invalid(&p, &format!("3 numbers {what}")))?;
+            list.try_into()
+                .map_err(|_| invalid(&p, &format!("3 numbers {what}")))?
+        }
+    };
+    if xs.iter().all(|&x| ok(x)) {
+        Ok(xs)
+    } else {
+        Err(invalid(&p, &format!("3 numbers {what}")))
+    }
+}
+
+fn finite(x: f64) -> bool {
+    x.is_finite()
+}
+fn non_negative(x: f64) -> bool {
+    x.is_finite() && x >= 0.0
+}
+fn positive(x: f64) -> bool {
+    x.is_finite() && x > 0.0
+}
+const FINITE: &str = "finite";
+const NON_NEG: &str = "finite and >= 0";
+const POS: &str = "a finite number > 0";
+
+fn triad_from_dict(d: &Bound<'_, PyDict>, path: &str) -> PyResult<TriadErrors> {
+    check_keys(d, path, &TRIAD_KEYS)?;
+    let ramp = match sub_dict(d, "ramp", path)? {
+        None => None,
+        Some(r) => {
+            let p = format!("{path}.ramp");
+            check_keys(&r, &p, &["delta", "duration"])?;
+            Some(Ramp {
+                delta: triple(&r, "delta", &p, finite, FINITE)?,
+                duration: scalar(&r, "duration", &p, positive, POS, f64::NAN)?,
+            })
+        }
+    };
+    let warmup = match sub_dict(d, "warmup", path)? {
+        None => None,
+        Some(w) => {
+            let p = format!("{path}.warmup");
+            check_keys(&w, &p, &["delta", "tau"])?;
+            Some(Warmup {
+                delta: triple(&w, "delta", &p, finite, FINITE)?,
+                tau: scalar(&w, "tau", &p, positive, POS, f64::NAN)?,
+            })
+        }
+    };
+    let markov = match sub_dict(d, "markov", path)? {
+        None => None,
+        Some(m) => {
+            let p = format!("{path}.markov");
+            check_keys(&m, &p, &["sigma", "tau"])?;
+            Some(GaussMarkov {
+                sigma: triple(&m, "sigma", &p, non_negative, NON_NEG)?,
+                tau: scalar(&m, "tau", &p, positive, POS, f64::NAN)?,
+            })
+        }
+    };
+    let misalignment = match sub_dict(d, "misalignment", path)? {
+        None => Misalignment::default(),
+        Some(m) => {
+            let p = format!("{path}.misalignment");
+            let keys = ["xy", "xz", "yx", "yz", "zx", "zy"];
+            check_keys(&m, &p, &keys)?;
+            let g = |k: &str| scalar(&m, k, &p, finite, "a finite number", 0.0);
+            Misalignment {
+                xy: g("xy")?,
+                xz: g("xz")?,
+                yx: g("yx")?,
+                yz: g("yz")?,
+                zx: g("zx")?,
+                zy: g("zy")?,
+            }
+        }
+    };
+    Ok(TriadErrors {
+        bias: triple(d, "bias", path, finite, FINITE)?,
+        drift_linear: triple(d, "drift_linear", path, finite, FINITE)?,
+        drift_quadratic: triple(d, "drift_quadratic", path, finite, FINITE)?,
+        ramp,
+        warmup,
+        markov,
+        random_walk: triple(d, "random_walk", path, non_negative, NON_NEG)?,
+        white: triple(d, "white", path, non_negative, NON_NEG)?,
+        scale_factor: triple(d, "scale_factor", path, finite, FINITE)?,
+        asymmetry: triple(d, "asymmetry", path, finite, FINITE)?,
+        misalignment,
+        quantization: scalar(
+            d,
+            "quantization",
+            path,
+            non_negative,
+            "a finite number >= 0",
+            0.0,
+        )?,
+    })
+}
+
+/// The sensor model from `{"gyro": {...}, "accel": {...}}` (SI; either section may be absent,
+/// meaning a perfect triad). Unknown keys are errors naming the key path.
+pub(crate) fn sensor_model_from_dict(d: &Bound<'_, PyDict>) -> PyResult<SensorModel> {
+    check_keys(d, "sensor", &["gyro", "accel"])?;
+    let gyro = sub_dict(d, "gyro", "sensor")?
+        .map(|g| triad_from_dict(&g, "sensor.gyro"))
+        .transpose()?;
+    let accel = sub_dict(d, "accel", "sensor")?
+        .map(|a| triad_from_dict(&a, "sensor.accel"))
+        .transpose()?;
+    Ok(SensorModel {
+        gyro: gyro.unwrap_or_else(TriadErrors::ideal),
+        accel: accel.unwrap_or_else(TriadErrors::ideal),
+    })
+}
+
+/// Convert a core log into a dict of numpy arrays (t, dtheta, dv, theta); moves, no copy.
+pub(crate) fn log_to_dict<'py>(py: Python<'py>, log: ImuLog) -> PyResult<Bound<'py, PyDict>> {
+    let n = log.len();
+    let out = PyDict::new(py);
+    let to2 = |v: Vec<[f64; 3]>| {
+        Array2::from_shape_vec((n, 3), v.into_flattened())
+            .map_err(|e| PyValueError::new_err(e.to_string()))
+    };
+    out.set_item("t", log.t.into_pyarray(py))?;
+    out.set_item("dtheta", to2(log.dtheta)?.into_pyarray(py))?;
+    out.set_item("dv", to2(log.dv)?.into_pyarray(py))?;
+    match log.theta {
+        Some(th) => out.set_item("theta", th.into_pyarray(py))?,
+        None => out.set_item("theta", py.None())?,
+    }
+    out.set_item("t_start", log.t_start)?;
+    Ok(out)
+}
+
+/// Simulate a still carrier with a turning IMU: exact increments plus the sensor model.
+///
+/// SI: lat, heading (clockwise from north), pitch, roll in rad; height m; rate_hz Hz;
+/// duration s; lever_arm m (accelerometer triad from the axis point, IMU frame). Returns a dict
+/// of numpy arrays t (n,), dtheta (n, 3), dv (n, 3), theta (n,) and the float t_start.
+#[pyfunction]
+#[pyo3(signature = (scheme, lat, height, heading, pitch, roll, rate_hz, duration, lever_arm, sensor, seed))]
+#[allow(clippy::too_many_arguments)]
+fn simulate<'py>(
+    py: Python<'py>,
+    scheme: &Bound<'py, PyScheme>,
+    lat: f64,
+    height: f64,
+    heading: f64,
+    pitch: f64,
+    roll: f64,
+    rate_hz: f64,
+    duration: f64,
+    lever_arm: [f64; 3],
+    sensor: &Bound<'py, PyDict>,
+    seed: u64,
+) -> PyResult<Bound<'py, PyDict>> {
+    for (name, v) in [("heading", heading), ("pitch", pitch), ("roll", roll)] {
+        if !v.is_finite() {
+            return Err(invalid(name, "a finite angle"));
+        }
+    }
+    if pitch.abs() >= std::f64::consts::FRAC_PI_2 {
+        return Err(invalid("pitch", "an angle strictly between -90 and 90 deg"));
+    }
+    let model = sensor_model_from_dict(sensor)?;
+    let site = Site::new(lat, height).map_err(to_py)?;
+    let cfg = TruthConfig::new(rate_hz, duration, lever_arm.into()).map_err(to_py)?;
+    let carrier = Carrier {
+        site,
+        c_bn: dcm_from_heading_pitch_roll(heading, pitch, roll),
+    };
+    let scheme = &scheme.get().inner;
+    let log = py
+        .detach(|| {
+            let mut log = generate(scheme, &carrier, &cfg);
+            apply(&model, seed, &mut log).map(|()| log)
+        })
+        .map_err(to_py)?;
+    log_to_dict(py, log)
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
     Ok(())
 }

@@ -1,0 +1,506 @@
+"""The ``rotalign`` command: one function per command, shared option helpers, one error handler.
+
+Commands
+--------
+schemes
+    The built-in rotation schemes, one line each.
+analyze
+    The kinematics of a scheme over an alignment window (period, moves, mean rate ...).
+simulate
+    Write a simulated IMU log (CSV with the encoder column, or NPZ).
+
+Adding a command: write ``@cli.command()`` function using the option helpers below
+(``scheme_options``, ``site_options``, ``attitude_options``, ``sensor_option``, ``json_option``)
+and raise ``ConfigError``/``LogError`` (or let the core raise ``InputError``) for bad input;
+``main`` turns them into ``rotalign: error: <one line>`` with exit status 2.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any, TypeVar
+
+import click
+from rich.console import Console
+from rich.table import Table
+
+from rotalign import __version__
+from rotalign import units as u
+from rotalign._errors import ConfigError, InputError, RotalignError
+from rotalign.config import SchemeSpec, load_sensor, validate
+from rotalign.io import write_log
+from rotalign.schemes import build_scheme, builtin_schemes, mean_abs_rate, moves_started, travel
+from rotalign.sim import simulate as simulate_log
+
+__all__ = ["cli", "main"]
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+
+class FiniteFloat(click.ParamType):
+    """A float option that refuses NaN and infinities."""
+
+    name = "number"
+
+    def convert(
+        self, value: Any, param: click.Parameter | None, ctx: click.Context | None
+    ) -> float:
+        """Parse ``value`` as a finite float."""
+        if isinstance(value, float) and math.isfinite(value):
+            return value
+        try:
+            x = float(value)
+        except (TypeError, ValueError):
+            self.fail(f"expected a number, got '{value}'", param, ctx)
+        if not math.isfinite(x):
+            self.fail(f"expected a finite number, got '{value}'", param, ctx)
+        return x
+
+
+FINITE = FiniteFloat()
+
+
+def _stack(*decorators: Callable[[F], F]) -> Callable[[F], F]:
+    def apply(f: F) -> F:
+        for d in reversed(decorators):
+            f = d(f)
+        return f
+
+    return apply
+
+
+scheme_options = _stack(
+    click.option(
+        "--scheme",
+        "scheme",
+        default="improved",
+        show_default=True,
+        help="Built-in scheme name or alias (see `rotalign schemes`), or a TOML/JSON "
+        "schedule file.",
+    ),
+    click.option("--rate-dps", type=FINITE, help="Cruise rate of the moves, deg/s [18]."),
+    click.option(
+        "--dwell-s",
+        type=FINITE,
+        help="Dwell after each move, s [1]; two-position: time at the first azimuth.",
+    ),
+    click.option(
+        "--accel-dps2",
+        type=FINITE,
+        help="Acceleration limit, deg/s^2 (or give --inertia-kgm2 and --torque-nm).",
+    ),
+    click.option(
+        "--inertia-kgm2", type=FINITE, help="IMU inertia about the axis, kg m^2 [1.4043]."
+    ),
+    click.option("--torque-nm", type=FINITE, help="Motor torque, N m [1.4]."),
+    click.option("--theta0-deg", type=FINITE, help="Encoder angle at t = 0, deg [0]."),
+    click.option(
+        "--sense",
+        type=click.Choice(["ccw", "cw"]),
+        help="Direction of the first move seen from above [ccw].",
+    ),
+    click.option(
+        "--second-azimuth-deg",
+        type=FINITE,
+        help="Two-position: second azimuth relative to the first, deg [180].",
+    ),
+    click.option("--positions", type=int, help="n-position: number of azimuths [4]."),
+    click.option(
+        "--index-time-s",
+        type=FINITE,
+        help="Two-position: time at the first azimuth, s [centres the move].",
+    ),
+)
+
+site_options = _stack(
+    click.option(
+        "--lat-deg",
+        type=FINITE,
+        default=39.9,
+        show_default=True,
+        help="Geodetic latitude, deg (north positive).",
+    ),
+    click.option(
+        "--height-m",
+        type=FINITE,
+        default=50.0,
+        show_default=True,
+        help="Height above the WGS-84 ellipsoid, m.",
+    ),
+)
+
+attitude_options = _stack(
+    click.option(
+        "--heading-deg",
+        type=FINITE,
+        default=0.0,
+        show_default=True,
+        help="Carrier heading, deg clockwise from true north.",
+    ),
+    click.option(
+        "--pitch-deg",
+        type=FINITE,
+        default=0.0,
+        show_default=True,
+        help="Carrier pitch, deg (front up positive).",
+    ),
+    click.option(
+        "--roll-deg",
+        type=FINITE,
+        default=0.0,
+        show_default=True,
+        help="Carrier roll, deg (PSINS convention).",
+    ),
+)
+
+sensor_option = click.option(
+    "--sensor",
+    default="ideal",
+    show_default=True,
+    help="Sensor errors: 'ideal', 'paper' (the paper's set) or a TOML/JSON sensor file.",
+)
+
+json_option = click.option(
+    "--json",
+    "json_out",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="Also write the result as JSON to this file.",
+)
+
+_SCHEME_KEYS = (
+    "rate_dps",
+    "dwell_s",
+    "accel_dps2",
+    "inertia_kgm2",
+    "torque_nm",
+    "theta0_deg",
+    "sense",
+    "second_azimuth_deg",
+    "positions",
+    "index_time_s",
+)
+
+
+def scheme_spec(scheme: str, opts: dict[str, Any]) -> SchemeSpec:
+    """Build a ``SchemeSpec`` from the scheme options, naming options in errors.
+
+    Parameters
+    ----------
+    scheme : str
+        The ``--scheme`` value.
+    opts : dict
+        The command's keyword arguments (scheme keys not given are None).
+
+    Returns
+    -------
+    SchemeSpec
+        The validated spec.
+    """
+    data: dict[str, Any] = {"name": scheme}
+    data.update({k: opts[k] for k in _SCHEME_KEYS if opts.get(k) is not None})
+    return validate(SchemeSpec, data, "", options=True)
+
+
+def _positive(name: str, value: float) -> float:
+    if not value > 0.0:
+        raise ConfigError(f"{name}: expected a number > 0, got {value:g}")
+    return value
+
+
+def _write_json(path: Path | None, data: dict[str, Any]) -> None:
+    if path is None:
+        return
+    import os
+    import tempfile
+
+    text = json.dumps(data, indent=2, sort_keys=True) + "\n"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def _console() -> Console:
+    return Console(width=None if sys.stdout.isatty() else 100, highlight=False)
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100})
+@click.version_option(__version__, prog_name="rotalign")
+def cli() -> None:
+    """Align rotation-modulated strapdown INS: design schemes, simulate, analyse.
+
+    Frames: navigation East-North-Up; carrier and IMU right-front-up; the IMU turns about up by
+    the encoder angle theta, counter-clockwise positive. Headings are clockwise from north.
+    Every numeric option carries its unit in its name.
+    """
+
+
+@cli.command()
+def schemes() -> None:
+    """List the built-in rotation schemes: name, aliases, description."""
+    rows = builtin_schemes()
+    width = max(len(s.name) for s in rows)
+    awidth = max(len(", ".join(s.aliases)) for s in rows)
+    for s in rows:
+        click.echo(f"{s.name:<{width}}  {', '.join(s.aliases):<{awidth}}  {s.description}")
+
+
+@cli.command()
+@scheme_options
+@click.option(
+    "--duration-s", type=FINITE, default=480.0, show_default=True, help="Alignment window, s."
+)
+@site_options
+@sensor_option
+@json_option
+def analyze(
+    scheme: str,
+    duration_s: float,
+    lat_deg: float,
+    height_m: float,
+    sensor: str,
+    json_out: Path | None,
+    **opts: Any,
+) -> None:
+    """Analyse a rotation scheme over an alignment window.
+
+    Prints the schedule's kinematics: period, move time, acceleration phase, mean |rate| (the
+    multiplier of the rotation-axis gyro's scale-factor asymmetry), travel and moves in the
+    window, and how the window sits against the period boundaries.
+    """
+    _positive("--duration-s", duration_s)
+    spec = scheme_spec(scheme, opts)
+    sch = build_scheme(spec, duration_s=duration_s)
+    sens = load_sensor(sensor)
+    period = sch.period
+    lead = sch.lead_duration
+    rate = sch.rate_limit
+    accel = sch.accel_limit
+    result: dict[str, Any] = {
+        "scheme": {"name": sch.name, "kind": sch.kind, **spec.to_dict()},
+        "window_s": duration_s,
+        "site": {"lat_deg": lat_deg, "height_m": height_m},
+        "sensor": sens.description,
+        "period_s": period,
+        "lead_s": lead,
+        "rate_dps": None if rate is None else rate / u.DEG_PER_S,
+        "accel_dps2": None if accel is None else accel / u.DEG_PER_S2,
+        "accel_time_s": None if not (rate and accel) else rate / accel,
+        "move_180_s": sch.move_duration(math.pi),
+        "travel_window_deg": travel(sch, 0.0, duration_s) / u.DEG,
+        "moves_in_window": moves_started(sch, 0.0, duration_s),
+        "mean_abs_rate_window_dps": mean_abs_rate(sch, 0.0, duration_s) / u.DEG_PER_S,
+        "mean_abs_rate_period_dps": None,
+        "periods_in_window": None,
+        "window_end_after_boundary_s": None,
+        "windows_on_period_boundaries_s": None,
+        "modulation": "pending: the modulation analysis is not in this build",
+    }
+    if period:
+        whole = math.floor((duration_s - lead) / period)
+        result["mean_abs_rate_period_dps"] = mean_abs_rate(sch, lead, lead + period) / u.DEG_PER_S
+        result["periods_in_window"] = (duration_s - lead) / period
+        result["window_end_after_boundary_s"] = duration_s - lead - whole * period
+        result["windows_on_period_boundaries_s"] = [
+            lead + whole * period,
+            lead + (whole + 1) * period,
+        ]
+    _print_analysis(result)
+    _write_json(json_out, result)
+
+
+def _fmt(v: Any, spec: str = ".6g", unit: str = "") -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, list):
+        return ", ".join(_fmt(x, spec) for x in v) + (f" {unit}" if unit else "")
+    return f"{v:{spec}}" + (f" {unit}" if unit else "")
+
+
+def _print_analysis(r: dict[str, Any]) -> None:
+    table = Table(
+        title=f"scheme {r['scheme']['name']} over {r['window_s']:g} s", show_header=False, box=None
+    )
+    table.add_column("quantity")
+    table.add_column("value")
+    period = "aperiodic" if r["period_s"] is None else _fmt(r["period_s"], ".6f", "s")
+    rows = [
+        ("period", period),
+        ("one-off lead before the cycle", _fmt(r["lead_s"], ".6g", "s")),
+        ("cruise rate", _fmt(r["rate_dps"], ".6g", "deg/s")),
+        ("acceleration limit", _fmt(r["accel_dps2"], ".6g", "deg/s^2")),
+        ("acceleration phase", _fmt(r["accel_time_s"], ".4f", "s")),
+        ("180 deg move", _fmt(r["move_180_s"], ".4f", "s")),
+        ("mean |rate| over a period", _fmt(r["mean_abs_rate_period_dps"], ".4f", "deg/s")),
+        ("mean |rate| over the window", _fmt(r["mean_abs_rate_window_dps"], ".4f", "deg/s")),
+        ("travel in the window", _fmt(r["travel_window_deg"], ".1f", "deg")),
+        ("moves started in the window", str(r["moves_in_window"])),
+        ("periods in the window", _fmt(r["periods_in_window"], ".3f")),
+        ("window end after a period boundary", _fmt(r["window_end_after_boundary_s"], ".3f", "s")),
+        ("windows ending on a boundary", _fmt(r["windows_on_period_boundaries_s"], ".3f", "s")),
+        ("error modulation", r["modulation"]),
+    ]
+    for k, v in rows:
+        table.add_row(k, v)
+    _console().print(table)
+
+
+def _command_line(scheme: str, opts: dict[str, Any], fixed: dict[str, Any]) -> str:
+    """Return the simulate command that reproduces a log (without --out: logs compare equal)."""
+    parts = ["rotalign", "simulate", "--scheme", scheme]
+    for k in _SCHEME_KEYS:
+        if opts.get(k) is not None:
+            parts += ["--" + k.replace("_", "-"), str(opts[k])]
+    for k, v in fixed.items():
+        parts += ["--" + k.replace("_", "-"), str(v)]
+    return " ".join(parts)
+
+
+@cli.command()
+@scheme_options
+@click.option("--duration-s", type=FINITE, default=480.0, show_default=True, help="Log length, s.")
+@click.option(
+    "--imu-rate-hz", type=FINITE, default=100.0, show_default=True, help="IMU output rate, Hz."
+)
+@site_options
+@attitude_options
+@sensor_option
+@click.option(
+    "--seed",
+    type=click.IntRange(0, 2**64 - 1),
+    default=0,
+    show_default=True,
+    help="Seed of every random error term (recorded in the log).",
+)
+@click.option(
+    "--out",
+    "out",
+    required=True,
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="Output log: .csv (t,dthx,dthy,dthz,dvx,dvy,dvz,theta) or .npz.",
+)
+def simulate(
+    scheme: str,
+    duration_s: float,
+    imu_rate_hz: float,
+    lat_deg: float,
+    height_m: float,
+    heading_deg: float,
+    pitch_deg: float,
+    roll_deg: float,
+    sensor: str,
+    seed: int,
+    out: Path,
+    **opts: Any,
+) -> None:
+    """Simulate a still carrier whose IMU turns by a scheme, and write the log.
+
+    The log holds increments over each interval in the IMU frame (right-front-up, rad and m/s)
+    and the encoder angle theta (rad); the seed, command, versions, scheme and sensor are
+    recorded as metadata.
+    """
+    _positive("--duration-s", duration_s)
+    _positive("--imu-rate-hz", imu_rate_hz)
+    spec = scheme_spec(scheme, opts)
+    fixed = {
+        "duration_s": duration_s,
+        "imu_rate_hz": imu_rate_hz,
+        "lat_deg": lat_deg,
+        "height_m": height_m,
+        "heading_deg": heading_deg,
+        "pitch_deg": pitch_deg,
+        "roll_deg": roll_deg,
+        "sensor": sensor,
+        "seed": seed,
+    }
+    log = simulate_log(
+        spec,
+        lat_deg=lat_deg,
+        height_m=height_m,
+        heading_deg=heading_deg,
+        pitch_deg=pitch_deg,
+        roll_deg=roll_deg,
+        rate_hz=imu_rate_hz,
+        duration_s=duration_s,
+        sensor=sensor,
+        seed=seed,
+    )
+    out.parent.mkdir(parents=True, exist_ok=True)
+    write_log(out, log, {"command": _command_line(scheme, opts, fixed)})
+    click.echo(
+        f"wrote {out}: {len(log)} samples, {duration_s:g} s at {imu_rate_hz:g} Hz, "
+        f"scheme {log.meta['scheme']['name']}, sensor {sensor}, seed {seed}"
+    )
+
+
+def _one_line(text: str) -> str:
+    return " ".join(text.split())
+
+
+def _click_message(e: click.ClickException) -> str:
+    if isinstance(e, click.BadParameter) and e.param is not None:
+        hint = e.param_hint or "/".join(getattr(e.param, "opts", []) or [e.param.name or ""])
+        if isinstance(hint, (list, tuple)):
+            hint = "/".join(hint)
+        return f"{hint.strip(chr(39))}: {e.message}"
+    return e.format_message()
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the CLI; return the exit status (0 ok, 2 bad input, 1 internal error).
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        Exit status.
+    """
+
+    def error(msg: str) -> None:
+        click.echo(f"rotalign: error: {_one_line(msg)}", err=True)
+
+    try:
+        rv = cli.main(
+            args=list(argv) if argv is not None else None,
+            prog_name="rotalign",
+            standalone_mode=False,
+        )
+        return rv if isinstance(rv, int) else 0
+    except click.exceptions.Exit as e:
+        return int(e.exit_code)
+    except click.exceptions.Abort:
+        error("aborted")
+        return 2
+    except click.ClickException as e:
+        error(_click_message(e))
+        return 2
+    except (InputError, RotalignError) as e:
+        error(str(e))
+        return 2
+    except OSError as e:
+        error(f"{e.filename + ': ' if e.filename else ''}{e.strerror or e}")
+        return 2
+    except Exception as e:  # noqa: BLE001 - the last resort prints one line, not a traceback
+        click.echo(
+            f"rotalign: internal error: {type(e).__name__}: {_one_line(str(e))} (please "
+            f"report this with the command line that caused it)",
+            err=True,
+        )
+        return 1
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
