@@ -109,7 +109,7 @@ def _triple(expected: str, ok: typing.Callable[[float], bool]) -> PlainValidator
                 )
             x, y, z = (_number(e, expected, ok) for e in v)
             return (x, y, z)
-        x = _number(v, f"{expected} or a list of 3", ok)
+        x = _number(v, expected, ok)
         return (x, x, x)
 
     return PlainValidator(check)

@@ -387,7 +387,7 @@ def validate_log(
     if gaps.size:
         k = int(gaps[0]) + 1
         raise LogError(
-            f"{log.where(k)}: gap of {dt[k - 1]:.6g} s before t = {log.t[k]!r} s "
+            f"{log.where(k)}: gap of {dt[k - 1]:.6g} s before t = {float(log.t[k])!r} s "
             f"(expected intervals of about {med:.6g} s, at most {gap_factor:g}x that)"
         )
     h = np.concatenate([[med], dt])

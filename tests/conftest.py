@@ -1,0 +1,50 @@
+"""Shared helpers: run the CLI in-process and capture its exit status and streams."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+from rotalign.cli import main
+
+DATA = Path(__file__).parent / "data"
+
+
+@dataclass
+class Run:
+    rc: int
+    out: str
+    err: str
+
+    @property
+    def err_lines(self) -> list[str]:
+        return [line for line in self.err.splitlines() if line.strip()]
+
+
+@pytest.fixture
+def cli(capsys: pytest.CaptureFixture[str]) -> Callable[..., Run]:
+    def run(*args: str) -> Run:
+        capsys.readouterr()
+        rc = main([str(a) for a in args])
+        cap = capsys.readouterr()
+        return Run(rc, cap.out, cap.err)
+
+    return run
+
+
+def assert_user_error(run: Run, *needles: str) -> str:
+    """Exit 2, exactly one stderr line `rotalign: error: ...` containing every needle."""
+    assert run.rc == 2, (run.rc, run.out, run.err)
+    assert len(run.err_lines) == 1, run.err
+    line = run.err_lines[0]
+    assert line.startswith("rotalign: error: "), line
+    for n in needles:
+        assert n in line, (n, line)
+    return line
+
+
+def no_files_left(directory: Path) -> bool:
+    return not any(directory.iterdir())
