@@ -69,12 +69,23 @@ pub struct Misalignment {
 impl Misalignment {
     /// M as rows of sensor axes, columns of input axes (zero diagonal).
     pub fn matrix(&self) -> [[f64; 3]; 3] {
-        [[0.0, self.xy, self.xz], [self.yx, 0.0, self.yz], [self.zx, self.zy, 0.0]]
+        [
+            [0.0, self.xy, self.xz],
+            [self.yx, 0.0, self.yz],
+            [self.zx, self.zy, 0.0],
+        ]
     }
 
     /// The six angles with their field names.
     fn named(&self) -> [(&'static str, f64); 6] {
-        [("xy", self.xy), ("xz", self.xz), ("yx", self.yx), ("yz", self.yz), ("zx", self.zx), ("zy", self.zy)]
+        [
+            ("xy", self.xy),
+            ("xz", self.xz),
+            ("yx", self.yx),
+            ("yz", self.yz),
+            ("zx", self.zx),
+            ("zy", self.zy),
+        ]
     }
 }
 
@@ -209,7 +220,10 @@ fn small_coefficient(field: &str, v: f64) -> CoreResult<f64> {
     if v.is_finite() && v.abs() < SMALL_LIMIT {
         Ok(v)
     } else {
-        Err(CoreError::invalid(field, "a finite number with |value| < 0.1"))
+        Err(CoreError::invalid(
+            field,
+            "a finite number with |value| < 0.1",
+        ))
     }
 }
 
@@ -217,7 +231,10 @@ fn small_angle(field: &str, v: f64) -> CoreResult<f64> {
     if v.is_finite() && v.abs() < SMALL_LIMIT {
         Ok(v)
     } else {
-        Err(CoreError::invalid(field, "a finite angle with |value| < 0.1 rad"))
+        Err(CoreError::invalid(
+            field,
+            "a finite angle with |value| < 0.1 rad",
+        ))
     }
 }
 
@@ -317,12 +334,23 @@ impl OuStep {
         let u = h / tau;
         let a = -(-u).exp_m1();
         let phi = 1.0 - a;
-        let g = if u < 1.0 { ou_g_series(u) } else { u - a - 0.5 * a * a };
+        let g = if u < 1.0 {
+            ou_g_series(u)
+        } else {
+            u - a - 0.5 * a * a
+        };
         let v1 = a * (2.0 - a);
         let l11 = v1.sqrt();
         let l21 = if l11 > 0.0 { tau * a * a / l11 } else { 0.0 };
         let l22 = tau * (2.0 * g - a * a * a / (2.0 - a)).max(0.0).sqrt();
-        Self { h, phi, tau_a: tau * a, l11, l21, l22 }
+        Self {
+            h,
+            phi,
+            tau_a: tau * a,
+            l11,
+            l21,
+            l22,
+        }
     }
 
     /// Reuse when h is within 1e-9 relative of the step it was made for: regular logs have
@@ -393,9 +421,14 @@ struct TriadStream {
 
 impl TriadStream {
     fn new(e: &TriadErrors, seed: u64, triad: u64) -> Self {
-        let on_true =
-            e.scale_factor.iter().chain(&e.asymmetry).any(|&v| v != 0.0) || e.misalignment != Misalignment::default();
-        let on_poly = e.bias.iter().chain(&e.drift_linear).chain(&e.drift_quadratic).any(|&v| v != 0.0);
+        let on_true = e.scale_factor.iter().chain(&e.asymmetry).any(|&v| v != 0.0)
+            || e.misalignment != Misalignment::default();
+        let on_poly = e
+            .bias
+            .iter()
+            .chain(&e.drift_linear)
+            .chain(&e.drift_quadratic)
+            .any(|&v| v != 0.0);
         let sigma = e.markov.map_or([0.0; 3], |m| m.sigma);
         let mut markov = streams(seed, triad, TERM_MARKOV, &sigma);
         let mut state = TriadState::default();
@@ -553,7 +586,10 @@ impl SensorStream {
     /// the truth of what a filter estimates. Before the first sample the random walk is 0 and
     /// the Gauss–Markov bias is its stationary initial draw.
     pub fn state(&self) -> SensorState {
-        SensorState { gyro: self.gyro.state, accel: self.accel.state }
+        SensorState {
+            gyro: self.gyro.state,
+            accel: self.accel.state,
+        }
     }
 }
 
@@ -588,7 +624,12 @@ pub fn apply(model: &SensorModel, seed: u64, log: &mut ImuLog) -> CoreResult<()>
         prev = t;
     }
     let mut prev = log.t_start;
-    for ((&t, dth), dv) in log.t.iter().zip(log.dtheta.iter_mut()).zip(log.dv.iter_mut()) {
+    for ((&t, dth), dv) in log
+        .t
+        .iter()
+        .zip(log.dtheta.iter_mut())
+        .zip(log.dv.iter_mut())
+    {
         stream.corrupt(prev, t, dth, dv);
         prev = t;
     }

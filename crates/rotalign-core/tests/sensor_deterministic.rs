@@ -23,7 +23,14 @@ fn size(t: Triad) -> f64 {
 /// Round-off budget (ε = 2⁻⁵³): the sensor forms Δ̃ = fl(Δ + a) with a a closed form of a few
 /// roundings (≤ 8ε|a|, or a telescoping difference of the same exp values the test uses);
 /// the test's Δ̃ − Δ loses ≤ ε|Δ̃|, its running sum ≤ ε|S_j| per step, and F itself ≤ 4ε|F|.
-fn assert_cumulative(truth: &ImuLog, out: &ImuLog, t: Triad, i: usize, f: impl Fn(f64) -> f64, what: &str) {
+fn assert_cumulative(
+    truth: &ImuLog,
+    out: &ImuLog,
+    t: Triad,
+    i: usize,
+    f: impl Fn(f64) -> f64,
+    what: &str,
+) {
     let (tr, ou) = (samples(truth, t), samples(out, t));
     let (mut s, mut budget) = (0.0f64, 0.0f64);
     for k in 0..truth.len() {
@@ -58,7 +65,11 @@ fn bias_and_polynomial_drift_each_integrate_to_their_closed_form() {
         let c = [b, -0.7 * b, 1.3 * b];
         let cases: [Case; 3] = [
             ("bias", |e, c| e.bias = c, |t| t),
-            ("drift_linear", |e, c| e.drift_linear = c.map(|v| v / 480.0), |t| t * t / 2.0 / 480.0),
+            (
+                "drift_linear",
+                |e, c| e.drift_linear = c.map(|v| v / 480.0),
+                |t| t * t / 2.0 / 480.0,
+            ),
             (
                 "drift_quadratic",
                 |e, c| e.drift_quadratic = c.map(|v| v / 480.0 / 480.0),
@@ -81,7 +92,11 @@ fn ramp_integrates_exactly_through_its_corner_and_then_holds() {
         let d = [size(t), -0.5 * size(t), 0.25 * size(t)];
         // The corner at 200.005 s falls inside a sample, where a sampled ramp would be wrong.
         let duration = 200.005;
-        let out = corrupted(&only(t, |e| e.ramp = Some(Ramp { delta: d, duration })), 2, &truth);
+        let out = corrupted(
+            &only(t, |e| e.ramp = Some(Ramp { delta: d, duration })),
+            2,
+            &truth,
+        );
         for (i, di) in d.iter().enumerate() {
             let f = |x: f64| {
                 if x <= duration {
@@ -101,22 +116,45 @@ fn warmup_integrates_to_delta_tau_one_minus_exp() {
     for t in TRIADS {
         let d = [size(t), -2.0 * size(t), 0.5 * size(t)];
         let tau = 300.0;
-        let out = corrupted(&only(t, |e| e.warmup = Some(Warmup { delta: d, tau })), 3, &truth);
+        let out = corrupted(
+            &only(t, |e| e.warmup = Some(Warmup { delta: d, tau })),
+            3,
+            &truth,
+        );
         for (i, di) in d.iter().enumerate() {
             // ∫₀ᵗ δ e^{−s/τ} ds = δτ(1 − e^{−t/τ}).
-            assert_cumulative(&truth, &out, t, i, |x| di * tau * (1.0 - (-x / tau).exp()), "warm-up");
+            assert_cumulative(
+                &truth,
+                &out,
+                t,
+                i,
+                |x| di * tau * (1.0 - (-x / tau).exp()),
+                "warm-up",
+            );
         }
     }
 }
 
 /// Per-sample check of a term that acts on the true increment: Δ̃ − Δ = expected(Δ), each to
 /// the round-off of fl(Δ + a) and the subtraction (2ε|Δ̃|) plus 4ε of the products.
-fn assert_on_true(truth: &ImuLog, out: &ImuLog, t: Triad, expected: impl Fn(&[f64; 3]) -> [f64; 3], what: &str) {
+fn assert_on_true(
+    truth: &ImuLog,
+    out: &ImuLog,
+    t: Triad,
+    expected: impl Fn(&[f64; 3]) -> [f64; 3],
+    what: &str,
+) {
     for (k, (tr, ou)) in samples(truth, t).iter().zip(samples(out, t)).enumerate() {
         let e = expected(tr);
         for i in 0..3 {
-            let tol = 2.0 * EPS * ou[i].abs() + 4.0 * EPS * (tr.iter().map(|v| v.abs()).sum::<f64>() * 0.1);
-            assert!((ou[i] - tr[i] - e[i]).abs() <= tol, "{what} {t:?}[{i}] sample {k}: {} vs {}", ou[i] - tr[i], e[i]);
+            let tol = 2.0 * EPS * ou[i].abs()
+                + 4.0 * EPS * (tr.iter().map(|v| v.abs()).sum::<f64>() * 0.1);
+            assert!(
+                (ou[i] - tr[i] - e[i]).abs() <= tol,
+                "{what} {t:?}[{i}] sample {k}: {} vs {}",
+                ou[i] - tr[i],
+                e[i]
+            );
         }
     }
 }
@@ -127,7 +165,10 @@ fn vertical_totals(truth: &ImuLog) -> (f64, f64) {
     let t_end = *truth.t.last().unwrap();
     let scheme = improved();
     let site = carrier(30.0).site;
-    (scheme.theta(t_end) - scheme.theta(0.0) + OMEGA_IE * site.lat.sin() * t_end, site.gravity() * t_end)
+    (
+        scheme.theta(t_end) - scheme.theta(0.0) + OMEGA_IE * site.lat.sin() * t_end,
+        site.gravity() * t_end,
+    )
 }
 
 #[test]
@@ -137,10 +178,20 @@ fn scale_factor_scales_the_true_increment() {
     let (theta_z, v_z) = vertical_totals(&truth);
     for t in TRIADS {
         let out = corrupted(&only(t, |e| e.scale_factor = k), 4, &truth);
-        assert_on_true(&truth, &out, t, |d| [k[0] * d[0], k[1] * d[1], k[2] * d[2]], "scale factor");
+        assert_on_true(
+            &truth,
+            &out,
+            t,
+            |d| [k[0] * d[0], k[1] * d[1], k[2] * d[2]],
+            "scale factor",
+        );
         // Physics total on the vertical axis: k_z·(θ(T) − θ(0) + Ω sin L·T) and k_z·g·T, to the
         // round-off of a 48000-term sum of values up to |Δ| (≤ n·ε·Σ|Δ̃| is far looser).
-        let sum: f64 = samples(&out, t).iter().zip(samples(&truth, t)).map(|(o, r)| o[2] - r[2]).sum();
+        let sum: f64 = samples(&out, t)
+            .iter()
+            .zip(samples(&truth, t))
+            .map(|(o, r)| o[2] - r[2])
+            .sum();
         let expected = k[2]
             * match t {
                 Triad::Gyro => theta_z,
@@ -161,7 +212,13 @@ fn asymmetry_adds_ka_times_the_travelled_angle_on_the_rotation_axis() {
     let (_, v_z) = vertical_totals(&truth);
     for t in TRIADS {
         let out = corrupted(&only(t, |e| e.asymmetry = ka), 5, &truth);
-        assert_on_true(&truth, &out, t, |d| [ka[0] * d[0].abs(), ka[1] * d[1].abs(), ka[2] * d[2].abs()], "asymmetry");
+        assert_on_true(
+            &truth,
+            &out,
+            t,
+            |d| [ka[0] * d[0].abs(), ka[1] * d[1].abs(), ka[2] * d[2].abs()],
+            "asymmetry",
+        );
     }
     // z gyro over 10 whole periods of (c): four 180° moves per period, so ∫|θ̇| = 40π; the
     // Earth rate w = Ω sin L adds +w on positive moves and dwells and −w on negative moves.
@@ -188,20 +245,32 @@ fn asymmetry_adds_ka_times_the_travelled_angle_on_the_rotation_axis() {
             let start = j as f64 * period + m * (t_move + dwell);
             let end = start + t_move;
             let (ks, ke) = (sample_of(start), sample_of(end));
-            for (d, h) in [(start - truth.t[ks - 1], truth.dt(ks)), (truth.t[ke] - end, truth.dt(ke))] {
+            for (d, h) in [
+                (start - truth.t[ks - 1], truth.dt(ks)),
+                (truth.t[ke] - end, truth.dt(ke)),
+            ] {
                 let s = h - d;
                 lost += (w * d).min((0.5 * alpha * s * s - w * s).max(0.0));
             }
         }
     }
     let expected = 40.0 * std::f64::consts::PI + w * dwell_time - 2.0 * lost;
-    let sum: f64 = (0..k_end).map(|k| out.dtheta[k][2] - truth.dtheta[k][2]).sum();
+    let sum: f64 = (0..k_end)
+        .map(|k| out.dtheta[k][2] - truth.dtheta[k][2])
+        .sum();
     let tol = 40.0 * w * w / (2.0 * alpha) + 1e-12 * expected;
-    assert!((sum / ka[2] - expected).abs() <= tol, "Σ|Δθz| = {} vs {expected} (tol {tol:e})", sum / ka[2]);
+    assert!(
+        (sum / ka[2] - expected).abs() <= tol,
+        "Σ|Δθz| = {} vs {expected} (tol {tol:e})",
+        sum / ka[2]
+    );
     // The accelerometer z axis sees +g throughout: k_a,z·g·T.
     let out = corrupted(&only(Triad::Accel, |e| e.asymmetry = ka), 5, &truth);
     let sum: f64 = out.dv.iter().zip(&truth.dv).map(|(o, r)| o[2] - r[2]).sum();
-    assert!((sum - ka[2] * v_z).abs() <= 1e-12 * ka[2] * v_z + 4.0 * EPS * 48_000.0 * 0.1, "accel: {sum:e}");
+    assert!(
+        (sum - ka[2] * v_z).abs() <= 1e-12 * ka[2] * v_z + 4.0 * EPS * 48_000.0 * 0.1,
+        "accel: {sum:e}"
+    );
 }
 
 #[test]
@@ -223,7 +292,13 @@ fn misalignment_couples_each_sensor_to_the_named_input_axis() {
             &truth,
             &out,
             t,
-            |d| [mis.xy * d[1] + mis.xz * d[2], mis.yx * d[0] + mis.yz * d[2], mis.zx * d[0] + mis.zy * d[1]],
+            |d| {
+                [
+                    mis.xy * d[1] + mis.xz * d[2],
+                    mis.yx * d[0] + mis.yz * d[2],
+                    mis.zx * d[0] + mis.zy * d[1],
+                ]
+            },
             "misalignment",
         );
         if let Triad::Gyro = t {
@@ -231,10 +306,18 @@ fn misalignment_couples_each_sensor_to_the_named_input_axis() {
             // and x, y inputs that average out over the window; check the z share in total:
             // Σ(Δ̃_x − Δ_x) − xy·ΣΔθ_y = xz·(θ(T) − θ(0) + Ω sin L·T).
             let sum_y: f64 = truth.dtheta.iter().map(|d| d[1]).sum();
-            let sum_x: f64 = out.dtheta.iter().zip(&truth.dtheta).map(|(o, r)| o[0] - r[0]).sum();
+            let sum_x: f64 = out
+                .dtheta
+                .iter()
+                .zip(&truth.dtheta)
+                .map(|(o, r)| o[0] - r[0])
+                .sum();
             let got = sum_x - mis.xy * sum_y;
             let expected = mis.xz * theta_z;
-            assert!((got - expected).abs() <= 1e-12 * expected.abs() + 1e-16, "{got:e} vs {expected:e}");
+            assert!(
+                (got - expected).abs() <= 1e-12 * expected.abs() + 1e-16,
+                "{got:e} vs {expected:e}"
+            );
         }
     }
 }
@@ -293,7 +376,11 @@ fn switching_a_term_off_removes_exactly_its_contribution() {
                     let diff = samples(&out_all, t)[k][i] - samples(&out_without, t)[k][i];
                     // Each output is Δ plus ≤ 12 partial sums, each rounding ≤ ε of a partial
                     // sum ≤ |Δ| + Σ_X|c_X|; three outputs and two differences: < 40 roundings.
-                    let scale = tri.abs() + alone.iter().map(|a| (samples(a, t)[k][i] - tri).abs()).sum::<f64>();
+                    let scale = tri.abs()
+                        + alone
+                            .iter()
+                            .map(|a| (samples(a, t)[k][i] - tri).abs())
+                            .sum::<f64>();
                     assert!(
                         (diff - contribution).abs() <= 40.0 * EPS * scale,
                         "{t:?} {name}[{i}] sample {k}: all − without = {diff:e}, alone = {contribution:e}"
@@ -305,7 +392,10 @@ fn switching_a_term_off_removes_exactly_its_contribution() {
                 Triad::Gyro => Triad::Accel,
                 Triad::Accel => Triad::Gyro,
             };
-            assert!(samples(&out_all, other) == samples(&out_without, other), "{t:?} {name} leaked into {other:?}");
+            assert!(
+                samples(&out_all, other) == samples(&out_without, other),
+                "{t:?} {name} leaked into {other:?}"
+            );
         }
     }
 }
@@ -319,7 +409,10 @@ fn quantised_sum_stays_within_half_a_step_of_the_unquantised_sum() {
     plain.accel.quantization = 0.0;
     // Quantisation draws nothing random, so the unquantised run has the same realisations.
     let (quant, unq) = (corrupted(&model, 21, &truth), corrupted(&plain, 21, &truth));
-    for (t, q) in [(Triad::Gyro, model.gyro.quantization), (Triad::Accel, model.accel.quantization)] {
+    for (t, q) in [
+        (Triad::Gyro, model.gyro.quantization),
+        (Triad::Accel, model.accel.quantization),
+    ] {
         for i in 0..3 {
             let (mut s, mut sq, mut slack, mut worst) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
             for k in 0..truth.len() {
@@ -336,12 +429,19 @@ fn quantised_sum_stays_within_half_a_step_of_the_unquantised_sum() {
                 // the test's sum of emitted values rounds ≤ ε|sq| per step plus ε|xq| each.
                 slack += EPS * (sq.abs() + xq.abs());
                 let err = (sq - s).abs();
-                assert!(err <= 0.5 * q + slack, "{t:?}[{i}] sample {k}: |Q − S| = {err:e} > q/2 = {:e}", 0.5 * q);
+                assert!(
+                    err <= 0.5 * q + slack,
+                    "{t:?}[{i}] sample {k}: |Q − S| = {err:e} > q/2 = {:e}",
+                    0.5 * q
+                );
                 worst = worst.max(err);
             }
             // The round-off is really there: with residuals spread over [−q/2, q/2], all 48000
             // staying below 0.4q has probability 0.8^48000.
-            assert!(worst > 0.4 * q, "{t:?}[{i}]: largest |Q − S| = {worst:e}, q = {q:e}");
+            assert!(
+                worst > 0.4 * q,
+                "{t:?}[{i}]: largest |Q − S| = {worst:e}, q = {q:e}"
+            );
         }
     }
 }

@@ -5,11 +5,13 @@ use nalgebra::Vector3;
 use rotalign_core::attitude::dcm_from_heading_pitch_roll;
 use rotalign_core::earth::Site;
 use rotalign_core::scheme::{Scheme, SchemeKind, SchemeParams};
-use rotalign_core::sensor::{apply, GaussMarkov, Misalignment, Ramp, SensorModel, TriadErrors, Warmup};
+use rotalign_core::sensor::{
+    apply, GaussMarkov, Misalignment, Ramp, SensorModel, TriadErrors, Warmup,
+};
 use rotalign_core::truth::{generate, Carrier, ImuLog, TruthConfig};
 use rotalign_core::units::{
-    ARCSEC, DEG_PER_HOUR, DEG_PER_HOUR_PER_SQRT_HOUR, DEG_PER_SQRT_HOUR, MICRO_G, MICRO_G_PER_SQRT_HOUR,
-    MICRO_G_PER_SQRT_HZ, PPM,
+    ARCSEC, DEG_PER_HOUR, DEG_PER_HOUR_PER_SQRT_HOUR, DEG_PER_SQRT_HOUR, MICRO_G,
+    MICRO_G_PER_SQRT_HOUR, MICRO_G_PER_SQRT_HZ, PPM,
 };
 
 /// Unit roundoff of f64.
@@ -33,7 +35,11 @@ pub fn carrier(heading_deg: f64) -> Carrier {
 
 /// Exact increments of the improved scheme, level carrier heading 30°, at `rate_hz` for `duration` s.
 pub fn truth_log(rate_hz: f64, duration: f64) -> ImuLog {
-    generate(&improved(), &carrier(30.0), &TruthConfig::new(rate_hz, duration, Vector3::zeros()).unwrap())
+    generate(
+        &improved(),
+        &carrier(30.0),
+        &TruthConfig::new(rate_hz, duration, Vector3::zeros()).unwrap(),
+    )
 }
 
 /// A still, error-free input of n samples of length h starting at t = 0: the output is the error alone.
@@ -84,9 +90,18 @@ pub fn full_model() -> SensorModel {
         bias: [0.02, -0.015, 0.01].map(|v| v * DEG_PER_HOUR),
         drift_linear: [1e-5, -2e-5, 3e-5].map(|v| v * DEG_PER_HOUR),
         drift_quadratic: [1e-8, 2e-8, -1e-8].map(|v| v * DEG_PER_HOUR),
-        ramp: Some(Ramp { delta: [0.005, 0.004, -0.003].map(|v| v * DEG_PER_HOUR), duration: 200.0 }),
-        warmup: Some(Warmup { delta: [0.01, -0.02, 0.015].map(|v| v * DEG_PER_HOUR), tau: 300.0 }),
-        markov: Some(GaussMarkov { sigma: [0.003, 0.004, 0.005].map(|v| v * DEG_PER_HOUR), tau: 300.0 }),
+        ramp: Some(Ramp {
+            delta: [0.005, 0.004, -0.003].map(|v| v * DEG_PER_HOUR),
+            duration: 200.0,
+        }),
+        warmup: Some(Warmup {
+            delta: [0.01, -0.02, 0.015].map(|v| v * DEG_PER_HOUR),
+            tau: 300.0,
+        }),
+        markov: Some(GaussMarkov {
+            sigma: [0.003, 0.004, 0.005].map(|v| v * DEG_PER_HOUR),
+            tau: 300.0,
+        }),
         random_walk: [1e-3, 2e-3, 1.5e-3].map(|v| v * DEG_PER_HOUR_PER_SQRT_HOUR),
         white: [0.001, 0.0012, 0.0008].map(|v| v * DEG_PER_SQRT_HOUR),
         scale_factor: [10.0, 15.0, 20.0].map(|v| v * PPM),
@@ -105,9 +120,18 @@ pub fn full_model() -> SensorModel {
         bias: [50.0, -40.0, 30.0].map(|v| v * MICRO_G),
         drift_linear: [0.01, -0.02, 0.015].map(|v| v * MICRO_G),
         drift_quadratic: [1e-5, -2e-5, 1e-5].map(|v| v * MICRO_G),
-        ramp: Some(Ramp { delta: [5.0, -4.0, 3.0].map(|v| v * MICRO_G), duration: 150.0 }),
-        warmup: Some(Warmup { delta: [20.0, 10.0, -15.0].map(|v| v * MICRO_G), tau: 200.0 }),
-        markov: Some(GaussMarkov { sigma: [5.0, 6.0, 7.0].map(|v| v * MICRO_G), tau: 100.0 }),
+        ramp: Some(Ramp {
+            delta: [5.0, -4.0, 3.0].map(|v| v * MICRO_G),
+            duration: 150.0,
+        }),
+        warmup: Some(Warmup {
+            delta: [20.0, 10.0, -15.0].map(|v| v * MICRO_G),
+            tau: 200.0,
+        }),
+        markov: Some(GaussMarkov {
+            sigma: [5.0, 6.0, 7.0].map(|v| v * MICRO_G),
+            tau: 100.0,
+        }),
         random_walk: [1.0, 2.0, 1.5].map(|v| v * MICRO_G_PER_SQRT_HOUR),
         white: [10.0, 12.0, 8.0].map(|v| v * MICRO_G_PER_SQRT_HZ),
         scale_factor: [30.0, 40.0, 50.0].map(|v| v * PPM),
