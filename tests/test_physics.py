@@ -148,10 +148,10 @@ def test_custom_schedule_file(cli, tmp_path: Path) -> None:
     r = cli("analyze", "--scheme", p, "--duration-s", "100", "--json", out)
     assert r.rc == 0, r.err
     data = json.loads(out.read_text())
-    assert data["period_s"] == pytest.approx(20.0, rel=1e-12)
+    assert data["schedule"]["period_s"] == pytest.approx(20.0, rel=1e-12)
     # 100 s = 5 periods of 180 deg travel each.
-    assert data["travel_window_deg"] == pytest.approx(900.0, rel=1e-12)
-    assert data["periods_in_window"] == pytest.approx(5.0, rel=1e-12)
+    assert data["schedule"]["travel_window_deg"] == pytest.approx(900.0, rel=1e-12)
+    assert data["schedule"]["periods_in_window"] == pytest.approx(5.0, rel=1e-12)
 
 
 def test_scheme_methods_are_vectorised() -> None:

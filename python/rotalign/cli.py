@@ -5,7 +5,7 @@ Commands
 schemes
     The built-in rotation schemes, one line each.
 analyze
-    The kinematics of a scheme over an alignment window (period, moves, mean rate ...).
+    A scheme over an alignment window: kinematics and the modulation of each sensor error.
 simulate
     Write a simulated IMU log (CSV with the encoder column, or NPZ).
 
@@ -26,14 +26,14 @@ from typing import Any, TypeVar
 
 import click
 from rich.console import Console
-from rich.table import Table
 
 from rotalign import __version__
-from rotalign import units as u
 from rotalign._errors import ConfigError, InputError, RotalignError
-from rotalign.config import SchemeSpec, load_sensor, validate
+from rotalign.analysis import analyze as run_analysis
+from rotalign.analysis import print_analysis
+from rotalign.config import SchemeSpec, validate
 from rotalign.io import write_log
-from rotalign.schemes import build_scheme, builtin_schemes, mean_abs_rate, moves_started, travel
+from rotalign.schemes import builtin_schemes
 from rotalign.sim import simulate as simulate_log
 
 __all__ = ["cli", "main"]
@@ -230,7 +230,7 @@ def _write_json(path: Path | None, data: dict[str, Any]) -> None:
 
 
 def _console() -> Console:
-    return Console(width=None if sys.stdout.isatty() else 100, highlight=False)
+    return Console(width=None if sys.stdout.isatty() else 130, highlight=False)
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100})
@@ -260,98 +260,48 @@ def schemes() -> None:
     "--duration-s", type=FINITE, default=480.0, show_default=True, help="Alignment window, s."
 )
 @site_options
-@sensor_option
+@attitude_options
+@click.option(
+    "--sensor",
+    default="paper",
+    show_default=True,
+    help="Sensor errors: 'paper' (the paper's set), 'ideal' or a TOML/JSON sensor file.",
+)
 @json_option
 def analyze(
     scheme: str,
     duration_s: float,
     lat_deg: float,
     height_m: float,
+    heading_deg: float,
+    pitch_deg: float,
+    roll_deg: float,
     sensor: str,
     json_out: Path | None,
     **opts: Any,
 ) -> None:
     """Analyse a rotation scheme over an alignment window.
 
-    Prints the schedule's kinematics: period, move time, acceleration phase, mean |rate| (the
-    multiplier of the rotation-axis gyro's scale-factor asymmetry), travel and moves in the
-    window, and how the window sits against the period boundaries.
+    Prints the schedule's kinematics (period in s, move and acceleration times, mean |rate|,
+    travel, moves, how the window sits against period boundaries), then what the scheme does
+    to each sensor error: its mean over a period and over the window, the predicted heading
+    and level errors after alignment (arcsec; heading + = clockwise = +phi_U), and the
+    white-noise heading bound.
     """
     _positive("--duration-s", duration_s)
     spec = scheme_spec(scheme, opts)
-    sch = build_scheme(spec, duration_s=duration_s)
-    sens = load_sensor(sensor)
-    period = sch.period
-    lead = sch.lead_duration
-    rate = sch.rate_limit
-    accel = sch.accel_limit
-    result: dict[str, Any] = {
-        "scheme": {"name": sch.name, "kind": sch.kind, **spec.to_dict()},
-        "window_s": duration_s,
-        "site": {"lat_deg": lat_deg, "height_m": height_m},
-        "sensor": sens.description,
-        "period_s": period,
-        "lead_s": lead,
-        "rate_dps": None if rate is None else rate / u.DEG_PER_S,
-        "accel_dps2": None if accel is None else accel / u.DEG_PER_S2,
-        "accel_time_s": None if not (rate and accel) else rate / accel,
-        "move_180_s": sch.move_duration(math.pi),
-        "travel_window_deg": travel(sch, 0.0, duration_s) / u.DEG,
-        "moves_in_window": moves_started(sch, 0.0, duration_s),
-        "mean_abs_rate_window_dps": mean_abs_rate(sch, 0.0, duration_s) / u.DEG_PER_S,
-        "mean_abs_rate_period_dps": None,
-        "periods_in_window": None,
-        "window_end_after_boundary_s": None,
-        "windows_on_period_boundaries_s": None,
-        "modulation": "pending: the modulation analysis is not in this build",
-    }
-    if period:
-        whole = math.floor((duration_s - lead) / period)
-        result["mean_abs_rate_period_dps"] = mean_abs_rate(sch, lead, lead + period) / u.DEG_PER_S
-        result["periods_in_window"] = (duration_s - lead) / period
-        result["window_end_after_boundary_s"] = duration_s - lead - whole * period
-        result["windows_on_period_boundaries_s"] = [
-            lead + whole * period,
-            lead + (whole + 1) * period,
-        ]
-    _print_analysis(result)
-    _write_json(json_out, result)
-
-
-def _fmt(v: Any, spec: str = ".6g", unit: str = "") -> str:
-    if v is None:
-        return "-"
-    if isinstance(v, list):
-        return ", ".join(_fmt(x, spec) for x in v) + (f" {unit}" if unit else "")
-    return f"{v:{spec}}" + (f" {unit}" if unit else "")
-
-
-def _print_analysis(r: dict[str, Any]) -> None:
-    table = Table(
-        title=f"scheme {r['scheme']['name']} over {r['window_s']:g} s", show_header=False, box=None
+    result = run_analysis(
+        spec,
+        window_s=duration_s,
+        lat_deg=lat_deg,
+        height_m=height_m,
+        heading_deg=heading_deg,
+        pitch_deg=pitch_deg,
+        roll_deg=roll_deg,
+        sensor=sensor,
     )
-    table.add_column("quantity")
-    table.add_column("value")
-    period = "aperiodic" if r["period_s"] is None else _fmt(r["period_s"], ".6f", "s")
-    rows = [
-        ("period", period),
-        ("one-off lead before the cycle", _fmt(r["lead_s"], ".6g", "s")),
-        ("cruise rate", _fmt(r["rate_dps"], ".6g", "deg/s")),
-        ("acceleration limit", _fmt(r["accel_dps2"], ".6g", "deg/s^2")),
-        ("acceleration phase", _fmt(r["accel_time_s"], ".4f", "s")),
-        ("180 deg move", _fmt(r["move_180_s"], ".4f", "s")),
-        ("mean |rate| over a period", _fmt(r["mean_abs_rate_period_dps"], ".4f", "deg/s")),
-        ("mean |rate| over the window", _fmt(r["mean_abs_rate_window_dps"], ".4f", "deg/s")),
-        ("travel in the window", _fmt(r["travel_window_deg"], ".1f", "deg")),
-        ("moves started in the window", str(r["moves_in_window"])),
-        ("periods in the window", _fmt(r["periods_in_window"], ".3f")),
-        ("window end after a period boundary", _fmt(r["window_end_after_boundary_s"], ".3f", "s")),
-        ("windows ending on a boundary", _fmt(r["windows_on_period_boundaries_s"], ".3f", "s")),
-        ("error modulation", r["modulation"]),
-    ]
-    for k, v in rows:
-        table.add_row(k, v)
-    _console().print(table)
+    print_analysis(result, _console())
+    _write_json(json_out, result.to_dict())
 
 
 def _command_line(scheme: str, opts: dict[str, Any], fixed: dict[str, Any]) -> str:

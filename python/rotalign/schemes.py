@@ -12,20 +12,16 @@ SchemeInfo, builtin_schemes()
     The built-in schemes with their aliases and one-line descriptions.
 build_scheme(spec, duration_s=None)
     A ``Scheme`` from a ``SchemeSpec``, a built-in name or a schedule-file path.
-travel(scheme, ta, tb)
-    Angle travelled, integral of abs(theta rate) over [ta, tb], rad (exact).
-moves_started(scheme, ta, tb)
-    Number of rest-to-rest moves that start in [ta, tb).
-mean_abs_rate(scheme, ta, tb)
-    Mean abs(d theta/dt) over [ta, tb], rad/s.
+window_stats(scheme, ta, tb)
+    Schedule statistics over a window (the core's modulation module).
+travel(scheme, ta, tb), mean_abs_rate(scheme, ta, tb)
+    Angle travelled (rad) and mean abs(d theta/dt) (rad/s) over [ta, tb].
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
-
-import numpy as np
+from typing import Any
 
 from rotalign import _core
 from rotalign import units as u
@@ -40,8 +36,8 @@ __all__ = [
     "build_scheme",
     "builtin_schemes",
     "mean_abs_rate",
-    "moves_started",
     "travel",
+    "window_stats",
 ]
 
 
@@ -134,55 +130,42 @@ def build_scheme(spec: SchemeSpec | str, *, duration_s: float | None = None) -> 
     return Scheme.builtin(spec.name, dwell=dwell, **kw)
 
 
-def travel(scheme: Scheme, ta: float, tb: float) -> float:
-    """Angle travelled by the IMU over [ta, tb]: the integral of abs(d theta/dt), rad.
-
-    Exact: on each piece the rate is linear in t, so the integral of its absolute value is a
-    trapezoid, split where the rate crosses zero.
+def window_stats(scheme: Scheme, ta: float, tb: float) -> dict[str, Any]:
+    """Schedule statistics over [ta, tb] from the core (exact to round-off).
 
     Parameters
     ----------
     scheme : Scheme
         The scheme.
     ta, tb : float
-        Window, s (0 <= ta <= tb).
+        Window, s (0 <= ta < tb).
+
+    Returns
+    -------
+    dict
+        ``mean_cos``, ``mean_sin`` (1), ``first_moment`` (s), ``second_moment`` (s^2),
+        ``mean_rate``, ``mean_abs_rate`` (rad/s), ``net_angle``, ``travel`` (rad), ``moves``
+        (moves overlapping the window), ``theta_start``, ``theta_end`` (rad) ...
+    """
+    return dict(_core.window_stats(scheme, float(ta), float(tb)))
+
+
+def travel(scheme: Scheme, ta: float, tb: float) -> float:
+    """Angle travelled by the IMU over [ta, tb]: the integral of abs(d theta/dt), rad.
+
+    Parameters
+    ----------
+    scheme : Scheme
+        The scheme.
+    ta, tb : float
+        Window, s (0 <= ta < tb).
 
     Returns
     -------
     float
         Travel, rad.
     """
-    total = 0.0
-    for a, b, _, r0, acc in scheme.pieces(ta, tb):
-        r1 = r0 + acc * (b - a)
-        if r0 * r1 >= 0.0:
-            total += 0.5 * abs(r0 + r1) * (b - a)
-        else:
-            tz = -r0 / acc
-            total += 0.5 * abs(r0) * tz + 0.5 * abs(r1) * (b - a - tz)
-    return total
-
-
-def moves_started(scheme: Scheme, ta: float, tb: float) -> int:
-    """Count the rest-to-rest moves (and spin-ups) that start in [ta, tb).
-
-    Parameters
-    ----------
-    scheme : Scheme
-        The scheme.
-    ta, tb : float
-        Window, s.
-
-    Returns
-    -------
-    int
-        Number of moves.
-    """
-    p = scheme.pieces(ta, tb)
-    if len(p) == 0:
-        return 0
-    starts = (p[:, 3] == 0.0) & (p[:, 4] != 0.0) & (p[:, 0] >= ta) & (p[:, 0] < tb)
-    return int(np.count_nonzero(starts))
+    return float(window_stats(scheme, ta, tb)["travel"])
 
 
 def mean_abs_rate(scheme: Scheme, ta: float, tb: float) -> float:
@@ -193,13 +176,11 @@ def mean_abs_rate(scheme: Scheme, ta: float, tb: float) -> float:
     scheme : Scheme
         The scheme.
     ta, tb : float
-        Window, s (tb > ta).
+        Window, s (0 <= ta < tb).
 
     Returns
     -------
     float
         Mean absolute rate, rad/s.
     """
-    if not (math.isfinite(ta) and math.isfinite(tb) and tb > ta):
-        raise ConfigError(f"window: expected finite times with tb > ta, got [{ta}, {tb}]")
-    return travel(scheme, ta, tb) / (tb - ta)
+    return float(window_stats(scheme, ta, tb)["mean_abs_rate"])

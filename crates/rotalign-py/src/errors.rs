@@ -17,6 +17,11 @@ pub fn to_py(e: CoreError) -> PyErr {
     InputError::new_err(e.to_string())
 }
 
+/// A binding-side input error (bad argument shape, unknown key ...), same exception type.
+pub fn input_error(message: impl Into<String>) -> PyErr {
+    InputError::new_err(message.into())
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("InputError", m.py().get_type::<InputError>())?;
     Ok(())

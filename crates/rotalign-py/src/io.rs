@@ -1,10 +1,9 @@
 //! The IMU log CSV format: `parse_csv(bytes, source)` and `write_csv(...)` over the core's
 //! `logfmt` (the file itself is read and written by Python).
 
-use crate::errors::to_py;
+use crate::errors::{input_error, to_py};
 use crate::sim::log_to_dict;
 use numpy::{PyReadonlyArray1, PyReadonlyArray2};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 use rotalign_core::logfmt;
@@ -33,7 +32,7 @@ fn parse_csv<'py>(
 fn rows3(name: &str, a: &PyReadonlyArray2<'_, f64>, n: usize) -> PyResult<Vec<[f64; 3]>> {
     let v = a.as_array();
     if v.dim() != (n, 3) {
-        return Err(PyValueError::new_err(format!(
+        return Err(input_error(format!(
             "{name}: expected shape ({n}, 3), got {:?}",
             v.shape()
         )));
@@ -56,7 +55,7 @@ fn write_csv<'py>(
     let n = t.len();
     let theta = match theta {
         Some(th) if th.as_array().len() != n => {
-            return Err(PyValueError::new_err(format!(
+            return Err(input_error(format!(
                 "theta: expected shape ({n},), got ({},)",
                 th.as_array().len()
             )))

@@ -1,9 +1,8 @@
 //! `Scheme` and `list_schemes`: the core's rotation schedules, SI in and out.
 
-use crate::errors::to_py;
+use crate::errors::{input_error, to_py};
 use numpy::ndarray::{Array2, ArrayD};
 use numpy::{AllowTypeChange, IntoPyArray, PyArray2, PyArrayDyn, PyArrayLikeDyn};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use rotalign_core::scheme::{MoveLimits, Scheme, SchemeKind, SchemeParams, Step};
@@ -29,7 +28,7 @@ fn map_times<'py>(
 /// One step of a custom schedule from ("move", angle_rad, rate_rad_s | None) or ("dwell", s).
 fn step_from_tuple(i: usize, item: &Bound<'_, PyAny>) -> PyResult<Step> {
     let bad = || {
-        PyValueError::new_err(format!(
+        input_error(format!(
             "steps[{i}]: expected (\"move\", angle_rad, rate_rad_s or None) or (\"dwell\", seconds)"
         ))
     };
@@ -196,17 +195,14 @@ impl PyScheme {
         tb: f64,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         if !(ta.is_finite() && tb.is_finite() && tb >= ta && ta >= 0.0) {
-            return Err(PyValueError::new_err(
-                "pieces: expected finite times 0 <= ta <= tb",
-            ));
+            return Err(input_error("pieces: expected finite times 0 <= ta <= tb"));
         }
         let mut flat = Vec::new();
         self.inner.pieces_in(ta, tb, |p, a, b| {
             flat.extend_from_slice(&[a, b, p.theta(a), p.rate(a), p.accel])
         });
         let n = flat.len() / 5;
-        let arr = Array2::from_shape_vec((n, 5), flat)
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let arr = Array2::from_shape_vec((n, 5), flat).map_err(|e| input_error(e.to_string()))?;
         Ok(arr.into_pyarray(py))
     }
 

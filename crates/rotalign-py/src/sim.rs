@@ -1,11 +1,10 @@
 //! `simulate`: exact truth plus the sensor model, and the sensor-model dict the Python
 //! config produces (SI; keys exactly the core's `TriadErrors` field names).
 
-use crate::errors::to_py;
+use crate::errors::{input_error, to_py};
 use crate::schemes::PyScheme;
 use numpy::ndarray::Array2;
 use numpy::IntoPyArray;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rotalign_core::attitude::dcm_from_heading_pitch_roll;
@@ -31,7 +30,7 @@ const TRIAD_KEYS: [&str; 12] = [
 ];
 
 fn invalid(path: &str, expected: &str) -> PyErr {
-    PyValueError::new_err(format!("{path}: expected {expected}"))
+    input_error(format!("{path}: expected {expected}"))
 }
 
 /// Reject keys outside `allowed`, naming the key and the accepted ones.
@@ -39,7 +38,7 @@ fn check_keys(d: &Bound<'_, PyDict>, path: &str, allowed: &[&str]) -> PyResult<(
     for k in d.keys() {
         let key: String = k.extract().map_err(|_| invalid(path, "string keys"))?;
         if !allowed.contains(&key.as_str()) {
-            return Err(PyValueError::new_err(format!(
+            return Err(input_error(format!(
                 "{path}.{key}: unknown key (expected one of {})",
                 allowed.join(", ")
             )));
@@ -214,10 +213,15 @@ pub(crate) fn sensor_model_from_dict(d: &Bound<'_, PyDict>) -> PyResult<SensorMo
     let accel = sub_dict(d, "accel", "sensor")?
         .map(|a| triad_from_dict(&a, "sensor.accel"))
         .transpose()?;
-    Ok(SensorModel {
+    let model = SensorModel {
         gyro: gyro.unwrap_or_else(TriadErrors::ideal),
         accel: accel.unwrap_or_else(TriadErrors::ideal),
-    })
+    };
+    // The core's own limits (|scale factor| < 0.1 ...), named as `sensor.gyro.white[1]`.
+    model
+        .validate()
+        .map_err(|e| input_error(format!("sensor.{e}")))?;
+    Ok(model)
 }
 
 /// Convert a core log into a dict of numpy arrays (t, dtheta, dv, theta); moves, no copy.
@@ -225,8 +229,7 @@ pub(crate) fn log_to_dict<'py>(py: Python<'py>, log: ImuLog) -> PyResult<Bound<'
     let n = log.len();
     let out = PyDict::new(py);
     let to2 = |v: Vec<[f64; 3]>| {
-        Array2::from_shape_vec((n, 3), v.into_flattened())
-            .map_err(|e| PyValueError::new_err(e.to_string()))
+        Array2::from_shape_vec((n, 3), v.into_flattened()).map_err(|e| input_error(e.to_string()))
     };
     out.set_item("t", log.t.into_pyarray(py))?;
     out.set_item("dtheta", to2(log.dtheta)?.into_pyarray(py))?;
