@@ -44,7 +44,7 @@ lint: $(VENV)/.deps
 	$(BIN)/ruff format --check $(PY_DIRS)
 
 bench: $(VENV)/.ext
-	cargo bench -p rotalign-core
+	cargo bench -p rotalign-core --benches
 	for f in bench/*.py; do $(BIN)/python "$$f"; done
 
 # The end-to-end demo on defaults (the one line to point elsewhere later).

@@ -84,6 +84,14 @@ def test_write_is_atomic_and_leaves_no_temp_file(tmp_path: Path) -> None:
         write_log(p, bad)
     assert p.read_text() == "old content"
     assert sorted(x.name for x in tmp_path.iterdir()) == ["x.csv"]
+    # A successful write has ordinary permissions (0666 less the umask), not mkstemp's 0600.
+    import os
+    import stat
+
+    mask = os.umask(0o022)
+    os.umask(mask)
+    write_log(p, log)
+    assert stat.S_IMODE(p.stat().st_mode) == 0o666 & ~mask
 
 
 def _sim(cli, out: Path, seed: int, sensor: str = "paper") -> Path:

@@ -32,7 +32,7 @@ from rotalign._errors import ConfigError, InputError, RotalignError
 from rotalign.analysis import analyze as run_analysis
 from rotalign.analysis import print_analysis
 from rotalign.config import SchemeSpec, validate
-from rotalign.io import write_log
+from rotalign.io import atomic_write, write_log
 from rotalign.schemes import builtin_schemes
 from rotalign.sim import simulate as simulate_log
 
@@ -214,19 +214,9 @@ def _positive(name: str, value: float) -> float:
 def _write_json(path: Path | None, data: dict[str, Any]) -> None:
     if path is None:
         return
-    import os
-    import tempfile
-
-    text = json.dumps(data, indent=2, sort_keys=True) + "\n"
+    text = (json.dumps(data, indent=2, sort_keys=True) + "\n").encode()
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    atomic_write(path, lambda fh: fh.write(text))
 
 
 def _console() -> Console:

@@ -18,6 +18,8 @@ ImuLog
     Frozen dataclass of the arrays plus ``meta`` (dict), ``source`` and ``first_line``.
 read_log(path)
     Read ``.csv`` (the core parser) or ``.npz`` (arrays named as the CSV columns).
+atomic_write(path, writer)
+    The atomic file write used for every output.
 write_log(path, log, meta=None)
     Write atomically (temporary file in the same directory, then ``os.replace``); metadata
     goes to ``# key = <json>`` comment lines or the npz ``meta`` entry. Same input, same bytes.
@@ -32,16 +34,25 @@ import os
 import re
 import tempfile
 import zipfile
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import Any, BinaryIO
 
 import numpy as np
 
 from rotalign import _core
 from rotalign._errors import LogError
 
-__all__ = ["COLUMNS", "UNITS", "ImuLog", "read_log", "validate_log", "write_log"]
+__all__ = [
+    "COLUMNS",
+    "UNITS",
+    "ImuLog",
+    "atomic_write",
+    "read_log",
+    "validate_log",
+    "write_log",
+]
 
 COLUMNS: tuple[str, ...] = ("t", "dthx", "dthy", "dthz", "dvx", "dvy", "dvz", "theta")
 UNITS: dict[str, str] = {
@@ -249,6 +260,45 @@ def _npz_bytes_to(fh: Any, log: ImuLog, meta: dict[str, Any]) -> None:
                 np.lib.format.write_array(f, a, allow_pickle=False)
 
 
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def atomic_write(path: str | os.PathLike[str], writer: Callable[[BinaryIO], Any]) -> Path:
+    """Write a file atomically: a temporary file in the same directory, then ``os.replace``.
+
+    Readers see the old file or the complete new one, never a part; on any failure the
+    temporary file is removed. The file gets the usual permissions (0666 less the umask).
+
+    Parameters
+    ----------
+    path : str or path-like
+        Destination.
+    writer : callable
+        Called with the open binary file.
+
+    Returns
+    -------
+    pathlib.Path
+        The written path.
+    """
+    p = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            writer(fh)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, p)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return p
+
+
 def write_log(
     path: str | os.PathLike[str], log: ImuLog, meta: dict[str, Any] | None = None
 ) -> Path:
@@ -280,18 +330,7 @@ def write_log(
         def writer(fh: Any) -> None:
             fh.write(data)
 
-    directory = p.parent if str(p.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=directory)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            writer(fh)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, p)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return p
+    return atomic_write(p, writer)
 
 
 def validate_log(
