@@ -135,3 +135,22 @@ def test_console_script_exit_status(tmp_path: Path) -> None:
     assert r.stderr.strip().splitlines() == [
         "rotalign: error: --rate-dps: expected a number > 0, got 0.0"
     ]
+
+
+def test_missing_output_option(cli) -> None:
+    line = assert_user_error(cli("simulate", "--duration-s", "20"))
+    assert line == "rotalign: error: Missing option '--out'."
+
+
+def test_huge_logs_are_refused_before_allocating(cli, tmp_path: Path) -> None:
+    # 1e9 s at 10 kHz is 1e13 samples: refused with a message, not an allocation failure.
+    r = cli("simulate", "--duration-s", "1e9", "--imu-rate-hz", "10000", "--out", tmp_path / "x")
+    assert_user_error(r, "duration x imu rate: expected at most 100000000 samples")
+    assert no_files_left(tmp_path)
+    assert_user_error(cli("analyze", "--duration-s", "1e9"), "window_s: expected a number in")
+
+
+def test_no_command_prints_the_overview(cli) -> None:
+    r = cli()
+    assert r.rc == 2
+    assert "Commands:" in r.out and "simulate" in r.out

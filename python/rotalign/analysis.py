@@ -35,6 +35,10 @@ from rotalign.schemes import build_scheme
 
 __all__ = ["Analysis", "TermEffect", "analyze", "print_analysis"]
 
+#: Longest window analysed, s (the integrals visit every piece of the schedule: 10 days of
+#: 18 deg/s moves are about 150,000 pieces).
+MAX_WINDOW_S = 864_000.0
+
 #: User unit and SI value of one unit, per triad.
 _TRIAD_UNIT = {"gyro": ("deg/h", u.DEG_PER_HOUR), "accel": ("ug", u.MICRO_G)}
 
@@ -203,8 +207,10 @@ def analyze(
     ):
         if not math.isfinite(v):
             raise ConfigError(f"{name}: expected a finite number, got {v!r}")
-    if not window_s > 0:
-        raise ConfigError(f"window_s: expected a number > 0, got {window_s:g}")
+    if not 0 < window_s <= MAX_WINDOW_S:
+        raise ConfigError(
+            f"window_s: expected a number in (0, {MAX_WINDOW_S:g}] s, got {window_s:g}"
+        )
     spec = scheme if isinstance(scheme, SchemeSpec) else SchemeSpec(name=str(scheme))
     sch = build_scheme(spec, duration_s=window_s)
     sens = load_sensor(sensor)

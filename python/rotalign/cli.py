@@ -387,6 +387,8 @@ def _one_line(text: str) -> str:
 
 
 def _click_message(e: click.ClickException) -> str:
+    if isinstance(e, click.MissingParameter):
+        return e.format_message()
     if isinstance(e, click.BadParameter) and e.param is not None:
         hint = e.param_hint or "/".join(getattr(e.param, "opts", []) or [e.param.name or ""])
         if isinstance(hint, (list, tuple)):
@@ -412,9 +414,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     def error(msg: str) -> None:
         click.echo(f"rotalign: error: {_one_line(msg)}", err=True)
 
+    args = list(sys.argv[1:] if argv is None else argv)
+    if not args:
+        # No command: the overview, as `--help` prints it, and a failing status.
+        with click.Context(cli, info_name="rotalign") as ctx:
+            click.echo(cli.get_help(ctx))
+        return 2
     try:
         rv = cli.main(
-            args=list(argv) if argv is not None else None,
+            args=args,
             prog_name="rotalign",
             standalone_mode=False,
         )

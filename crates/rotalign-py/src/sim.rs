@@ -14,6 +14,9 @@ use rotalign_core::sensor::{
 };
 use rotalign_core::truth::{generate, Carrier, ImuLog, TruthConfig};
 
+/// Largest log `simulate` builds in memory (10⁸ samples × 8 doubles ≈ 6.4 GB).
+const MAX_SAMPLES: usize = 100_000_000;
+
 const TRIAD_KEYS: [&str; 12] = [
     "bias",
     "drift_linear",
@@ -275,6 +278,12 @@ fn simulate<'py>(
     let model = sensor_model_from_dict(sensor)?;
     let site = Site::new(lat, height).map_err(to_py)?;
     let cfg = TruthConfig::new(rate_hz, duration, lever_arm.into()).map_err(to_py)?;
+    if cfg.samples() > MAX_SAMPLES {
+        return Err(input_error(format!(
+            "duration x imu rate: expected at most {MAX_SAMPLES} samples (about 7 GB in memory), got {}",
+            cfg.samples()
+        )));
+    }
     let carrier = Carrier {
         site,
         c_bn: dcm_from_heading_pitch_roll(heading, pitch, roll),
