@@ -146,7 +146,8 @@ def test_different_seeds_give_different_noise(tmp_path: Path) -> None:
     a = simulate("improved", duration_s=30.0, sensor="paper", seed=1)
     b = simulate("improved", duration_s=30.0, sensor="paper", seed=2)
     ideal = simulate("improved", duration_s=30.0, sensor="ideal", seed=1)
-    if np.array_equal(a.dtheta, ideal.dtheta):
-        pytest.skip("the core's sensor model is a stub in this build: no errors are applied")
+    # The paper set has white noise on both triads: a seed changes every noisy sample.
+    assert not np.array_equal(a.dtheta, ideal.dtheta)
     assert not np.array_equal(a.dtheta, b.dtheta)
+    assert np.mean(a.dtheta != b.dtheta) > 0.99
     assert not np.array_equal(a.dv, b.dv)
