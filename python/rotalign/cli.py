@@ -390,9 +390,8 @@ def _click_message(e: click.ClickException) -> str:
     if isinstance(e, click.MissingParameter):
         return e.format_message()
     if isinstance(e, click.BadParameter) and e.param is not None:
-        hint = e.param_hint or "/".join(getattr(e.param, "opts", []) or [e.param.name or ""])
-        if isinstance(hint, (list, tuple)):
-            hint = "/".join(hint)
+        raw = e.param_hint or getattr(e.param, "opts", None) or [e.param.name or ""]
+        hint = raw if isinstance(raw, str) else "/".join(raw)
         return f"{hint.strip(chr(39))}: {e.message}"
     return e.format_message()
 

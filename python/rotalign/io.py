@@ -158,7 +158,7 @@ def _meta_from_comments(comments: list[str]) -> dict[str, Any]:
 
 
 def _comments_from_meta(meta: dict[str, Any]) -> list[str]:
-    lines = []
+    lines: list[str] = []
     for key, value in meta.items():
         if key == "comments" and isinstance(value, list):
             lines.extend(str(v) for v in value)
