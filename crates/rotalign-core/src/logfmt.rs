@@ -164,6 +164,29 @@ fn parse_field(field: &[u8]) -> Result<f64, String> {
     }
 }
 
+fn is_blank(b: u8) -> bool {
+    b == b' ' || b == b'\t' || b == b'\r'
+}
+
+/// Fast path for one field at `chunk[i..]`: a finite number, optionally between blanks, that
+/// ends at ',' or '\n' or the end of the chunk. Returns the value and the delimiter's index.
+/// `lexical-core` reads the digits once and reports where it stopped, so the field is not
+/// scanned first; it rounds correctly, like `str::parse` (twice as fast on 17-digit values).
+fn fast_field(chunk: &[u8], mut i: usize) -> Option<(f64, usize)> {
+    while i < chunk.len() && is_blank(chunk[i]) {
+        i += 1;
+    }
+    let (v, used) = lexical_core::parse_partial::<f64>(&chunk[i..]).ok()?;
+    if used == 0 || !v.is_finite() {
+        return None;
+    }
+    let mut k = i + used;
+    while k < chunk.len() && is_blank(chunk[k]) {
+        k += 1;
+    }
+    (k >= chunk.len() || chunk[k] == b',' || chunk[k] == b'\n').then_some((v, k))
+}
+
 fn parse_rows(chunk: &[u8], header: &Header) -> Result<Columns, RowError> {
     let ncols = header.slots.len();
     // Capacity from the first row's length; a wrong guess only costs a reallocation.
@@ -178,24 +201,42 @@ fn parse_rows(chunk: &[u8], header: &Header) -> Result<Columns, RowError> {
     let mut i = 0;
     let mut line = 0;
     // One pass over the bytes: each field ends at ',' or '\n' (a '\r' is trimmed with the
-    // field's whitespace).
+    // field's whitespace). Numbers take the fast path; anything it does not accept is parsed
+    // again by the checked path, which decides the value or the message.
     while i < len || line == 0 {
         let mut n = 0;
         let mut blank = true;
         loop {
             let start = i;
-            while i < len && chunk[i] != b',' && chunk[i] != b'\n' {
-                i += 1;
-            }
+            let fast = if n < ncols {
+                fast_field(chunk, i)
+            } else {
+                None
+            };
+            let value = match fast {
+                Some((v, end)) => {
+                    i = end;
+                    Some(v)
+                }
+                None => {
+                    while i < len && chunk[i] != b',' && chunk[i] != b'\n' {
+                        i += 1;
+                    }
+                    None
+                }
+            };
             let field = &chunk[start..i];
             let at_end = i >= len || chunk[i] == b'\n';
-            blank &= at_end && n == 0 && field.trim_ascii().is_empty();
+            blank &= at_end && n == 0 && value.is_none() && field.trim_ascii().is_empty();
             if n < ncols && !blank {
-                row[header.slots[n]] = parse_field(field).map_err(|message| RowError {
-                    line_in_chunk: line,
-                    column: Some(n),
-                    message,
-                })?;
+                row[header.slots[n]] = match value {
+                    Some(v) => v,
+                    None => parse_field(field).map_err(|message| RowError {
+                        line_in_chunk: line,
+                        column: Some(n),
+                        message,
+                    })?,
+                };
             }
             n += 1;
             i += 1;
@@ -621,6 +662,64 @@ mod tests {
         let mut log = awkward_log(3, true);
         log.t.pop();
         assert!(write_csv(&log, &[]).is_err());
+    }
+
+    // The fast path (lexical-core) must give exactly what std's correctly rounded parser gives,
+    // for every spelling a user's tool may write: long mantissas (past 19 digits), exponents
+    // near the subnormal and overflow edges, signs, bare points, blanks around the value.
+    #[test]
+    fn fast_path_agrees_with_std_parse_bit_for_bit() {
+        let mut x: u64 = 0x2545_F491_4F6C_DD1D;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let mut fields = vec![
+            "+1.5".to_string(),
+            ".5".into(),
+            "5.".into(),
+            "1E3".into(),
+            " 2.5 ".into(),
+            "\t-0.0".into(),
+            "4.9406564584124654e-324".into(),
+            "2.4703282292062328e-324".into(),
+            "1.7976931348623157e308".into(),
+            "0.1000000000000000055511151231257827".into(),
+            "9007199254740993".into(),
+        ];
+        for _ in 0..20_000 {
+            let digits = 1 + (next() % 25) as usize;
+            let mantissa: String = (0..digits)
+                .map(|_| char::from(b'0' + (next() % 10) as u8))
+                .collect();
+            let point = (next() as usize) % (digits + 1);
+            let exp = (next() % 640) as i64 - 330;
+            let sign = if next() % 2 == 0 { "-" } else { "" };
+            fields.push(format!(
+                "{sign}{}.{}e{exp}",
+                &mantissa[..point],
+                &mantissa[point..]
+            ));
+        }
+        let mut text = String::from("t,dthx,dthy,dthz,dvx,dvy,dvz\n");
+        let mut expected = Vec::new();
+        for f in &fields {
+            let v: f64 = f.trim().parse().unwrap();
+            if v.is_finite() {
+                text.push_str(&format!("0,{f},0,0,0,0,0\n"));
+                expected.push(v.to_bits());
+            }
+        }
+        let p = parse_csv(text.as_bytes(), "x.csv").unwrap();
+        let got: Vec<u64> = p.log.dtheta.iter().map(|r| r[0].to_bits()).collect();
+        assert_eq!(got, expected);
+        // A value that only starts like a number goes to the checked path and its message.
+        assert_eq!(
+            err("t,dthx,dthy,dthz,dvx,dvy,dvz\n0,1.5e,0,0,0,0,0\n"),
+            "LOG.csv line 2, column dthx: expected a number, got '1.5e'"
+        );
     }
 
     #[test]
