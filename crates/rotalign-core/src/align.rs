@@ -222,7 +222,7 @@ pub struct AlignResult {
 fn validate(cfg: &FineConfig) -> CoreResult<()> {
     positive("kf step", cfg.kf_dt)?;
     positive("velocity noise", cfg.velocity_noise)?;
-    if cfg.passes == 0 || cfg.passes % 2 == 0 {
+    if cfg.passes == 0 || cfg.passes.is_multiple_of(2) {
         return Err(CoreError::invalid("passes", "an odd number of passes (1, 3, 5, ...)"));
     }
     let all = [

@@ -3,8 +3,8 @@
 //! Attitude (quaternion q = C_p^n): C_p^n(k) = exp(−[ζ×])·C_p^n(k−1)·exp([φ_k×]) with the body
 //! rotation vector φ_k (coning-corrected) and the navigation-frame rotation ζ = ω_in^n·h
 //! (ω_in = ω_ie on a still site; the transport rate is zero).
-//! Velocity: v_k = v_{k−1} + (I − ½[ζ×])·C_p^n(k−1)·(Δv + ½Δθ×Δv + ⅙Δθ×(Δθ×Δv) + scull)
-//! + (g^n − 2ω_ie^n×v)·h. The ⅙ term is the second-order rotation compensation: for an IMU
+//! Velocity: v_k = v_{k−1} + (I − ½[ζ×])·C_p^n(k−1)·(Δv + ½Δθ×Δv + ⅙Δθ×(Δθ×Δv) + scull) plus
+//! (g^n − 2ω_ie^n×v)·h. The ⅙ term is the second-order rotation compensation: for an IMU
 //! turning at 18 °/s on a tilted carrier it is 1.6e-9 m/s per 10 ms step in a fixed direction,
 //! 1.5e-4 m/s after 480 s if left out.
 //!
