@@ -8,6 +8,10 @@ analyze
     A scheme over an alignment window: kinematics and the modulation of each sensor error.
 simulate
     Write a simulated IMU log (CSV with the encoder column, or NPZ).
+align
+    Align a log: coarse, then the fine Kalman filter; IMU (and carrier) attitude with 1-sigma.
+montecarlo
+    N seeded simulate + align runs with a progress bar; RMS against the filter's sigma.
 
 Adding a command: write ``@cli.command()`` function using the option helpers below
 (``scheme_options``, ``site_options``, ``attitude_options``, ``sensor_option``, ``json_option``)
@@ -29,10 +33,14 @@ from rich.console import Console
 
 from rotalign import __version__
 from rotalign._errors import ConfigError, InputError, RotalignError
+from rotalign.align import OPTIONAL_STATES, AlignOptions, Tuning
+from rotalign.align import align as run_align
 from rotalign.analysis import analyze as run_analysis
 from rotalign.analysis import print_analysis
 from rotalign.config import SchemeSpec, validate
-from rotalign.io import atomic_write, write_log
+from rotalign.io import atomic_write, read_log, write_log
+from rotalign.montecarlo import monte_carlo
+from rotalign.render import print_alignment, print_montecarlo
 from rotalign.schemes import builtin_schemes
 from rotalign.sim import simulate as simulate_log
 
@@ -380,6 +388,271 @@ def simulate(
         f"wrote {out}: {len(log)} samples, {duration_s:g} s at {imu_rate_hz:g} Hz, "
         f"scheme {log.meta['scheme']['name']}, sensor {sensor}, seed {seed}"
     )
+
+
+filter_options = _stack(
+    click.option(
+        "--arw-dpsh", type=FINITE, help="Override the tuning's gyro ARW, deg/sqrt(h) (all axes)."
+    ),
+    click.option(
+        "--vrw-ugrthz",
+        type=FINITE,
+        help="Override the tuning's accelerometer VRW, ug/sqrt(Hz) (all axes).",
+    ),
+    click.option(
+        "--gyro-bias-dph", type=FINITE, help="Override the gyro bias 1-sigma prior, deg/h."
+    ),
+    click.option(
+        "--accel-bias-ug", type=FINITE, help="Override the accelerometer bias 1-sigma prior, ug."
+    ),
+    click.option(
+        "--kf-dt-s", type=FINITE, default=0.1, show_default=True, help="Kalman filter step, s."
+    ),
+    click.option(
+        "--coarse",
+        "coarse_method",
+        type=click.Choice(["inertial", "analytic"]),
+        default="inertial",
+        show_default=True,
+        help="Coarse method: inertial-frame (works while turning) or analytic (still IMU).",
+    ),
+    click.option(
+        "--coarse-s", type=FINITE, default=60.0, show_default=True, help="Coarse window, s."
+    ),
+    click.option(
+        "--encoder",
+        type=click.Choice(["auto", "off", "heading", "attitude"]),
+        default="auto",
+        show_default=True,
+        help="Encoder heading-constancy measurement: auto = on when the log has theta.",
+    ),
+    click.option(
+        "--encoder-sigma-arcsec",
+        type=FINITE,
+        default=2.0,
+        show_default=True,
+        help="Encoder measurement 1-sigma, arcsec.",
+    ),
+    click.option(
+        "--states",
+        default="",
+        help="Comma-separated optional filter states: " + ", ".join(OPTIONAL_STATES) + ".",
+    ),
+    click.option(
+        "--passes", type=int, default=1, show_default=True, help="1, 3, 5 ...: forward-backward passes."
+    ),
+    click.option(
+        "--heading-prior-deg",
+        type=FINITE,
+        default=0.5,
+        show_default=True,
+        help="Initial heading 1-sigma of the fine filter, deg.",
+    ),
+    click.option(
+        "--level-prior-arcsec",
+        type=FINITE,
+        default=60.0,
+        show_default=True,
+        help="Initial level 1-sigma, arcsec.",
+    ),
+    click.option(
+        "--sigma-v-mps",
+        type=FINITE,
+        default=0.001,
+        show_default=True,
+        help="Zero-velocity measurement 1-sigma per update, m/s (1 mm/s: turntable).",
+    ),
+)
+
+
+def _tuning(sensor: str | None, opts: dict[str, Any]) -> Tuning:
+    base = Tuning.navigation_grade() if sensor is None else Tuning.from_sensor(sensor)
+    return base.with_overrides(
+        arw_dpsh=opts.pop("arw_dpsh"),
+        vrw_ug_per_sqrt_hz=opts.pop("vrw_ugrthz"),
+        gyro_bias_dph=opts.pop("gyro_bias_dph"),
+        accel_bias_ug=opts.pop("accel_bias_ug"),
+    )
+
+
+def _align_options(opts: dict[str, Any]) -> AlignOptions:
+    states = tuple(s.strip() for s in opts.pop("states").split(",") if s.strip())
+    return AlignOptions(
+        kf_dt_s=opts.pop("kf_dt_s"),
+        coarse_method=opts.pop("coarse_method"),
+        coarse_s=opts.pop("coarse_s"),
+        encoder=opts.pop("encoder"),
+        encoder_sigma_arcsec=opts.pop("encoder_sigma_arcsec"),
+        states=states,
+        passes=opts.pop("passes"),
+        heading_prior_deg=opts.pop("heading_prior_deg"),
+        level_prior_arcsec=opts.pop("level_prior_arcsec"),
+        velocity_noise_mps=opts.pop("sigma_v_mps"),
+    )
+
+
+@cli.command()
+@click.argument("log", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--lat-deg", type=FINITE, required=True, help="Geodetic latitude, deg (north +).")
+@click.option(
+    "--height-m", type=FINITE, default=0.0, show_default=True, help="Height above WGS-84, m."
+)
+@click.option(
+    "--sensor",
+    default=None,
+    help="Tune the filter from 'ideal', 'paper' or a sensor file [default: navigation-grade "
+    "FOG: ARW 0.001 deg/sqrt(h), VRW 10 ug/sqrt(Hz), 0.02 deg/h, 50 ug].",
+)
+@filter_options
+@json_option
+@click.option(
+    "--history",
+    "history_out",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="Write the filter history (time, attitude, 1-sigma, innovations) as CSV or NPZ.",
+)
+def align(
+    log: Path,
+    lat_deg: float,
+    height_m: float,
+    sensor: str | None,
+    json_out: Path | None,
+    history_out: Path | None,
+    **opts: Any,
+) -> None:
+    """Align LOG (CSV or NPZ; IMU increments, theta optional): IMU and carrier attitude.
+
+    Coarse alignment on the first seconds (inertial frame, works while the IMU turns), then the
+    fine Kalman filter over the whole log: zero velocity at the rotation axis and, when the log
+    has theta, the encoder heading-constancy measurement. Headings clockwise from north; 1-sigma
+    in arcsec; a heading error is +phi_U. The JSON is written only when everything succeeded.
+    """
+    tuning = _tuning(sensor, opts)
+    options = _align_options(opts)
+    data = read_log(log)
+    result = run_align(data, lat_deg=lat_deg, height_m=height_m, tuning=tuning, options=options)
+    print_alignment(result, _console())
+    if history_out is not None:
+        _write_history(history_out, result)
+    _write_json(json_out, result.to_dict())
+
+
+def _write_history(path: Path, result: Any) -> None:
+    import io
+
+    import numpy as np
+
+    table = result.history.table()
+    cols = result.history.COLUMNS
+    if path.suffix == ".npz":
+        buf = io.BytesIO()
+        np.savez(buf, **{c: table[:, i] for i, c in enumerate(cols)})
+        data = buf.getvalue()
+    else:
+        lines = [",".join(cols)] + [",".join(repr(float(x)) for x in row) for row in table]
+        data = ("\n".join(lines) + "\n").encode()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    atomic_write(path, lambda fh: fh.write(data))
+
+
+@cli.command()
+@scheme_options
+@click.option("--duration-s", type=FINITE, default=480.0, show_default=True, help="Log length, s.")
+@click.option(
+    "--imu-rate-hz", type=FINITE, default=100.0, show_default=True, help="IMU output rate, Hz."
+)
+@site_options
+@attitude_options
+@click.option(
+    "--sensor",
+    default="paper",
+    show_default=True,
+    help="Simulated sensor errors: 'paper', 'ideal' or a sensor file.",
+)
+@click.option(
+    "--tune",
+    default=None,
+    help="Tune the filter from 'ideal', 'paper' or a sensor file [default: the --sensor spec].",
+)
+@click.option("--runs", type=click.IntRange(1, 100_000), default=100, show_default=True)
+@click.option(
+    "--seed", type=click.IntRange(0, 2**64 - 1), default=1, show_default=True, help="Base seed."
+)
+@click.option(
+    "--turn-on-gyro-dph",
+    type=FINITE,
+    default=0.0,
+    show_default=True,
+    help="1-sigma of a fresh gyro bias per run (turn-on repeatability), deg/h.",
+)
+@click.option(
+    "--turn-on-accel-ug",
+    type=FINITE,
+    default=0.0,
+    show_default=True,
+    help="1-sigma of a fresh accelerometer bias per run, ug.",
+)
+@filter_options
+@json_option
+def montecarlo(
+    scheme: str,
+    duration_s: float,
+    imu_rate_hz: float,
+    lat_deg: float,
+    height_m: float,
+    heading_deg: float,
+    pitch_deg: float,
+    roll_deg: float,
+    sensor: str,
+    tune: str | None,
+    runs: int,
+    seed: int,
+    turn_on_gyro_dph: float,
+    turn_on_accel_ug: float,
+    json_out: Path | None,
+    **opts: Any,
+) -> None:
+    """Run N seeded simulate + align runs in parallel and compare the RMS with the filter's sigma.
+
+    Each run draws its own sensor noise (and turn-on biases) from the base seed; the RMS of the
+    final errors is checked against the two-sided 99 % chi-square band of the filter's 1-sigma.
+    """
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    _positive("--duration-s", duration_s)
+    _positive("--imu-rate-hz", imu_rate_hz)
+    spec = scheme_spec(scheme, {k: opts.pop(k, None) for k in _SCHEME_KEYS})
+    tuning = _tuning(tune if tune is not None else sensor, opts)
+    options = _align_options(opts)
+    with Progress(
+        TextColumn("[progress.description]{task.description}"),
+        BarColumn(),
+        TextColumn("{task.completed}/{task.total} runs"),
+        TimeRemainingColumn(),
+        console=Console(stderr=True),
+        transient=True,
+    ) as bar:
+        task = bar.add_task(f"Monte Carlo {spec.name}", total=runs)
+        result = monte_carlo(
+            spec,
+            runs=runs,
+            seed=seed,
+            lat_deg=lat_deg,
+            height_m=height_m,
+            heading_deg=heading_deg,
+            pitch_deg=pitch_deg,
+            roll_deg=roll_deg,
+            rate_hz=imu_rate_hz,
+            duration_s=duration_s,
+            sensor=sensor,
+            tuning=tuning,
+            options=options,
+            turn_on_gyro_dph=turn_on_gyro_dph,
+            turn_on_accel_ug=turn_on_accel_ug,
+            progress=lambda done, total: bar.update(task, completed=done),
+        )
+    print_montecarlo(result, _console())
+    _write_json(json_out, result.to_dict())
 
 
 def _one_line(text: str) -> str:

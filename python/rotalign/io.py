@@ -29,6 +29,7 @@ validate_log(log, source=None, ...)
 
 from __future__ import annotations
 
+import gzip
 import json
 import os
 import re
@@ -168,7 +169,13 @@ def _comments_from_meta(meta: dict[str, Any]) -> list[str]:
 
 
 def _read_csv(path: Path, source: str) -> ImuLog:
-    d = _core.parse_csv(path.read_bytes(), source)
+    data = path.read_bytes()
+    if path.suffix.lower() == ".gz":
+        try:
+            data = gzip.decompress(data)
+        except (OSError, EOFError) as e:
+            raise LogError(f"{source}: not a readable gzip file ({e})") from None
+    d = _core.parse_csv(data, source)
     return ImuLog(
         t=d["t"],
         dtheta=d["dtheta"],
@@ -224,8 +231,8 @@ def read_log(path: str | os.PathLike[str]) -> ImuLog:
     ----------
     path : str or path-like
         ``.csv`` (header ``t,dthx,dthy,dthz,dvx,dvy,dvz[,theta]`` or the PSINS alias
-        ``t,wx,wy,wz,vx,vy,vz``) or ``.npz`` (arrays named as the CSV columns, plus an optional
-        JSON ``meta``).
+        ``t,wx,wy,wz,vx,vy,vz``), the same gzip-compressed as ``.csv.gz``, or ``.npz`` (arrays
+        named as the CSV columns, plus an optional JSON ``meta``).
 
     Returns
     -------
@@ -237,9 +244,9 @@ def read_log(path: str | os.PathLike[str]) -> ImuLog:
     suffix = p.suffix.lower()
     if suffix == ".npz":
         return _read_npz(p, source)
-    if suffix in (".csv", ".txt"):
+    if suffix in (".csv", ".txt") or p.name.lower().endswith((".csv.gz", ".txt.gz")):
         return _read_csv(p, source)
-    raise LogError(f"{source}: unknown log format '{p.suffix}' (expected .csv or .npz)")
+    raise LogError(f"{source}: unknown log format '{p.suffix}' (expected .csv, .csv.gz or .npz)")
 
 
 def _npz_bytes_to(fh: Any, log: ImuLog, meta: dict[str, Any]) -> None:

@@ -128,6 +128,8 @@ fn rotation_axis_asymmetry_with_and_without_encoder() {
             c.fine.encoder = EncoderAid::Heading { sigma: 2.0 * ARCSEC }
         });
         assert!(aided.z.abs() < 5.0, "{} with encoder: {:.2}\"", kind.name(), aided.z);
+        // theory.md §4 table: −0.1" with the encoder measurement (1" band near zero).
+        near(aided.z, -0.1, &format!("{} with encoder", kind.name()));
     }
 }
 

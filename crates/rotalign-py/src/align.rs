@@ -1,7 +1,345 @@
-//! Bindings (stub: filled in by the owner of this area).
+//! `align` and `montecarlo`: the alignment configuration dict (SI, keys exactly the core's
+//! field names) in, results as dicts of numpy arrays out.
 
+use crate::dictargs::{check_keys, invalid, non_negative, positive, scalar, sub_dict, triple, NON_NEG, POS};
+use crate::errors::{input_error, to_py};
+use crate::schemes::PyScheme;
+use crate::sim::sensor_model_from_dict;
+use nalgebra::{Matrix3, Vector3};
+use numpy::ndarray::{Array2, Array3};
+use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use rotalign_core::align::coarse::{CoarseConfig, CoarseMethod};
+use rotalign_core::align::{align, AlignConfig, AlignResult, AttitudeEstimate, EncoderAid, FineConfig, ProcessNoise};
+use rotalign_core::attitude::dcm_from_heading_pitch_roll;
+use rotalign_core::earth::Site;
+use rotalign_core::kalman::Block;
+use rotalign_core::montecarlo::{run, Scenario, TurnOnSpread};
+use rotalign_core::strapdown::Compensation;
+use rotalign_core::truth::{Carrier, ImuLog, TruthConfig};
+use std::sync::atomic::AtomicUsize;
 
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+const TOP_KEYS: [&str; 5] = ["lat", "height", "coarse", "fine", "initial_c_pn"];
+const COARSE_KEYS: [&str; 6] = ["method", "duration", "gyro_white", "accel_white", "gyro_bias", "accel_bias"];
+const FINE_KEYS: [&str; 22] = [
+    "kf_dt",
+    "compensation",
+    "coriolis",
+    "sigma_level",
+    "sigma_heading",
+    "sigma_velocity",
+    "sigma_gyro_bias",
+    "sigma_accel_bias",
+    "sigma_gyro_scale_z",
+    "sigma_gyro_asymmetry_z",
+    "sigma_axis_misalignment",
+    "sigma_lever_arm",
+    "gyro_white",
+    "accel_white",
+    "gyro_bias_walk",
+    "accel_bias_walk",
+    "gyro_markov",
+    "velocity_noise",
+    "optional",
+    "lever_arm",
+    "encoder",
+    "passes",
+];
+const FINE_EXTRA: [&str; 1] = ["history_every"];
+
+fn string(d: &Bound<'_, PyDict>, key: &str, path: &str, default: &str) -> PyResult<String> {
+    match d.get_item(key)? {
+        None => Ok(default.to_string()),
+        Some(v) => v.extract().map_err(|_| invalid(&format!("{path}.{key}"), "a string")),
+    }
+}
+
+fn required<'py>(d: &Bound<'py, PyDict>, key: &str, path: &str) -> PyResult<Bound<'py, PyDict>> {
+    sub_dict(d, key, path)?.ok_or_else(|| invalid(&format!("{path}.{key}"), "a dict"))
+}
+
+fn coarse_from_dict(d: &Bound<'_, PyDict>) -> PyResult<CoarseConfig> {
+    let p = "align.coarse";
+    check_keys(d, p, &COARSE_KEYS)?;
+    let method = CoarseMethod::parse(&string(d, "method", p, "inertial")?).map_err(to_py)?;
+    let nn = |k: &str| scalar(d, k, p, non_negative, NON_NEG, 0.0);
+    Ok(CoarseConfig {
+        method,
+        duration: scalar(d, "duration", p, positive, POS, 60.0)?,
+        gyro_white: nn("gyro_white")?,
+        accel_white: nn("accel_white")?,
+        gyro_bias: nn("gyro_bias")?,
+        accel_bias: nn("accel_bias")?,
+    })
+}
+
+fn fine_from_dict(d: &Bound<'_, PyDict>) -> PyResult<FineConfig> {
+    let p = "align.fine";
+    let allowed: Vec<&str> = FINE_KEYS.iter().chain(FINE_EXTRA.iter()).copied().collect();
+    check_keys(d, p, &allowed)?;
+    let nn = |k: &str| scalar(d, k, p, non_negative, NON_NEG, 0.0);
+    let nn3 = |k: &str| triple(d, k, p, non_negative, NON_NEG);
+    let compensation = {
+        let name = string(d, "compensation", p, "one-plus-previous")?;
+        Compensation::parse(&name)
+            .ok_or_else(|| invalid(&format!("{p}.compensation"), "none, one-plus-previous or two-sample"))?
+    };
+    let coriolis = match d.get_item("coriolis")? {
+        None => true,
+        Some(v) => v.extract().map_err(|_| invalid(&format!("{p}.coriolis"), "true or false"))?,
+    };
+    let gyro_markov = match sub_dict(d, "gyro_markov", p)? {
+        None => None,
+        Some(m) => {
+            let mp = format!("{p}.gyro_markov");
+            check_keys(&m, &mp, &["sigma", "tau"])?;
+            Some((triple(&m, "sigma", &mp, non_negative, NON_NEG)?, scalar(&m, "tau", &mp, positive, POS, f64::NAN)?))
+        }
+    };
+    let optional = match d.get_item("optional")? {
+        None => vec![],
+        Some(v) => {
+            let names: Vec<String> = v.extract().map_err(|_| invalid(&format!("{p}.optional"), "a list of names"))?;
+            names.iter().map(|n| Block::parse_optional(n).map_err(to_py)).collect::<PyResult<Vec<_>>>()?
+        }
+    };
+    let encoder = match sub_dict(d, "encoder", p)? {
+        None => EncoderAid::Off,
+        Some(e) => {
+            let ep = format!("{p}.encoder");
+            check_keys(&e, &ep, &["mode", "sigma"])?;
+            let sigma = scalar(&e, "sigma", &ep, positive, POS, 2.0 * rotalign_core::units::ARCSEC)?;
+            match string(&e, "mode", &ep, "off")?.as_str() {
+                "off" => EncoderAid::Off,
+                "heading" => EncoderAid::Heading { sigma },
+                "attitude" => EncoderAid::Attitude { sigma },
+                _ => return Err(invalid(&format!("{ep}.mode"), "off, heading or attitude")),
+            }
+        }
+    };
+    let passes = match d.get_item("passes")? {
+        None => 1,
+        Some(v) => v.extract::<usize>().map_err(|_| invalid(&format!("{p}.passes"), "an odd integer >= 1"))?,
+    };
+    Ok(FineConfig {
+        kf_dt: scalar(d, "kf_dt", p, positive, POS, 0.1)?,
+        compensation,
+        coriolis,
+        sigma_level: nn("sigma_level")?,
+        sigma_heading: nn("sigma_heading")?,
+        sigma_velocity: nn("sigma_velocity")?,
+        sigma_gyro_bias: nn3("sigma_gyro_bias")?,
+        sigma_accel_bias: nn3("sigma_accel_bias")?,
+        sigma_gyro_scale_z: nn("sigma_gyro_scale_z")?,
+        sigma_gyro_asymmetry_z: nn("sigma_gyro_asymmetry_z")?,
+        sigma_axis_misalignment: nn("sigma_axis_misalignment")?,
+        sigma_lever_arm: nn("sigma_lever_arm")?,
+        noise: ProcessNoise {
+            gyro_white: nn3("gyro_white")?,
+            accel_white: nn3("accel_white")?,
+            gyro_bias_walk: nn3("gyro_bias_walk")?,
+            accel_bias_walk: nn3("accel_bias_walk")?,
+            gyro_markov,
+        },
+        velocity_noise: scalar(d, "velocity_noise", p, positive, POS, 0.001)?,
+        optional,
+        lever_arm: triple(d, "lever_arm", p, crate::dictargs::finite, crate::dictargs::FINITE)?.into(),
+        encoder,
+        passes,
+        history_every: nn("history_every")?,
+    })
+}
+
+/// The whole alignment configuration from `{"lat", "height", "coarse": {...}, "fine": {...},
+/// "initial_c_pn": 3×3 or None}` (SI).
+pub(crate) fn align_config_from_dict(d: &Bound<'_, PyDict>) -> PyResult<AlignConfig> {
+    check_keys(d, "align", &TOP_KEYS)?;
+    let lat = scalar(d, "lat", "align", crate::dictargs::finite, "a finite latitude in rad", f64::NAN)?;
+    let height = scalar(d, "height", "align", crate::dictargs::finite, "a finite height in m", 0.0)?;
+    let site = Site::new(lat, height).map_err(to_py)?;
+    let initial_c_pn = match d.get_item("initial_c_pn")? {
+        None => None,
+        Some(v) if v.is_none() => None,
+        Some(v) => {
+            let rows: [[f64; 3]; 3] = v.extract().map_err(|_| invalid("align.initial_c_pn", "a 3x3 matrix"))?;
+            Some(Matrix3::from_fn(|i, j| rows[i][j]))
+        }
+    };
+    Ok(AlignConfig {
+        site,
+        coarse: coarse_from_dict(&required(d, "coarse", "align")?)?,
+        fine: fine_from_dict(&required(d, "fine", "align")?)?,
+        initial_c_pn,
+    })
+}
+
+fn attitude_dict<'py>(py: Python<'py>, a: &AttitudeEstimate) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("heading", a.heading)?;
+    d.set_item("pitch", a.pitch)?;
+    d.set_item("roll", a.roll)?;
+    d.set_item("sigma", a.sigma.to_vec())?;
+    let rows: Vec<Vec<f64>> = (0..3).map(|i| (0..3).map(|j| a.c_n[(i, j)]).collect()).collect();
+    d.set_item("c_n", rows)?;
+    Ok(d)
+}
+
+fn rows3(v: Vec<[f64; 3]>) -> PyResult<Array2<f64>> {
+    let n = v.len();
+    Array2::from_shape_vec((n, 3), v.into_flattened()).map_err(|e| input_error(e.to_string()))
+}
+
+fn result_dict<'py>(py: Python<'py>, r: AlignResult) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("imu", attitude_dict(py, &r.imu)?)?;
+    match &r.carrier {
+        Some(c) => d.set_item("carrier", attitude_dict(py, c)?)?,
+        None => d.set_item("carrier", py.None())?,
+    }
+    let cov: Vec<Vec<f64>> = (0..3).map(|i| (0..3).map(|j| r.phi_covariance[(i, j)]).collect()).collect();
+    d.set_item("phi_covariance", cov)?;
+    let est = PyList::empty(py);
+    for e in &r.estimates {
+        let ed = PyDict::new(py);
+        ed.set_item("name", e.name)?;
+        ed.set_item("value", e.value.clone())?;
+        ed.set_item("sigma", e.sigma.clone())?;
+        est.append(ed)?;
+    }
+    d.set_item("estimates", est)?;
+    let c = PyDict::new(py);
+    c.set_item("method", format!("{:?}", r.coarse.method).to_lowercase())?;
+    c.set_item("duration", r.coarse.duration)?;
+    c.set_item("sigma_level", r.coarse.sigma_level)?;
+    c.set_item("sigma_heading", r.coarse.sigma_heading)?;
+    c.set_item("modulation_residual", r.coarse.modulation_residual)?;
+    let rows: Vec<Vec<f64>> = (0..3).map(|i| (0..3).map(|j| r.coarse.c_pn_start[(i, j)]).collect()).collect();
+    c.set_item("c_pn_start", rows)?;
+    d.set_item("coarse", c)?;
+    let h = PyDict::new(py);
+    h.set_item("t", r.history.t.into_pyarray(py))?;
+    h.set_item("attitude", rows3(r.history.attitude)?.into_pyarray(py))?;
+    h.set_item("sigma", rows3(r.history.sigma)?.into_pyarray(py))?;
+    h.set_item("phi_sigma", rows3(r.history.phi_sigma)?.into_pyarray(py))?;
+    h.set_item("innovation_velocity", rows3(r.history.innovation_velocity)?.into_pyarray(py))?;
+    h.set_item("innovation_encoder", r.history.innovation_encoder.into_pyarray(py))?;
+    d.set_item("history", h)?;
+    d.set_item("t_end", r.t_end)?;
+    d.set_item("theta_end", r.theta_end)?;
+    d.set_item("steps", r.steps)?;
+    Ok(d)
+}
+
+/// Align a log given as arrays (SI): t (n,), dtheta (n, 3), dv (n, 3), theta (n,) or None,
+/// t_start (start of the first interval, s), and the configuration dict.
+#[pyfunction]
+#[pyo3(signature = (t, dtheta, dv, theta, t_start, config))]
+fn align_arrays<'py>(
+    py: Python<'py>,
+    t: PyReadonlyArray1<'py, f64>,
+    dtheta: PyReadonlyArray2<'py, f64>,
+    dv: PyReadonlyArray2<'py, f64>,
+    theta: Option<PyReadonlyArray1<'py, f64>>,
+    t_start: f64,
+    config: &Bound<'py, PyDict>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let cfg = align_config_from_dict(config)?;
+    let n = t.len()?;
+    let rows = |a: &PyReadonlyArray2<'py, f64>, name: &str| -> PyResult<Vec<[f64; 3]>> {
+        let v = a.as_array();
+        if v.shape() != [n, 3] {
+            return Err(invalid(name, &format!("an array of shape ({n}, 3)")));
+        }
+        Ok(v.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect())
+    };
+    let theta = match theta {
+        None => None,
+        Some(th) => {
+            if th.len()? != n {
+                return Err(invalid("theta", &format!("an array of length {n}")));
+            }
+            Some(th.as_array().to_vec())
+        }
+    };
+    let log = ImuLog { t: t.as_array().to_vec(), dtheta: rows(&dtheta, "dtheta")?, dv: rows(&dv, "dv")?, theta, t_start };
+    let r = py.detach(|| align(&log, &cfg)).map_err(to_py)?;
+    result_dict(py, r)
+}
+
+/// Runs `first .. first + count` of a Monte Carlo study (SI arguments as `simulate`; `turn_on`
+/// = {"gyro_bias": [3], "accel_bias": [3]} run-to-run 1σ). Returns arrays over the runs.
+#[pyfunction]
+#[pyo3(signature = (scheme, lat, height, heading, pitch, roll, rate_hz, duration, lever_arm, sensor, turn_on, config, seed, first, count))]
+#[allow(clippy::too_many_arguments)]
+fn montecarlo<'py>(
+    py: Python<'py>,
+    scheme: &Bound<'py, PyScheme>,
+    lat: f64,
+    height: f64,
+    heading: f64,
+    pitch: f64,
+    roll: f64,
+    rate_hz: f64,
+    duration: f64,
+    lever_arm: [f64; 3],
+    sensor: &Bound<'py, PyDict>,
+    turn_on: &Bound<'py, PyDict>,
+    config: &Bound<'py, PyDict>,
+    seed: u64,
+    first: usize,
+    count: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let model = sensor_model_from_dict(sensor)?;
+    check_keys(turn_on, "turn_on", &["gyro_bias", "accel_bias"])?;
+    let spread = TurnOnSpread {
+        gyro_bias: triple(turn_on, "gyro_bias", "turn_on", non_negative, NON_NEG)?,
+        accel_bias: triple(turn_on, "accel_bias", "turn_on", non_negative, NON_NEG)?,
+    };
+    let mut cfg = align_config_from_dict(config)?;
+    cfg.site = Site::new(lat, height).map_err(to_py)?;
+    let truth = TruthConfig::new(rate_hz, duration, Vector3::from(lever_arm)).map_err(to_py)?;
+    let carrier = Carrier { site: cfg.site, c_bn: dcm_from_heading_pitch_roll(heading, pitch, roll) };
+    let sc = Scenario { scheme: scheme.get().inner.clone(), carrier, truth, sensor: model, turn_on: spread, align: cfg, seed };
+    let done = AtomicUsize::new(0);
+    let r = py.detach(|| run(&sc, first, count, &done)).map_err(to_py)?;
+    let d = PyDict::new(py);
+    let m = r.history_t.len();
+    let per_run = |f: &dyn Fn(&rotalign_core::montecarlo::RunOutcome) -> [f64; 3]| -> PyResult<Array2<f64>> {
+        rows3(r.runs.iter().map(f).collect())
+    };
+    d.set_item("history_t", r.history_t.clone().into_pyarray(py))?;
+    d.set_item("index", r.runs.iter().map(|o| o.index as u64).collect::<Vec<_>>().into_pyarray(py))?;
+    d.set_item("seed", r.runs.iter().map(|o| o.seed).collect::<Vec<_>>().into_pyarray(py))?;
+    d.set_item("imu_error", per_run(&|o| o.imu_error)?.into_pyarray(py))?;
+    d.set_item("imu_sigma", per_run(&|o| o.imu_sigma)?.into_pyarray(py))?;
+    d.set_item("coarse_error", per_run(&|o| o.coarse_error)?.into_pyarray(py))?;
+    d.set_item("coarse_sigma", per_run(&|o| [o.coarse_sigma[0], o.coarse_sigma[1], f64::NAN])?.into_pyarray(py))?;
+    d.set_item("gyro_bias", per_run(&|o| o.gyro_bias)?.into_pyarray(py))?;
+    d.set_item("accel_bias", per_run(&|o| o.accel_bias)?.into_pyarray(py))?;
+    if r.runs.iter().all(|o| o.carrier_error.is_some()) {
+        d.set_item("carrier_error", per_run(&|o| o.carrier_error.unwrap_or([f64::NAN; 3]))?.into_pyarray(py))?;
+    } else {
+        d.set_item("carrier_error", py.None())?;
+    }
+    let hist = |get: &dyn Fn(&rotalign_core::montecarlo::RunOutcome) -> &Vec<[f64; 3]>| -> PyResult<Array3<f64>> {
+        let mut flat = Vec::with_capacity(r.runs.len() * m * 3);
+        for o in &r.runs {
+            let h = get(o);
+            if h.len() != m {
+                return Err(input_error("montecarlo: runs with different history lengths"));
+            }
+            flat.extend(h.iter().flatten());
+        }
+        Array3::from_shape_vec((r.runs.len(), m, 3), flat).map_err(|e| input_error(e.to_string()))
+    };
+    d.set_item("history_error", hist(&|o| &o.history_error)?.into_pyarray(py))?;
+    d.set_item("history_sigma", hist(&|o| &o.history_sigma)?.into_pyarray(py))?;
+    Ok(d)
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(align_arrays, m)?)?;
+    m.add_function(wrap_pyfunction!(montecarlo, m)?)?;
     Ok(())
 }

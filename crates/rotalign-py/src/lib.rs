@@ -8,6 +8,7 @@
 use pyo3::prelude::*;
 
 mod align;
+mod dictargs;
 mod errors;
 mod io;
 mod modulation;

@@ -1,6 +1,7 @@
 //! `simulate`: exact truth plus the sensor model, and the sensor-model dict the Python
 //! config produces (SI; keys exactly the core's `TriadErrors` field names).
 
+use crate::dictargs::{check_keys, finite, invalid, non_negative, positive, scalar, sub_dict, triple, FINITE, NON_NEG, POS};
 use crate::errors::{input_error, to_py};
 use crate::schemes::PyScheme;
 use numpy::ndarray::Array2;
@@ -29,85 +30,6 @@ const TRIAD_KEYS: [&str; 12] = [
     "misalignment",
     "quantization",
 ];
-
-fn invalid(path: &str, expected: &str) -> PyErr {
-    input_error(format!("{path}: expected {expected}"))
-}
-
-/// Reject keys outside `allowed`, naming the key and the accepted ones.
-fn check_keys(d: &Bound<'_, PyDict>, path: &str, allowed: &[&str]) -> PyResult<()> {
-    for k in d.keys() {
-        let key: String = k.extract().map_err(|_| invalid(path, "string keys"))?;
-        if !allowed.contains(&key.as_str()) {
-            return Err(input_error(format!("{path}.{key}: unknown key (expected one of {})", allowed.join(", "))));
-        }
-    }
-    Ok(())
-}
-
-fn sub_dict<'py>(d: &Bound<'py, PyDict>, key: &str, path: &str) -> PyResult<Option<Bound<'py, PyDict>>> {
-    match d.get_item(key)? {
-        None => Ok(None),
-        Some(v) if v.is_none() => Ok(None),
-        Some(v) => Ok(Some(v.cast_into::<PyDict>().map_err(|_| invalid(&format!("{path}.{key}"), "a dict"))?)),
-    }
-}
-
-/// A number that passes `ok`, or the default when absent.
-fn scalar(
-    d: &Bound<'_, PyDict>,
-    key: &str,
-    path: &str,
-    ok: fn(f64) -> bool,
-    what: &str,
-    default: f64,
-) -> PyResult<f64> {
-    let p = format!("{path}.{key}");
-    match d.get_item(key)? {
-        None => Ok(default),
-        Some(v) => {
-            let x: f64 = v.extract().map_err(|_| invalid(&p, what))?;
-            if ok(x) {
-                Ok(x)
-            } else {
-                Err(invalid(&p, what))
-            }
-        }
-    }
-}
-
-/// Three numbers (or one, broadcast) that pass `ok`.
-fn triple(d: &Bound<'_, PyDict>, key: &str, path: &str, ok: fn(f64) -> bool, what: &str) -> PyResult<[f64; 3]> {
-    let p = format!("{path}.{key}");
-    let Some(v) = d.get_item(key)? else {
-        return Ok([0.0; 3]);
-    };
-    let xs: [f64; 3] = match v.extract::<f64>() {
-        Ok(x) => [x; 3],
-        Err(_) => {
-            let list: Vec<f64> = v.extract().map_err(|_| invalid(&p, &format!("3 numbers {what}")))?;
-            list.try_into().map_err(|_| invalid(&p, &format!("3 numbers {what}")))?
-        }
-    };
-    if xs.iter().all(|&x| ok(x)) {
-        Ok(xs)
-    } else {
-        Err(invalid(&p, &format!("3 numbers {what}")))
-    }
-}
-
-fn finite(x: f64) -> bool {
-    x.is_finite()
-}
-fn non_negative(x: f64) -> bool {
-    x.is_finite() && x >= 0.0
-}
-fn positive(x: f64) -> bool {
-    x.is_finite() && x > 0.0
-}
-const FINITE: &str = "finite";
-const NON_NEG: &str = "finite and >= 0";
-const POS: &str = "a finite number > 0";
 
 fn triad_from_dict(d: &Bound<'_, PyDict>, path: &str) -> PyResult<TriadErrors> {
     check_keys(d, path, &TRIAD_KEYS)?;

@@ -187,16 +187,12 @@ pub fn run_pass(
     let (i_k, i_ka, i_m) = (idx(Block::GyroScaleZ), idx(Block::GyroAsymmetryZ), idx(Block::GyroAxisMisalignment));
     let (i_gm, i_r) = (idx(Block::GyroMarkov), idx(Block::LeverArm));
     let (i_hc, i_ac) = (idx(Block::HeadingClone), idx(Block::AttitudeClone));
-    let theta_at_time_index = |k_time: Option<usize>| -> Option<f64> {
-        theta.map(|th| match k_time {
-            Some(k) => th[k],
-            None => th[0],
-        })
-    };
-    // The time index of the pass's first instant: t_start (forward) or t_{n−1} (backward).
-    let first_time_index = if backward { Some(n - 1) } else { None };
+    // The carrier reference R0 = Ĉ_p^n·Rz(θ)ᵀ must pair an attitude and an encoder angle of the
+    // same instant. Backward, the pass starts at t_{n−1}, where θ is logged; forward it starts
+    // at t_start, where it is not, so R0 is taken after the first sample, at t_1 (the attitude
+    // moves by one sample's rotation in between, and its error by nothing measurable).
     let mut carrier_ref: Option<Matrix3<f64>> =
-        theta_at_time_index(first_time_index).map(|th0| start.c_pn * rz(th0).transpose());
+        if backward { theta.map(|th| start.c_pn * rz(th[n - 1]).transpose()) } else { None };
     let omega_ie_n = site.omega_ie_n();
     let f_n = site.specific_force_n();
     let gm_tau = cfg.noise.gyro_markov.map(|(_, tau)| tau);
@@ -209,7 +205,8 @@ pub fn run_pass(
     let mut history = History::default();
     let mut acc = StepAccumulator::new();
     let mut elapsed = 0.0;
-    let mut last_record = f64::NEG_INFINITY;
+    // Records at whole multiples of `history_every` from the pass start (and the last step).
+    let mut next_record = cfg.history_every;
     let mut steps = 0usize;
     // Mean z rate of the previous sample, to extrapolate the rate to the sample instant.
     let mut prev_rate_z: Option<f64> = None;
@@ -224,6 +221,9 @@ pub fn run_pass(
             corr.gyro_markov *= (-h / tau).exp();
         }
         let advanced = sd.update(&(direction * dth), &(direction * dv), h);
+        if carrier_ref.is_none() && count == 0 {
+            carrier_ref = theta.map(|th| sd.c_pn() * rz(th[k]).transpose());
+        }
         acc.time += h;
         acc.omega_z_sum += dth.z;
         acc.omega_z_abs_sum += dth.z.abs();
@@ -271,8 +271,10 @@ pub fn run_pass(
             }
         }
         // Encoder heading constancy: Ĉ_b^n(t)·R0ᵀ ≈ I − [(φ − φ0)×].
+        // θ at the step's end: t_k forward, t_{k−1} backward (none at t_start, where the log
+        // has no angle: that one step goes without the encoder update).
         let time_index = if backward { k.checked_sub(1) } else { Some(k) };
-        let theta_now = theta_at_time_index(time_index);
+        let theta_now = time_index.and_then(|i| theta.map(|th| th[i]));
         let mut innov_enc = f64::NAN;
         if let (Some(th), Some(r0)) = (theta_now, carrier_ref) {
             let delta = -rotvec_from_dcm(&(c_now * rz(th).transpose() * r0.transpose()));
@@ -334,13 +336,19 @@ pub fn run_pass(
             }
         }
         steps += 1;
-        if is_last || elapsed - last_record >= cfg.history_every - 0.5 * h {
+        if is_last || elapsed >= next_record - 0.5 * h {
             let t = if backward { log.t[k] - h } else { log.t[k] };
             history.push(t, &sd.c_pn(), &kf, i_phi, innov_v, innov_enc);
-            last_record = elapsed;
+            while next_record <= elapsed + 0.5 * h {
+                next_record += cfg.history_every.max(f64::MIN_POSITIVE);
+                if cfg.history_every <= 0.0 {
+                    break;
+                }
+            }
         }
         acc = StepAccumulator::new();
     }
-    let theta_end = if backward { theta_at_time_index(None) } else { theta.map(|th| th[n - 1]) };
+    // A backward pass ends at t_start, where no encoder angle is logged.
+    let theta_end = if backward { None } else { theta.map(|th| th[n - 1]) };
     Ok(PassEnd { c_pn: sd.c_pn(), v_n: sd.v_n, corrections: corr, kf, theta_end, history, steps })
 }

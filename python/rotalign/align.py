@@ -1,0 +1,615 @@
+"""Alignment of an IMU log: coarse (inertial-frame or analytic), then the fine Kalman filter.
+
+API
+---
+Tuning
+    The filter's sensor specification in datasheet units (deg/sqrt(h), ug/sqrt(Hz), deg/h, ug,
+    ppm, arcsec): ``Tuning.navigation_grade()`` (the documented default), ``Tuning.from_sensor``
+    (from a sensor spec or file), ``.with_overrides``.
+AlignOptions
+    Everything else the aligner can be told: filter step, coarse method and window, encoder
+    aid, optional state blocks, passes, priors, measurement noise, history interval.
+align(log, lat_deg=..., ...)
+    Run it on an ``ImuLog`` or a log file; returns an ``AlignResult``.
+AlignResult
+    ``imu`` and ``carrier`` (``AttitudeResult``: heading/pitch/roll in deg with 1-sigma in
+    arcsec), ``estimates`` (sensor errors in user units with 1-sigma), ``coarse``,
+    ``history`` (``AlignHistory`` arrays), ``config``, ``warnings``; ``.to_dict()`` is the
+    result JSON of ``rotalign align``.
+
+Conventions: headings clockwise from true north in [0, 360) deg; errors are estimate minus
+truth, and a heading error is +phi_U (theory.md section 0). The carrier attitude is
+C_b^n = C_p^n Rz(theta)^T at the last sample and needs the encoder column; its heading sigma
+adds the encoder error.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from rotalign import __version__, _core
+from rotalign import units as u
+from rotalign._errors import ConfigError
+from rotalign.config import SensorSpec, load_sensor
+from rotalign.io import ImuLog, read_log, validate_log
+
+__all__ = [
+    "AlignHistory",
+    "AlignOptions",
+    "AlignResult",
+    "AttitudeResult",
+    "Tuning",
+    "align",
+]
+
+Vec3 = tuple[float, float, float]
+
+#: Optional state blocks of the fine filter (theory.md section 2.3), by configuration name.
+OPTIONAL_STATES: tuple[str, ...] = (
+    "gyro_scale_z",
+    "gyro_asymmetry_z",
+    "gyro_axis_misalignment",
+    "gyro_markov",
+    "lever_arm",
+)
+
+# Floors keep a filter tuned from an ideal sensor well posed (a zero process noise or prior
+# would claim perfect knowledge): 1 % of the navigation-grade default.
+_FLOOR = {"arw": 1e-5, "vrw": 0.1, "gyro_bias": 2e-4, "accel_bias": 0.5}
+
+
+def _vec3(v: float | tuple[float, ...] | list[float], name: str) -> Vec3:
+    xs = [float(v)] * 3 if isinstance(v, (int, float)) else [float(x) for x in v]
+    if len(xs) != 3 or not all(math.isfinite(x) and x >= 0.0 for x in xs):
+        raise ConfigError(f"{name}: expected one or three finite numbers >= 0, got {v!r}")
+    return (xs[0], xs[1], xs[2])
+
+
+@dataclass(frozen=True)
+class Tuning:
+    """The filter's model of the sensor, in datasheet units.
+
+    Attributes
+    ----------
+    name : str
+        Where the values come from (recorded in the result's config).
+    arw_dpsh : tuple of float
+        Gyro angle random walk per axis, deg/sqrt(h).
+    vrw_ug_per_sqrt_hz : tuple of float
+        Accelerometer velocity random walk per axis, ug/sqrt(Hz).
+    gyro_bias_dph : tuple of float
+        1-sigma of the gyro biases at turn-on, deg/h.
+    accel_bias_ug : tuple of float
+        1-sigma of the accelerometer biases, ug.
+    gyro_rrw_dph_per_sqrt_h : tuple of float
+        Gyro bias random walk, deg/h/sqrt(h).
+    accel_rw_ug_per_sqrt_h : tuple of float
+        Accelerometer bias random walk, ug/sqrt(h).
+    gyro_markov_dph : tuple of float or None
+        Gauss-Markov gyro bias sigma, deg/h (adds the ``gyro_markov`` states).
+    gyro_markov_tau_s : float
+        Its correlation time, s.
+    gyro_scale_z_ppm, gyro_asymmetry_z_ppm : float
+        Priors of the rotation-axis gyro scale factor and asymmetry states, ppm.
+    axis_misalignment_arcsec : float
+        Prior of the x/y gyros' sensitivity to the rotation rate, arcsec.
+    lever_arm_m : tuple of float
+        Known offset of the accelerometers from the rotation axis (IMU frame), m; compensated.
+    lever_arm_sigma_m : float
+        Prior of the lever-arm states, m.
+    """
+
+    name: str
+    arw_dpsh: Vec3
+    vrw_ug_per_sqrt_hz: Vec3
+    gyro_bias_dph: Vec3
+    accel_bias_ug: Vec3
+    gyro_rrw_dph_per_sqrt_h: Vec3 = (0.0, 0.0, 0.0)
+    accel_rw_ug_per_sqrt_h: Vec3 = (0.0, 0.0, 0.0)
+    gyro_markov_dph: Vec3 | None = None
+    gyro_markov_tau_s: float = 0.0
+    gyro_scale_z_ppm: float = 20.0
+    gyro_asymmetry_z_ppm: float = 10.0
+    axis_misalignment_arcsec: float = 20.0
+    lever_arm_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    lever_arm_sigma_m: float = 0.01
+
+    @classmethod
+    def navigation_grade(cls) -> Tuning:
+        """Return the default: a navigation-grade FOG IMU (theory.md section 7 tuning).
+
+        ARW 0.001 deg/sqrt(h), VRW 10 ug/sqrt(Hz), gyro bias 0.02 deg/h, accel bias 50 ug.
+        """
+        return cls(
+            name="navigation-grade FOG default (ARW 0.001 deg/sqrt(h), VRW 10 ug/sqrt(Hz), "
+            "gyro bias 0.02 deg/h, accel bias 50 ug)",
+            arw_dpsh=(0.001,) * 3,
+            vrw_ug_per_sqrt_hz=(10.0,) * 3,
+            gyro_bias_dph=(0.02,) * 3,
+            accel_bias_ug=(50.0,) * 3,
+        )
+
+    @classmethod
+    def from_sensor(cls, sensor: SensorSpec | str | Path, name: str | None = None) -> Tuning:
+        """Tune the filter from a sensor specification.
+
+        Noise densities and bias random walks are taken as they are; the constant biases are
+        read as the 1-sigma turn-on repeatability; scale factor, asymmetry and misalignment of
+        the rotation axis set the priors of the optional states; a Gauss-Markov term adds the
+        ``gyro_markov`` states; the mounting lever arm is compensated. Zero noise or bias
+        values are floored at 1 % of the navigation-grade default.
+
+        Parameters
+        ----------
+        sensor : SensorSpec or str or pathlib.Path
+            A spec, ``"ideal"``, ``"paper"`` or a sensor file.
+        name : str, optional
+            Name to record (default: the preset name or file path).
+
+        Returns
+        -------
+        Tuning
+            The tuning.
+        """
+        spec = load_sensor(sensor)
+        g, a = spec.gyro, spec.accel
+
+        def floored(v: tuple[float, ...], floor: float) -> Vec3:
+            return (max(abs(v[0]), floor), max(abs(v[1]), floor), max(abs(v[2]), floor))
+
+        m = g.misalignment_arcsec
+        return cls(
+            name=name if name is not None else (str(sensor) if not isinstance(sensor, SensorSpec) else "spec"),
+            arw_dpsh=floored(g.arw_dpsh, _FLOOR["arw"]),
+            vrw_ug_per_sqrt_hz=floored(a.vrw_ug_per_sqrt_hz, _FLOOR["vrw"]),
+            gyro_bias_dph=floored(g.bias_dph, _FLOOR["gyro_bias"]),
+            accel_bias_ug=floored(a.bias_ug, _FLOOR["accel_bias"]),
+            gyro_rrw_dph_per_sqrt_h=tuple(g.rrw_dph_per_sqrt_h),  # type: ignore[arg-type]
+            accel_rw_ug_per_sqrt_h=tuple(a.random_walk_ug_per_sqrt_h),  # type: ignore[arg-type]
+            gyro_markov_dph=tuple(g.markov.sigma_dph) if g.markov else None,  # type: ignore[arg-type]
+            gyro_markov_tau_s=g.markov.tau_s if g.markov else 0.0,
+            gyro_scale_z_ppm=max(abs(g.scale_factor_ppm[2]), 1.0),
+            gyro_asymmetry_z_ppm=max(abs(g.k_a_ppm[2]), 1.0),
+            axis_misalignment_arcsec=max(abs(m.xz), abs(m.yz), 1.0),
+            lever_arm_m=tuple(spec.mounting.lever_arm_m),  # type: ignore[arg-type]
+        )
+
+    def with_overrides(
+        self,
+        *,
+        arw_dpsh: float | None = None,
+        vrw_ug_per_sqrt_hz: float | None = None,
+        gyro_bias_dph: float | None = None,
+        accel_bias_ug: float | None = None,
+    ) -> Tuning:
+        """Return a copy with the given values on all three axes (None keeps the value)."""
+        changes: dict[str, Any] = {}
+        for key, value in (
+            ("arw_dpsh", arw_dpsh),
+            ("vrw_ug_per_sqrt_hz", vrw_ug_per_sqrt_hz),
+            ("gyro_bias_dph", gyro_bias_dph),
+            ("accel_bias_ug", accel_bias_ug),
+        ):
+            if value is not None:
+                changes[key] = _vec3(value, key)
+        if changes:
+            changes["name"] = self.name + " with " + ", ".join(
+                f"{k} = {changes[k][0]:g}" for k in changes
+            )
+        return replace(self, **changes)
+
+
+@dataclass(frozen=True)
+class AlignOptions:
+    """Aligner settings besides the sensor tuning.
+
+    Attributes
+    ----------
+    kf_dt_s : float
+        Kalman step, s (decoupled from the IMU rate).
+    coarse_method : str
+        ``"inertial"`` (works while the IMU turns) or ``"analytic"`` (still IMU only).
+    coarse_s : float
+        Coarse window from the start of the log, s.
+    encoder : str
+        ``"auto"`` (heading constancy when the log has theta), ``"off"``, ``"heading"`` or
+        ``"attitude"`` (all three axes).
+    encoder_sigma_arcsec : float
+        1-sigma of the encoder measurement, arcsec.
+    states : tuple of str
+        Optional state blocks (``OPTIONAL_STATES``); ``gyro_markov`` is added automatically
+        when the tuning has a Gauss-Markov term.
+    passes : int
+        1, 3, 5 ...: forward, backward, forward ... over the stored data.
+    level_prior_arcsec, heading_prior_deg, velocity_prior_mps : float
+        Initial 1-sigma of the level angles, the heading and the velocity.
+    velocity_noise_mps : float
+        Zero-velocity measurement 1-sigma per update, m/s (1 mm/s on a turntable).
+    compensation : str
+        Coning/sculling: ``"one-plus-previous"``, ``"two-sample"`` or ``"none"``.
+    coriolis : bool
+        Keep the Coriolis term of the velocity-error equation.
+    history_every_s : float
+        Interval of the history records, s (0: every filter step).
+    """
+
+    kf_dt_s: float = 0.1
+    coarse_method: str = "inertial"
+    coarse_s: float = 60.0
+    encoder: str = "auto"
+    encoder_sigma_arcsec: float = 2.0
+    states: tuple[str, ...] = ()
+    passes: int = 1
+    level_prior_arcsec: float = 60.0
+    heading_prior_deg: float = 0.5
+    velocity_prior_mps: float = 0.1
+    velocity_noise_mps: float = 0.001
+    compensation: str = "one-plus-previous"
+    coriolis: bool = True
+    history_every_s: float = 1.0
+
+    def __post_init__(self) -> None:
+        """Check every field, naming it."""
+        for name in ("kf_dt_s", "coarse_s", "encoder_sigma_arcsec", "velocity_noise_mps"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise ConfigError(f"{name}: expected a finite number > 0, got {v!r}")
+        for name in ("level_prior_arcsec", "heading_prior_deg", "velocity_prior_mps", "history_every_s"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+                raise ConfigError(f"{name}: expected a finite number >= 0, got {v!r}")
+        if self.coarse_method not in ("inertial", "analytic"):
+            raise ConfigError(f"coarse_method: expected inertial or analytic, got {self.coarse_method!r}")
+        if self.encoder not in ("auto", "off", "heading", "attitude"):
+            raise ConfigError(f"encoder: expected auto, off, heading or attitude, got {self.encoder!r}")
+        if self.compensation not in ("one-plus-previous", "two-sample", "none"):
+            raise ConfigError(
+                f"compensation: expected one-plus-previous, two-sample or none, got {self.compensation!r}"
+            )
+        unknown = [s for s in self.states if s not in OPTIONAL_STATES]
+        if unknown:
+            raise ConfigError(
+                f"states: expected names among {', '.join(OPTIONAL_STATES)}, got {unknown[0]!r}"
+            )
+        if not (isinstance(self.passes, int) and self.passes >= 1 and self.passes % 2 == 1):
+            raise ConfigError(f"passes: expected an odd integer >= 1, got {self.passes!r}")
+
+
+@dataclass(frozen=True)
+class AttitudeResult:
+    """An attitude with 1-sigma: heading clockwise from north, pitch, roll (PSINS Euler)."""
+
+    heading_deg: float
+    pitch_deg: float
+    roll_deg: float
+    heading_sigma_arcsec: float
+    pitch_sigma_arcsec: float
+    roll_sigma_arcsec: float
+
+    @classmethod
+    def _from_core(cls, d: dict[str, Any]) -> AttitudeResult:
+        s = d["sigma"]
+        return cls(
+            heading_deg=math.degrees(d["heading"]),
+            pitch_deg=math.degrees(d["pitch"]),
+            roll_deg=math.degrees(d["roll"]),
+            heading_sigma_arcsec=s[0] / u.ARCSEC,
+            pitch_sigma_arcsec=s[1] / u.ARCSEC,
+            roll_sigma_arcsec=s[2] / u.ARCSEC,
+        )
+
+    def to_dict(self) -> dict[str, float]:
+        """Return the fields as a dict (the result JSON's ``imu``/``carrier`` object)."""
+        return asdict(self)
+
+
+@dataclass(frozen=True, eq=False)
+class AlignHistory:
+    """The filter's history, one row per record.
+
+    Attributes
+    ----------
+    t_s : numpy.ndarray
+        (m,) time, s.
+    attitude_deg : numpy.ndarray
+        (m, 3) IMU heading, pitch, roll, deg.
+    sigma_arcsec : numpy.ndarray
+        (m, 3) their 1-sigma, arcsec.
+    phi_sigma_arcsec : numpy.ndarray
+        (m, 3) 1-sigma of phi (E, N, U), arcsec.
+    innovation_velocity_mps : numpy.ndarray
+        (m, 3) zero-velocity innovations (E, N, U), m/s.
+    innovation_encoder_arcsec : numpy.ndarray
+        (m,) encoder innovation, arcsec (NaN when unused).
+    """
+
+    t_s: np.ndarray
+    attitude_deg: np.ndarray
+    sigma_arcsec: np.ndarray
+    phi_sigma_arcsec: np.ndarray
+    innovation_velocity_mps: np.ndarray
+    innovation_encoder_arcsec: np.ndarray
+
+    COLUMNS = (
+        "t_s",
+        "heading_deg",
+        "pitch_deg",
+        "roll_deg",
+        "heading_sigma_arcsec",
+        "pitch_sigma_arcsec",
+        "roll_sigma_arcsec",
+        "phi_e_sigma_arcsec",
+        "phi_n_sigma_arcsec",
+        "phi_u_sigma_arcsec",
+        "innovation_ve_mps",
+        "innovation_vn_mps",
+        "innovation_vu_mps",
+        "innovation_encoder_arcsec",
+    )
+
+    def table(self) -> np.ndarray:
+        """Return the history as one (m, 14) array in the order of ``COLUMNS``."""
+        return np.column_stack(
+            [
+                self.t_s,
+                self.attitude_deg,
+                self.sigma_arcsec,
+                self.phi_sigma_arcsec,
+                self.innovation_velocity_mps,
+                self.innovation_encoder_arcsec,
+            ]
+        )
+
+
+# Sensor-error estimates: core block name -> (user name, SI value of one user unit).
+_ESTIMATE_UNITS: dict[str, tuple[str, float]] = {
+    "gyro_bias": ("gyro_bias_dph", u.DEG_PER_HOUR),
+    "accel_bias": ("accel_bias_ug", u.MICRO_G),
+    "gyro_scale_z": ("gyro_scale_z_ppm", u.PPM),
+    "gyro_asymmetry_z": ("gyro_asymmetry_z_ppm", u.PPM),
+    "gyro_axis_misalignment": ("gyro_axis_misalignment_arcsec", u.ARCSEC),
+    "gyro_markov": ("gyro_markov_dph", u.DEG_PER_HOUR),
+    "lever_arm": ("lever_arm_m", 1.0),
+}
+
+
+@dataclass(frozen=True, eq=False)
+class AlignResult:
+    """What an alignment found.
+
+    Attributes
+    ----------
+    imu : AttitudeResult
+        The IMU attitude at ``t_end_s``.
+    carrier : AttitudeResult or None
+        The carrier attitude (needs the encoder column).
+    estimates : dict
+        ``{name: {"value": [...], "sigma": [...]}}`` in the unit the name carries
+        (``gyro_bias_dph``, ``accel_bias_ug``, ...).
+    coarse : dict
+        The coarse stage: method, window, its own 1-sigma estimate.
+    history : AlignHistory
+        The filter history of the last pass.
+    config : dict
+        Everything that was used: tuning, options, site, log (source, samples, rate, seed).
+    t_end_s : float
+        Time of the answer, s.
+    theta_end_deg : float or None
+        Encoder angle at the end, deg.
+    warnings : list of str
+        Things the user should know (each one line).
+    """
+
+    imu: AttitudeResult
+    carrier: AttitudeResult | None
+    estimates: dict[str, dict[str, list[float]]]
+    coarse: dict[str, Any]
+    history: AlignHistory
+    config: dict[str, Any]
+    t_end_s: float
+    theta_end_deg: float | None
+    warnings: list[str] = field(default_factory=list)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Return the result JSON (design.md): ``imu``, ``carrier`` (when known), ``t_end_s``,
+        ``estimates``, ``coarse``, ``config``, ``warnings``, ``conventions``."""
+        d: dict[str, Any] = {
+            "imu": self.imu.to_dict(),
+            "t_end_s": self.t_end_s,
+            "theta_end_deg": self.theta_end_deg,
+            "estimates": self.estimates,
+            "coarse": self.coarse,
+            "config": self.config,
+            "warnings": list(self.warnings),
+            "conventions": (
+                "heading clockwise from true north, deg; pitch/roll PSINS Euler "
+                "(C_b^n = Rz(yaw) Rx(pitch) Ry(roll), heading = -yaw); sigmas 1-sigma in arcsec; "
+                "a heading error (estimate minus truth, clockwise positive) is +phi_U"
+            ),
+        }
+        if self.carrier is not None:
+            d["carrier"] = self.carrier.to_dict()
+        return d
+
+
+def _core_config(
+    lat_deg: float, height_m: float, tuning: Tuning, options: AlignOptions, has_theta: bool
+) -> tuple[dict[str, Any], str]:
+    """Return the binding's SI configuration dict and the encoder mode used."""
+    dph, ug = u.DEG_PER_HOUR, u.MICRO_G
+    mode = options.encoder
+    if mode == "auto":
+        mode = "heading" if has_theta else "off"
+    if mode != "off" and not has_theta:
+        raise ConfigError(
+            f"encoder: expected a log with the encoder column theta for --encoder {mode} "
+            "(the log has none; use --encoder off or auto)"
+        )
+    states = list(options.states)
+    if tuning.gyro_markov_dph is not None and "gyro_markov" not in states:
+        states.append("gyro_markov")
+    if "gyro_markov" in states and tuning.gyro_markov_dph is None:
+        raise ConfigError("states: gyro_markov needs a Gauss-Markov term (gyro.markov) in the sensor tuning")
+    fine: dict[str, Any] = {
+        "kf_dt": options.kf_dt_s,
+        "compensation": options.compensation,
+        "coriolis": options.coriolis,
+        "sigma_level": options.level_prior_arcsec * u.ARCSEC,
+        "sigma_heading": options.heading_prior_deg * u.DEG,
+        "sigma_velocity": options.velocity_prior_mps,
+        "sigma_gyro_bias": [x * dph for x in tuning.gyro_bias_dph],
+        "sigma_accel_bias": [x * ug for x in tuning.accel_bias_ug],
+        "sigma_gyro_scale_z": tuning.gyro_scale_z_ppm * u.PPM,
+        "sigma_gyro_asymmetry_z": tuning.gyro_asymmetry_z_ppm * u.PPM,
+        "sigma_axis_misalignment": tuning.axis_misalignment_arcsec * u.ARCSEC,
+        "sigma_lever_arm": tuning.lever_arm_sigma_m,
+        "gyro_white": [x * u.DEG_PER_SQRT_HOUR for x in tuning.arw_dpsh],
+        "accel_white": [x * u.MICRO_G_PER_SQRT_HZ for x in tuning.vrw_ug_per_sqrt_hz],
+        "gyro_bias_walk": [x * u.DEG_PER_HOUR_PER_SQRT_HOUR for x in tuning.gyro_rrw_dph_per_sqrt_h],
+        "accel_bias_walk": [x * u.MICRO_G_PER_SQRT_HOUR for x in tuning.accel_rw_ug_per_sqrt_h],
+        "velocity_noise": options.velocity_noise_mps,
+        "optional": states,
+        "lever_arm": list(tuning.lever_arm_m),
+        "encoder": {"mode": mode, "sigma": options.encoder_sigma_arcsec * u.ARCSEC},
+        "passes": options.passes,
+        "history_every": options.history_every_s,
+    }
+    if tuning.gyro_markov_dph is not None:
+        fine["gyro_markov"] = {
+            "sigma": [x * dph for x in tuning.gyro_markov_dph],
+            "tau": tuning.gyro_markov_tau_s,
+        }
+    coarse = {
+        "method": options.coarse_method,
+        "duration": options.coarse_s,
+        "gyro_white": max(tuning.arw_dpsh) * u.DEG_PER_SQRT_HOUR,
+        "accel_white": max(tuning.vrw_ug_per_sqrt_hz) * u.MICRO_G_PER_SQRT_HZ,
+        "gyro_bias": max(tuning.gyro_bias_dph[:2]) * dph,
+        "accel_bias": max(tuning.accel_bias_ug[:2]) * ug,
+    }
+    return {"lat": lat_deg * u.DEG, "height": height_m, "coarse": coarse, "fine": fine}, mode
+
+
+def _estimates(items: list[dict[str, Any]]) -> dict[str, dict[str, list[float]]]:
+    out: dict[str, dict[str, list[float]]] = {}
+    for e in items:
+        name, scale = _ESTIMATE_UNITS[e["name"]]
+        out[name] = {
+            "value": [v / scale for v in e["value"]],
+            "sigma": [s / scale for s in e["sigma"]],
+        }
+    return out
+
+
+def _history(h: dict[str, Any]) -> AlignHistory:
+    return AlignHistory(
+        t_s=np.asarray(h["t"]),
+        attitude_deg=np.degrees(h["attitude"]),
+        sigma_arcsec=np.asarray(h["sigma"]) / u.ARCSEC,
+        phi_sigma_arcsec=np.asarray(h["phi_sigma"]) / u.ARCSEC,
+        innovation_velocity_mps=np.asarray(h["innovation_velocity"]),
+        innovation_encoder_arcsec=np.asarray(h["innovation_encoder"]) / u.ARCSEC,
+    )
+
+
+def align(
+    log: ImuLog | str | os.PathLike[str],
+    *,
+    lat_deg: float,
+    height_m: float = 0.0,
+    tuning: Tuning | SensorSpec | str | Path | None = None,
+    options: AlignOptions | None = None,
+    check: bool = True,
+) -> AlignResult:
+    """Align a still carrier's IMU log: coarse, then fine; IMU and carrier attitude with 1-sigma.
+
+    Parameters
+    ----------
+    log : ImuLog or path
+        The samples (increments in the IMU frame, SI), or a ``.csv``/``.npz`` log file.
+    lat_deg : float
+        Geodetic latitude of the site, deg.
+    height_m : float
+        Height above the WGS-84 ellipsoid, m.
+    tuning : Tuning or SensorSpec or str or pathlib.Path, optional
+        The filter's sensor model: a ``Tuning``, or a sensor spec / ``"ideal"`` / ``"paper"``
+        / sensor file to tune from. Default: ``Tuning.navigation_grade()``.
+    options : AlignOptions, optional
+        Aligner settings (default ``AlignOptions()``).
+    check : bool
+        Validate the log first (``rotalign.io.validate_log``).
+
+    Returns
+    -------
+    AlignResult
+        The answer, its uncertainty, the estimated sensor errors and the history.
+    """
+    if not isinstance(log, ImuLog):
+        log = read_log(log)
+    if check:
+        validate_log(log)
+    opts = options or AlignOptions()
+    if tuning is None:
+        tun = Tuning.navigation_grade()
+    elif isinstance(tuning, Tuning):
+        tun = tuning
+    else:
+        tun = Tuning.from_sensor(tuning)
+    for name, v in (("lat_deg", lat_deg), ("height_m", height_m)):
+        if not math.isfinite(v):
+            raise ConfigError(f"{name}: expected a finite number, got {v!r}")
+    warnings: list[str] = []
+    coarse_s = opts.coarse_s
+    if coarse_s > 0.5 * log.duration_s:
+        coarse_s = max(5.0, 0.5 * log.duration_s)
+        warnings.append(
+            f"coarse window shortened to {coarse_s:g} s (half of the {log.duration_s:g} s log)"
+        )
+    opts_used = replace(opts, coarse_s=coarse_s)
+    cfg, mode = _core_config(lat_deg, height_m, tun, opts_used, log.theta is not None)
+    if log.theta is None:
+        warnings.append("the log has no encoder column theta: only the IMU attitude is reported")
+    t_start = float(log.t[0] - (log.t[1] - log.t[0])) if len(log) > 1 else 0.0
+    raw = _core.align_arrays(log.t, log.dtheta, log.dv, log.theta, t_start, cfg)
+    carrier = AttitudeResult._from_core(raw["carrier"]) if raw["carrier"] is not None else None
+    c = raw["coarse"]
+    coarse = {
+        "method": c["method"],
+        "duration_s": c["duration"],
+        "heading_sigma_arcsec": c["sigma_heading"] / u.ARCSEC,
+        "level_sigma_arcsec": c["sigma_level"] / u.ARCSEC,
+        "modulation_residual": c["modulation_residual"],
+    }
+    meta = log.meta or {}
+    config = {
+        "tuning": asdict(tun),
+        "options": {**asdict(opts_used), "encoder_used": mode},
+        "site": {"lat_deg": lat_deg, "height_m": height_m},
+        "log": {
+            "source": log.source,
+            "samples": len(log),
+            "duration_s": log.duration_s,
+            "imu_rate_hz": (len(log) - 1) / (float(log.t[-1]) - float(log.t[0])) if len(log) > 1 else None,
+            "has_theta": log.theta is not None,
+            "seed": meta.get("seed"),
+        },
+        "versions": {"rotalign": __version__},
+    }
+    theta_end = raw["theta_end"]
+    return AlignResult(
+        imu=AttitudeResult._from_core(raw["imu"]),
+        carrier=carrier,
+        estimates=_estimates(raw["estimates"]),
+        coarse=coarse,
+        history=_history(raw["history"]),
+        config=config,
+        t_end_s=float(raw["t_end"]),
+        theta_end_deg=math.degrees(theta_end) if theta_end is not None else None,
+        warnings=warnings,
+    )

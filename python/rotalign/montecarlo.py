@@ -1,0 +1,305 @@
+"""Monte Carlo: N seeded simulate + align runs in the core (parallel), with statistics.
+
+API
+---
+monte_carlo(scheme, runs=..., seed=..., ...)
+    Run a study; returns an ``McResult``. Run i's sensor errors come from seed
+    ``run_seed(seed, i)`` (core), so any subset of runs reproduces exactly.
+McResult
+    Per-run final errors and 1-sigma (heading, pitch, roll, arcsec), the RMS/sigma histories,
+    ``summary()`` (RMS, RMS of sigma, their ratio and its two-sided 99 % chi-square band,
+    the noise bound) and ``.to_dict()``.
+chi_ratio_band(n, confidence)
+    The chi-square band of RMS/sigma for n independent normal errors.
+
+Errors are estimate minus truth; heading clockwise positive (= +phi_U).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from pathlib import Path
+from statistics import NormalDist
+from typing import Any
+
+import numpy as np
+
+from rotalign import _core
+from rotalign import units as u
+from rotalign._errors import ConfigError
+from rotalign.align import AlignOptions, Tuning, _core_config
+from rotalign.config import SchemeSpec, SensorSpec, load_sensor
+from rotalign.schemes import build_scheme
+
+__all__ = ["McResult", "chi_ratio_band", "monte_carlo"]
+
+
+def chi_ratio_band(n: int, confidence: float = 0.99) -> tuple[float, float]:
+    """Two-sided band of RMS/sigma for n independent N(0, sigma^2) errors.
+
+    Uses the Wilson-Hilferty approximation chi2_p = n (1 - 2/(9n) + z_p sqrt(2/(9n)))^3,
+    good to < 0.5 % of the quantile for n >= 10.
+
+    Parameters
+    ----------
+    n : int
+        Number of runs.
+    confidence : float
+        Two-sided confidence, e.g. 0.99.
+
+    Returns
+    -------
+    tuple of float
+        (low, high) bounds of RMS/sigma.
+    """
+    z = NormalDist().inv_cdf(0.5 + confidence / 2.0)
+    a = 2.0 / (9.0 * n)
+
+    def q(zz: float) -> float:
+        return n * max(1.0 - a + zz * math.sqrt(a), 0.0) ** 3
+
+    return math.sqrt(q(-z) / n), math.sqrt(q(z) / n)
+
+
+@dataclass(frozen=True, eq=False)
+class McResult:
+    """A Monte Carlo study's runs.
+
+    Attributes
+    ----------
+    seeds : numpy.ndarray
+        (N,) the seed of each run's sensor errors.
+    error_arcsec : numpy.ndarray
+        (N, 3) final IMU heading, pitch, roll error, arcsec.
+    sigma_arcsec : numpy.ndarray
+        (N, 3) the filter's final 1-sigma, arcsec.
+    carrier_error_arcsec : numpy.ndarray or None
+        (N, 3) final carrier error, arcsec (logs with theta).
+    coarse_error_arcsec : numpy.ndarray
+        (N, 3) coarse-stage error at the start of the log, arcsec.
+    history_t_s : numpy.ndarray
+        (m,) history times, s.
+    history_error_arcsec, history_sigma_arcsec : numpy.ndarray
+        (N, m, 3) errors and 1-sigma along the history.
+    config : dict
+        Scenario, tuning, options and base seed.
+    noise_bound_arcsec : float
+        The white-noise heading bound N/(Omega cos L sqrt(T)) of the simulated gyro (arithmetic
+        mean of the horizontal ARW), arcsec.
+    """
+
+    seeds: np.ndarray
+    error_arcsec: np.ndarray
+    sigma_arcsec: np.ndarray
+    carrier_error_arcsec: np.ndarray | None
+    coarse_error_arcsec: np.ndarray
+    history_t_s: np.ndarray
+    history_error_arcsec: np.ndarray
+    history_sigma_arcsec: np.ndarray
+    config: dict[str, Any]
+    noise_bound_arcsec: float
+
+    @property
+    def runs(self) -> int:
+        """Number of runs."""
+        return len(self.seeds)
+
+    def rms_arcsec(self) -> np.ndarray:
+        """RMS over runs of the final (heading, pitch, roll) errors, arcsec."""
+        return np.sqrt(np.mean(self.error_arcsec**2, axis=0))
+
+    def sigma_rms_arcsec(self) -> np.ndarray:
+        """RMS over runs of the filter's final 1-sigma, arcsec."""
+        return np.sqrt(np.mean(self.sigma_arcsec**2, axis=0))
+
+    def history_rms_arcsec(self) -> np.ndarray:
+        """(m, 3) RMS over runs of the error along the history, arcsec."""
+        return np.sqrt(np.mean(self.history_error_arcsec**2, axis=0))
+
+    def history_sigma_mean_arcsec(self) -> np.ndarray:
+        """(m, 3) RMS over runs of the 1-sigma along the history, arcsec."""
+        return np.sqrt(np.mean(self.history_sigma_arcsec**2, axis=0))
+
+    def summary(self, confidence: float = 0.99) -> dict[str, Any]:
+        """Return the final statistics: RMS, mean, sigma, RMS/sigma and its chi-square band."""
+        lo, hi = chi_ratio_band(self.runs, confidence)
+        rms, sig = self.rms_arcsec(), self.sigma_rms_arcsec()
+        ratio = rms / sig
+        names = ("heading", "pitch", "roll")
+        out: dict[str, Any] = {
+            "runs": self.runs,
+            "confidence": confidence,
+            "ratio_band": [lo, hi],
+            "noise_bound_arcsec": self.noise_bound_arcsec,
+        }
+        for i, n in enumerate(names):
+            out[n] = {
+                "rms_arcsec": float(rms[i]),
+                "mean_arcsec": float(np.mean(self.error_arcsec[:, i])),
+                "std_arcsec": float(np.std(self.error_arcsec[:, i], ddof=1)) if self.runs > 1 else 0.0,
+                "sigma_arcsec": float(sig[i]),
+                "rms_over_sigma": float(ratio[i]),
+                "consistent": bool(lo <= ratio[i] <= hi),
+            }
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        """Return summary, per-run finals and the RMS/sigma history as plain lists."""
+        return {
+            "summary": self.summary(),
+            "config": self.config,
+            "runs": {
+                "seed": [int(s) for s in self.seeds],
+                "error_arcsec": self.error_arcsec.tolist(),
+                "sigma_arcsec": self.sigma_arcsec.tolist(),
+            },
+            "history": {
+                "t_s": self.history_t_s.tolist(),
+                "rms_arcsec": self.history_rms_arcsec().tolist(),
+                "sigma_arcsec": self.history_sigma_mean_arcsec().tolist(),
+            },
+        }
+
+
+def monte_carlo(
+    scheme: SchemeSpec | str,
+    *,
+    runs: int = 100,
+    seed: int = 1,
+    lat_deg: float = 39.9,
+    height_m: float = 50.0,
+    heading_deg: float = 0.0,
+    pitch_deg: float = 0.0,
+    roll_deg: float = 0.0,
+    rate_hz: float = 100.0,
+    duration_s: float = 480.0,
+    sensor: SensorSpec | str | Path = "paper",
+    tuning: Tuning | SensorSpec | str | Path | None = None,
+    options: AlignOptions | None = None,
+    turn_on_gyro_dph: float = 0.0,
+    turn_on_accel_ug: float = 0.0,
+    batch: int = 16,
+    progress: Callable[[int, int], None] | None = None,
+) -> McResult:
+    """Run N seeded simulate + align runs.
+
+    Parameters
+    ----------
+    scheme : SchemeSpec or str
+        Rotation scheme (spec, built-in name or schedule file).
+    runs : int
+        Number of runs.
+    seed : int
+        Base seed (recorded); run i uses the core's ``run_seed(seed, i)``.
+    lat_deg, height_m : float
+        Site, deg and m.
+    heading_deg, pitch_deg, roll_deg : float
+        Carrier attitude, deg (heading clockwise from north).
+    rate_hz, duration_s : float
+        IMU rate, Hz, and log length, s.
+    sensor : SensorSpec or str or pathlib.Path
+        The simulated IMU's errors.
+    tuning : Tuning or SensorSpec or str or pathlib.Path, optional
+        The filter's sensor model (default: tuned from ``sensor``).
+    options : AlignOptions, optional
+        Aligner settings.
+    turn_on_gyro_dph, turn_on_accel_ug : float
+        1-sigma of a fresh constant bias drawn for every run (turn-on repeatability), added to
+        the sensor's constant bias on each axis.
+    batch : int
+        Runs per call into the core (the progress callback fires between batches).
+    progress : callable, optional
+        ``progress(done, total)``.
+
+    Returns
+    -------
+    McResult
+        The runs and their statistics.
+    """
+    if not (isinstance(runs, int) and runs >= 1):
+        raise ConfigError(f"runs: expected an integer >= 1, got {runs!r}")
+    if not (isinstance(seed, int) and 0 <= seed < 2**64):
+        raise ConfigError(f"seed: expected an integer in [0, 2^64), got {seed!r}")
+    for name, v in (("turn_on_gyro_dph", turn_on_gyro_dph), ("turn_on_accel_ug", turn_on_accel_ug)):
+        if not (math.isfinite(v) and v >= 0):
+            raise ConfigError(f"{name}: expected a finite number >= 0, got {v!r}")
+    spec = scheme if isinstance(scheme, SchemeSpec) else SchemeSpec(name=str(scheme))
+    sch = build_scheme(spec, duration_s=duration_s)
+    sens = load_sensor(sensor)
+    tun = Tuning.from_sensor(sens, name=str(sensor)) if tuning is None else (
+        tuning if isinstance(tuning, Tuning) else Tuning.from_sensor(tuning)
+    )
+    opts = options or AlignOptions()
+    if opts.coarse_s > 0.5 * duration_s:
+        opts = replace(opts, coarse_s=max(5.0, 0.5 * duration_s))
+    cfg, mode = _core_config(lat_deg, height_m, tun, opts, has_theta=True)
+    turn_on = {
+        "gyro_bias": [turn_on_gyro_dph * u.DEG_PER_HOUR] * 3,
+        "accel_bias": [turn_on_accel_ug * u.MICRO_G] * 3,
+    }
+    parts: list[dict[str, Any]] = []
+    done = 0
+    while done < runs:
+        n = min(batch, runs - done)
+        parts.append(
+            _core.montecarlo(
+                sch,
+                lat_deg * u.DEG,
+                height_m,
+                heading_deg * u.DEG,
+                pitch_deg * u.DEG,
+                roll_deg * u.DEG,
+                rate_hz,
+                duration_s,
+                list(sens.mounting.lever_arm_m),
+                sens.to_core(),
+                turn_on,
+                cfg,
+                seed,
+                done,
+                n,
+            )
+        )
+        done += n
+        if progress is not None:
+            progress(done, runs)
+
+    def cat(key: str) -> np.ndarray:
+        return np.concatenate([p[key] for p in parts])
+
+    arc = u.ARCSEC
+    carrier = (
+        np.concatenate([p["carrier_error"] for p in parts]) / arc
+        if all(p["carrier_error"] is not None for p in parts)
+        else None
+    )
+    arw = sens.gyro.arw_dpsh
+    n_eff = math.sqrt((arw[0] ** 2 + arw[1] ** 2) / 2.0) * u.DEG_PER_SQRT_HOUR
+    bound = n_eff / (u.OMEGA_IE * math.cos(math.radians(lat_deg)) * math.sqrt(duration_s)) / arc
+    config = {
+        "scheme": {**spec.to_dict(), "name": sch.name, "period_s": sch.period},
+        "site": {"lat_deg": lat_deg, "height_m": height_m},
+        "carrier": {"heading_deg": heading_deg, "pitch_deg": pitch_deg, "roll_deg": roll_deg},
+        "imu_rate_hz": rate_hz,
+        "duration_s": duration_s,
+        "sensor": sens.model_dump(mode="json"),
+        "turn_on": {"gyro_dph": turn_on_gyro_dph, "accel_ug": turn_on_accel_ug},
+        "tuning": {k: v for k, v in tun.__dict__.items()},
+        "options": {**opts.__dict__, "encoder_used": mode},
+        "seed": seed,
+        "runs": runs,
+    }
+    return McResult(
+        seeds=cat("seed"),
+        error_arcsec=cat("imu_error") / arc,
+        sigma_arcsec=cat("imu_sigma") / arc,
+        carrier_error_arcsec=carrier,
+        coarse_error_arcsec=cat("coarse_error") / arc,
+        history_t_s=np.asarray(parts[0]["history_t"]),
+        history_error_arcsec=cat("history_error") / arc,
+        history_sigma_arcsec=cat("history_sigma") / arc,
+        config=config,
+        noise_bound_arcsec=bound,
+    )
