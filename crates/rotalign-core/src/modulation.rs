@@ -23,13 +23,22 @@
 //! * [`analyze`] → [`Analysis`]: one [`TermRow`] per active error term of a
 //!   [`SensorModel`], plus the averaged white-noise PSDs ([`NoiseAnalysis`]).
 //!
-//! Prediction rules (theory.md; n components via C_b^n, arcsec):
-//! * gyro drift residual ε̄ (window mean in n): heading −ε̄_E/(Ω cos L) (§1.2, the unobservable
-//!   east-drift residual; exact for a drift fixed in n, indicative for the end-of-window residual
-//!   of a modulated one), plus the rotation-axis lag rule −(1/T)∫ε_U(t)(t − t0) dt, i.e. the
-//!   open-loop heading φ_U(t1) = −∫ε_U dt minus its window mean φ̄_U, which the filter takes as the
-//!   heading (§2.2: half of −ε_U T for a constant ε_U, 4.8" for 0.02 °/h over 480 s; §4).
-//! * accelerometer residual ∇̄: level φ_E = −∇̄_N/g, φ_N = +∇̄_E/g and heading tan L·∇̄_E/g (§1.2).
+//! Prediction rules (theory.md; n components via C_b^n, arcsec). "Settled mean" is the mean over
+//! the whole periods the window contains, [t0, t0 + n·T_p] (the window itself for aperiodic
+//! schemes or windows shorter than a period): the incomplete last period leaves only a bounded
+//! tilt ripple (≈ ε/ω), which the filter does not read as heading — modulated biases are
+//! harmless rather than estimated (§2.2).
+//! * gyro drift, settled mean ε̄ in n: heading −ε̄_E/(Ω cos L) (§1.2, the unobservable east-drift
+//!   residual; with ARW the only noise, the best drift estimate is the end-to-end tilt change, so
+//!   the mean is uniform in time). Exact for drift fixed in n (static carrier, tilted rotation
+//!   axis §4); for a slowly varying drift under rotation it is an upper estimate, since the
+//!   filter's bias states track part of the per-period leak (theory §3.3 table: ≤ 0.3").
+//! * gyro rotation-axis drift ε_U: open-loop heading φ_U(t1) = −∫ε_U dt, and the lag rule: the
+//!   filter takes the window mean φ̄_U as the heading, leaving φ_U(t1) − φ̄_U =
+//!   −(1/T)∫ε_U(t)(t − t0) dt (§2.2: half of −ε_U T for a constant ε_U, 4.8" for 0.02 °/h over
+//!   480 s; §4: −96" for 7 ppm asymmetry on (b)/(c); §4: −k_z(θ(t1) − θ̄) for the symmetric k_z).
+//! * accelerometer, settled mean ∇̄: level φ_E = −∇̄_N/g, φ_N = +∇̄_E/g and heading
+//!   tan L·∇̄_E/g (§1.2).
 //! * x/y gyro sensitivity to the turntable rate (M_xz, M_yz; the note's M_zy, M_xy): the
 //!   attitude path is a carrier-fixed part, estimated as attitude, plus a part fixed in p, which the
 //!   filter cannot tell from an accelerometer bias; it is left at the end:
@@ -166,7 +175,9 @@ impl WindowStats {
     /// ⟨Rz diag(d) Rzᵀ⟩ for any diagonal d (scale factors, noise PSDs).
     ///
     /// Rz diag(a, b) Rzᵀ = ((a + b)/2)·I + ((a − b)/2)·[[cos 2θ, sin 2θ], [sin 2θ, −cos 2θ]] on the
-    /// horizontal block; the z entry passes through.
+    /// horizontal block; the z entry passes through. The anisotropic part vanishes over whole
+    /// periods of (a) and b4, but not of (b)/(c): dwelling only at 0° and 180° (cos 2θ = 1) they
+    /// keep ⟨cos 2θ⟩ ≈ 0.116 at the paper's parameters.
     pub fn mean_rz_diag_rzt(&self, d: [f64; 3]) -> Matrix3<f64> {
         let iso = 0.5 * (d[0] + d[1]);
         let aniso = 0.5 * (d[0] - d[1]);
@@ -272,40 +283,48 @@ fn sign_changes(scheme: &Scheme, t0: f64, t1: f64, f: &dyn Fn(f64, f64, f64) -> 
         let g = |t: f64| f(t, p.theta(t), p.rate(t));
         let n = p.panels(a, b);
         let h = (b - a) / n as f64;
-        let (mut xa, mut fa) = (a, g(a));
-        for k in 1..=n {
-            let xb = if k == n { b } else { a + k as f64 * h };
-            let fb = g(xb);
-            if fa == 0.0 {
-                out.push(xa);
-            } else if fa * fb < 0.0 {
-                // Bisection to the last representable time: no tolerance to tune.
-                let (mut lo, mut hi, mut flo) = (xa, xb, fa);
-                loop {
-                    let mid = 0.5 * (lo + hi);
-                    if mid <= lo || mid >= hi {
-                        break;
-                    }
-                    let fm = g(mid);
-                    if fm == 0.0 {
-                        lo = mid;
-                        hi = mid;
-                        break;
-                    }
-                    if (fm < 0.0) == (flo < 0.0) {
-                        lo = mid;
-                        flo = fm;
-                    } else {
-                        hi = mid;
-                    }
-                }
-                out.push(0.5 * (lo + hi));
+        // Last non-zero sample, and the first exact zero since it. A component that stays exactly
+        // zero (a level carrier's horizontal specific force) is smooth under |·|: no break.
+        let mut last: Option<(f64, f64)> = None;
+        let mut zero_at: Option<f64> = None;
+        for k in 0..=n {
+            let x = if k == n { b } else { a + k as f64 * h };
+            let v = g(x);
+            if v == 0.0 {
+                zero_at = zero_at.or(Some(x));
+                continue;
             }
-            xa = xb;
-            fa = fb;
+            if let Some((xl, vl)) = last {
+                if (v < 0.0) != (vl < 0.0) {
+                    out.push(zero_at.unwrap_or_else(|| bisect(&g, xl, x, vl)));
+                }
+            }
+            last = Some((x, v));
+            zero_at = None;
         }
     }
     out
+}
+
+/// The sign change of g in (lo, hi), g(lo) = g_lo, bisected to the last representable time: no
+/// tolerance to tune.
+fn bisect(g: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64, mut g_lo: f64) -> f64 {
+    loop {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            return mid;
+        }
+        let gm = g(mid);
+        if gm == 0.0 {
+            return mid;
+        }
+        if (gm < 0.0) == (g_lo < 0.0) {
+            lo = mid;
+            g_lo = gm;
+        } else {
+            hi = mid;
+        }
+    }
 }
 
 /// (1/T)∫Rz(θ)e^p dt and (1/T)∫Rz(θ)e^p (t − t0) dt over [t0, t1] for a p-frame error
@@ -418,6 +437,9 @@ pub struct TermRow {
     pub window_mean_n: Vector3<f64>,
     /// (1/T)∫C_b^n C_p^b e^p (t − t0) dt in n, unit·s: feeds the rotation-axis lag rule.
     pub window_first_moment_n: Vector3<f64>,
+    /// Mean in n over the whole periods in the window ([`Analysis::whole_periods`]): feeds the
+    /// east-drift and accelerometer rules.
+    pub settled_mean_n: Vector3<f64>,
     /// Predicted heading error after alignment, arcsec (+ = clockwise = +φ_U); None when the
     /// rules predict no first-order heading effect.
     pub heading_arcsec: Option<f64>,
@@ -432,7 +454,9 @@ pub struct TermRow {
 /// Averaged white-noise PSDs and the heading bound.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NoiseAnalysis {
-    /// ⟨Rz diag(N_g²) Rzᵀ⟩ over the window, rad²/s (corrected eq. 22, theory §3.7).
+    /// ⟨Rz diag(N_g²) Rzᵀ⟩ over the window, rad²/s (corrected eq. 22, theory §3.7: N_z never
+    /// mixes into x/y; the horizontal entries are (N_x² + N_y²)/2 when ⟨cos 2θ⟩ = ⟨sin 2θ⟩ = 0,
+    /// see [`WindowStats::mean_rz_diag_rzt`]).
     pub gyro_psd_window_b: Matrix3<f64>,
     /// The same over one period.
     pub gyro_psd_period_b: Option<Matrix3<f64>>,
@@ -454,6 +478,9 @@ pub struct Analysis {
     /// The whole period used for the period means: the first cycle that starts at or after t0
     /// (after any lead such as the spin-up); None for aperiodic schemes.
     pub period: Option<(f64, f64)>,
+    /// The whole periods the window contains, [t0, t0 + n·T_p] (the window itself when the
+    /// scheme is aperiodic or the window shorter than one period), s.
+    pub whole_periods: (f64, f64),
     /// Schedule statistics over the window.
     pub window_stats: WindowStats,
     /// Schedule statistics over the period.
@@ -477,6 +504,21 @@ fn period_window(scheme: &Scheme, t0: f64) -> Option<(f64, f64)> {
     let k = ((t0 - lead) / tp - BOUNDARY_TOL).ceil().max(0.0);
     let start = lead + k * tp;
     Some((start, start + tp))
+}
+
+/// [t0, t0 + n·T_p] for the largest n ≥ 1 that fits in [t0, t1], else [t0, t1].
+fn whole_periods(scheme: &Scheme, t0: f64, t1: f64) -> (f64, f64) {
+    match scheme.period() {
+        Some(tp) => {
+            let n = ((t1 - t0) / tp + BOUNDARY_TOL).floor();
+            if n >= 1.0 {
+                (t0, (t0 + n * tp).min(t1))
+            } else {
+                (t0, t1)
+            }
+        }
+        None => (t0, t1),
+    }
 }
 
 /// How a row's average turns into a predicted alignment error.
@@ -654,7 +696,7 @@ fn gyro_input_terms(e: &TriadErrors, w_b: Vector3<f64>, terms: &mut Vec<Term>) {
         terms.push(Term::new(
             "scale factor",
             "x Earth rate",
-            "horizontal: ((kx+ky)/2) Omega cos L stays on north, the 2θ part averages out (§3.4)",
+            "horizontal: ((kx+ky)/2) Omega cos L stays on north; the 2θ part averages out except <cos 2θ> of dwells (§3.4)",
             Rule::Drift,
             Box::new(move |_, th, _| k.component_mul(&earth(th))),
         ));
@@ -768,22 +810,37 @@ struct Setting<'s> {
     gravity: f64,
     window: (f64, f64),
     period: Option<(f64, f64)>,
+    settled: (f64, f64),
 }
 
 impl Setting<'_> {
     fn row(&self, triad: Triad, term: &Term) -> CoreResult<TermRow> {
         let (t0, t1) = self.window;
         let duration = t1 - t0;
-        let win = term.moments(self.scheme, t0, t1)?;
+        // Window = whole periods + remainder, each integrated once.
+        let settled = term.moments(self.scheme, t0, self.settled.1)?;
+        let win = if self.settled.1 < t1 {
+            let rest = term.moments(self.scheme, self.settled.1, t1)?;
+            let (ts, tr) = (self.settled.1 - t0, t1 - self.settled.1);
+            CarrierMoments {
+                mean: (settled.mean * ts + rest.mean * tr) / duration,
+                first_moment: (settled.first_moment * ts
+                    + (rest.first_moment + rest.mean * ts) * tr)
+                    / duration,
+            }
+        } else {
+            settled
+        };
         let period_mean_b = match self.period {
             Some((a, b)) => Some(term.moments(self.scheme, a, b)?.mean),
             None => None,
         };
         let mean_n = self.c_bn * win.mean;
         let first_n = self.c_bn * win.first_moment;
+        let settled_n = self.c_bn * settled.mean;
         let (heading, open_loop, level) = match term.rule {
             Rule::Drift => {
-                let east = -mean_n.x / self.omega_cos_lat;
+                let east = -settled_n.x / self.omega_cos_lat;
                 let lag = -first_n.z;
                 (Some(east + lag), Some(-mean_n.z * duration), None)
             }
@@ -793,9 +850,9 @@ impl Setting<'_> {
                 (Some(left_n.z), None, Some([left_n.x, left_n.y]))
             }
             Rule::AccelBias => {
-                let level = [-mean_n.y / self.gravity, mean_n.x / self.gravity];
+                let level = [-settled_n.y / self.gravity, settled_n.x / self.gravity];
                 (
-                    Some(self.tan_lat * mean_n.x / self.gravity),
+                    Some(self.tan_lat * settled_n.x / self.gravity),
                     None,
                     Some(level),
                 )
@@ -810,6 +867,7 @@ impl Setting<'_> {
             window_mean_b: win.mean,
             window_mean_n: mean_n,
             window_first_moment_n: first_n,
+            settled_mean_n: settled_n,
             heading_arcsec: heading.map(|h| h / ARCSEC),
             heading_open_loop_arcsec: open_loop.map(|h| h / ARCSEC),
             level_arcsec: level.map(|[e, n]| [e / ARCSEC, n / ARCSEC]),
@@ -868,6 +926,7 @@ pub fn analyze(
     accel_input_terms(&model.accel, f_b, &mut accel_terms);
 
     let period = period_window(scheme, t0);
+    let settled = whole_periods(scheme, t0, t1);
     let setting = Setting {
         scheme,
         c_bn: *c_bn,
@@ -876,6 +935,7 @@ pub fn analyze(
         gravity: site.gravity(),
         window,
         period,
+        settled,
     };
     let mut rows = Vec::with_capacity(gyro_terms.len() + accel_terms.len());
     for t in &gyro_terms {
@@ -923,6 +983,7 @@ pub fn analyze(
         scheme: scheme.name.clone(),
         window,
         period,
+        whole_periods: settled,
         window_stats: stats,
         period_stats,
         rows,

@@ -14,7 +14,7 @@ mod support;
 use nalgebra::{Complex, Matrix2, Matrix3, Vector3};
 use rotalign_core::attitude::rz;
 use rotalign_core::modulation::{analyze, carrier_moments, misalignment_path_b, window_stats};
-use rotalign_core::scheme::{Scheme, SchemeKind, SchemeParams};
+use rotalign_core::scheme::{AxisSchedule, Piece, Scheme, SchemeKind, SchemeParams};
 use rotalign_core::sensor::{Misalignment, SensorModel};
 use rotalign_core::units::{ARCSEC, DEG_PER_HOUR, DEG_PER_S};
 use std::f64::consts::PI;
@@ -270,6 +270,21 @@ fn tv6_misalignment_path_is_path_independent() {
             st.mean_rate_rz()
         );
     }
+    // Over a part window ⟨(cos θ, sin θ)θ̇⟩ = (Δsin θ, −Δcos θ)/T, since the integrand is a
+    // total derivative.
+    for (s, t0, t1) in whole_periods() {
+        let t1 = t0 + 0.37 * (t1 - t0);
+        let st = window_stats(&s, t0, t1).unwrap();
+        let (th0, th1) = (s.theta(t0), s.theta(t1));
+        let want = [
+            (th1.sin() - th0.sin()) / (t1 - t0),
+            -(th1.cos() - th0.cos()) / (t1 - t0),
+        ];
+        assert!(
+            (st.mean_rate_trig[0] - want[0]).abs() < 1e-12
+                && (st.mean_rate_trig[1] - want[1]).abs() < 1e-12
+        );
+    }
 }
 
 /// Eq. 5 in the code frame, derived: e = E_x + iE_y, Rz acts as e·e^{iθ}, θ = θ0 + ω(t − t0)
@@ -417,6 +432,28 @@ fn mean_abs_rate_travel_and_moves() {
     let two = window_stats(&two_position_centred(480.0), 0.0, 480.0).unwrap();
     assert_eq!(two.moves, 1);
     assert!((two.travel - PI).abs() < 1e-12);
+    // A piece whose rate reverses inside it (θ = t − t²/2 on [0, 2] s: out to 0.5 rad and back):
+    // travel 1 rad, net 0, one move.
+    let piece = Piece {
+        t0: 0.0,
+        duration: 2.0,
+        theta0: 0.0,
+        rate0: 1.0,
+        accel: -1.0,
+    };
+    let rev = Scheme {
+        name: "reversal".into(),
+        kind: SchemeKind::Custom,
+        azimuth: AxisSchedule::from_pieces(0.0, vec![piece], vec![]),
+        limits: None,
+    };
+    let st = window_stats(&rev, 0.0, 3.0).unwrap();
+    assert!(
+        (st.travel - 1.0).abs() < 1e-15 && st.net_angle.abs() < 1e-15,
+        "{st:?}"
+    );
+    assert!((st.mean_abs_rate - 1.0 / 3.0).abs() < 1e-15);
+    assert_eq!(st.moves, 1);
 }
 
 // §3.5: the rotation-axis asymmetry k_a,z|ω_z| never averages to zero, for ANY scheme with motion
@@ -517,4 +554,51 @@ fn window_residuals_over_480_s() {
     );
     let mag = a.mean_cos.hypot(a.mean_sin);
     assert!(mag > 1e-6 && mag < 1e-4, "(a) residual {mag}");
+}
+
+// The asymmetry terms have kinks where an input component changes sign; over a part window (no
+// symmetry to cancel quadrature errors) the analysis must still match a brute-force trapezoid
+// average of Rz(θ)·k_a∘|ω^p| with ω^p = Rz(θ)ᵀC_n^b ω_ie^n + [0, 0, θ̇] sampled from
+// scheme.theta/rate at 0.2 ms. Trapezoid error: smooth parts (h²/12)|f''| ~ 3e-9·ω²|f|, each kink
+// ~h²|Δf'| — below 1e-7 of the term's size over a window of tens of seconds.
+#[test]
+fn asymmetry_kinks_over_a_part_window() {
+    use rotalign_core::attitude::dcm_from_heading_pitch_roll;
+    let site = beijing();
+    let c_bn = dcm_from_heading_pitch_roll(0.7, 0.01, -0.02);
+    let w_b = c_bn.transpose() * site.omega_ie_n();
+    let ka = Vector3::new(5e-6, 7e-6, 10e-6);
+    let mut model = SensorModel::ideal();
+    model.gyro.asymmetry = [ka.x, ka.y, ka.z];
+    for kind in [SchemeKind::Improved, SchemeKind::Continuous] {
+        let s = paper(kind);
+        let (t0, t1) = (3.3f64, 38.9f64);
+        let n = ((t1 - t0) / 2e-4).round() as usize;
+        let h = (t1 - t0) / n as f64;
+        let mut brute = Vector3::zeros();
+        for k in 0..=n {
+            let t = t0 + k as f64 * h;
+            let wgt = if k == 0 || k == n { 0.5 } else { 1.0 };
+            let r = rz(s.theta(t));
+            let u = r.transpose() * w_b + Vector3::new(0.0, 0.0, s.rate(t));
+            brute += r * ka.component_mul(&u.abs()) * (wgt * h);
+        }
+        brute /= t1 - t0;
+        let an = analyze(&s, &site, &c_bn, &model, (t0, t1)).unwrap();
+        let sum: Vector3<f64> = an
+            .rows
+            .iter()
+            .filter(|r| r.term == "asymmetry")
+            .map(|r| r.window_mean_b)
+            .sum();
+        let scale = ka.x * w_b.norm();
+        assert!(
+            (sum.xy() - brute.xy()).norm() < 1e-7 * scale,
+            "{kind:?}: {sum} vs {brute}"
+        );
+        assert!(
+            (sum.z - brute.z).abs() < 1e-9 * brute.z,
+            "{kind:?}: {sum} vs {brute}"
+        );
+    }
 }
