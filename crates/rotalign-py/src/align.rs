@@ -262,7 +262,8 @@ fn align_arrays<'py>(
             Some(th.as_array().to_vec())
         }
     };
-    let log = ImuLog { t: t.as_array().to_vec(), dtheta: rows(&dtheta, "dtheta")?, dv: rows(&dv, "dv")?, theta, t_start };
+    let log =
+        ImuLog { t: t.as_array().to_vec(), dtheta: rows(&dtheta, "dtheta")?, dv: rows(&dv, "dv")?, theta, t_start };
     let r = py.detach(|| align(&log, &cfg)).map_err(to_py)?;
     result_dict(py, r)
 }
@@ -300,7 +301,15 @@ fn montecarlo<'py>(
     cfg.site = Site::new(lat, height).map_err(to_py)?;
     let truth = TruthConfig::new(rate_hz, duration, Vector3::from(lever_arm)).map_err(to_py)?;
     let carrier = Carrier { site: cfg.site, c_bn: dcm_from_heading_pitch_roll(heading, pitch, roll) };
-    let sc = Scenario { scheme: scheme.get().inner.clone(), carrier, truth, sensor: model, turn_on: spread, align: cfg, seed };
+    let sc = Scenario {
+        scheme: scheme.get().inner.clone(),
+        carrier,
+        truth,
+        sensor: model,
+        turn_on: spread,
+        align: cfg,
+        seed,
+    };
     let done = AtomicUsize::new(0);
     let r = py.detach(|| run(&sc, first, count, &done)).map_err(to_py)?;
     let d = PyDict::new(py);

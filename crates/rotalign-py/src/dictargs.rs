@@ -52,7 +52,13 @@ pub(crate) fn scalar(
 }
 
 /// Three numbers (or one, broadcast) that pass `ok`.
-pub(crate) fn triple(d: &Bound<'_, PyDict>, key: &str, path: &str, ok: fn(f64) -> bool, what: &str) -> PyResult<[f64; 3]> {
+pub(crate) fn triple(
+    d: &Bound<'_, PyDict>,
+    key: &str,
+    path: &str,
+    ok: fn(f64) -> bool,
+    what: &str,
+) -> PyResult<[f64; 3]> {
     let p = format!("{path}.{key}");
     let Some(v) = d.get_item(key)? else {
         return Ok([0.0; 3]);
@@ -83,4 +89,3 @@ pub(crate) fn positive(x: f64) -> bool {
 pub(crate) const FINITE: &str = "finite";
 pub(crate) const NON_NEG: &str = "finite and >= 0";
 pub(crate) const POS: &str = "a finite number > 0";
-

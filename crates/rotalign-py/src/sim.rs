@@ -1,7 +1,9 @@
 //! `simulate`: exact truth plus the sensor model, and the sensor-model dict the Python
 //! config produces (SI; keys exactly the core's `TriadErrors` field names).
 
-use crate::dictargs::{check_keys, finite, invalid, non_negative, positive, scalar, sub_dict, triple, FINITE, NON_NEG, POS};
+use crate::dictargs::{
+    check_keys, finite, invalid, non_negative, positive, scalar, sub_dict, triple, FINITE, NON_NEG, POS,
+};
 use crate::errors::{input_error, to_py};
 use crate::schemes::PyScheme;
 use numpy::ndarray::Array2;
