@@ -58,7 +58,10 @@ def test_psins_made_log_aligns_within_three_sigma(tuning: Tuning) -> None:
     # Level: rotation modulates the 20 ug biases, so the tilt is noise-limited (sub-arcsec
     # sigma); allow 3 sigma plus 0.3" for the two tools' different gravity models (PSINS's
     # g = 9.80146 against WGS-84 normal gravity differ by < 1e-6 g -> < 0.2").
-    for est, true, sig in ((r.imu.pitch_deg, p, r.imu.pitch_sigma_arcsec), (r.imu.roll_deg, rl, r.imu.roll_sigma_arcsec)):
+    for est, true, sig in (
+        (r.imu.pitch_deg, p, r.imu.pitch_sigma_arcsec),
+        (r.imu.roll_deg, rl, r.imu.roll_sigma_arcsec),
+    ):
         assert abs((est - true) * 3600.0) < 3.0 * sig + 0.3
     assert r.carrier is None
     assert any("no encoder column" in w for w in r.warnings)
@@ -71,7 +74,9 @@ def test_tuning_in_datasheet_units_reproduces_theory_table() -> None:
     # unit conversion on the way to the core. 3 % as in the core's covariance test.
     for lat, want in ((39.9, 53.5), (34.0, 49.5)):
         log = simulate("improved", lat_deg=lat, duration_s=480.0, sensor="ideal")
-        r = align(log, lat_deg=lat, tuning=Tuning.navigation_grade(), options=AlignOptions(encoder="off"))
+        r = align(
+            log, lat_deg=lat, tuning=Tuning.navigation_grade(), options=AlignOptions(encoder="off")
+        )
         assert abs(r.imu.heading_sigma_arcsec - want) < 0.03 * want, r.imu.heading_sigma_arcsec
         # C_p^n = C_b^n Rz(theta) with theta counter-clockwise: IMU heading = carrier - theta.
         assert abs(_wrap_arcsec(r.imu.heading_deg + r.theta_end_deg - r.carrier.heading_deg)) < 1e-6
@@ -93,7 +98,10 @@ def test_estimates_are_in_user_units(tmp_path: Path) -> None:
     # is estimated to well inside its prior; the horizontal ones are harmless, not estimated
     # (section 2.2), so only the z value is checked against the injected one (3 sigma).
     sensor = tmp_path / "s.toml"
-    sensor.write_text("[gyro]\nbias_dph = [0.3, -0.2, 1.5]\narw_dpsh = 0.001\n[accel]\nvrw_ug_per_sqrt_hz = 10.0\n")
+    sensor.write_text(
+        "[gyro]\nbias_dph = [0.3, -0.2, 1.5]\narw_dpsh = 0.001\n"
+        "[accel]\nvrw_ug_per_sqrt_hz = 10.0\n"
+    )
     log = simulate("improved", lat_deg=39.9, duration_s=480.0, sensor=sensor, seed=4)
     tun = Tuning.navigation_grade().with_overrides(gyro_bias_dph=2.0)
     r = align(log, lat_deg=39.9, tuning=tun)
@@ -106,14 +114,38 @@ def test_estimates_are_in_user_units(tmp_path: Path) -> None:
 
 def test_cli_align_writes_the_design_json(cli, tmp_path: Path) -> None:
     log_path = tmp_path / "log.csv"
-    assert cli("simulate", "--scheme", "typical", "--sensor", "paper", "--seed", "9", "--duration-s", "300", "--out", log_path).rc == 0
+    assert (
+        cli(
+            "simulate",
+            "--scheme",
+            "typical",
+            "--sensor",
+            "paper",
+            "--seed",
+            "9",
+            "--duration-s",
+            "300",
+            "--out",
+            log_path,
+        ).rc
+        == 0
+    )
     out = tmp_path / "r.json"
     hist = tmp_path / "h.csv"
-    r = cli("align", log_path, "--lat-deg", "39.9", "--height-m", "50", "--json", out, "--history", hist)
+    r = cli(
+        "align", log_path, "--lat-deg", "39.9", "--height-m", "50", "--json", out, "--history", hist
+    )
     assert r.rc == 0, r.err
     d = json.loads(out.read_text())
     for frame in ("imu", "carrier"):
-        for k in ("heading_deg", "pitch_deg", "roll_deg", "heading_sigma_arcsec", "pitch_sigma_arcsec", "roll_sigma_arcsec"):
+        for k in (
+            "heading_deg",
+            "pitch_deg",
+            "roll_deg",
+            "heading_sigma_arcsec",
+            "pitch_sigma_arcsec",
+            "roll_sigma_arcsec",
+        ):
             assert math.isfinite(d[frame][k])
     assert d["t_end_s"] == 300.0
     assert "gyro_bias_dph" in d["estimates"] and "accel_bias_ug" in d["estimates"]
@@ -148,16 +180,26 @@ def test_multipass_and_optional_states_run_from_the_cli(cli, tmp_path: Path) -> 
     assert cli("simulate", "--sensor", "paper", "--duration-s", "240", "--out", log_path).rc == 0
     out = tmp_path / "r.json"
     r = cli(
-        "align", log_path, "--lat-deg", "39.9", "--passes", "3",
-        "--states", "gyro_scale_z,gyro_asymmetry_z,gyro_axis_misalignment", "--json", out,
+        "align",
+        log_path,
+        "--lat-deg",
+        "39.9",
+        "--passes",
+        "3",
+        "--states",
+        "gyro_scale_z,gyro_asymmetry_z,gyro_axis_misalignment",
+        "--json",
+        out,
     )
     assert r.rc == 0, r.err
     d = json.loads(out.read_text())
-    assert {"gyro_scale_z_ppm", "gyro_asymmetry_z_ppm", "gyro_axis_misalignment_arcsec"} <= set(d["estimates"])
+    assert {"gyro_scale_z_ppm", "gyro_asymmetry_z_ppm", "gyro_axis_misalignment_arcsec"} <= set(
+        d["estimates"]
+    )
     # The paper set has M_xz = M_yz = 10": the misalignment states see them (theory 2.3: they
     # are observable with rotation) - within 3 sigma of 10".
     m = d["estimates"]["gyro_axis_misalignment_arcsec"]
-    for v, s in zip(m["value"], m["sigma"]):
+    for v, s in zip(m["value"], m["sigma"], strict=True):
         assert abs(v - 10.0) < 3.0 * s + 1.0, (v, s)
 
 

@@ -41,18 +41,29 @@ def _with(log: ImuLog, **arrays: np.ndarray) -> ImuLog:
 def test_non_monotonic_timestamps(cli, tmp_path: Path, good: ImuLog) -> None:
     t = good.t.copy()
     t[100], t[101] = t[101], t[100]
-    assert_user_error(_align(cli, tmp_path, _write(tmp_path, _with(good, t=t))), "row 101", "increasing")
+    assert_user_error(
+        _align(cli, tmp_path, _write(tmp_path, _with(good, t=t))), "row 101", "increasing"
+    )
 
 
 def test_duplicated_timestamps(cli, tmp_path: Path, good: ImuLog) -> None:
     t = good.t.copy()
     t[200] = t[199]
-    assert_user_error(_align(cli, tmp_path, _write(tmp_path, _with(good, t=t))), "duplicated timestamp")
+    assert_user_error(
+        _align(cli, tmp_path, _write(tmp_path, _with(good, t=t))), "duplicated timestamp"
+    )
 
 
 def test_gap(cli, tmp_path: Path, good: ImuLog) -> None:
     keep = np.r_[0:1000, 1050 : len(good)]
-    log = ImuLog(t=good.t[keep], dtheta=good.dtheta[keep], dv=good.dv[keep], theta=good.theta[keep], meta={}, source="x")
+    log = ImuLog(
+        t=good.t[keep],
+        dtheta=good.dtheta[keep],
+        dv=good.dv[keep],
+        theta=good.theta[keep],
+        meta={},
+        source="x",
+    )
     assert_user_error(_align(cli, tmp_path, _write(tmp_path, log)), "gap")
 
 
@@ -71,18 +82,29 @@ def test_rate_far_beyond_a_turntable(cli, tmp_path: Path, good: ImuLog) -> None:
 
 def test_specific_force_far_from_g(cli, tmp_path: Path, good: ImuLog) -> None:
     # Increments given in g instead of m/s (a unit mistake): mean |f| ~ 1 m/s^2.
-    assert_user_error(_align(cli, tmp_path, _write(tmp_path, _with(good, dv=good.dv / 9.80665))), "|f|")
+    assert_user_error(
+        _align(cli, tmp_path, _write(tmp_path, _with(good, dv=good.dv / 9.80665))), "|f|"
+    )
 
 
 def test_too_short(cli, tmp_path: Path, good: ImuLog) -> None:
     n = 500  # 5 s at 100 Hz
-    log = ImuLog(t=good.t[:n], dtheta=good.dtheta[:n], dv=good.dv[:n], theta=good.theta[:n], meta={}, source="x")
+    log = ImuLog(
+        t=good.t[:n],
+        dtheta=good.dtheta[:n],
+        dv=good.dv[:n],
+        theta=good.theta[:n],
+        meta={},
+        source="x",
+    )
     assert_user_error(_align(cli, tmp_path, _write(tmp_path, log)), "expected at least")
 
 
 def test_encoder_aid_without_theta(cli, tmp_path: Path, good: ImuLog) -> None:
     bare = _write(tmp_path, _with(good, theta=None))
-    line = assert_user_error(_align(cli, tmp_path, bare, "--encoder", "heading"), "encoder", "theta")
+    line = assert_user_error(
+        _align(cli, tmp_path, bare, "--encoder", "heading"), "encoder", "theta"
+    )
     assert "--encoder off" in line
 
 

@@ -7,6 +7,10 @@ A Rust core (``rotalign._core``) with a Python face. Modules, one job each:
 * ``rotalign.schemes`` - rotation schemes and their kinematics
 * ``rotalign.sim`` - simulate a still carrier with a turning IMU
 * ``rotalign.io`` - the ImuLog layout, CSV/NPZ reading and writing, validation
+* ``rotalign.analysis`` - modulation analysis of a scheme (tables, JSON)
+* ``rotalign.align`` - coarse and fine alignment of a log (Tuning, AlignOptions, AlignResult)
+* ``rotalign.montecarlo`` - seeded simulate + align studies with chi-square statistics
+* ``rotalign.render`` - terminal tables of results
 * ``rotalign.cli`` - the ``rotalign`` command
 
 Conventions: n = East-North-Up; carrier and IMU frames right-front-up; the IMU turns about up
@@ -21,10 +25,33 @@ from rotalign import _core
 __version__: str = _core.__version__
 
 from rotalign._errors import ConfigError, InputError, LogError, RotalignError  # noqa: E402
-from rotalign.config import SchemeSpec, SensorSpec, load_sensor  # noqa: E402
-from rotalign.io import ImuLog, read_log, validate_log, write_log  # noqa: E402
-from rotalign.schemes import Scheme, build_scheme, builtin_schemes  # noqa: E402
-from rotalign.sim import simulate  # noqa: E402
+
+# The rest loads on first use (PEP 562): the command line starts in a fraction of the time when
+# a command needs neither pydantic (config) nor the scheme machinery.
+_LAZY = {
+    "SchemeSpec": "rotalign.config",
+    "SensorSpec": "rotalign.config",
+    "load_sensor": "rotalign.config",
+    "ImuLog": "rotalign.io",
+    "read_log": "rotalign.io",
+    "validate_log": "rotalign.io",
+    "write_log": "rotalign.io",
+    "Scheme": "rotalign.schemes",
+    "build_scheme": "rotalign.schemes",
+    "builtin_schemes": "rotalign.schemes",
+    "simulate": "rotalign.sim",
+}
+
+
+def __getattr__(name: str) -> object:
+    """Import the public names of the submodules on first access."""
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'rotalign' has no attribute {name!r}")
+    import importlib
+
+    return getattr(importlib.import_module(module), name)
+
 
 __all__ = [
     "ConfigError",

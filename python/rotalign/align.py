@@ -29,15 +29,17 @@ import math
 import os
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from rotalign import __version__, _core
 from rotalign import units as u
 from rotalign._errors import ConfigError
-from rotalign.config import SensorSpec, load_sensor
 from rotalign.io import ImuLog, read_log, validate_log
+
+if TYPE_CHECKING:
+    from rotalign.config import SensorSpec
 
 __all__ = [
     "AlignHistory",
@@ -157,6 +159,8 @@ class Tuning:
         Tuning
             The tuning.
         """
+        from rotalign.config import SensorSpec, load_sensor
+
         spec = load_sensor(sensor)
         g, a = spec.gyro, spec.accel
 
@@ -165,7 +169,9 @@ class Tuning:
 
         m = g.misalignment_arcsec
         return cls(
-            name=name if name is not None else (str(sensor) if not isinstance(sensor, SensorSpec) else "spec"),
+            name=name
+            if name is not None
+            else (str(sensor) if not isinstance(sensor, SensorSpec) else "spec"),
             arw_dpsh=floored(g.arw_dpsh, _FLOOR["arw"]),
             vrw_ug_per_sqrt_hz=floored(a.vrw_ug_per_sqrt_hz, _FLOOR["vrw"]),
             gyro_bias_dph=floored(g.bias_dph, _FLOOR["gyro_bias"]),
@@ -199,8 +205,8 @@ class Tuning:
             if value is not None:
                 changes[key] = _vec3(value, key)
         if changes:
-            changes["name"] = self.name + " with " + ", ".join(
-                f"{k} = {changes[k][0]:g}" for k in changes
+            changes["name"] = (
+                self.name + " with " + ", ".join(f"{k} = {changes[k][0]:g}" for k in changes)
             )
         return replace(self, **changes)
 
@@ -260,17 +266,27 @@ class AlignOptions:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise ConfigError(f"{name}: expected a finite number > 0, got {v!r}")
-        for name in ("level_prior_arcsec", "heading_prior_deg", "velocity_prior_mps", "history_every_s"):
+        for name in (
+            "level_prior_arcsec",
+            "heading_prior_deg",
+            "velocity_prior_mps",
+            "history_every_s",
+        ):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
                 raise ConfigError(f"{name}: expected a finite number >= 0, got {v!r}")
         if self.coarse_method not in ("inertial", "analytic"):
-            raise ConfigError(f"coarse_method: expected inertial or analytic, got {self.coarse_method!r}")
+            raise ConfigError(
+                f"coarse_method: expected inertial or analytic, got {self.coarse_method!r}"
+            )
         if self.encoder not in ("auto", "off", "heading", "attitude"):
-            raise ConfigError(f"encoder: expected auto, off, heading or attitude, got {self.encoder!r}")
+            raise ConfigError(
+                f"encoder: expected auto, off, heading or attitude, got {self.encoder!r}"
+            )
         if self.compensation not in ("one-plus-previous", "two-sample", "none"):
             raise ConfigError(
-                f"compensation: expected one-plus-previous, two-sample or none, got {self.compensation!r}"
+                "compensation: expected one-plus-previous, two-sample or none, "
+                f"got {self.compensation!r}"
             )
         unknown = [s for s in self.states if s not in OPTIONAL_STATES]
         if unknown:
@@ -417,8 +433,11 @@ class AlignResult:
     warnings: list[str] = field(default_factory=list)
 
     def to_dict(self) -> dict[str, Any]:
-        """Return the result JSON (design.md): ``imu``, ``carrier`` (when known), ``t_end_s``,
-        ``estimates``, ``coarse``, ``config``, ``warnings``, ``conventions``."""
+        """Return the result JSON (design.md).
+
+        Keys: ``imu``, ``carrier`` (when known), ``t_end_s``, ``theta_end_deg``, ``estimates``,
+        ``coarse``, ``config``, ``warnings``, ``conventions``.
+        """
         d: dict[str, Any] = {
             "imu": self.imu.to_dict(),
             "t_end_s": self.t_end_s,
@@ -455,7 +474,9 @@ def _core_config(
     if tuning.gyro_markov_dph is not None and "gyro_markov" not in states:
         states.append("gyro_markov")
     if "gyro_markov" in states and tuning.gyro_markov_dph is None:
-        raise ConfigError("states: gyro_markov needs a Gauss-Markov term (gyro.markov) in the sensor tuning")
+        raise ConfigError(
+            "states: gyro_markov needs a Gauss-Markov term (gyro.markov) in the sensor tuning"
+        )
     fine: dict[str, Any] = {
         "kf_dt": options.kf_dt_s,
         "compensation": options.compensation,
@@ -471,7 +492,9 @@ def _core_config(
         "sigma_lever_arm": tuning.lever_arm_sigma_m,
         "gyro_white": [x * u.DEG_PER_SQRT_HOUR for x in tuning.arw_dpsh],
         "accel_white": [x * u.MICRO_G_PER_SQRT_HZ for x in tuning.vrw_ug_per_sqrt_hz],
-        "gyro_bias_walk": [x * u.DEG_PER_HOUR_PER_SQRT_HOUR for x in tuning.gyro_rrw_dph_per_sqrt_h],
+        "gyro_bias_walk": [
+            x * u.DEG_PER_HOUR_PER_SQRT_HOUR for x in tuning.gyro_rrw_dph_per_sqrt_h
+        ],
         "accel_bias_walk": [x * u.MICRO_G_PER_SQRT_HOUR for x in tuning.accel_rw_ug_per_sqrt_h],
         "velocity_noise": options.velocity_noise_mps,
         "optional": states,
@@ -595,7 +618,9 @@ def align(
             "source": log.source,
             "samples": len(log),
             "duration_s": log.duration_s,
-            "imu_rate_hz": (len(log) - 1) / (float(log.t[-1]) - float(log.t[0])) if len(log) > 1 else None,
+            "imu_rate_hz": (len(log) - 1) / (float(log.t[-1]) - float(log.t[0]))
+            if len(log) > 1
+            else None,
             "has_theta": log.theta is not None,
             "seed": meta.get("seed"),
         },

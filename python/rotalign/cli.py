@@ -26,7 +26,7 @@ import math
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import click
 from rich.console import Console
@@ -34,15 +34,13 @@ from rich.console import Console
 from rotalign import __version__
 from rotalign._errors import ConfigError, InputError, RotalignError
 from rotalign.align import OPTIONAL_STATES, AlignOptions, Tuning
-from rotalign.align import align as run_align
-from rotalign.analysis import analyze as run_analysis
-from rotalign.analysis import print_analysis
-from rotalign.config import SchemeSpec, validate
 from rotalign.io import atomic_write, read_log, write_log
-from rotalign.montecarlo import monte_carlo
-from rotalign.render import print_alignment, print_montecarlo
-from rotalign.schemes import builtin_schemes
-from rotalign.sim import simulate as simulate_log
+
+if TYPE_CHECKING:
+    from rotalign.config import SchemeSpec
+
+# Commands import what only they need inside their function: the command line then starts
+# without pydantic (config), matplotlib or the analysis machinery unless the command uses it.
 
 __all__ = ["cli", "main"]
 
@@ -208,6 +206,8 @@ def scheme_spec(scheme: str, opts: dict[str, Any]) -> SchemeSpec:
     SchemeSpec
         The validated spec.
     """
+    from rotalign.config import SchemeSpec, validate
+
     data: dict[str, Any] = {"name": scheme}
     data.update({k: opts[k] for k in _SCHEME_KEYS if opts.get(k) is not None})
     return validate(SchemeSpec, data, "", options=True)
@@ -245,6 +245,8 @@ def cli() -> None:
 @cli.command()
 def schemes() -> None:
     """List the built-in rotation schemes: name, aliases, description."""
+    from rotalign.schemes import builtin_schemes
+
     rows = builtin_schemes()
     width = max(len(s.name) for s in rows)
     awidth = max(len(", ".join(s.aliases)) for s in rows)
@@ -286,6 +288,9 @@ def analyze(
     and level errors after alignment (arcsec; heading + = clockwise = +phi_U), and the
     white-noise heading bound.
     """
+    from rotalign.analysis import analyze as run_analysis
+    from rotalign.analysis import print_analysis
+
     _positive("--duration-s", duration_s)
     spec = scheme_spec(scheme, opts)
     result = run_analysis(
@@ -356,6 +361,8 @@ def simulate(
     and the encoder angle theta (rad); the seed, command, versions, scheme and sensor are
     recorded as metadata.
     """
+    from rotalign.sim import simulate as simulate_log
+
     _positive("--duration-s", duration_s)
     _positive("--imu-rate-hz", imu_rate_hz)
     spec = scheme_spec(scheme, opts)
@@ -439,7 +446,11 @@ filter_options = _stack(
         help="Comma-separated optional filter states: " + ", ".join(OPTIONAL_STATES) + ".",
     ),
     click.option(
-        "--passes", type=int, default=1, show_default=True, help="1, 3, 5 ...: forward-backward passes."
+        "--passes",
+        type=int,
+        default=1,
+        show_default=True,
+        help="1, 3, 5 ...: forward-backward passes.",
     ),
     click.option(
         "--heading-prior-deg",
@@ -527,6 +538,9 @@ def align(
     has theta, the encoder heading-constancy measurement. Headings clockwise from north; 1-sigma
     in arcsec; a heading error is +phi_U. The JSON is written only when everything succeeded.
     """
+    from rotalign.align import align as run_align
+    from rotalign.render import print_alignment
+
     tuning = _tuning(sensor, opts)
     options = _align_options(opts)
     data = read_log(log)
@@ -618,6 +632,9 @@ def montecarlo(
     final errors is checked against the two-sided 99 % chi-square band of the filter's 1-sigma.
     """
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    from rotalign.montecarlo import monte_carlo
+    from rotalign.render import print_montecarlo
 
     _positive("--duration-s", duration_s)
     _positive("--imu-rate-hz", imu_rate_hz)

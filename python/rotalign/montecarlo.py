@@ -138,7 +138,9 @@ class McResult:
             out[n] = {
                 "rms_arcsec": float(rms[i]),
                 "mean_arcsec": float(np.mean(self.error_arcsec[:, i])),
-                "std_arcsec": float(np.std(self.error_arcsec[:, i], ddof=1)) if self.runs > 1 else 0.0,
+                "std_arcsec": float(np.std(self.error_arcsec[:, i], ddof=1))
+                if self.runs > 1
+                else 0.0,
                 "sigma_arcsec": float(sig[i]),
                 "rms_over_sigma": float(ratio[i]),
                 "consistent": bool(lo <= ratio[i] <= hi),
@@ -228,8 +230,10 @@ def monte_carlo(
     spec = scheme if isinstance(scheme, SchemeSpec) else SchemeSpec(name=str(scheme))
     sch = build_scheme(spec, duration_s=duration_s)
     sens = load_sensor(sensor)
-    tun = Tuning.from_sensor(sens, name=str(sensor)) if tuning is None else (
-        tuning if isinstance(tuning, Tuning) else Tuning.from_sensor(tuning)
+    tun = (
+        Tuning.from_sensor(sens, name=str(sensor))
+        if tuning is None
+        else (tuning if isinstance(tuning, Tuning) else Tuning.from_sensor(tuning))
     )
     opts = options or AlignOptions()
     if opts.coarse_s > 0.5 * duration_s:

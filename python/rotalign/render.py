@@ -10,11 +10,15 @@ print_montecarlo(result, console)
 
 from __future__ import annotations
 
-from rich.console import Console
+from typing import TYPE_CHECKING
+
 from rich.table import Table
 
-from rotalign.align import AlignResult
-from rotalign.montecarlo import McResult
+if TYPE_CHECKING:
+    from rich.console import Console
+
+    from rotalign.align import AlignResult
+    from rotalign.montecarlo import McResult
 
 __all__ = ["print_alignment", "print_montecarlo"]
 
@@ -30,7 +34,15 @@ def print_alignment(result: AlignResult, console: Console) -> None:
         Where to print.
     """
     t = Table(title=f"Attitude at t = {result.t_end_s:g} s (1-sigma in arcsec)")
-    for col in ("frame", "heading (deg)", "1-sigma", "pitch (deg)", "1-sigma", "roll (deg)", "1-sigma"):
+    for col in (
+        "frame",
+        "heading (deg)",
+        "1-sigma",
+        "pitch (deg)",
+        "1-sigma",
+        "roll (deg)",
+        "1-sigma",
+    ):
         t.add_column(col, justify="right")
     rows = [("IMU", result.imu)]
     if result.carrier is not None:
@@ -60,8 +72,9 @@ def print_alignment(result: AlignResult, console: Console) -> None:
     c = result.coarse
     console.print(
         f"coarse ({c['method']}, {c['duration_s']:g} s): estimated 1-sigma heading "
-        f"{c['heading_sigma_arcsec']:.0f}\", level {c['level_sigma_arcsec']:.1f}\"; "
-        f"encoder aid: {result.config['options']['encoder_used']}; tuning: {result.config['tuning']['name']}"
+        f'{c["heading_sigma_arcsec"]:.0f}", level {c["level_sigma_arcsec"]:.1f}"; '
+        f"encoder aid: {result.config['options']['encoder_used']}; "
+        f"tuning: {result.config['tuning']['name']}"
     )
     for w in result.warnings:
         console.print(f"warning: {w}")
@@ -99,5 +112,5 @@ def print_montecarlo(result: McResult, console: Console) -> None:
     console.print(t)
     console.print(
         f"white-noise heading bound N/(Omega cos L sqrt(T)) of the simulated gyro: "
-        f"{s['noise_bound_arcsec']:.1f}\""
+        f'{s["noise_bound_arcsec"]:.1f}"'
     )
