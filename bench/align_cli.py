@@ -48,12 +48,14 @@ def main() -> None:
         f"  {rate_cli:5.2f} M samples/s  ratio to the 1 M samples/s target {rate_cli:.2f}"
     )
     print(
-        f"rotalign.align.align(path) in-process (read + validate + align)      median {t_api:6.3f} s"
+        "rotalign.align.align(path) in-process (read + validate + align)      "
+        f"median {t_api:6.3f} s"
         f"  {SAMPLES / t_api / 1e6:5.2f} M samples/s"
     )
     t_mc = median_time(3, lambda: monte_carlo("improved", runs=100, seed=1, sensor="paper"))
     print(
-        f"rotalign.montecarlo, 100 runs improved 480 s @100 Hz (simulate + align) median {t_mc:6.2f} s"
+        "rotalign.montecarlo, 100 runs improved 480 s @100 Hz (simulate + align) "
+        f"median {t_mc:6.2f} s"
         f"  {100 / t_mc:5.1f} runs/s  (1000 runs projected {10 * t_mc:5.1f} s, budget 30 s)"
     )
 
