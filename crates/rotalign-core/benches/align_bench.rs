@@ -9,16 +9,18 @@
 //! * 1,000-run Monte Carlo of the improved scheme (simulate + align, 480 s, 100 Hz) on all
 //!   cores — budget 30 s on this 2-core machine.
 
+// The §7 configuration is the tests' (one definition).
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use nalgebra::Vector3;
-use rotalign_core::align::coarse::{CoarseConfig, CoarseMethod};
-use rotalign_core::align::{align, AlignConfig, EncoderAid, FineConfig, ProcessNoise};
+use rotalign_core::align::{align, AlignConfig, EncoderAid};
 use rotalign_core::attitude::dcm_from_heading_pitch_roll;
 use rotalign_core::earth::Site;
 use rotalign_core::kalman::Block;
 use rotalign_core::montecarlo::{run, Scenario};
 use rotalign_core::scheme::{Scheme, SchemeKind, SchemeParams};
 use rotalign_core::sensor::{apply, SensorModel};
-use rotalign_core::strapdown::Compensation;
 use rotalign_core::truth::{generate, Carrier, ImuLog, TruthConfig};
 use rotalign_core::units::*;
 use std::sync::atomic::AtomicUsize;
@@ -27,52 +29,6 @@ use std::time::{Duration, Instant};
 fn median(mut v: Vec<Duration>) -> Duration {
     v.sort();
     v[v.len() / 2]
-}
-
-fn fine() -> FineConfig {
-    FineConfig {
-        kf_dt: 0.1,
-        compensation: Compensation::OnePlusPrevious,
-        coriolis: true,
-        sigma_level: 60.0 * ARCSEC,
-        sigma_heading: 0.5 * DEG,
-        sigma_velocity: 0.1,
-        sigma_gyro_bias: [0.02 * DEG_PER_HOUR; 3],
-        sigma_accel_bias: [50.0 * MICRO_G; 3],
-        sigma_gyro_scale_z: 20.0 * PPM,
-        sigma_gyro_asymmetry_z: 10.0 * PPM,
-        sigma_axis_misalignment: 20.0 * ARCSEC,
-        sigma_lever_arm: 0.01,
-        noise: ProcessNoise {
-            gyro_white: [0.001 * DEG_PER_SQRT_HOUR; 3],
-            accel_white: [10.0 * MICRO_G_PER_SQRT_HZ; 3],
-            gyro_bias_walk: [0.0; 3],
-            accel_bias_walk: [0.0; 3],
-            gyro_markov: None,
-        },
-        velocity_noise: 0.001,
-        optional: vec![],
-        lever_arm: Vector3::zeros(),
-        encoder: EncoderAid::Off,
-        passes: 1,
-        history_every: 1.0,
-    }
-}
-
-fn config(site: Site) -> AlignConfig {
-    AlignConfig {
-        site,
-        coarse: CoarseConfig {
-            method: CoarseMethod::Inertial,
-            duration: 60.0,
-            gyro_white: 0.001 * DEG_PER_SQRT_HOUR,
-            accel_white: 10.0 * MICRO_G_PER_SQRT_HZ,
-            gyro_bias: 0.02 * DEG_PER_HOUR,
-            accel_bias: 50.0 * MICRO_G,
-        },
-        fine: fine(),
-        initial_c_pn: None,
-    }
 }
 
 /// Noise and biases of the §7 tuning (white noise, constant biases).
@@ -116,7 +72,7 @@ fn main() {
     let truth_cfg = TruthConfig::new(100.0, 480.0, Vector3::zeros()).expect("truth");
     let mut log = generate(&scheme, &carrier, &truth_cfg);
     apply(&sensor(), 7, &mut log).expect("sensor");
-    let cfg = config(site);
+    let cfg = common::theory_align(39.9);
     println!("rotalign-core alignment benchmarks (single thread unless noted)");
     report("align 480 s @100 Hz, 12 states @10 Hz", time_align(&log, &cfg, 21), log.len(), Duration::from_millis(20));
     let mut rich = cfg.clone();

@@ -121,21 +121,17 @@ pub struct McResult {
 impl McResult {
     /// RMS over runs of the final IMU errors (heading, pitch, roll), rad.
     pub fn rms(&self) -> [f64; 3] {
-        let n = self.runs.len().max(1) as f64;
-        let mut s = [0.0; 3];
-        for r in &self.runs {
-            for (si, e) in s.iter_mut().zip(r.imu_error) {
-                *si += e * e;
-            }
-        }
-        s.map(|v| (v / n).sqrt())
+        self.rms_over_runs(|r| r.imu_error)
     }
     /// Root-mean-square over runs of the final filter σ (heading, pitch, roll), rad.
     pub fn mean_sigma(&self) -> [f64; 3] {
+        self.rms_over_runs(|r| r.imu_sigma)
+    }
+    fn rms_over_runs(&self, field: impl Fn(&RunOutcome) -> [f64; 3]) -> [f64; 3] {
         let n = self.runs.len().max(1) as f64;
         let mut s = [0.0; 3];
         for r in &self.runs {
-            for (si, e) in s.iter_mut().zip(r.imu_sigma) {
+            for (si, e) in s.iter_mut().zip(field(r)) {
                 *si += e * e;
             }
         }

@@ -4,7 +4,7 @@
 use crate::dictargs::{check_keys, invalid, non_negative, positive, scalar, sub_dict, triple, NON_NEG, POS};
 use crate::errors::{input_error, to_py};
 use crate::schemes::PyScheme;
-use crate::sim::sensor_model_from_dict;
+use crate::sim::{carrier_from_args, sensor_model_from_dict};
 use nalgebra::{Matrix3, Vector3};
 use numpy::ndarray::{Array2, Array3};
 use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
@@ -12,12 +12,11 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rotalign_core::align::coarse::{CoarseConfig, CoarseMethod};
 use rotalign_core::align::{align, AlignConfig, AlignResult, AttitudeEstimate, EncoderAid, FineConfig, ProcessNoise};
-use rotalign_core::attitude::dcm_from_heading_pitch_roll;
 use rotalign_core::earth::Site;
 use rotalign_core::kalman::Block;
 use rotalign_core::montecarlo::{run, Scenario, TurnOnSpread};
 use rotalign_core::strapdown::Compensation;
-use rotalign_core::truth::{Carrier, ImuLog, TruthConfig};
+use rotalign_core::truth::{ImuLog, TruthConfig};
 use std::sync::atomic::AtomicUsize;
 
 const TOP_KEYS: [&str; 5] = ["lat", "height", "coarse", "fine", "initial_c_pn"];
@@ -297,10 +296,10 @@ fn montecarlo<'py>(
         gyro_bias: triple(turn_on, "gyro_bias", "turn_on", non_negative, NON_NEG)?,
         accel_bias: triple(turn_on, "accel_bias", "turn_on", non_negative, NON_NEG)?,
     };
+    let carrier = carrier_from_args(lat, height, heading, pitch, roll)?;
     let mut cfg = align_config_from_dict(config)?;
-    cfg.site = Site::new(lat, height).map_err(to_py)?;
+    cfg.site = carrier.site;
     let truth = TruthConfig::new(rate_hz, duration, Vector3::from(lever_arm)).map_err(to_py)?;
-    let carrier = Carrier { site: cfg.site, c_bn: dcm_from_heading_pitch_roll(heading, pitch, roll) };
     let sc = Scenario {
         scheme: scheme.get().inner.clone(),
         carrier,

@@ -1,13 +1,11 @@
 //! `analyze`: the core's modulation analysis, returned as plain nested dicts (SI, arcsec).
 
-use crate::errors::{input_error, to_py};
+use crate::errors::to_py;
 use crate::schemes::PyScheme;
 use crate::sim::sensor_model_from_dict;
 use nalgebra::{Matrix3, Vector3};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rotalign_core::attitude::dcm_from_heading_pitch_roll;
-use rotalign_core::earth::Site;
 use rotalign_core::modulation::{self, Analysis, TermRow, WindowStats};
 
 fn v3(v: &Vector3<f64>) -> [f64; 3] {
@@ -105,14 +103,10 @@ fn analyze<'py>(
     t0: f64,
     t1: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    if ![heading, pitch, roll].iter().all(|v| v.is_finite()) {
-        return Err(input_error("attitude: expected finite heading, pitch and roll"));
-    }
+    let carrier = crate::sim::carrier_from_args(lat, height, heading, pitch, roll)?;
     let model = sensor_model_from_dict(sensor)?;
-    let site = Site::new(lat, height).map_err(to_py)?;
-    let c_bn = dcm_from_heading_pitch_roll(heading, pitch, roll);
     let scheme = &scheme.get().inner;
-    let a = py.detach(|| modulation::analyze(scheme, &site, &c_bn, &model, (t0, t1))).map_err(to_py)?;
+    let a = py.detach(|| modulation::analyze(scheme, &carrier.site, &carrier.c_bn, &model, (t0, t1))).map_err(to_py)?;
     analysis_dict(py, &a)
 }
 

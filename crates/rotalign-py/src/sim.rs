@@ -124,6 +124,20 @@ pub(crate) fn log_to_dict<'py>(py: Python<'py>, log: ImuLog) -> PyResult<Bound<'
     Ok(out)
 }
 
+/// A still carrier from the binding arguments (rad, m): site and attitude, each checked.
+pub(crate) fn carrier_from_args(lat: f64, height: f64, heading: f64, pitch: f64, roll: f64) -> PyResult<Carrier> {
+    for (name, v) in [("heading", heading), ("pitch", pitch), ("roll", roll)] {
+        if !v.is_finite() {
+            return Err(invalid(name, "a finite angle"));
+        }
+    }
+    if pitch.abs() >= std::f64::consts::FRAC_PI_2 {
+        return Err(invalid("pitch", "an angle strictly between -90 and 90 deg"));
+    }
+    let site = Site::new(lat, height).map_err(to_py)?;
+    Ok(Carrier { site, c_bn: dcm_from_heading_pitch_roll(heading, pitch, roll) })
+}
+
 /// Simulate a still carrier with a turning IMU: exact increments plus the sensor model.
 ///
 /// SI: lat, heading (clockwise from north), pitch, roll in rad; height m; rate_hz Hz;
@@ -146,16 +160,8 @@ fn simulate<'py>(
     sensor: &Bound<'py, PyDict>,
     seed: u64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    for (name, v) in [("heading", heading), ("pitch", pitch), ("roll", roll)] {
-        if !v.is_finite() {
-            return Err(invalid(name, "a finite angle"));
-        }
-    }
-    if pitch.abs() >= std::f64::consts::FRAC_PI_2 {
-        return Err(invalid("pitch", "an angle strictly between -90 and 90 deg"));
-    }
+    let carrier = carrier_from_args(lat, height, heading, pitch, roll)?;
     let model = sensor_model_from_dict(sensor)?;
-    let site = Site::new(lat, height).map_err(to_py)?;
     let cfg = TruthConfig::new(rate_hz, duration, lever_arm.into()).map_err(to_py)?;
     if cfg.samples() > MAX_SAMPLES {
         return Err(input_error(format!(
@@ -163,7 +169,6 @@ fn simulate<'py>(
             cfg.samples()
         )));
     }
-    let carrier = Carrier { site, c_bn: dcm_from_heading_pitch_roll(heading, pitch, roll) };
     let scheme = &scheme.get().inner;
     let log = py
         .detach(|| {
