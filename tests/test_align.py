@@ -211,3 +211,44 @@ def test_history_arrays_are_consistent() -> None:
     # sigma decreases as information accumulates (no process noise on the biases).
     assert np.all(np.diff(h.sigma_arcsec[:, 0]) <= 1e-9)
     assert h.sigma_arcsec[-1, 0] == pytest.approx(r.imu.heading_sigma_arcsec)
+
+
+def test_foreign_frame_and_rates_convert_at_the_edge(cli, tmp_path: Path) -> None:
+    # The same motion logged by an FRD IMU as interval-mean rates in deg/s and g: converting
+    # back (FRD -> RFU is x_r = y, y_f = x, z_u = -z; theta reverses) must give exactly the
+    # rotalign log, so the alignment result is the same to round-off.
+    log = simulate("improved", lat_deg=39.9, duration_s=120.0, sensor="paper", seed=6)
+    dt = np.diff(log.t, prepend=0.0)[:, None]
+    to_frd = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])  # its own inverse
+    rates = ImuLog(
+        t=log.t,
+        dtheta=np.degrees(log.dtheta @ to_frd.T / dt),
+        dv=log.dv @ to_frd.T / dt / 9.80665,
+        theta=-log.theta,
+        meta={},
+        source="frd",
+    )
+    p_rfu, p_frd = tmp_path / "rfu.npz", tmp_path / "frd.npz"
+    write_log(p_rfu, log)
+    write_log(p_frd, rates)
+    a, b = tmp_path / "a.json", tmp_path / "b.json"
+    assert cli("align", p_rfu, "--lat-deg", "39.9", "--json", a).rc == 0
+    r = cli(
+        "align",
+        p_frd,
+        "--lat-deg",
+        "39.9",
+        "--imu-frame",
+        "frd",
+        "--gyro-units",
+        "deg/s",
+        "--accel-units",
+        "g",
+        "--json",
+        b,
+    )
+    assert r.rc == 0, r.err
+    da, db = json.loads(a.read_text()), json.loads(b.read_text())
+    for frame in ("imu", "carrier"):
+        for k in ("heading_deg", "pitch_deg", "roll_deg", "heading_sigma_arcsec"):
+            assert db[frame][k] == pytest.approx(da[frame][k], rel=1e-9, abs=1e-9)

@@ -514,6 +514,27 @@ def _align_options(opts: dict[str, Any]) -> AlignOptions:
     help="Tune the filter from 'ideal', 'paper' or a sensor file [default: navigation-grade "
     "FOG: ARW 0.001 deg/sqrt(h), VRW 10 ug/sqrt(Hz), 0.02 deg/h, 50 ug].",
 )
+@click.option(
+    "--imu-frame",
+    type=click.Choice(["rfu", "frd", "flu"]),
+    default="rfu",
+    show_default=True,
+    help="Axes of the log: right-front-up (rotalign, PSINS), forward-right-down, forward-left-up.",
+)
+@click.option(
+    "--gyro-units",
+    type=click.Choice(["rad", "deg", "rad/s", "deg/s", "deg/h"]),
+    default="rad",
+    show_default=True,
+    help="Gyro columns: increments (rad, deg) or interval-mean rates (rad/s, deg/s, deg/h).",
+)
+@click.option(
+    "--accel-units",
+    type=click.Choice(["m/s", "g*s", "m/s2", "g"]),
+    default="m/s",
+    show_default=True,
+    help="Accelerometer columns: increments (m/s, g*s) or interval-mean rates (m/s2, g).",
+)
 @filter_options
 @json_option
 @click.option(
@@ -527,11 +548,17 @@ def align(
     lat_deg: float,
     height_m: float,
     sensor: str | None,
+    imu_frame: str,
+    gyro_units: str,
+    accel_units: str,
     json_out: Path | None,
     history_out: Path | None,
     **opts: Any,
 ) -> None:
     """Align LOG (CSV or NPZ; IMU increments, theta optional): IMU and carrier attitude.
+
+    Logs in another frame or as rates are converted first (--imu-frame, --gyro-units,
+    --accel-units); the answer is always in rotalign's frames.
 
     Coarse alignment on the first seconds (inertial frame, works while the IMU turns), then the
     fine Kalman filter over the whole log: zero velocity at the rotation axis and, when the log
@@ -539,11 +566,14 @@ def align(
     in arcsec; a heading error is +phi_U. The JSON is written only when everything succeeded.
     """
     from rotalign.align import align as run_align
+    from rotalign.convert import convert_log
     from rotalign.render import print_alignment
 
     tuning = _tuning(sensor, opts)
     options = _align_options(opts)
-    data = read_log(log)
+    data = convert_log(
+        read_log(log), imu_frame=imu_frame, gyro_units=gyro_units, accel_units=accel_units
+    )
     result = run_align(data, lat_deg=lat_deg, height_m=height_m, tuning=tuning, options=options)
     print_alignment(result, _console())
     if history_out is not None:
