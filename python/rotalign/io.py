@@ -400,11 +400,18 @@ def validate_log(
     }
     if log.theta is not None:
         cols["theta"] = log.theta[:, None]
-    bad_rows = [
-        (int(np.argmax(~np.isfinite(a[:, 0]))), c)
-        for c, a in cols.items()
-        if not np.isfinite(a).all()
-    ]
+    # One pass over the contiguous arrays; the per-column search runs only on failure.
+    arrays = [log.t, log.dtheta, log.dv] + ([log.theta] if log.theta is not None else [])
+    all_finite = all(bool(np.isfinite(a).all()) for a in arrays)
+    bad_rows = (
+        []
+        if all_finite
+        else [
+            (int(np.argmax(~np.isfinite(a[:, 0]))), c)
+            for c, a in cols.items()
+            if not np.isfinite(a).all()
+        ]
+    )
     if bad_rows:
         row, c = min(bad_rows)
         value = float(cols[c][row, 0])
@@ -437,7 +444,7 @@ def validate_log(
             f"(expected intervals of about {med:.6g} s, at most {gap_factor:g}x that)"
         )
     h = np.concatenate([[med], dt])
-    rate = np.linalg.norm(log.dtheta, axis=1) / h
+    rate = np.sqrt(np.einsum("ij,ij->i", log.dtheta, log.dtheta)) / h
     k = int(np.argmax(rate))
     if np.degrees(rate[k]) > max_rate_dps:
         raise LogError(
@@ -447,7 +454,7 @@ def validate_log(
         )
     if still:
         g0 = _core.STANDARD_GRAVITY
-        f = np.linalg.norm(log.dv, axis=1) / h
+        f = np.sqrt(np.einsum("ij,ij->i", log.dv, log.dv)) / h
         k = int(np.argmax(f))
         if f[k] > max_f_g * g0:
             raise LogError(
