@@ -1,0 +1,155 @@
+"""The report page: one self-contained ``index.html`` (figures as base64 PNG, CSS inline).
+
+No scripts, no external references: it reads offline and prints. Every text is escaped.
+
+API
+---
+render(sections, header, figures_dir) -> str
+    The page for the sections (in order), a header (title, citation, configuration rows) and
+    the directory holding the figures' PNG files.
+"""
+
+from __future__ import annotations
+
+import base64
+from collections.abc import Sequence
+from html import escape
+from pathlib import Path
+from typing import Any
+
+from rotalign.paper.common import Section, Table
+
+__all__ = ["render"]
+
+_CSS = """
+:root { color-scheme: light; }
+body { font: 15px/1.45 "DejaVu Sans", "Liberation Sans", Arial, sans-serif; color: #111;
+       background: #fff; margin: 0 auto; max-width: 64em; padding: 1.5em 2em 4em; }
+h1 { font-size: 1.6em; margin: 0.2em 0 0.3em; }
+h2 { font-size: 1.3em; margin: 2em 0 0.4em; border-bottom: 2px solid #345; padding-bottom: 0.15em; }
+h3 { font-size: 1.05em; margin: 1.2em 0 0.3em; }
+p { margin: 0.4em 0 0.7em; }
+header .cite { color: #333; font-style: italic; }
+nav ol { columns: 2; margin: 0.5em 0; }
+figure { margin: 1.2em 0; text-align: center; break-inside: avoid; page-break-inside: avoid; }
+figure img { max-width: 100%; height: auto; border: 1px solid #ddd; }
+figcaption { font-size: 0.9em; color: #222; text-align: left; margin-top: 0.3em; }
+.tablewrap { overflow-x: auto; margin: 0.8em 0 1.2em; }
+table { border-collapse: collapse; font-size: 0.82em; width: 100%; }
+caption { text-align: left; font-weight: bold; padding: 0.3em 0; }
+th, td { border: 1px solid #bbb; padding: 0.2em 0.4em; vertical-align: top; text-align: left; }
+th { background: #e8edf2; }
+tbody tr:nth-child(even) td { background: #f7f9fb; }
+td.num { text-align: right; white-space: nowrap; font-variant-numeric: tabular-nums; }
+.note { font-size: 0.85em; color: #333; margin-top: 0.2em; }
+ul.findings li { margin: 0.2em 0; }
+table.config td:first-child { white-space: nowrap; width: 16em; }
+code { font-family: "DejaVu Sans Mono", monospace; font-size: 0.92em; }
+@media print {
+  body { max-width: none; padding: 0; font-size: 10.5pt; }
+  h2 { break-before: page; page-break-before: always; }
+  table, .tablewrap { break-inside: auto; font-size: 8pt; }
+  tr { break-inside: avoid; page-break-inside: avoid; }
+  nav { display: none; }
+}
+"""
+
+# A cell reads as a number when it is one (optionally signed, with a unit mark).
+_NUMERIC = set('0123456789+-−." ')
+
+
+def _is_num(cell: str) -> bool:
+    c = cell.strip()
+    return bool(c) and c[0] in "+-−0123456789" and all(ch in _NUMERIC for ch in c)
+
+
+def _paragraphs(text: str) -> str:
+    return "".join(f"<p>{escape(p.strip())}</p>" for p in text.split("\n\n") if p.strip())
+
+
+def _table(t: Table, number: str) -> str:
+    head = "".join(f'<th scope="col">{escape(c)}</th>' for c in t.columns)
+    body = "".join(
+        "<tr>"
+        + "".join(
+            f'<td class="num">{escape(c)}</td>' if _is_num(c) else f"<td>{escape(c)}</td>"
+            for c in row
+        )
+        + "</tr>"
+        for row in t.rows
+    )
+    note = f'<p class="note">{escape(t.note)}</p>' if t.note else ""
+    return (
+        f'<div class="tablewrap"><table><caption>Table {number}. {escape(t.title)}</caption>'
+        f"<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>{note}</div>"
+    )
+
+
+def _figure(stem: str, caption: str, number: str, figures_dir: Path) -> str:
+    data = base64.b64encode((figures_dir / f"{stem}.png").read_bytes()).decode("ascii")
+    return (
+        f'<figure id="fig-{escape(stem)}"><img src="data:image/png;base64,{data}" '
+        f'alt="{escape(caption, quote=True)}">'
+        f"<figcaption><b>Figure {number}.</b> {escape(caption)} "
+        f'<span class="note">(files: <code>figures/{escape(stem)}.png</code>, '
+        f"<code>figures/{escape(stem)}.svg</code>)</span></figcaption></figure>"
+    )
+
+
+def render(sections: Sequence[Section], header: dict[str, Any], figures_dir: Path) -> str:
+    """Return the page as a string.
+
+    Parameters
+    ----------
+    sections : sequence of Section
+        Sections a-f in order.
+    header : dict
+        ``title``, ``citation``, ``intro`` (text), ``config`` (list of (name, value) strings).
+    figures_dir : pathlib.Path
+        Where ``<stem>.png`` of every figure is.
+
+    Returns
+    -------
+    str
+        The HTML document.
+    """
+    cfg_rows = "".join(
+        f"<tr><td>{escape(k)}</td><td>{escape(v)}</td></tr>" for k, v in header["config"]
+    )
+    nav = "".join(
+        f'<li><a href="#section-{s.key}">{escape(s.key)}. {escape(s.title)}</a></li>'
+        for s in sections
+    )
+    parts = [
+        "<!DOCTYPE html>",
+        '<html lang="en"><head><meta charset="utf-8">',
+        '<meta name="viewport" content="width=device-width, initial-scale=1">',
+        f"<title>{escape(header['title'])}</title><style>{_CSS}</style></head><body>",
+        f"<header><h1>{escape(header['title'])}</h1>",
+        f'<p class="cite">{escape(header["citation"])}</p>',
+        _paragraphs(header["intro"]),
+        '<table class="config"><caption>Configuration (everything here is also in '
+        "summary.json)</caption>"
+        f"<tbody>{cfg_rows}</tbody></table>",
+        f'<nav><h3>Contents</h3><ol type="a">{nav}</ol></nav></header><main>',
+    ]
+    for s in sections:
+        parts.append(f'<section id="section-{s.key}"><h2>{escape(s.key)}. {escape(s.title)}</h2>')
+        parts.append(_paragraphs(s.lead))
+        # The main table, then the figures, then the detail tables.
+        tables = [_table(t, f"{s.key}{i}") for i, t in enumerate(s.tables, 1)]
+        parts.extend(tables[:1])
+        for i, f in enumerate(s.figures, 1):
+            parts.append(_figure(f.stem, f.caption, f"{s.key}{i}", figures_dir))
+        parts.extend(tables[1:])
+        if s.notes:
+            parts.append(
+                '<h3>Findings</h3><ul class="findings">'
+                + "".join(f"<li>{escape(n)}</li>" for n in s.notes)
+                + "</ul>"
+            )
+        parts.append("</section>")
+    parts.append(
+        f'</main><footer><p class="note">{escape(header["footer"])}</p></footer></body></html>'
+    )
+    return "\n".join(parts) + "\n"
