@@ -13,7 +13,7 @@ PY_DIRS := python tests bench
 DEPS_CMD := import tomllib; p = tomllib.load(open('pyproject.toml', 'rb'))['project']; \
 	print('\n'.join(p['dependencies'] + p['optional-dependencies']['dev']))
 
-.PHONY: test lint bench demo venv clean
+.PHONY: test lint bench demo browser venv clean
 
 # Virtual environment with every Python dependency from PyPI.
 $(VENV)/.deps: pyproject.toml
@@ -47,9 +47,18 @@ bench: $(VENV)/.ext
 	cargo bench -p rotalign-core --benches
 	for f in bench/*.py; do $(BIN)/python "$$f"; done
 
-# The end-to-end demo on defaults (the one line to point elsewhere later).
+# The end-to-end demo on defaults: a scheme analysis, a log, and the paper reproduced as a
+# report in out/paper/ (index.html, summary.json, figures/).
 demo: $(VENV)/.ext
-	$(BIN)/rotalign analyze --scheme improved --json out/analyze.json && $(BIN)/rotalign simulate --scheme improved --sensor paper --seed 1 --out out/demo.csv
+	$(BIN)/rotalign analyze --scheme improved --json out/analyze.json && $(BIN)/rotalign simulate --scheme improved --sensor paper --seed 1 --out out/demo.csv && $(BIN)/rotalign paper --out out/paper
+
+# Debian's chromium for the report's headless-browser test (installed only when missing;
+# apt-get needs root, which the project's machines and CI have).
+browser:
+	@command -v chromium >/dev/null 2>&1 || { \
+	  export DEBIAN_FRONTEND=noninteractive; \
+	  apt-get install -y -q chromium >/dev/null 2>&1 || { apt-get update -q >/dev/null && apt-get install -y -q chromium >/dev/null; }; }
+	@command -v chromium
 
 clean:
 	rm -rf $(VENV) out target

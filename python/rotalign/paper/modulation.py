@@ -414,10 +414,16 @@ def _fig_terms(an: dict[str, Analysis], ctx: Context) -> FigureSpec:
                 t = next((x for x in an[name].terms if _term_name(x) == term), None)
                 vals.append(0.0 if t is None or t.heading_arcsec is None else t.heading_arcsec)
             ax.barh(y + (i - 2) * h, vals, height=h, label=label)
-        ax.set_yticks(y, [t.replace("gyro ", "").replace(" x ", " × ") for t in terms])
+        ax.set_yticks(
+            y,
+            [
+                t.replace("gyro ", "").replace(" x ", " × ").replace(" (Mxz, Myz)", "")
+                for t in terms
+            ],
+        )
         ax.invert_yaxis()
         ax.set_xscale("symlog", linthresh=1.0)
-        ax.set_xlabel("predicted heading error after 480 s (arcsec, symlog; + = clockwise)")
+        ax.set_xlabel("predicted heading error after 480 s (arcsec, symlog scale)")
         ax.set_title("Predicted heading error per gyro error term and scheme")
         ax.legend(loc="lower left")
         save_figure(fig, "a_terms", ctx.figures_dir)

@@ -33,8 +33,8 @@ __all__ = ["CITATION", "build_report", "summary_bytes"]
 
 CITATION = (
     "He Changjiu, Zou Zhiqin, Zou Ying, Gao Weixi: Initial Alignment of Rotation-modulation "
-    "Strapdown Inertial Navigation System (光纤惯导系统连续旋转对准技术研究). Navigation and "
-    "Control, 2016(02), 2095-8110(2016)02-0001-06."
+    "Strapdown Inertial Navigation System. Navigation and Control, 2016(02), "
+    "2095-8110(2016)02-0001-06 (in Chinese, with an English abstract)."
 )
 
 _REPORT_FILES = ("index.html", "summary.json")

@@ -106,7 +106,7 @@ def _figure(
 ) -> FigureSpec:
     labels = {k: lab for k, lab, _, _ in CASES}
     with style():
-        fig = new_figure(7.0, 3.3)
+        fig = new_figure(7.0, 3.9)
         axes = fig.subplots(1, 2, sharey=True)
         lim = 0.0
         for ax, (mode, mode_label) in zip(axes, ENCODER_MODES, strict=True):
@@ -117,7 +117,7 @@ def _figure(
                 -band.heading_sigma_arcsec,
                 band.heading_sigma_arcsec,
                 color="0.85",
-                label=f"filter ±σ ({labels[band_key].split(':')[0]})",
+                label="filter ±1σ",
             )
             for k in keys:
                 r = runs[(k, mode)]
@@ -129,7 +129,8 @@ def _figure(
         lim = max(20.0, 1.3 * lim)
         axes[0].set_ylim(-lim, lim)
         axes[0].set_ylabel("heading error (arcsec, + = clockwise)")
-        axes[0].legend(loc="lower right")
+        handles, names = axes[0].get_legend_handles_labels()
+        fig.legend(handles, names, loc="outside lower center", ncol=2)
         save_figure(fig, stem, ctx.figures_dir)
     return FigureSpec(
         stem,

@@ -77,7 +77,7 @@ def _fig_maps(grid: dict[str, Any], rates: list[float], dwells: list[float], ctx
 def _rect(x: float, y: float, ec: str) -> Any:
     from matplotlib.patches import Rectangle
 
-    return Rectangle((x, y), 1.0, 1.0, fill=False, ec=ec, lw=1.6)
+    return Rectangle((x + 0.04, y + 0.04), 0.92, 0.92, fill=False, ec=ec, lw=2.0)
 
 
 def _fig_lines(grid: dict[str, Any], rates: list[float], dwells: list[float], ctx: Context) -> None:
@@ -99,6 +99,7 @@ def _fig_lines(grid: dict[str, Any], rates: list[float], dwells: list[float], ct
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xticks(rates, [f"{r:g}" for r in rates])
+        ax.set_xticks([], minor=True)
         ax.set_xlabel(f"rotation rate (deg/s), T_s = {dwells[j]:g} s")
         ax.set_ylabel("final heading error (arcsec)")
         ax.set_title("Scheme (c): final heading error against rotation rate")

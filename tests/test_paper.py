@@ -1,0 +1,337 @@
+"""The paper report: the physics of its summary, reproducibility, its files, its failure modes.
+
+Every expected value below is a closed form of theory.md (sections 1.2, 1.3, 3, 4, 7) or a
+number it quotes, with the tolerance argued where it is used; the report's own flags and bands
+are never the reference. One quick report (the full physics, a 3 x 2 sweep grid, 20 runs per
+scheme) is built once for the module through the command line.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from conftest import assert_user_error
+from rotalign import units as u
+from rotalign.montecarlo import chi_ratio_band
+from rotalign.paper import report as report_mod
+from rotalign.paper.common import PaperConfig
+from rotalign.paper.report import build_report
+
+RUNS = 20
+SEED = 11
+LAT = 39.9
+T = 480.0
+OM_CL = u.OMEGA_IE * math.cos(math.radians(LAT))
+# theory.md 1.3: N / (Omega cos L sqrt(T)) for ARW 0.001 deg/sqrt(h) = 49.0".
+BOUND = 0.001 * u.DEG_PER_SQRT_HOUR / (OM_CL * math.sqrt(T)) / u.ARCSEC
+# Two-sided 99.9 % normal quantile, for means of the Monte Carlo runs.
+Z999 = 3.29
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict[str, Any], str]:
+    from rotalign.cli import main
+
+    out = tmp_path_factory.mktemp("paper") / "report"
+    rc = main(["paper", "--out", str(out), "--runs", str(RUNS), "--seed", str(SEED), "--quick"])
+    assert rc == 0
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    return out, summary, (out / "index.html").read_text(encoding="utf-8")
+
+
+def res(summary: dict[str, Any], key: str) -> dict[str, Any]:
+    return summary["sections"][key]["results"]
+
+
+def test_noise_bound_is_the_closed_form(built: tuple[Path, dict[str, Any], str]) -> None:
+    # The report's bound for the paper's ARW 0.001 deg/sqrt(h) must be theory's 49.0".
+    assert BOUND == pytest.approx(49.0, abs=0.05)
+    c = res(built[1], "c")["schemes"]["improved"]["heading"]
+    assert c["noise_bound_arcsec"] == pytest.approx(BOUND, rel=1e-6)
+
+
+def test_improved_rms_inside_chi2_band_of_sigma(built: tuple[Path, dict[str, Any], str]) -> None:
+    # With the encoder aid the deterministic part of the paper's set is a few arcsec against
+    # sigma ~53" (theory section 4: +6.1" for (c)); it raises the expected RMS by
+    # sqrt(1 + (6/53)^2) - 1 < 0.7 %, far inside the 99 % chi-square band of 20 runs.
+    c = res(built[1], "c")["schemes"]["improved"]["heading"]
+    assert c["runs"] == RUNS
+    lo, hi = chi_ratio_band(RUNS, 0.99)
+    assert lo < c["rms_arcsec"] / c["sigma_arcsec"] < hi, c
+    # The filter's sigma: theory section 7, rotating scheme plus encoder measurement 53.3"
+    # (3 %: discretisation and the coarse start); never below the white-noise bound.
+    assert c["sigma_arcsec"] == pytest.approx(53.3, rel=0.03)
+    assert c["sigma_arcsec"] > BOUND
+
+
+def test_improved_without_aid_carries_the_asymmetry(
+    built: tuple[Path, dict[str, Any], str],
+) -> None:
+    # The paper's filter: the deterministic part is theory section 4's -97" for (c) with
+    # k_a|w| (10 %, the quoted KF tolerance of section 7); the runs scatter about it with the
+    # filter's sigma: the mean within 3.29 standard errors (99.9 %), std/sigma in the
+    # chi-square band of n - 1 degrees of freedom.
+    c = res(built[1], "c")["schemes"]["improved"]["off"]
+    assert c["deterministic_arcsec"] == pytest.approx(-97.0, rel=0.10)
+    se = c["std_arcsec"] / math.sqrt(RUNS)
+    assert abs(c["mean_arcsec"] - c["deterministic_arcsec"]) < Z999 * se, c
+    lo, hi = chi_ratio_band(RUNS - 1, 0.99)
+    assert lo < c["std_arcsec"] / c["sigma_arcsec"] < hi, c
+    # So the RMS is well above sigma: the paper's 45" is not what its own set gives.
+    assert c["rms_arcsec"] > 1.5 * c["sigma_arcsec"]
+
+
+def test_static_is_bias_limited(built: tuple[Path, dict[str, Any], str]) -> None:
+    # theory.md 1.2 at heading 0: delta psi = -eps_E/(Omega cos L) + tan L grad_E/g with the
+    # constant 0.02 deg/h, the ramp's held 0.005 deg/h and 50 ug: -357.5 - 89.4 + 8.6 = -438".
+    # The filter reports a share 0.96 of it, weights the ramp by its history (theory: -73"
+    # instead of -89") and adds the vertical lag -5": 10 % covers these.
+    eps = -0.02 * u.DEG_PER_HOUR / OM_CL / u.ARCSEC
+    assert eps == pytest.approx(-357.5, abs=0.1)
+    ramp = -0.005 * u.DEG_PER_HOUR / OM_CL / u.ARCSEC
+    accel = math.tan(math.radians(LAT)) * 50.0 * u.MICRO_G / u.STANDARD_GRAVITY / u.ARCSEC
+    closed = eps + ramp + accel
+    st = res(built[1], "c")["schemes"]["static"]["off"]
+    assert st["deterministic_arcsec"] == pytest.approx(closed, rel=0.10)
+    # The turn-on spread equals the prior, so the filter's sigma is the Bayesian posterior of
+    # a 1800" heading prior against the unobservable sqrt(357.5^2 + 8.6^2)" (3 %: the noise
+    # and the ramp's share; theory section 7 quotes 354").
+    b = math.hypot(eps, accel)
+    posterior = 1.0 / math.sqrt(1.0 / 1800.0**2 + 1.0 / b**2)
+    assert st["sigma_arcsec"] == pytest.approx(posterior, rel=0.03)
+    assert st["sigma_arcsec"] == pytest.approx(354.0, rel=0.03)
+    # The runs: centred on the deterministic part, spread by sigma.
+    assert abs(st["mean_arcsec"] - st["deterministic_arcsec"]) < Z999 * st[
+        "std_arcsec"
+    ] / math.sqrt(RUNS)
+    lo, hi = chi_ratio_band(RUNS - 1, 0.99)
+    assert lo < st["std_arcsec"] / st["sigma_arcsec"] < hi
+
+
+def test_rotating_schemes_share_one_white_noise_sigma(
+    built: tuple[Path, dict[str, Any], str],
+) -> None:
+    # theory section 7: continuous, (b), (c) 53.5" without the aid; two-position 59.1".
+    s = res(built[1], "c")["schemes"]
+    for name in ("continuous", "typical", "improved"):
+        assert s[name]["off"]["sigma_arcsec"] == pytest.approx(53.5, rel=0.03), name
+    assert s["two-position"]["off"]["sigma_arcsec"] == pytest.approx(59.1, rel=0.03)
+
+
+def test_turntable_heading_scatter_matches_the_noise_bound(
+    built: tuple[Path, dict[str, Any], str],
+) -> None:
+    # 24 rows: heading error = filter noise (sigma ~53.3") + the installation's mounting
+    # (5" 1-sigma, shared by 8 rows; 0.9 % of the variance). The sample std of 24 values
+    # against sqrt(sigma^2 + 5^2) must lie in the 99 % chi-square band of 23 degrees of freedom.
+    d = res(built[1], "d")
+    assert len(d["rows"]) == 24
+    sig = math.sqrt(sum(r["heading_sigma_arcsec"] ** 2 for r in d["rows"]) / 24)
+    assert sig == pytest.approx(53.3, rel=0.03)
+    errs = [r["heading_error_arcsec"] for r in d["rows"]]
+    mean = sum(errs) / 24
+    std = math.sqrt(sum((e - mean) ** 2 for e in errs) / 23)
+    assert std == pytest.approx(d["std_arcsec"]["heading"], rel=1e-5)
+    lo, hi = chi_ratio_band(23, 0.99)
+    assert lo < std / math.hypot(sig, 5.0) < hi
+    # The paper's 12.5" (recomputed from its printed rows) is below the bound of the gyro it
+    # states, and section f says so.
+    assert d["paper_std_recomputed_arcsec"] == pytest.approx([3.7, 2.7, 12.5], abs=0.05)
+    assert d["noise_bound_arcsec"] == pytest.approx(BOUND, rel=1e-6)
+    assert d["paper_std_recomputed_arcsec"][2] < BOUND
+    rows = res(built[1], "f")["rows"]
+    heading_row = next(r for r in rows if r["paper"] == 'heading std 12.5"')
+    assert "Below" in heading_row["reason"] and "bound" in heading_row["reason"]
+
+
+def test_single_factors_reproduce_theory(built: tuple[Path, dict[str, Any], str]) -> None:
+    cases = res(built[1], "b")["cases"]
+    # theory section 4: the y-gyro asymmetry 7 ppm gives -96" for (c), -0.1" with the aid.
+    assert cases["asymmetry"]["off"]["final_error_arcsec"] == pytest.approx(-96.0, rel=0.10)
+    assert abs(cases["asymmetry"]["heading"]["final_error_arcsec"]) < 1.0
+    # The vertical 0.05 deg/h is not modulated: a lag of about eps_U T/2 (theory 2.2), 12".
+    lag = 0.05 * u.DEG_PER_HOUR * T / 2.0 / u.ARCSEC
+    assert cases["constant"]["off"]["final_error_arcsec"] == pytest.approx(-lag, rel=0.15)
+    # Symmetric SF under reversal is bounded by 180 deg x k_z = 9.7" (theory section 4); the
+    # filter's response may overshoot the open-loop peak slightly (20 %).
+    peak = math.pi * 15e-6 / u.ARCSEC
+    assert cases["scale"]["off"]["max_abs_error_second_half_arcsec"] < 1.2 * peak
+    # Misalignment 10": heading < 1.5", level about m (theory 3.6: 8.7-11.2").
+    mis = cases["misalignment"]["off"]
+    assert abs(mis["final_error_arcsec"]) < 1.5
+    for k in ("carrier_pitch_error_arcsec", "carrier_roll_error_arcsec"):
+        assert 7.0 < abs(mis[k]) < 13.0
+    # The ideal IMU aligns to round-off.
+    assert abs(cases["ideal"]["off"]["final_error_arcsec"]) < 0.05
+    # The random walk 0.0005: RMS inside the chi-square band of its sigma (theory 7: 29.6"),
+    # whose bound is half of 49".
+    mc = res(built[1], "b")["arw_monte_carlo"]["off"]
+    lo, hi = chi_ratio_band(RUNS, 0.99)
+    assert lo < mc["rms_arcsec"] / mc["sigma_arcsec"] < hi
+    assert mc["sigma_arcsec"] == pytest.approx(29.6, rel=0.03)
+    assert mc["noise_bound_arcsec"] == pytest.approx(BOUND / 2.0, rel=1e-6)
+
+
+def test_equations_against_closed_forms(built: tuple[Path, dict[str, Any], str]) -> None:
+    eq = res(built[1], "a")["equations"]
+    # eq. 2: zero horizontal mean over whole periods and on a period boundary (round-off).
+    assert all(abs(x) < 1e-12 for x in eq["eq2"]["period_mean_b_dph"][:2])
+    assert all(abs(x) < 1e-12 for x in eq["eq2"]["boundary_window_mean_b_dph"][:2])
+    assert abs(eq["eq2"]["window_mean_b_dph"][1]) > 1e-4  # 480 s is not whole periods
+    # eq. 5: the schedule's exact moments against theory 3.3's corrected closed form, derived
+    # here in the code's counter-clockwise sense: <E^b_x + i E^b_y> = exp(i theta0)
+    # [-i e'(t_m)/w + e''/w^2], theta0 the angle at the period start (whole turns after the
+    # spin-up, which sweeps w^2/(2 alpha)). 7 printed digits: rel 1e-5.
+    e5 = eq["eq5"]
+    w = 18.0 * u.DEG_PER_S
+    alpha = 1.4 / 1.4043
+    theta0 = w**2 / (2.0 * alpha)
+    a, c = e5["drift_x_dph"], e5["drift_y_dph"]
+    tm = e5["t0_s"] + e5["period_s"] / 2.0
+    de = complex(a["a1_per_s"] + 2 * a["a2_per_s2"] * tm, c["c1_per_s"] + 2 * c["c2_per_s2"] * tm)
+    dde = complex(2 * a["a2_per_s2"], 2 * c["c2_per_s2"])
+    closed = complex(math.cos(theta0), math.sin(theta0)) * (-1j * de / w + dde / w**2)
+    assert e5["period_s"] == pytest.approx(20.0, rel=1e-9)
+    assert e5["numeric_mean_b_dph"][0] == pytest.approx(closed.real, rel=1e-5)
+    assert e5["numeric_mean_b_dph"][1] == pytest.approx(closed.imag, rel=1e-5)
+    # TV5: (b) leaks Ts/2 in phase and nothing in quadrature; (c) adds S = 6.36881 s (TV2).
+    assert eq["eq5"]["first_moment_s"]["typical"] == pytest.approx([0.5, 0.0], abs=1e-9)
+    assert eq["eq5"]["first_moment_s"]["improved"][0] == pytest.approx(0.5, abs=1e-9)
+    assert abs(eq["eq5"]["first_moment_s"]["improved"][1]) == pytest.approx(6.36881, abs=1e-4)
+    # eq. 12: <|theta'|> = 720 deg / 45.2605 s = 15.91 deg/s; 7 ppm of it is 0.40 deg/h of
+    # vertical drift (plus k_a of the Earth's vertical rate, < 0.01 %).
+    assert eq["eq12"]["mean_abs_rate_period_dps"] == pytest.approx(720.0 / 45.2605, rel=1e-5)
+    assert eq["eq12"]["equivalent_vertical_drift_dph"] == pytest.approx(
+        7e-6 * 720.0 / 45.2605 * 3600.0, rel=1e-4
+    )
+    # eq. 15: the turntable-rate misalignment term averages to zero over a period, any dwell.
+    for v in eq["eq15"]["by_dwell_s"].values():
+        assert max(abs(x) for x in v["mean_rate_trig_radps"]) < 1e-12
+
+
+def test_tradeoff_asymmetry_grows_with_rate(built: tuple[Path, dict[str, Any], str]) -> None:
+    # Without the aid the asymmetry's heading error is proportional to the number of moves,
+    # i.e. to the rate when the dwell is short; at 18 deg/s, 1 s it is section c's value.
+    e = res(built[1], "e")
+    rates, dwells = e["rates_dps"], e["dwells_s"]
+    j = dwells.index(1.0)
+    det = [abs(e["grid"]["off"]["deterministic_arcsec"][i][j]) for i in range(len(rates))]
+    assert det == sorted(det)
+    c = res(built[1], "c")["schemes"]["improved"]["off"]["deterministic_arcsec"]
+    assert e["grid"]["off"]["paper_point"]["deterministic_arcsec"] == pytest.approx(c, abs=1e-6)
+    # sigma does not depend on the rate for white noise (theory 1.3): within 3 % over the grid.
+    sig = [e["grid"]["heading"]["sigma_arcsec"][i][j] for i in range(len(rates))]
+    assert max(sig) / min(sig) < 1.03
+
+
+def test_report_has_all_sections_and_figures(built: tuple[Path, dict[str, Any], str]) -> None:
+    out, summary, page = built
+    assert set(summary["sections"]) == set("abcdef")
+    for key in "abcdef":
+        assert f'<section id="section-{key}">' in page
+        assert re.search(rf"<h2>{key}\. [^<]+</h2>", page)
+    stems = [f for s in summary["sections"].values() for f in s["figures"]]
+    assert len(stems) >= 10
+    for stem in stems:
+        png = (out / "figures" / f"{stem}.png").read_bytes()
+        svg = (out / "figures" / f"{stem}.svg").read_text(encoding="utf-8")
+        assert png.startswith(b"\x89PNG\r\n\x1a\n")
+        assert "<svg" in svg
+        assert f'id="fig-{stem}"' in page
+    # Self-contained: every figure embedded, no scripts, no external references.
+    assert page.count('src="data:image/png;base64,') == len(stems)
+    assert "<script" not in page and "<link" not in page
+    assert not re.search(r"(src|href)=\"(?!data:|#)", page)
+    assert "http://" not in page and "https://" not in page
+    # The configuration and the seed are in the summary and in the page's header.
+    assert summary["seed"] == SEED and summary["config"]["runs"] == RUNS
+    assert f"--seed {SEED}" in page
+
+
+def test_summary_is_clean_json(built: tuple[Path, dict[str, Any], str]) -> None:
+    out = built[0]
+    text = (out / "summary.json").read_text(encoding="utf-8")
+    for bad in ("NaN", "Infinity", str(out), "/tmp"):
+        assert bad not in text
+    # Sorted keys: dumping the parsed document with sorted keys gives the same text.
+    assert json.dumps(json.loads(text), indent=1, sort_keys=True, ensure_ascii=False) + "\n" == text
+
+
+def test_same_seed_same_summary_bytes(
+    built: tuple[Path, dict[str, Any], str], tmp_path: Path
+) -> None:
+    cfg = PaperConfig.quick_config(runs=RUNS, seed=SEED)
+    again = build_report(cfg, tmp_path / "again").parent
+    assert (again / "summary.json").read_bytes() == (built[0] / "summary.json").read_bytes()
+    # SVGs carry no dates and a fixed hash salt: identical too.
+    for svg in sorted((built[0] / "figures").glob("*.svg")):
+        assert (again / "figures" / svg.name).read_bytes() == svg.read_bytes(), svg.name
+
+
+def test_other_seed_other_summary(built: tuple[Path, dict[str, Any], str], tmp_path: Path) -> None:
+    # The determinism test above could pass with a report that ignores the seed.
+    cfg = PaperConfig.quick_config(runs=RUNS, seed=SEED + 1)
+    other = build_report(cfg, tmp_path / "other").parent
+    a = json.loads((built[0] / "summary.json").read_text(encoding="utf-8"))
+    b = json.loads((other / "summary.json").read_text(encoding="utf-8"))
+    ha = res(a, "c")["schemes"]["improved"]["heading"]["rms_arcsec"]
+    hb = res(b, "c")["schemes"]["improved"]["heading"]["rms_arcsec"]
+    assert ha != hb
+    # The deterministic parts do not depend on the seed.
+    assert (
+        res(a, "c")["schemes"]["improved"]["off"]["deterministic_arcsec"]
+        == (res(b, "c")["schemes"]["improved"]["off"]["deterministic_arcsec"])
+    )
+
+
+def test_failure_leaves_no_report(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    def boom(ctx: Any) -> Any:
+        raise RuntimeError("simulated failure in section d")
+
+    monkeypatch.setattr(report_mod.turntable, "run", boom)
+    out = tmp_path / "report"
+    with pytest.raises(RuntimeError, match="section d"):
+        build_report(PaperConfig.quick_config(runs=2), out)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_failure_keeps_the_earlier_report(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    out = tmp_path / "report"
+    out.mkdir()
+    (out / "index.html").write_text("earlier report\n")
+    monkeypatch.setattr(report_mod.versus, "run", lambda ctx, s: 1 / 0)
+    with pytest.raises(ZeroDivisionError):
+        build_report(PaperConfig.quick_config(runs=2), out)
+    assert [p.name for p in tmp_path.iterdir()] == ["report"]
+    assert (out / "index.html").read_text() == "earlier report\n"
+
+
+def test_cli_refuses_a_directory_of_other_files(tmp_path: Path, cli: Any) -> None:
+    busy = tmp_path / "busy"
+    busy.mkdir()
+    (busy / "notes.txt").write_text("keep me\n")
+    run = cli("paper", "--out", busy, "--runs", "2", "--quick")
+    assert_user_error(run, str(busy), "expected an empty directory or an earlier report")
+    assert [p.name for p in busy.iterdir()] == ["notes.txt"]
+    assert [p.name for p in tmp_path.iterdir()] == ["busy"]
+
+
+def test_cli_refuses_bad_counts(tmp_path: Path, cli: Any) -> None:
+    assert_user_error(cli("paper", "--out", tmp_path / "r", "--runs", "1"), "--runs")
+    assert_user_error(cli("paper", "--out", tmp_path / "r", "--seed", "-3"), "--seed")
+    f = tmp_path / "file"
+    f.write_text("x")
+    assert_user_error(cli("paper", "--out", f, "--runs", "2", "--quick"), "--out")
+    assert [p.name for p in tmp_path.iterdir()] == ["file"]
+
+
+def test_cli_final_line_names_the_report(tmp_path: Path, cli: Any) -> None:
+    run = cli("paper", "--out", tmp_path / "r", "--runs", "2", "--quick")
+    assert run.rc == 0, run.err
+    assert run.out.strip().splitlines()[-1] == f"report: {tmp_path / 'r' / 'index.html'}"
