@@ -440,7 +440,7 @@ def _fig_residual(ctx: Context) -> tuple[FigureSpec, dict[str, Any]]:
     windows = np.arange(20.0, 560.0 + 1e-9, 0.5)
     out: dict[str, Any] = {}
     with style():
-        fig = new_figure(7.0, 3.4)
+        fig = new_figure(7.0, 3.8)
         ax = fig.add_subplot()
         for name, label in SCHEMES[1:]:
             sch = build_scheme(scheme_spec(name, cfg), duration_s=cfg.duration_s)
@@ -459,7 +459,8 @@ def _fig_residual(ctx: Context) -> tuple[FigureSpec, dict[str, Any]]:
         ax.set_ylabel("|⟨Rz(θ)⟩| horizontal block (1)")
         ax.set_ylim(1e-6, 1.5)
         ax.set_title("How much of a constant horizontal drift survives a window of length T")
-        ax.legend(loc="upper right", ncol=2)
+        handles, names = ax.get_legend_handles_labels()
+        fig.legend(handles, names, loc="outside lower center", ncol=5, fontsize=7)
         save_figure(fig, "a_residual", ctx.figures_dir)
     return (
         FigureSpec(
