@@ -221,6 +221,10 @@ def run(ctx: Context) -> Section:
     figs = [_fig_rms(mcs, ctx, arw), _fig_one_run(mcs, ctx)]
     imp_off, imp_on = stats["improved"]["off"], stats["improved"]["heading"]
     st = stats["static"]["off"]
+    # theory.md 1.2: the east drift's share of the heading, -eps_E / (Omega cos L).
+    eps_e = sens.gyro.bias_dph[0]
+    om_cl = u.OMEGA_IE * math.cos(math.radians(cfg.lat_deg))
+    bias_limit = -eps_e * u.DEG_PER_HOUR / om_cl / u.ARCSEC
     return Section(
         key="c",
         title="Scheme comparison (the paper's fig. 6): Monte Carlo",
@@ -249,7 +253,8 @@ def run(ctx: Context) -> Section:
         notes=[
             f'Static: deterministic {st["deterministic_arcsec"]:+.0f}", spread '
             f'{st["std_arcsec"]:.0f}" against σ {st["sigma_arcsec"]:.0f}": bias-limited, '
-            '−ε_E/(Ω cos L) = −357.5" for 0.02 °/h east.',
+            f'−ε_E/(Ω cos L) = {bias_limit:+.1f}" for {eps_e:g} °/h east (plus the ramp and '
+            "tan L·∇_E/g, section f).",
             f'Improved (c) without the aid: RMS {imp_off["rms_arcsec"]:.1f}" = the '
             f'asymmetry-dominated deterministic {imp_off["deterministic_arcsec"]:+.1f}" '
             f'combined with σ {imp_off["sigma_arcsec"]:.1f}"; with the aid: RMS '

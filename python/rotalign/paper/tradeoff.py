@@ -94,6 +94,8 @@ def _fig_lines(grid: dict[str, Any], rates: list[float], dwells: list[float], ct
             ax.plot(rates, comb, "o-", color=c, label=f"{mode_label}: √(det² + σ²)")
             ax.plot(rates, det, "s--", color=c, ms=3, lw=1.0, label=f"{mode_label}: |det|")
             ax.plot(rates, sig, ":", color=c, lw=1.0, label=f"{mode_label}: σ")
+            best = int(np.argmin(comb))
+            ax.plot(rates[best], comb[best], "*", color=c, ms=13, mec="k", zorder=5)
         ax.axvline(18.0, color="k", lw=0.8, ls="--")
         ax.text(18.5, 1.2, "18 °/s (paper)", fontsize=7.5)
         ax.set_xscale("log")
@@ -237,7 +239,8 @@ def run(ctx: Context) -> Section:
             ),
             FigureSpec(
                 "e_rate",
-                "Deterministic part, σ and combined error against rate at T_s = 1 s. Without "
+                "Deterministic part, σ and combined error against rate at T_s = 1 s (stars: "
+                "the best rate of each curve). Without "
                 "the aid the asymmetry's error grows with the number of moves (∝ rate); with "
                 "it the deterministic part stays small and σ sets the floor.",
             ),
