@@ -104,3 +104,28 @@ def analyze(
     t1: float,
 ) -> dict[str, Any]: ...
 def window_stats(scheme: Scheme, t0: float, t1: float) -> dict[str, Any]: ...
+def align_arrays(
+    t: NDArray[np.float64],
+    dtheta: NDArray[np.float64],
+    dv: NDArray[np.float64],
+    theta: NDArray[np.float64] | None,
+    t_start: float,
+    config: dict[str, Any],
+) -> dict[str, Any]: ...
+def montecarlo(
+    scheme: Scheme,
+    lat: float,
+    height: float,
+    heading: float,
+    pitch: float,
+    roll: float,
+    rate_hz: float,
+    duration: float,
+    lever_arm: list[float] | tuple[float, float, float],
+    sensor: dict[str, Any],
+    turn_on: dict[str, Any],
+    config: dict[str, Any],
+    seed: int,
+    first: int,
+    count: int,
+) -> dict[str, Any]: ...
