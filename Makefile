@@ -35,6 +35,7 @@ test: $(VENV)/.ext
 	cargo fmt --all --check
 	$(BIN)/ruff check $(PY_DIRS)
 	$(BIN)/ruff format --check $(PY_DIRS)
+	$(BIN)/mypy
 	$(BIN)/pytest -q
 
 lint: $(VENV)/.deps
@@ -42,6 +43,7 @@ lint: $(VENV)/.deps
 	cargo fmt --all --check
 	$(BIN)/ruff check $(PY_DIRS)
 	$(BIN)/ruff format --check $(PY_DIRS)
+	$(BIN)/mypy
 
 bench: $(VENV)/.ext
 	cargo bench -p rotalign-core --benches

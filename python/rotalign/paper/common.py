@@ -29,6 +29,7 @@ clean(obj)
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
@@ -289,7 +290,8 @@ def heading_error_arcsec(
 
 
 # Print size: a 7 inch column at 9 pt reads at A4/Letter width.
-_RC = {
+# Typed loosely: matplotlib's stubs key rcParams by literal names.
+_RC: Any = {
     "font.size": 9.0,
     "axes.titlesize": 9.5,
     "axes.labelsize": 9.0,
@@ -324,6 +326,10 @@ def style() -> Any:
     return matplotlib.rc_context(_RC)
 
 
+def _write_bytes(data: bytes, fh: Any) -> None:
+    fh.write(data)
+
+
 def save_figure(fig: Any, stem: str, directory: Path) -> None:
     """Write ``<stem>.png`` and ``<stem>.svg`` atomically, without dates (deterministic bytes)."""
     import io
@@ -336,8 +342,9 @@ def save_figure(fig: Any, stem: str, directory: Path) -> None:
         for fmt, meta in (("png", {"Software": None}), ("svg", {"Date": None})):
             buf = io.BytesIO()
             fig.savefig(buf, format=fmt, dpi=PNG_DPI, metadata=meta)
-            data = buf.getvalue()
-            atomic_write(directory / f"{stem}.{fmt}", lambda fh, d=data: fh.write(d))
+            atomic_write(
+                directory / f"{stem}.{fmt}", functools.partial(_write_bytes, buf.getvalue())
+            )
 
 
 def clean(obj: Any, digits: int = 7) -> Any:

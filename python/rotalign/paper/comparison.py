@@ -151,6 +151,10 @@ def run(ctx: Context) -> Section:
         for mode, mode_label in ENCODER_MODES:
             det = simulate_align(cfg, spec, det_sensor, encoder=mode, tuning=tuning)
             base = done
+
+            def report_progress(d: int, _n: int, b: int = base) -> None:
+                ctx.progress(step, b + d, total)
+
             m = monte_carlo(
                 spec,
                 runs=cfg.runs,
@@ -164,7 +168,7 @@ def run(ctx: Context) -> Section:
                 options=AlignOptions(encoder=mode),
                 turn_on_gyro_dph=cfg.turn_on_gyro_dph,
                 turn_on_accel_ug=cfg.turn_on_accel_ug,
-                progress=lambda d, n, b=base: ctx.progress(step, b + d, total),
+                progress=report_progress,
             )
             done += cfg.runs
             mcs[(name, mode)] = m

@@ -331,7 +331,8 @@ def _equations(cfg: PaperConfig, an: dict[str, Analysis]) -> tuple[Table, dict[s
 
 
 def _term_table(an: dict[str, Analysis]) -> tuple[Table, dict[str, Any]]:
-    rows, summ = [], {}
+    rows: list[list[str]] = []
+    summ: dict[str, dict[str, Any]] = {}
     order = [_term_name(t) for t in an["improved"].terms]
     for name, _ in SCHEMES:
         a = an[name]
@@ -370,7 +371,7 @@ def _term_table(an: dict[str, Analysis]) -> tuple[Table, dict[str, Any]]:
                 ]
             )
     for name, label in SCHEMES:
-        a = summ[name]
+        totals = summ[name]
         rows.append(
             [
                 "total (sum of terms)",
@@ -378,9 +379,9 @@ def _term_table(an: dict[str, Analysis]) -> tuple[Table, dict[str, Any]]:
                 "",
                 "",
                 "",
-                _num(a["heading_arcsec"]),
-                _vec(a["level_arcsec"], 3),
-                f'white-noise bound {a["noise_bound_arcsec"]:.1f}"',
+                _num(totals["heading_arcsec"]),
+                _vec(totals["level_arcsec"], 3),
+                f'white-noise bound {totals["noise_bound_arcsec"]:.1f}"',
             ]
         )
     table = Table(

@@ -267,13 +267,13 @@ def run(ctx: Context) -> Section:
     std = {k: _std(col(f"{k}_error_arcsec")) for k in ("pitch", "roll", "heading")}
     mean = {k: float(np.mean(col(f"{k}_error_arcsec"))) for k in ("pitch", "roll", "heading")}
     # The paper's level columns have zero mean per installation: compare like with like too.
-    demeaned = {}
-    for k in ("pitch", "roll", "heading"):
-        x = np.asarray(col(f"{k}_error_arcsec"))
+    demeaned: dict[str, float] = {}
+    for angle_name in ("pitch", "roll", "heading"):
+        x = np.asarray(col(f"{angle_name}_error_arcsec"))
         inst = np.asarray(col("installation"))
         for j in set(inst.tolist()):
             x[inst == j] -= x[inst == j].mean()
-        demeaned[k] = float(np.sqrt(np.sum(x**2) / (n - len(installs))))
+        demeaned[angle_name] = float(np.sqrt(np.sum(x**2) / (n - len(installs))))
     fit = paper_level_fit()
     sigma_h = float(np.sqrt(np.mean(np.square(col("heading_sigma_arcsec")))))
     # Expected heading scatter: the filter's sigma and the installations' mounting spread.
