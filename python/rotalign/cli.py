@@ -165,6 +165,15 @@ attitude_options = _stack(
     ),
 )
 
+log_options = _stack(
+    click.option(
+        "--duration-s", type=FINITE, default=480.0, show_default=True, help="Log length, s."
+    ),
+    click.option(
+        "--imu-rate-hz", type=FINITE, default=100.0, show_default=True, help="IMU output rate, Hz."
+    ),
+)
+
 sensor_option = click.option(
     "--sensor",
     default="ideal",
@@ -322,10 +331,7 @@ def _command_line(scheme: str, opts: dict[str, Any], fixed: dict[str, Any]) -> s
 
 @cli.command()
 @scheme_options
-@click.option("--duration-s", type=FINITE, default=480.0, show_default=True, help="Log length, s.")
-@click.option(
-    "--imu-rate-hz", type=FINITE, default=100.0, show_default=True, help="IMU output rate, Hz."
-)
+@log_options
 @site_options
 @attitude_options
 @sensor_option
@@ -603,10 +609,7 @@ def _write_history(path: Path, result: Any) -> None:
 
 @cli.command()
 @scheme_options
-@click.option("--duration-s", type=FINITE, default=480.0, show_default=True, help="Log length, s.")
-@click.option(
-    "--imu-rate-hz", type=FINITE, default=100.0, show_default=True, help="IMU output rate, Hz."
-)
+@log_options
 @site_options
 @attitude_options
 @click.option(
