@@ -296,6 +296,18 @@ class AlignOptions:
         if not (isinstance(self.passes, int) and self.passes >= 1 and self.passes % 2 == 1):
             raise ConfigError(f"passes: expected an odd integer >= 1, got {self.passes!r}")
 
+    def fitted_to(self, duration_s: float) -> tuple[AlignOptions, str | None]:
+        """Return these options for a log of ``duration_s`` s, and a warning if changed.
+
+        The coarse window is kept to at most half of the log (at least 5 s), so the fine
+        filter always has data the coarse stage did not need to fit.
+        """
+        if self.coarse_s <= 0.5 * duration_s:
+            return self, None
+        coarse_s = max(5.0, 0.5 * duration_s)
+        warning = f"coarse window shortened to {coarse_s:g} s (half of the {duration_s:g} s log)"
+        return replace(self, coarse_s=coarse_s), warning
+
 
 @dataclass(frozen=True)
 class AttitudeResult:
@@ -588,13 +600,9 @@ def align(
         if not math.isfinite(v):
             raise ConfigError(f"{name}: expected a finite number, got {v!r}")
     warnings: list[str] = []
-    coarse_s = opts.coarse_s
-    if coarse_s > 0.5 * log.duration_s:
-        coarse_s = max(5.0, 0.5 * log.duration_s)
-        warnings.append(
-            f"coarse window shortened to {coarse_s:g} s (half of the {log.duration_s:g} s log)"
-        )
-    opts_used = replace(opts, coarse_s=coarse_s)
+    opts_used, shortened = opts.fitted_to(log.duration_s)
+    if shortened:
+        warnings.append(shortened)
     cfg, mode = _core_config(lat_deg, height_m, tun, opts_used, log.theta is not None)
     if log.theta is None:
         warnings.append("the log has no encoder column theta: only the IMU attitude is reported")

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 from statistics import NormalDist
 from typing import Any
@@ -236,8 +236,7 @@ def monte_carlo(
         else (tuning if isinstance(tuning, Tuning) else Tuning.from_sensor(tuning))
     )
     opts = options or AlignOptions()
-    if opts.coarse_s > 0.5 * duration_s:
-        opts = replace(opts, coarse_s=max(5.0, 0.5 * duration_s))
+    opts, _ = opts.fitted_to(duration_s)
     cfg, mode = _core_config(lat_deg, height_m, tun, opts, has_theta=True)
     turn_on = {
         "gyro_bias": [turn_on_gyro_dph * u.DEG_PER_HOUR] * 3,

@@ -140,12 +140,13 @@ pub fn coarse_align(
     let mut a_int = Matrix3::zeros();
     let mut next_epoch = t0 + 5.0f64.min(0.2 * window);
     let mut prev_rate_z: Option<f64> = None;
+    // C_p^{ib0} at the start of the current sample (the end of the previous one).
+    let mut c = Matrix3::identity();
     for k in 0..end {
         let h = log.dt(k);
         let dth = Vector3::from(log.dtheta[k]);
         let dv = Vector3::from(log.dv[k]);
-        let c_prev = q.to_rotation_matrix().into_inner();
-        v_ib0 += c_prev * (dv + 0.5 * dth.cross(&dv));
+        v_ib0 += c * (dv + 0.5 * dth.cross(&dv));
         // A(t) = ∫C_p^{ib0} dt, midpoint rule (C changes by ≤ 0.2° per sample at 18 °/s).
         a_int += quat_mid(&q, &dth) * h;
         q *= quat_from_rotvec(&(dth + prev_th.cross(&dth) / 12.0));
@@ -157,8 +158,8 @@ pub fn coarse_align(
         let rate_z_now = mean_rate_z + prev_rate_z.map_or(0.0, |p| 0.5 * (mean_rate_z - p));
         prev_rate_z = Some(mean_rate_z);
         max_rate = max_rate.max(dth.z.abs() / h);
+        c = q.to_rotation_matrix().into_inner();
         // Azimuth of the IMU relative to its start, for the modulation residual.
-        let c = q.to_rotation_matrix();
         let yaw = c[(1, 0)].atan2(c[(0, 0)]);
         cos_sum += yaw.cos() * h;
         sin_sum += yaw.sin() * h;
@@ -166,7 +167,7 @@ pub fn coarse_align(
         if t >= next_epoch - 1e-9 || k + 1 == end {
             let tau = t - t0;
             // Axis-point velocity: remove the lever-arm velocity C (ω × r).
-            let v_axis = v_ib0 - q.to_rotation_matrix() * Vector3::new(0.0, 0.0, rate_z_now).cross(lever_arm);
+            let v_axis = v_ib0 - c * Vector3::new(0.0, 0.0, rate_z_now).cross(lever_arm);
             pairs.push((gravity_integral(&omega_ie, &f_n, tau), v_axis));
             a_mats.push(a_int);
             next_epoch += 1.0;
