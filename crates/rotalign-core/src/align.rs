@@ -20,6 +20,7 @@ pub mod model;
 use crate::attitude::{heading_pitch_roll_from_dcm, quat_from_rotvec, rz};
 use crate::earth::Site;
 use crate::error::{positive, CoreError, CoreResult};
+use crate::findings::{Diagnostics, Finding};
 use crate::kalman::{Block, Kalman};
 use crate::strapdown::Compensation;
 use crate::truth::ImuLog;
@@ -217,6 +218,10 @@ pub struct AlignResult {
     pub theta_end: Option<f64>,
     /// Filter steps in the last pass.
     pub steps: usize,
+    /// Integrity findings (data checks, innovation monitors); empty on a clean log.
+    pub findings: Vec<Finding>,
+    /// The statistics behind the checks, reported whether or not they raised a finding.
+    pub diagnostics: Diagnostics,
 }
 
 fn validate(cfg: &FineConfig) -> CoreResult<()> {
@@ -293,6 +298,8 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
         t_end: *log.t.last().unwrap_or(&log.t_start),
         theta_end: end.theta_end,
         steps: end.steps,
+        findings: Vec::new(),
+        diagnostics: Diagnostics::new(),
     })
 }
 

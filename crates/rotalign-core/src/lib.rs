@@ -14,6 +14,7 @@
 //! * [`strapdown`] — attitude and velocity update with coning/sculling
 //! * [`kalman`] — the error-state filter with named state blocks
 //! * [`align`] — coarse (analytic, inertial-frame) and fine alignment, multi-pass
+//! * [`findings`] — integrity findings (checks, innovation monitors) as numbers
 //! * [`montecarlo`] — parallel seeded simulate+align runs
 //! * [`allan`] — overlapping Allan deviation (noise identification and tests)
 //! * [`logfmt`] — the IMU log CSV text format (parse and write bytes; no file I/O)
@@ -23,6 +24,7 @@ pub mod allan;
 pub mod attitude;
 pub mod earth;
 pub mod error;
+pub mod findings;
 pub mod kalman;
 pub mod logfmt;
 pub mod modulation;

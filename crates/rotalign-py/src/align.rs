@@ -227,6 +227,24 @@ fn result_dict<'py>(py: Python<'py>, r: AlignResult) -> PyResult<Bound<'py, PyDi
     d.set_item("t_end", r.t_end)?;
     d.set_item("theta_end", r.theta_end)?;
     d.set_item("steps", r.steps)?;
+    let findings = PyList::empty(py);
+    for f in &r.findings {
+        let fd = PyDict::new(py);
+        fd.set_item("code", f.code)?;
+        let values = PyDict::new(py);
+        for (name, v) in &f.values {
+            values.set_item(*name, *v)?;
+        }
+        fd.set_item("values", values)?;
+        fd.set_item("intervals", f.intervals.iter().map(|&(a, b)| vec![a, b]).collect::<Vec<_>>())?;
+        findings.append(fd)?;
+    }
+    d.set_item("findings", findings)?;
+    let diag = PyDict::new(py);
+    for (name, v) in &r.diagnostics {
+        diag.set_item(*name, *v)?;
+    }
+    d.set_item("diagnostics", diag)?;
     Ok(d)
 }
 
