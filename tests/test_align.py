@@ -107,7 +107,14 @@ def test_estimates_are_in_user_units(tmp_path: Path) -> None:
     r = align(log, lat_deg=39.9, tuning=tun)
     gz, sz = r.estimates["gyro_bias_dph"]["value"][2], r.estimates["gyro_bias_dph"]["sigma"][2]
     assert abs(gz - 1.5) < 3.0 * sz and sz < 0.2, (gz, sz)
-    assert set(r.estimates) == {"gyro_bias_dph", "accel_bias_ug"}
+    # With the encoder the rotation-axis scale factor and asymmetry are estimated too (they are
+    # observable through it and would otherwise alias into other states).
+    assert set(r.estimates) == {
+        "gyro_bias_dph",
+        "accel_bias_ug",
+        "gyro_scale_z_ppm",
+        "gyro_asymmetry_z_ppm",
+    }
     d = r.to_dict()
     assert d["config"]["log"]["seed"] == 4
 
@@ -251,4 +258,7 @@ def test_foreign_frame_and_rates_convert_at_the_edge(cli, tmp_path: Path) -> Non
     da, db = json.loads(a.read_text()), json.loads(b.read_text())
     for frame in ("imu", "carrier"):
         for k in ("heading_deg", "pitch_deg", "roll_deg", "heading_sigma_arcsec"):
-            assert db[frame][k] == pytest.approx(da[frame][k], rel=1e-9, abs=1e-9)
+            # Round-off of the unit conversion (1e-16 relative) passes through a 120 s
+            # alignment whose rotation-axis states are weakly determined; 1e-6 deg (0.004")
+            # is far below any physical effect and far above the amplified round-off.
+            assert db[frame][k] == pytest.approx(da[frame][k], rel=1e-8, abs=1e-6)

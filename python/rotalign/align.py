@@ -59,6 +59,11 @@ OPTIONAL_STATES: tuple[str, ...] = (
     "gyro_axis_misalignment",
     "gyro_markov",
     "lever_arm",
+    "gyro_scale_xy",
+    "gyro_asymmetry_xy",
+    "gyro_cross_misalignment",
+    "gyro_drift",
+    "accel_drift",
 )
 
 # Floors keep a filter tuned from an ideal sensor well posed (a zero process noise or prior
@@ -105,6 +110,10 @@ class Tuning:
         Known offset of the accelerometers from the rotation axis (IMU frame), m; compensated.
     lever_arm_sigma_m : float
         Prior of the lever-arm states, m.
+    spec : dict or None
+        The sensor file's scale factors, asymmetries, misalignments and drift terms (its
+        ``gyro`` and ``accel`` tables, datasheet units). Every non-zero term the filter does not
+        estimate is carried as a considered (Schmidt) state, so the reported 1-sigma covers it.
     """
 
     name: str
@@ -121,6 +130,7 @@ class Tuning:
     axis_misalignment_arcsec: float = 20.0
     lever_arm_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
     lever_arm_sigma_m: float = 0.01
+    spec: dict[str, Any] | None = None
 
     @classmethod
     def navigation_grade(cls) -> Tuning:
@@ -168,6 +178,37 @@ class Tuning:
             return (max(abs(v[0]), floor), max(abs(v[1]), floor), max(abs(v[2]), floor))
 
         m = g.misalignment_arcsec
+        # A constant accelerometer scale factor, asymmetry or misalignment times gravity is a
+        # constant bias in the IMU frame at rest (f^p ~ g z): it widens the bias prior.
+        am = a.misalignment_arcsec
+        mis_ug = (
+            am.xz * u.ARCSEC / u.MICRO_G * u.STANDARD_GRAVITY,
+            am.yz * u.ARCSEC / u.MICRO_G * u.STANDARD_GRAVITY,
+            (abs(a.scale_factor_ppm[2]) + abs(a.k_a_ppm[2]))
+            * u.PPM
+            / u.MICRO_G
+            * u.STANDARD_GRAVITY,
+        )
+        accel_bias = tuple(math.hypot(b, x) for b, x in zip(a.bias_ug, mis_ug))
+        spec_terms = {
+            "gyro": g.model_dump(
+                include={
+                    "scale_factor_ppm",
+                    "asymmetry_ppm",
+                    "asymmetry_datasheet_ppm",
+                    "misalignment_arcsec",
+                    "drift_linear_dph_per_s",
+                    "drift_quadratic_dph_per_s2",
+                    "ramp",
+                    "warmup",
+                },
+                exclude_none=True,
+            ),
+            "accel": a.model_dump(
+                include={"drift_linear_ug_per_s", "drift_quadratic_ug_per_s2", "ramp", "warmup"},
+                exclude_none=True,
+            ),
+        }
         return cls(
             name=name
             if name is not None
@@ -175,7 +216,7 @@ class Tuning:
             arw_dpsh=floored(g.arw_dpsh, _FLOOR["arw"]),
             vrw_ug_per_sqrt_hz=floored(a.vrw_ug_per_sqrt_hz, _FLOOR["vrw"]),
             gyro_bias_dph=floored(g.bias_dph, _FLOOR["gyro_bias"]),
-            accel_bias_ug=floored(a.bias_ug, _FLOOR["accel_bias"]),
+            accel_bias_ug=floored(accel_bias, _FLOOR["accel_bias"]),
             gyro_rrw_dph_per_sqrt_h=tuple(g.rrw_dph_per_sqrt_h),  # type: ignore[arg-type]
             accel_rw_ug_per_sqrt_h=tuple(a.random_walk_ug_per_sqrt_h),  # type: ignore[arg-type]
             gyro_markov_dph=tuple(g.markov.sigma_dph) if g.markov else None,  # type: ignore[arg-type]
@@ -184,6 +225,7 @@ class Tuning:
             gyro_asymmetry_z_ppm=max(abs(g.k_a_ppm[2]), 1.0),
             axis_misalignment_arcsec=max(abs(m.xz), abs(m.yz), 1.0),
             lever_arm_m=tuple(spec.mounting.lever_arm_m),  # type: ignore[arg-type]
+            spec=spec_terms,
         )
 
     def with_overrides(
@@ -238,7 +280,9 @@ class AlignOptions:
     velocity_noise_mps : float
         Zero-velocity measurement 1-sigma per update, m/s (1 mm/s on a turntable).
     compensation : str
-        Coning/sculling: ``"one-plus-previous"``, ``"two-sample"`` or ``"none"``.
+        Attitude algorithm: ``"auto"`` (the turntable algorithm, exact for a steady rotation
+        about z, when the IMU turns more than 0.02 rad per sample, else one-plus-previous),
+        ``"one-plus-previous"``, ``"two-sample"``, ``"turntable"`` or ``"none"``.
     coriolis : bool
         Keep the Coriolis term of the velocity-error equation.
     history_every_s : float
@@ -256,7 +300,7 @@ class AlignOptions:
     heading_prior_deg: float = 0.5
     velocity_prior_mps: float = 0.1
     velocity_noise_mps: float = 0.001
-    compensation: str = "one-plus-previous"
+    compensation: str = "auto"
     coriolis: bool = True
     history_every_s: float = 1.0
 
@@ -283,9 +327,15 @@ class AlignOptions:
             raise ConfigError(
                 f"encoder: expected auto, off, heading or attitude, got {self.encoder!r}"
             )
-        if self.compensation not in ("one-plus-previous", "two-sample", "none"):
+        if self.compensation not in (
+            "auto",
+            "one-plus-previous",
+            "two-sample",
+            "turntable",
+            "none",
+        ):
             raise ConfigError(
-                "compensation: expected one-plus-previous, two-sample or none, "
+                "compensation: expected auto, one-plus-previous, two-sample, turntable or none, "
                 f"got {self.compensation!r}"
             )
         unknown = [s for s in self.states if s not in OPTIONAL_STATES]
@@ -404,6 +454,11 @@ _ESTIMATE_UNITS: dict[str, tuple[str, float]] = {
     "gyro_axis_misalignment": ("gyro_axis_misalignment_arcsec", u.ARCSEC),
     "gyro_markov": ("gyro_markov_dph", u.DEG_PER_HOUR),
     "lever_arm": ("lever_arm_m", 1.0),
+    "gyro_scale_xy": ("gyro_scale_xy_ppm", u.PPM),
+    "gyro_asymmetry_xy": ("gyro_asymmetry_xy_ppm", u.PPM),
+    "gyro_cross_misalignment": ("gyro_cross_misalignment_arcsec", u.ARCSEC),
+    "gyro_drift": ("gyro_drift_amplitude", 1.0),
+    "accel_drift": ("accel_drift_amplitude", 1.0),
 }
 
 
@@ -515,6 +570,13 @@ def _core_config(
         "passes": options.passes,
         "history_every": options.history_every_s,
     }
+    if tuning.spec is not None:
+        from rotalign.config import AccelSpec, GyroSpec
+
+        fine["spec"] = {
+            "gyro": GyroSpec(**tuning.spec.get("gyro", {})).to_core(),
+            "accel": AccelSpec(**tuning.spec.get("accel", {})).to_core(),
+        }
     if tuning.gyro_markov_dph is not None:
         fine["gyro_markov"] = {
             "sigma": [x * dph for x in tuning.gyro_markov_dph],

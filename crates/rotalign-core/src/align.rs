@@ -16,6 +16,7 @@
 pub mod coarse;
 pub mod fine;
 pub mod model;
+pub mod monitor;
 
 use crate::attitude::{heading_pitch_roll_from_dcm, quat_from_rotvec, rz};
 use crate::earth::Site;
@@ -26,7 +27,7 @@ use crate::strapdown::Compensation;
 use crate::truth::ImuLog;
 use coarse::{coarse_align, CoarseConfig, CoarseResult};
 use fine::{new_filter, run_pass, Corrections, PassStart};
-pub use model::ProcessNoise;
+pub use model::{DriftProfile, ProcessNoise, SpecPriors};
 use nalgebra::{Matrix3, Vector3};
 
 /// Encoder aiding of the fine filter (theory.md §2.4).
@@ -87,6 +88,26 @@ pub struct FineConfig {
     pub passes: usize,
     /// Interval between history records, s (0 = every filter step).
     pub history_every: f64,
+    /// The sensor specification's further terms (scale factors, asymmetries, misalignments,
+    /// drift profiles): estimated when in `optional`, otherwise considered so that σ covers them.
+    pub spec: SpecPriors,
+    /// Innovation monitoring.
+    pub monitor: MonitorConfig,
+}
+
+/// Innovation-monitor settings of the fine filter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MonitorConfig {
+    /// Window of the NIS test, s.
+    pub window_s: f64,
+    /// Per-update NIS above which an update is down-weighted (25: a 5σ innovation).
+    pub gate: f64,
+}
+
+impl Default for MonitorConfig {
+    fn default() -> Self {
+        Self { window_s: 10.0, gate: 25.0 }
+    }
 }
 
 /// Everything alignment needs besides the data.
@@ -270,12 +291,19 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     let omega0 = Vector3::new(0.0, 0.0, log.dtheta[0][2] / log.dt(0));
     let corrections = Corrections { lever_arm: cfg.fine.lever_arm, ..Corrections::default() };
     let c0 = cfg.initial_c_pn.unwrap_or(coarse.c_pn_start);
+    let max_step_z = log.dtheta.iter().fold(0.0_f64, |m, d| m.max(d[2].abs()));
+    let mut fine_cfg = cfg.fine.clone();
+    fine_cfg.compensation = cfg.fine.compensation.for_log(max_step_z);
+    let mut findings = Vec::new();
+    if max_step_z > crate::strapdown::TURNTABLE_MAX_STEP {
+        findings.push(Finding::new("coning", vec![("max_rotation_per_sample_rad", max_step_z)]));
+    }
     let mut start = PassStart { c_pn: c0, v_n: c0 * omega0.cross(&cfg.fine.lever_arm), corrections };
     let mut last = None;
     for pass in 0..cfg.fine.passes {
         let backward = pass % 2 == 1;
-        let kf = new_filter(&cfg.fine, with_theta)?;
-        let end = run_pass(log, &cfg.site, &cfg.fine, &start, backward, kf)?;
+        let kf = new_filter(&fine_cfg, with_theta)?;
+        let end = run_pass(log, &cfg.site, &fine_cfg, &start, backward, kf)?;
         start = PassStart { c_pn: end.c_pn, v_n: end.v_n, corrections: end.corrections };
         last = Some(end);
     }
@@ -288,6 +316,13 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     };
     let carrier = end.theta_end.map(|th| estimate_of(&(end.c_pn * rz(th).transpose()), &p_phi, enc_var));
     let estimates = collect_estimates(&end.kf, &end.corrections);
+    findings.extend(end.findings.iter().cloned());
+    let mut diagnostics = Diagnostics::new();
+    diagnostics.push(("zero_velocity_mean_nis", end.mean_nis.0));
+    if !end.mean_nis.1.is_nan() {
+        diagnostics.push(("encoder_mean_nis", end.mean_nis.1));
+    }
+    diagnostics.push(("max_rotation_per_sample_rad", max_step_z));
     Ok(AlignResult {
         imu,
         carrier,
@@ -298,20 +333,30 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
         t_end: *log.t.last().unwrap_or(&log.t_start),
         theta_end: end.theta_end,
         steps: end.steps,
-        findings: Vec::new(),
-        diagnostics: Diagnostics::new(),
+        findings,
+        diagnostics,
     })
 }
 
 fn collect_estimates(kf: &Kalman, c: &Corrections) -> Vec<Estimate> {
     let mut out = Vec::new();
     for &(b, i) in kf.layout.blocks() {
+        // Considered blocks are not estimated: their σ is in every other σ, not a result.
+        if kf.layout.is_considered(b) {
+            continue;
+        }
+        let m = &c.gyro_misalignment;
         let value: Vec<f64> = match b {
             Block::GyroBias => c.gyro_bias.iter().copied().collect(),
             Block::AccelBias => c.accel_bias.iter().copied().collect(),
-            Block::GyroScaleZ => vec![c.gyro_scale_z],
-            Block::GyroAsymmetryZ => vec![c.gyro_asymmetry_z],
-            Block::GyroAxisMisalignment => c.gyro_axis_misalignment.to_vec(),
+            Block::GyroScaleZ => vec![c.gyro_scale[2]],
+            Block::GyroAsymmetryZ => vec![c.gyro_asymmetry[2]],
+            Block::GyroAxisMisalignment => vec![m[1], m[3]],
+            Block::GyroScaleXY => c.gyro_scale[..2].to_vec(),
+            Block::GyroAsymmetryXY => c.gyro_asymmetry[..2].to_vec(),
+            Block::GyroCrossMisalignment => vec![m[0], m[2], m[4], m[5]],
+            Block::GyroDrift => c.drift_amplitude.0.to_vec(),
+            Block::AccelDrift => c.drift_amplitude.1.to_vec(),
             Block::GyroMarkov => c.gyro_markov.iter().copied().collect(),
             Block::LeverArm => c.lever_arm.iter().copied().collect(),
             Block::Attitude | Block::Velocity | Block::HeadingClone | Block::AttitudeClone => continue,

@@ -5,6 +5,18 @@
 //! φ(3), δv(3), ε^p(3), ∇^p(3) (PSINS `alignvn`'s 12 states); the optional ones follow
 //! theory.md §2.3–§2.4.
 //!
+//! A block is either *estimated* or *considered*. A considered block c is never estimated (its
+//! gain is zero) and the estimated states' gains are those of the filter that ignores c
+//! ("consider covariance", not the Schmidt gain); P is then the *true* covariance of the errors
+//! of that filter, c's share included. The filter's own covariance is the Schur complement
+//! P_f = P_xx − P_xc P_cc⁻¹ P_cx (P_cc stays the constant diagonal prior: ċ = 0, no gain), so
+//! the gain k = P_f hᵀ/(h P_f hᵀ + r) costs O(n·n_c) more than the plain one, and the Joseph
+//! form below, valid for any gain, keeps the augmented P exact. Why not the Schmidt gain: it
+//! treats the considered errors as measurement noise and, with a large considered term (a
+//! misalignment times the turntable rate acts like a 3 °/h bias), stops learning the heading
+//! from the measurements altogether; the ignoring filter learns it, since those terms are
+//! nearly orthogonal to the heading signature, and its σ still covers them honestly.
+//!
 //! Numerics: time update P ← Φ P Φᵀ + Q_d; measurement update one scalar at a time (R is
 //! diagonal) in Joseph form, P ← (I − k h)P(I − k h)ᵀ + k r kᵀ, written as
 //! P − k aᵀ − a kᵀ + s k kᵀ with a = P hᵀ and s = h P hᵀ + r (O(n²), valid for any gain), then
@@ -33,6 +45,17 @@ pub enum Block {
     GyroAsymmetryZ,
     /// Sensitivity of the x and y gyros to the rotation rate: M_xz, M_yz, rad.
     GyroAxisMisalignment,
+    /// Symmetric scale-factor errors of the x and y gyros, δK_x, δK_y.
+    GyroScaleXY,
+    /// Asymmetric scale-factor errors of the x and y gyros, δK_a,x, δK_a,y.
+    GyroAsymmetryXY,
+    /// The gyro misalignments not excited by the turntable: M_xy, M_yx, M_zx, M_zy, rad.
+    GyroCrossMisalignment,
+    /// Amplitudes (1σ = 1) of the specified time-varying gyro bias profile per axis
+    /// (drift, ramp, warm-up), dimensionless.
+    GyroDrift,
+    /// Amplitudes (1σ = 1) of the specified time-varying accelerometer bias profile per axis.
+    AccelDrift,
     /// First-order Gauss–Markov gyro bias in p, rad/s.
     GyroMarkov,
     /// Accelerometer lever arm from the rotation axis in p, m.
@@ -49,7 +72,9 @@ impl Block {
         match self {
             Block::Attitude | Block::Velocity | Block::GyroBias | Block::AccelBias => 3,
             Block::GyroMarkov | Block::LeverArm | Block::AttitudeClone => 3,
-            Block::GyroAxisMisalignment => 2,
+            Block::GyroDrift | Block::AccelDrift => 3,
+            Block::GyroCrossMisalignment => 4,
+            Block::GyroAxisMisalignment | Block::GyroScaleXY | Block::GyroAsymmetryXY => 2,
             Block::GyroScaleZ | Block::GyroAsymmetryZ | Block::HeadingClone => 1,
         }
     }
@@ -64,6 +89,11 @@ impl Block {
             Block::GyroScaleZ => "gyro_scale_z",
             Block::GyroAsymmetryZ => "gyro_asymmetry_z",
             Block::GyroAxisMisalignment => "gyro_axis_misalignment",
+            Block::GyroScaleXY => "gyro_scale_xy",
+            Block::GyroAsymmetryXY => "gyro_asymmetry_xy",
+            Block::GyroCrossMisalignment => "gyro_cross_misalignment",
+            Block::GyroDrift => "gyro_drift",
+            Block::AccelDrift => "accel_drift",
             Block::GyroMarkov => "gyro_markov",
             Block::LeverArm => "lever_arm",
             Block::HeadingClone => "heading_clone",
@@ -73,8 +103,18 @@ impl Block {
 
     /// Parse a configuration name of an optional block.
     pub fn parse_optional(name: &str) -> CoreResult<Self> {
-        const OPTIONAL: [Block; 5] =
-            [Block::GyroScaleZ, Block::GyroAsymmetryZ, Block::GyroAxisMisalignment, Block::GyroMarkov, Block::LeverArm];
+        const OPTIONAL: [Block; 10] = [
+            Block::GyroScaleZ,
+            Block::GyroAsymmetryZ,
+            Block::GyroAxisMisalignment,
+            Block::GyroMarkov,
+            Block::LeverArm,
+            Block::GyroScaleXY,
+            Block::GyroAsymmetryXY,
+            Block::GyroCrossMisalignment,
+            Block::GyroDrift,
+            Block::AccelDrift,
+        ];
         OPTIONAL.into_iter().find(|b| b.name() == name).ok_or_else(|| {
             let names: Vec<&str> = OPTIONAL.iter().map(|b| b.name()).collect();
             CoreError::invalid("states", format!("optional state blocks among {}, got '{name}'", names.join(", ")))
@@ -87,6 +127,7 @@ impl Block {
 pub struct StateLayout {
     blocks: Vec<(Block, usize)>,
     n: usize,
+    considered: Vec<Block>,
 }
 
 impl StateLayout {
@@ -101,7 +142,29 @@ impl StateLayout {
             out.push((b, n));
             n += b.size();
         }
-        Ok(Self { blocks: out, n })
+        Ok(Self { blocks: out, n, considered: Vec::new() })
+    }
+    /// Layout of `estimated` then `considered` blocks; the considered ones are never estimated
+    /// (zero gain) but carry their covariance (Schmidt).
+    pub fn with_considered(estimated: &[Block], considered: &[Block]) -> CoreResult<Self> {
+        let all: Vec<Block> = estimated.iter().chain(considered).copied().collect();
+        let mut layout = Self::new(&all)?;
+        layout.considered = considered.to_vec();
+        Ok(layout)
+    }
+    /// Whether a block is considered (not estimated).
+    pub fn is_considered(&self, block: Block) -> bool {
+        self.considered.contains(&block)
+    }
+    /// Per state index: true when the state is estimated (non-zero gain allowed).
+    pub fn estimated_mask(&self) -> Vec<bool> {
+        let mut mask = vec![true; self.n];
+        for &(b, i) in &self.blocks {
+            if self.is_considered(b) {
+                mask[i..i + b.size()].iter_mut().for_each(|m| *m = false);
+            }
+        }
+        mask
     }
     /// Total number of states.
     pub fn len(&self) -> usize {
@@ -300,6 +363,8 @@ pub struct Kalman {
     p_next: Mat,
     gain: Vec<f64>,
     pht: Vec<f64>,
+    estimated: Vec<bool>,
+    considered: Vec<usize>,
 }
 
 impl Kalman {
@@ -316,8 +381,12 @@ impl Kalman {
             }
             p.set(i, i, s * s);
         }
+        let estimated = layout.estimated_mask();
+        let considered = (0..n).filter(|&i| !estimated[i] && sigma0[i] > 0.0).collect();
         Ok(Self {
             layout,
+            estimated,
+            considered,
             x: vec![0.0; n],
             p,
             scratch: Mat::zeros(n),
@@ -353,17 +422,48 @@ impl Kalman {
     /// Scalar update with a sparse measurement row `h` ((index, coefficient) pairs), value z and
     /// noise variance r. Returns the innovation, or None if its variance is not positive.
     pub fn update_scalar(&mut self, h: &[(usize, f64)], z: f64, r: f64) -> Option<Innovation> {
+        self.update_robust(h, z, r, f64::INFINITY).map(|(inn, _)| inn)
+    }
+
+    /// Scalar update that down-weights an outlier (Huber): when the normalised innovation
+    /// squared ν²/s exceeds `gate`, the noise is inflated so that it equals `gate`, which bounds
+    /// the update's influence without ignoring the measurement. Returns the innovation (with the
+    /// variance of the nominal model, for monitoring) and whether it was down-weighted.
+    pub fn update_robust(&mut self, h: &[(usize, f64)], z: f64, r: f64, gate: f64) -> Option<(Innovation, bool)> {
         let n = self.x.len();
         for i in 0..n {
             self.pht[i] = h.iter().map(|&(j, c)| self.p.get(i, j) * c).sum();
         }
-        let s = h.iter().map(|&(j, c)| c * self.pht[j]).sum::<f64>() + r;
-        if !(s.is_finite() && s > 0.0) {
+        let hph = h.iter().map(|&(j, c)| c * self.pht[j]).sum::<f64>();
+        let s_true = hph + r;
+        if !(s_true.is_finite() && s_true > 0.0) {
             return None;
         }
+        // The filter's own P hᵀ and h P hᵀ (Schur complement of the considered block, module
+        // notes); the gain is built on them.
+        let mut hph_f = hph;
+        for (i, g) in self.gain.iter_mut().enumerate() {
+            *g = self.pht[i];
+        }
+        for &c in &self.considered {
+            let w = self.pht[c] / self.p.get(c, c);
+            for i in 0..n {
+                self.gain[i] -= self.p.get(i, c) * w;
+            }
+            hph_f -= self.pht[c] * w;
+        }
         let innovation = z - h.iter().map(|&(j, c)| c * self.x[j]).sum::<f64>();
+        let nis = innovation * innovation / s_true;
+        let down_weighted = nis > gate;
+        // Down-weighting inflates r so that ν²/s equals the gate.
+        let r_used = if down_weighted { r + innovation * innovation / gate - s_true } else { r };
+        let s_f = hph_f + r_used;
+        let s = hph + r_used;
+        if !(s_f.is_finite() && s_f > 0.0) {
+            return None;
+        }
         for i in 0..n {
-            self.gain[i] = self.pht[i] / s;
+            self.gain[i] = if self.estimated[i] { self.gain[i] / s_f } else { 0.0 };
             self.x[i] += self.gain[i] * innovation;
         }
         let (k, a) = (&self.gain, &self.pht);
@@ -380,7 +480,7 @@ impl Kalman {
                 self.p.set(i, i, 0.0);
             }
         }
-        Some(Innovation { value: innovation, variance: s })
+        Some((Innovation { value: innovation, variance: s_true }, down_weighted))
     }
 
     /// 1σ of state i.

@@ -11,7 +11,19 @@
 //! Coning/sculling ([`Compensation`]): none; one-plus-previous-sample (φ = Δθ_k +
 //! Δθ_{k−1}×Δθ_k/12, scull = (Δθ_{k−1}×Δv_k + Δv_{k−1}×Δθ_k)/12); or the classic two-sample
 //! algorithm over sample pairs (φ = Δθ₁+Δθ₂ + ⅔Δθ₁×Δθ₂, scull = ⅔(Δθ₁×Δv₂ + Δv₁×Δθ₂)), in which
-//! case the state advances every second sample.
+//! case the state advances every second sample ([`Strapdown::flush`] advances an unpaired last
+//! sample on its own); or the turntable algorithm, exact for a steady rotation about z (below).
+//!
+//! **Turntable algorithm.** When the IMU turns fast about its z axis at a low sample rate, ωh is
+//! large and the polynomial coning corrections leave a residual of order (ωh)³ times the small
+//! cross-axis rate (the Earth rate seen by the turning x/y gyros), a heading drift that grows
+//! with time. For a body rate ω(τ) = θ̇ẑ + ε(τ) with ε small, the attitude over a step factors
+//! exactly as A(h) = exp([u×])·Rz(α) with u = ∫Rz(θ(τ))ε dτ (to first order in ε) and
+//! α = Δθ_z. For the slow rate w that is constant in the step's start frame (the Earth rate),
+//! ε(τ) = Rz(−θ(τ))w, so u = h·w, while the gyros measured Δθ_xy = M(α)·w with
+//! M(α) = ∫₀ʰ Rz(−ατ/h) dτ (θ linear inside the step). Hence u = h·M(α)⁻¹Δθ_xy, and likewise the
+//! specific force: the start-frame velocity increment is h·M(α)⁻¹Δv_xy (+ Δv_z), rotated by
+//! ½u×. M is singular only at α = 2π; the algorithm is used for |α| ≤ 1 rad per sample.
 //!
 //! Backward processing (multi-pass alignment, theory.md §2.6): feed the samples in reverse order
 //! with Δθ, Δv negated and set `direction = −1`; ζ and the gravity/Coriolis term then change
@@ -33,6 +45,41 @@ pub enum Compensation {
     OnePlusPrevious,
     /// Classic two-sample algorithm over pairs; the solution advances every second sample.
     TwoSample,
+    /// Exact for a steady rotation about z plus a slow cross rate (see the module notes).
+    Turntable,
+    /// Chosen from the log by [`Compensation::for_log`]; the strapdown treats it as
+    /// one-plus-previous.
+    Auto,
+}
+
+/// Largest rotation-axis angle per sample (rad) for which [`Compensation::Turntable`] is used.
+pub const TURNTABLE_MAX_STEP: f64 = 1.0;
+/// Rotation-axis angle per sample (rad) above which `Auto` picks the turntable algorithm: the
+/// one-plus-previous residual grows as (ωh)², about 1.5" over 480 s at 0.03 rad per sample
+/// (18 °/s at 10 Hz), a thirtieth of the noise bound; below 0.02 rad it is negligible.
+pub const TURNTABLE_MIN_STEP: f64 = 0.02;
+
+impl Compensation {
+    /// Resolve `Auto` from the largest rotation-axis angle per sample of a log (rad).
+    pub fn for_log(self, max_step_z: f64) -> Self {
+        match self {
+            Self::Auto if max_step_z > TURNTABLE_MIN_STEP => Self::Turntable,
+            Self::Auto => Self::OnePlusPrevious,
+            other => other,
+        }
+    }
+}
+
+/// M(α)⁻¹·h applied to the x/y components: the start-frame value of a quantity whose body-frame
+/// x/y part turned by −α linearly over the step, from its integral (see the module notes).
+fn unturn_xy(alpha: f64, xy: (f64, f64)) -> (f64, f64) {
+    if alpha.abs() < 1e-9 {
+        return xy;
+    }
+    // M/h = (1/α)[[sin α, 1 − cos α], [−(1 − cos α), sin α]] for Rz(−α) = [[c, s], [−s, c]].
+    let (s, c1) = (alpha.sin() / alpha, (1.0 - alpha.cos()) / alpha);
+    let det = s * s + c1 * c1;
+    ((s * xy.0 - c1 * xy.1) / det, (c1 * xy.0 + s * xy.1) / det)
 }
 
 impl Compensation {
@@ -42,6 +89,8 @@ impl Compensation {
             "none" => Some(Self::None),
             "one-plus-previous" | "previous" => Some(Self::OnePlusPrevious),
             "two-sample" => Some(Self::TwoSample),
+            "turntable" => Some(Self::Turntable),
+            "auto" => Some(Self::Auto),
             _ => None,
         }
     }
@@ -102,7 +151,7 @@ impl Strapdown {
     pub fn update(&mut self, dtheta: &Vector3<f64>, dv: &Vector3<f64>, h: f64) -> bool {
         let (phi, dv_body, h_total) = match self.mode {
             Compensation::None => (*dtheta, dv + rotation_compensation(dtheta, dv), h),
-            Compensation::OnePlusPrevious => {
+            Compensation::OnePlusPrevious | Compensation::Auto => {
                 let (cone, scull) = match self.prev {
                     Some((th0, v0)) => (th0.cross(dtheta) / 12.0, (th0.cross(dv) + v0.cross(dtheta)) / 12.0),
                     None => (Vector3::zeros(), Vector3::zeros()),
@@ -123,12 +172,39 @@ impl Strapdown {
                     (phi, v + rotation_compensation(&th, &v) + scull, h1 + h)
                 }
             },
+            Compensation::Turntable => {
+                let alpha = dtheta.z;
+                let (ux, uy) = unturn_xy(alpha, (dtheta.x, dtheta.y));
+                let (fx, fy) = unturn_xy(alpha, (dv.x, dv.y));
+                let u = Vector3::new(ux, uy, 0.0);
+                let turn = quat_from_rotvec(&u) * quat_from_rotvec(&Vector3::new(0.0, 0.0, alpha));
+                let dv_start = Vector3::new(fx, fy, dv.z);
+                let dv_body = dv_start + 0.5 * u.cross(&dv_start);
+                self.advance_by(turn, &dv_body, h);
+                return true;
+            }
         };
         self.advance(&phi, &dv_body, h_total);
         true
     }
 
+    /// Advance an unpaired last sample of the two-sample algorithm on its own (single-sample
+    /// update), so that the solution reaches the log's last time; true if it advanced.
+    pub fn flush(&mut self) -> bool {
+        match self.pending.take() {
+            Some((th, v, h)) => {
+                self.advance(&th, &(v + rotation_compensation(&th, &v)), h);
+                true
+            }
+            None => false,
+        }
+    }
+
     fn advance(&mut self, phi: &Vector3<f64>, dv_body: &Vector3<f64>, h: f64) {
+        self.advance_by(quat_from_rotvec(phi), dv_body, h);
+    }
+
+    fn advance_by(&mut self, body_turn: UnitQuaternion<f64>, dv_body: &Vector3<f64>, h: f64) {
         let zeta = self.direction * self.omega_ie_n * h;
         let c_prev = self.c_pn();
         let dv_sf = (Matrix3::identity() - 0.5 * skew(&zeta)) * (c_prev * dv_body);
@@ -140,7 +216,7 @@ impl Strapdown {
         if self.frame_turn.0 != h {
             self.frame_turn = (h, quat_from_rotvec(&(-zeta)));
         }
-        self.q_pn = self.frame_turn.1 * self.q_pn * quat_from_rotvec(phi);
+        self.q_pn = self.frame_turn.1 * self.q_pn * body_turn;
         // Keep the quaternion unit-norm: renormalising each step costs little and removes drift.
         self.q_pn = UnitQuaternion::new_normalize(self.q_pn.into_inner());
     }

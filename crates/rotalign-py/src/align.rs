@@ -11,7 +11,9 @@ use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rotalign_core::align::coarse::{CoarseConfig, CoarseMethod};
-use rotalign_core::align::{align, AlignConfig, AlignResult, AttitudeEstimate, EncoderAid, FineConfig, ProcessNoise};
+use rotalign_core::align::{
+    align, AlignConfig, AlignResult, AttitudeEstimate, EncoderAid, FineConfig, MonitorConfig, ProcessNoise, SpecPriors,
+};
 use rotalign_core::earth::Site;
 use rotalign_core::kalman::Block;
 use rotalign_core::montecarlo::{run, Scenario, TurnOnSpread};
@@ -45,7 +47,7 @@ const FINE_KEYS: [&str; 22] = [
     "encoder",
     "passes",
 ];
-const FINE_EXTRA: [&str; 1] = ["history_every"];
+const FINE_EXTRA: [&str; 3] = ["history_every", "spec", "monitor"];
 
 fn string(d: &Bound<'_, PyDict>, key: &str, path: &str, default: &str) -> PyResult<String> {
     match d.get_item(key)? {
@@ -80,9 +82,10 @@ fn fine_from_dict(d: &Bound<'_, PyDict>) -> PyResult<FineConfig> {
     let nn = |k: &str| scalar(d, k, p, non_negative, NON_NEG, 0.0);
     let nn3 = |k: &str| triple(d, k, p, non_negative, NON_NEG);
     let compensation = {
-        let name = string(d, "compensation", p, "one-plus-previous")?;
-        Compensation::parse(&name)
-            .ok_or_else(|| invalid(&format!("{p}.compensation"), "none, one-plus-previous or two-sample"))?
+        let name = string(d, "compensation", p, "auto")?;
+        Compensation::parse(&name).ok_or_else(|| {
+            invalid(&format!("{p}.compensation"), "auto, none, one-plus-previous, two-sample or turntable")
+        })?
     };
     let coriolis = match d.get_item("coriolis")? {
         None => true,
@@ -121,6 +124,26 @@ fn fine_from_dict(d: &Bound<'_, PyDict>) -> PyResult<FineConfig> {
         None => 1,
         Some(v) => v.extract::<usize>().map_err(|_| invalid(&format!("{p}.passes"), "an odd integer >= 1"))?,
     };
+    // The sensor specification's further terms, in the simulator's own layout (SI).
+    let spec = match sub_dict(d, "spec", p)? {
+        None => SpecPriors::default(),
+        Some(s) => {
+            let model = sensor_model_from_dict(&s)?;
+            SpecPriors::from_sensor(&model.gyro, &model.accel)
+        }
+    };
+    let monitor = match sub_dict(d, "monitor", p)? {
+        None => MonitorConfig::default(),
+        Some(m) => {
+            let mp = format!("{p}.monitor");
+            check_keys(&m, &mp, &["window_s", "gate"])?;
+            let def = MonitorConfig::default();
+            MonitorConfig {
+                window_s: scalar(&m, "window_s", &mp, positive, POS, def.window_s)?,
+                gate: scalar(&m, "gate", &mp, positive, POS, def.gate)?,
+            }
+        }
+    };
     Ok(FineConfig {
         kf_dt: scalar(d, "kf_dt", p, positive, POS, 0.1)?,
         compensation,
@@ -147,6 +170,8 @@ fn fine_from_dict(d: &Bound<'_, PyDict>) -> PyResult<FineConfig> {
         encoder,
         passes,
         history_every: nn("history_every")?,
+        spec,
+        monitor,
     })
 }
 

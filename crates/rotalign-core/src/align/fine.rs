@@ -1,12 +1,20 @@
 //! One pass of fine alignment: strapdown at the IMU rate, the Kalman filter at its own rate,
-//! zero-velocity at the rotation axis, the encoder heading-constancy measurement, closed-loop
-//! feedback of every estimated error.
+//! zero velocity at the rotation axis and the encoder constancy measurement (each its own
+//! function with its own innovation [`Monitor`]), closed-loop feedback of every estimated error.
+//!
+//! State layout ([`layout`]): φ, δv, ε, ∇, the optional blocks asked for, the blocks the
+//! encoder makes observable (with the encoder: the rotation-axis scale factor and asymmetry,
+//! which otherwise alias into the axis misalignment through any tilt; with the three-axis
+//! encoder measurement also the axis misalignment, whose θ-dependent attitude excursion that
+//! measurement sees), then the specification's remaining terms as considered (Schmidt) blocks.
 
 use super::model::{Discretizer, StepInputs};
+use super::monitor::Monitor;
 use super::{EncoderAid, FineConfig, History};
 use crate::attitude::{quat_from_rotvec, rotvec_from_dcm, rz, skew};
 use crate::earth::Site;
 use crate::error::{CoreError, CoreResult};
+use crate::findings::Finding;
 use crate::kalman::{Block, Kalman, StateLayout};
 use crate::strapdown::Strapdown;
 use crate::truth::ImuLog;
@@ -19,12 +27,14 @@ pub struct Corrections {
     pub gyro_bias: Vector3<f64>,
     /// Accelerometer bias ∇, m/s².
     pub accel_bias: Vector3<f64>,
-    /// Rotation-axis gyro scale-factor error δK_z.
-    pub gyro_scale_z: f64,
-    /// Rotation-axis gyro asymmetry δK_a,z.
-    pub gyro_asymmetry_z: f64,
-    /// x/y gyro sensitivity to the z rate [M_xz, M_yz], rad.
-    pub gyro_axis_misalignment: [f64; 2],
+    /// Gyro symmetric scale-factor errors δK per axis (z: the rotation axis).
+    pub gyro_scale: [f64; 3],
+    /// Gyro asymmetries δK_a per axis.
+    pub gyro_asymmetry: [f64; 3],
+    /// Gyro misalignments [xy, xz, yx, yz, zx, zy], rad.
+    pub gyro_misalignment: [f64; 6],
+    /// Amplitudes of the specified gyro and accelerometer bias profiles.
+    pub drift_amplitude: ([f64; 3], [f64; 3]),
     /// Current Gauss–Markov gyro bias, rad/s (decays with τ between updates).
     pub gyro_markov: Vector3<f64>,
     /// Lever arm of the accelerometers from the axis, in p, m.
@@ -32,16 +42,22 @@ pub struct Corrections {
 }
 
 impl Corrections {
-    /// Corrected gyro increment over h.
-    fn gyro(&self, dtheta: &Vector3<f64>, h: f64) -> Vector3<f64> {
-        let z = dtheta.z;
-        let m = self.gyro_axis_misalignment;
-        let sf = Vector3::new(m[0] * z, m[1] * z, self.gyro_scale_z * z + self.gyro_asymmetry_z * z.abs());
+    /// Corrected gyro increment over h; `drift` is the specified gyro profile p_g(t), rad/s.
+    fn gyro(&self, dtheta: &Vector3<f64>, h: f64, drift: &Vector3<f64>) -> Vector3<f64> {
+        let (k, ka, m) = (self.gyro_scale, self.gyro_asymmetry, self.gyro_misalignment);
+        let d = dtheta;
+        let a = self.drift_amplitude.0;
+        let sf = Vector3::new(
+            k[0] * d.x + ka[0] * d.x.abs() + m[0] * d.y + m[1] * d.z + a[0] * drift.x * h,
+            k[1] * d.y + ka[1] * d.y.abs() + m[2] * d.x + m[3] * d.z + a[1] * drift.y * h,
+            k[2] * d.z + ka[2] * d.z.abs() + m[4] * d.x + m[5] * d.y + a[2] * drift.z * h,
+        );
         dtheta - (self.gyro_bias + self.gyro_markov) * h - sf
     }
-    /// Corrected accelerometer increment over h.
-    fn accel(&self, dv: &Vector3<f64>, h: f64) -> Vector3<f64> {
-        dv - self.accel_bias * h
+    /// Corrected accelerometer increment over h; `drift` is the specified profile p_a(t).
+    fn accel(&self, dv: &Vector3<f64>, h: f64, drift: &Vector3<f64>) -> Vector3<f64> {
+        let a = Vector3::from(self.drift_amplitude.1);
+        dv - (self.accel_bias + a.component_mul(drift)) * h
     }
 }
 
@@ -72,12 +88,21 @@ pub struct PassEnd {
     pub history: History,
     /// Number of filter steps.
     pub steps: usize,
+    /// Findings of the innovation monitors.
+    pub findings: Vec<Finding>,
+    /// Mean NIS per update of the zero-velocity and encoder streams (NaN when unused).
+    pub mean_nis: (f64, f64),
 }
 
-/// Build the state layout of a configuration.
-pub fn layout(cfg: &FineConfig, with_theta: bool) -> CoreResult<StateLayout> {
+/// The estimated blocks of a configuration (base, asked for, made observable by the encoder).
+fn estimated_blocks(cfg: &FineConfig, with_theta: bool) -> CoreResult<Vec<Block>> {
     let mut blocks = vec![Block::Attitude, Block::Velocity, Block::GyroBias, Block::AccelBias];
     blocks.extend(cfg.optional.iter().copied());
+    let add = |b: Block, blocks: &mut Vec<Block>| {
+        if !blocks.contains(&b) {
+            blocks.push(b);
+        }
+    };
     match cfg.encoder {
         EncoderAid::Off => {}
         EncoderAid::Heading { .. } | EncoderAid::Attitude { .. } if !with_theta => {
@@ -86,32 +111,66 @@ pub fn layout(cfg: &FineConfig, with_theta: bool) -> CoreResult<StateLayout> {
                 "a log with the encoder column 'theta' (the log has none; turn encoder aid off)",
             ));
         }
-        EncoderAid::Heading { .. } => blocks.push(Block::HeadingClone),
-        EncoderAid::Attitude { .. } => blocks.push(Block::AttitudeClone),
+        EncoderAid::Heading { .. } => {
+            add(Block::GyroScaleZ, &mut blocks);
+            add(Block::GyroAsymmetryZ, &mut blocks);
+        }
+        EncoderAid::Attitude { .. } => {
+            add(Block::GyroScaleZ, &mut blocks);
+            add(Block::GyroAsymmetryZ, &mut blocks);
+            add(Block::GyroAxisMisalignment, &mut blocks);
+        }
     }
     if blocks.contains(&Block::GyroMarkov) && cfg.noise.gyro_markov.is_none() {
         return Err(CoreError::invalid("gyro_markov", "a Gauss-Markov sigma and tau in the tuning"));
     }
-    StateLayout::new(&blocks)
+    match cfg.encoder {
+        EncoderAid::Heading { .. } => blocks.push(Block::HeadingClone),
+        EncoderAid::Attitude { .. } => blocks.push(Block::AttitudeClone),
+        EncoderAid::Off => {}
+    }
+    Ok(blocks)
+}
+
+/// Build the state layout of a configuration: estimated blocks, then the specification's other
+/// non-zero terms as considered blocks.
+pub fn layout(cfg: &FineConfig, with_theta: bool) -> CoreResult<StateLayout> {
+    let estimated = estimated_blocks(cfg, with_theta)?;
+    let considered: Vec<Block> = cfg.spec.blocks().into_iter().filter(|b| !estimated.contains(b)).collect();
+    StateLayout::with_considered(&estimated, &considered)
 }
 
 /// Initial 1σ of every state, in layout order.
 fn initial_sigma(layout: &StateLayout, cfg: &FineConfig) -> Vec<f64> {
     let mut s = vec![0.0; layout.len()];
     for &(b, i) in layout.blocks() {
-        let vals: Vec<f64> = match b {
-            Block::Attitude => vec![cfg.sigma_level, cfg.sigma_level, cfg.sigma_heading],
-            Block::Velocity => vec![cfg.sigma_velocity; 3],
-            Block::GyroBias => cfg.sigma_gyro_bias.to_vec(),
-            Block::AccelBias => cfg.sigma_accel_bias.to_vec(),
-            Block::GyroScaleZ => vec![cfg.sigma_gyro_scale_z],
-            Block::GyroAsymmetryZ => vec![cfg.sigma_gyro_asymmetry_z],
-            Block::GyroAxisMisalignment => vec![cfg.sigma_axis_misalignment; 2],
-            Block::GyroMarkov => cfg.noise.gyro_markov.map(|(sig, _)| sig.to_vec()).unwrap_or_else(|| vec![0.0; 3]),
-            Block::LeverArm => vec![cfg.sigma_lever_arm; 3],
+        // A considered block has exactly the specification's σ; an estimated one its prior.
+        let spec = cfg.spec.sigma(b);
+        let vals: Vec<f64> = match (b, spec) {
+            (_, Some(v)) if layout.is_considered(b) => v,
+            (Block::Attitude, _) => vec![cfg.sigma_level, cfg.sigma_level, cfg.sigma_heading],
+            (Block::Velocity, _) => vec![cfg.sigma_velocity; 3],
+            (Block::GyroBias, _) => cfg.sigma_gyro_bias.to_vec(),
+            (Block::AccelBias, _) => cfg.sigma_accel_bias.to_vec(),
+            (Block::GyroScaleZ, _) => vec![cfg.sigma_gyro_scale_z],
+            (Block::GyroAsymmetryZ, _) => vec![cfg.sigma_gyro_asymmetry_z],
+            (Block::GyroAxisMisalignment, _) => vec![cfg.sigma_axis_misalignment; 2],
+            (Block::GyroMarkov, _) => {
+                cfg.noise.gyro_markov.map(|(sig, _)| sig.to_vec()).unwrap_or_else(|| vec![0.0; 3])
+            }
+            (Block::LeverArm, _) => vec![cfg.sigma_lever_arm; 3],
+            // Estimated specification terms asked for by name: the specification's σ, or the
+            // defaults of the rotation-axis terms where the specification says nothing.
+            (Block::GyroScaleXY | Block::GyroAsymmetryXY, Some(v)) => {
+                let floor = if b == Block::GyroScaleXY { cfg.sigma_gyro_scale_z } else { cfg.sigma_gyro_asymmetry_z };
+                v.iter().map(|x| x.max(floor)).collect()
+            }
+            (Block::GyroCrossMisalignment, Some(v)) => v.iter().map(|x| x.max(cfg.sigma_axis_misalignment)).collect(),
+            (Block::GyroDrift | Block::AccelDrift, _) => vec![1.0; 3],
+            (Block::GyroScaleXY | Block::GyroAsymmetryXY | Block::GyroCrossMisalignment, None) => vec![0.0; b.size()],
             // Clones start fully correlated with φ: filled in after P0 is built.
-            Block::HeadingClone => vec![0.0],
-            Block::AttitudeClone => vec![0.0; 3],
+            (Block::HeadingClone, _) => vec![0.0],
+            (Block::AttitudeClone, _) => vec![0.0; 3],
         };
         s[i..i + vals.len()].copy_from_slice(&vals);
     }
@@ -154,17 +213,162 @@ pub fn new_filter(cfg: &FineConfig, with_theta: bool) -> CoreResult<Kalman> {
     Ok(kf)
 }
 
+/// Sums over the samples of one filter step.
 struct StepAccumulator {
     time: f64,
-    omega_z_sum: f64,
-    omega_z_abs_sum: f64,
+    dtheta_sum: Vector3<f64>,
+    dtheta_abs_sum: Vector3<f64>,
     c_mid: Option<Matrix3<f64>>,
 }
 
 impl StepAccumulator {
     fn new() -> Self {
-        Self { time: 0.0, omega_z_sum: 0.0, omega_z_abs_sum: 0.0, c_mid: None }
+        Self { time: 0.0, dtheta_sum: Vector3::zeros(), dtheta_abs_sum: Vector3::zeros(), c_mid: None }
     }
+}
+
+/// State indices of the blocks a pass uses, looked up once.
+struct Indices {
+    phi: usize,
+    dv: usize,
+    lever_arm: Option<usize>,
+    heading_clone: Option<usize>,
+    attitude_clone: Option<usize>,
+}
+
+impl Indices {
+    fn of(kf: &Kalman) -> Self {
+        let idx = |b| kf.layout.index(b);
+        Self {
+            phi: idx(Block::Attitude).unwrap_or(0),
+            dv: idx(Block::Velocity).unwrap_or(3),
+            lever_arm: idx(Block::LeverArm),
+            heading_clone: idx(Block::HeadingClone),
+            attitude_clone: idx(Block::AttitudeClone),
+        }
+    }
+}
+
+/// One measurement stream: its noise variance and its innovation monitor.
+struct Stream {
+    r: f64,
+    monitor: Monitor,
+}
+
+impl Stream {
+    /// One scalar update z = h·x + noise, down-weighted past the gate and recorded at time t.
+    fn update(&mut self, kf: &mut Kalman, h: &[(usize, f64)], z: f64, t: f64) -> Option<f64> {
+        let (inn, down) = kf.update_robust(h, z, self.r, self.monitor.gate)?;
+        self.monitor.record(t, inn.value * inn.value / inn.variance, down);
+        Some(inn.value)
+    }
+}
+
+/// Velocity of the rotation-axis point, v̂ − C_p^n (ω × r̂), and its Jacobian C[ω×] with
+/// respect to the lever arm.
+fn axis_velocity(
+    c_now: &Matrix3<f64>,
+    v_n: &Vector3<f64>,
+    rate_z_now: f64,
+    lever_arm: &Vector3<f64>,
+) -> (Vector3<f64>, Matrix3<f64>) {
+    let omega_p = Vector3::new(0.0, 0.0, rate_z_now);
+    (v_n - c_now * omega_p.cross(lever_arm), c_now * skew(&omega_p))
+}
+
+/// Zero velocity at the rotation axis: v_axis = 0, one scalar update per axis. Returns the
+/// innovations (NaN where refused).
+fn zero_velocity_update(
+    kf: &mut Kalman,
+    ix: &Indices,
+    stream: &mut Stream,
+    t: f64,
+    v_axis: &Vector3<f64>,
+    h_lever: &Matrix3<f64>,
+) -> [f64; 3] {
+    let mut innov = [f64::NAN; 3];
+    for (i, iv) in innov.iter_mut().enumerate() {
+        let mut h_row = vec![(ix.dv + i, 1.0)];
+        if let Some(r0) = ix.lever_arm {
+            h_row.extend((0..3).map(|j| (r0 + j, h_lever[(i, j)])));
+        }
+        *iv = stream.update(kf, &h_row, v_axis[i], t).unwrap_or(f64::NAN);
+    }
+    innov
+}
+
+/// Encoder constancy of the carrier against the clone: `delta` = −rotvec(Ĉ_b^n(t)·R0ᵀ) ≈
+/// φ − φ0; the U component (heading mode) or all three. Returns the U innovation (NaN if none).
+fn encoder_update(kf: &mut Kalman, ix: &Indices, stream: &mut Stream, t: f64, delta: &Vector3<f64>) -> f64 {
+    let rows: Vec<(usize, usize)> = match (ix.heading_clone, ix.attitude_clone) {
+        (Some(c), _) => vec![(2, c)],
+        (None, Some(c)) => (0..3).map(|i| (i, c + i)).collect(),
+        (None, None) => Vec::new(),
+    };
+    let mut innov_u = f64::NAN;
+    for (axis, clone) in rows {
+        if let Some(v) = stream.update(kf, &[(ix.phi + axis, 1.0), (clone, -1.0)], delta[axis], t) {
+            if axis == 2 {
+                innov_u = v;
+            }
+        }
+    }
+    innov_u
+}
+
+/// Take the estimate of every estimated block into the strapdown, the corrections and the
+/// encoder reference, and zero it (closed loop; P unchanged).
+fn feedback(kf: &mut Kalman, sd: &mut Strapdown, corr: &mut Corrections, mut carrier_ref: Option<&mut Matrix3<f64>>) {
+    let blocks: Vec<(Block, usize)> = kf.layout.blocks().to_vec();
+    for (b, i) in blocks {
+        if kf.layout.is_considered(b) {
+            continue;
+        }
+        let x: Vec<f64> = kf.x[i..i + b.size()].iter_mut().map(std::mem::take).collect();
+        let v3 = || Vector3::new(x[0], x[1], x[2]);
+        match b {
+            Block::Attitude => sd.correct_attitude(&v3()),
+            Block::Velocity => sd.v_n -= v3(),
+            Block::GyroBias => corr.gyro_bias += v3(),
+            Block::AccelBias => corr.accel_bias += v3(),
+            Block::GyroMarkov => corr.gyro_markov += v3(),
+            Block::LeverArm => corr.lever_arm += v3(),
+            Block::GyroScaleZ => corr.gyro_scale[2] += x[0],
+            Block::GyroAsymmetryZ => corr.gyro_asymmetry[2] += x[0],
+            Block::GyroAxisMisalignment => {
+                corr.gyro_misalignment[1] += x[0];
+                corr.gyro_misalignment[3] += x[1];
+            }
+            Block::GyroScaleXY => {
+                corr.gyro_scale[0] += x[0];
+                corr.gyro_scale[1] += x[1];
+            }
+            Block::GyroAsymmetryXY => {
+                corr.gyro_asymmetry[0] += x[0];
+                corr.gyro_asymmetry[1] += x[1];
+            }
+            Block::GyroCrossMisalignment => {
+                for (slot, v) in [0, 2, 4, 5].into_iter().zip(&x) {
+                    corr.gyro_misalignment[slot] += v;
+                }
+            }
+            Block::GyroDrift => (0..3).for_each(|j| corr.drift_amplitude.0[j] += x[j]),
+            Block::AccelDrift => (0..3).for_each(|j| corr.drift_amplitude.1[j] += x[j]),
+            Block::HeadingClone | Block::AttitudeClone => {
+                // The clone's estimate corrects the carrier reference R0.
+                if let Some(r0) = carrier_ref.as_deref_mut() {
+                    let e = if b == Block::HeadingClone { Vector3::new(0.0, 0.0, x[0]) } else { v3() };
+                    *r0 = quat_from_rotvec(&e).to_rotation_matrix().into_inner() * *r0;
+                }
+            }
+        }
+    }
+}
+
+/// The specified bias profiles (gyro, accelerometer) at log time t (s from the log's start).
+fn drift_at(cfg: &FineConfig, t: f64) -> (Vector3<f64>, Vector3<f64>) {
+    let at = |p: &Option<super::model::DriftProfile>| p.map_or_else(Vector3::zeros, |p| p.value(t));
+    (at(&cfg.spec.gyro_drift), at(&cfg.spec.accel_drift))
 }
 
 /// Run one pass over the log, forward (`backward == false`) or backward in time.
@@ -181,16 +385,11 @@ pub fn run_pass(
     let mut sd = Strapdown::new(&start.c_pn, start.v_n, site, cfg.compensation, direction);
     let mut corr = start.corrections;
     let theta = log.theta.as_deref();
-    let idx = |b| kf.layout.index(b);
-    let (i_phi, i_dv) = (idx(Block::Attitude).unwrap_or(0), idx(Block::Velocity).unwrap_or(3));
-    let (i_gb, i_ab) = (idx(Block::GyroBias), idx(Block::AccelBias));
-    let (i_k, i_ka, i_m) = (idx(Block::GyroScaleZ), idx(Block::GyroAsymmetryZ), idx(Block::GyroAxisMisalignment));
-    let (i_gm, i_r) = (idx(Block::GyroMarkov), idx(Block::LeverArm));
-    let (i_hc, i_ac) = (idx(Block::HeadingClone), idx(Block::AttitudeClone));
+    let ix = Indices::of(&kf);
     // The carrier reference R0 = Ĉ_p^n·Rz(θ)ᵀ must pair an attitude and an encoder angle of the
     // same instant. Backward, the pass starts at t_{n−1}, where θ is logged; forward it starts
-    // at t_start, where it is not, so R0 is taken after the first sample, at t_1 (the attitude
-    // moves by one sample's rotation in between, and its error by nothing measurable).
+    // at t_start, where it is not, so R0 is taken at the first instant the strapdown reaches
+    // (t_1, or t_2 for the two-sample algorithm, which advances every second sample).
     let mut carrier_ref: Option<Matrix3<f64>> =
         if backward { theta.map(|th| start.c_pn * rz(th[n - 1]).transpose()) } else { None };
     let omega_ie_n = site.omega_ie_n();
@@ -200,7 +399,13 @@ pub fn run_pass(
         EncoderAid::Heading { sigma } | EncoderAid::Attitude { sigma } => sigma,
         EncoderAid::Off => 0.0,
     };
-    let r_vel = cfg.velocity_noise * cfg.velocity_noise;
+    let mon = &cfg.monitor;
+    let mut velocity = Stream {
+        r: cfg.velocity_noise * cfg.velocity_noise,
+        monitor: Monitor::new("innovation_velocity", Some("disturbance"), mon.window_s, mon.gate),
+    };
+    let mut encoder =
+        Stream { r: sigma_enc * sigma_enc, monitor: Monitor::new("innovation_encoder", None, mon.window_s, mon.gate) };
     let mut disc = Discretizer::new(kf.layout.len());
     let mut history = History::default();
     let mut acc = StepAccumulator::new();
@@ -213,20 +418,24 @@ pub fn run_pass(
     let order: Box<dyn Iterator<Item = usize>> = if backward { Box::new((0..n).rev()) } else { Box::new(0..n) };
     for (count, k) in order.enumerate() {
         let h = log.dt(k);
-        let raw_th = Vector3::from(log.dtheta[k]);
-        let raw_dv = Vector3::from(log.dv[k]);
-        let dth = corr.gyro(&raw_th, h);
-        let dv = corr.accel(&raw_dv, h);
+        let (g_drift, a_drift) = drift_at(cfg, log.t[k] - 0.5 * h - log.t_start);
+        let dth = corr.gyro(&Vector3::from(log.dtheta[k]), h, &g_drift);
+        let dv = corr.accel(&Vector3::from(log.dv[k]), h, &a_drift);
         if let Some(tau) = gm_tau {
             corr.gyro_markov *= (-h / tau).exp();
         }
-        let advanced = sd.update(&(direction * dth), &(direction * dv), h);
-        if carrier_ref.is_none() && count == 0 {
+        let is_last = count + 1 == n;
+        let mut advanced = sd.update(&(direction * dth), &(direction * dv), h);
+        if is_last && !advanced {
+            // An odd sample count: the two-sample algorithm's unpaired last sample.
+            advanced = sd.flush();
+        }
+        if carrier_ref.is_none() && advanced && !backward {
             carrier_ref = theta.map(|th| sd.c_pn() * rz(th[k]).transpose());
         }
         acc.time += h;
-        acc.omega_z_sum += dth.z;
-        acc.omega_z_abs_sum += dth.z.abs();
+        acc.dtheta_sum += dth;
+        acc.dtheta_abs_sum += dth.abs();
         let mean_rate_z = dth.z / h;
         // Rate at the end of the interval (the instant the velocity refers to): the interval mean
         // extrapolated by half a step, so the lever-arm velocity is right during accelerations.
@@ -236,109 +445,44 @@ pub fn run_pass(
         if acc.c_mid.is_none() && acc.time >= 0.5 * cfg.kf_dt - 0.25 * h {
             acc.c_mid = Some(sd.c_pn());
         }
-        let is_last = count + 1 == n;
         if !(advanced && (acc.time >= cfg.kf_dt - 0.5 * h || is_last)) {
             continue;
         }
         // ---- filter step ----
         let c_now = sd.c_pn();
+        let t_now = if backward { log.t[k] - h } else { log.t[k] };
+        let (g_mid, a_mid) = drift_at(cfg, t_now - direction * 0.5 * acc.time - log.t_start);
         let inputs = StepInputs {
             c_pn_mid: acc.c_mid.unwrap_or(c_now),
             omega_ie_n,
             f_n,
-            omega_z: acc.omega_z_sum / acc.time,
-            omega_z_abs: acc.omega_z_abs_sum / acc.time,
+            omega: acc.dtheta_sum / acc.time,
+            omega_abs: acc.dtheta_abs_sum / acc.time,
+            gyro_drift: g_mid,
+            accel_drift: a_mid,
             dt: direction * acc.time,
             coriolis: cfg.coriolis,
         };
         let (phi_m, q_m) = disc.step(&kf.layout, &inputs, &cfg.noise);
         kf.predict_sparse(phi_m, q_m);
-        // Zero velocity at the rotation axis: v_axis = v̂ − C_p^n (ω × r̂).
-        let omega_p = Vector3::new(0.0, 0.0, rate_z_now);
-        let lever_v = c_now * omega_p.cross(&corr.lever_arm);
-        let v_axis = sd.v_n - lever_v;
-        let h_lever = c_now * skew(&omega_p);
-        let mut innov_v = [f64::NAN; 3];
-        for (i, iv) in innov_v.iter_mut().enumerate() {
-            let mut h_row = vec![(i_dv + i, 1.0)];
-            if let Some(r) = i_r {
-                for j in 0..3 {
-                    h_row.push((r + j, h_lever[(i, j)]));
-                }
-            }
-            if let Some(inn) = kf.update_scalar(&h_row, v_axis[i], r_vel) {
-                *iv = inn.value;
-            }
-        }
-        // Encoder heading constancy: Ĉ_b^n(t)·R0ᵀ ≈ I − [(φ − φ0)×].
+        let (v_axis, h_lever) = axis_velocity(&c_now, &sd.v_n, rate_z_now, &corr.lever_arm);
+        let innov_v = zero_velocity_update(&mut kf, &ix, &mut velocity, t_now, &v_axis, &h_lever);
         // θ at the step's end: t_k forward, t_{k−1} backward (none at t_start, where the log
         // has no angle: that one step goes without the encoder update).
         let time_index = if backward { k.checked_sub(1) } else { Some(k) };
         let theta_now = time_index.and_then(|i| theta.map(|th| th[i]));
-        let mut innov_enc = f64::NAN;
-        if let (Some(th), Some(r0)) = (theta_now, carrier_ref) {
-            let delta = -rotvec_from_dcm(&(c_now * rz(th).transpose() * r0.transpose()));
-            let r_enc = sigma_enc * sigma_enc;
-            if let Some(c) = i_hc {
-                if let Some(inn) = kf.update_scalar(&[(i_phi + 2, 1.0), (c, -1.0)], delta.z, r_enc) {
-                    innov_enc = inn.value;
-                }
+        let innov_enc = match (theta_now, carrier_ref, cfg.encoder) {
+            (_, _, EncoderAid::Off) => f64::NAN,
+            (Some(th), Some(r0), _) => {
+                let delta = -rotvec_from_dcm(&(c_now * rz(th).transpose() * r0.transpose()));
+                encoder_update(&mut kf, &ix, &mut encoder, t_now, &delta)
             }
-            if let Some(c) = i_ac {
-                for i in 0..3 {
-                    if let Some(inn) = kf.update_scalar(&[(i_phi + i, 1.0), (c + i, -1.0)], delta[i], r_enc) {
-                        if i == 2 {
-                            innov_enc = inn.value;
-                        }
-                    }
-                }
-            }
-        }
-        // ---- closed-loop feedback ----
-        let take3 = |kf: &mut Kalman, i: usize| -> Vector3<f64> {
-            let v = Vector3::new(kf.x[i], kf.x[i + 1], kf.x[i + 2]);
-            kf.x[i..i + 3].iter_mut().for_each(|x| *x = 0.0);
-            v
+            _ => f64::NAN,
         };
-        let phi_hat = take3(&mut kf, i_phi);
-        sd.correct_attitude(&phi_hat);
-        sd.v_n -= take3(&mut kf, i_dv);
-        if let Some(i) = i_gb {
-            corr.gyro_bias += take3(&mut kf, i);
-        }
-        if let Some(i) = i_ab {
-            corr.accel_bias += take3(&mut kf, i);
-        }
-        if let Some(i) = i_gm {
-            corr.gyro_markov += take3(&mut kf, i);
-        }
-        if let Some(i) = i_r {
-            corr.lever_arm += take3(&mut kf, i);
-        }
-        if let Some(i) = i_k {
-            corr.gyro_scale_z += std::mem::take(&mut kf.x[i]);
-        }
-        if let Some(i) = i_ka {
-            corr.gyro_asymmetry_z += std::mem::take(&mut kf.x[i]);
-        }
-        if let Some(i) = i_m {
-            corr.gyro_axis_misalignment[0] += std::mem::take(&mut kf.x[i]);
-            corr.gyro_axis_misalignment[1] += std::mem::take(&mut kf.x[i + 1]);
-        }
-        if let Some(r0) = carrier_ref.as_mut() {
-            if let Some(c) = i_hc {
-                let e = std::mem::take(&mut kf.x[c]);
-                *r0 = quat_from_rotvec(&Vector3::new(0.0, 0.0, e)).to_rotation_matrix().into_inner() * *r0;
-            }
-            if let Some(c) = i_ac {
-                let e = take3(&mut kf, c);
-                *r0 = quat_from_rotvec(&e).to_rotation_matrix().into_inner() * *r0;
-            }
-        }
+        feedback(&mut kf, &mut sd, &mut corr, carrier_ref.as_mut());
         steps += 1;
         if is_last || elapsed >= next_record - 0.5 * h {
-            let t = if backward { log.t[k] - h } else { log.t[k] };
-            history.push(t, &sd.c_pn(), &kf, i_phi, innov_v, innov_enc);
+            history.push(t_now, &sd.c_pn(), &kf, ix.phi, innov_v, innov_enc);
             while next_record <= elapsed + 0.5 * h {
                 next_record += cfg.history_every.max(f64::MIN_POSITIVE);
                 if cfg.history_every <= 0.0 {
@@ -350,5 +494,9 @@ pub fn run_pass(
     }
     // A backward pass ends at t_start, where no encoder angle is logged.
     let theta_end = if backward { None } else { theta.map(|th| th[n - 1]) };
-    Ok(PassEnd { c_pn: sd.c_pn(), v_n: sd.v_n, corrections: corr, kf, theta_end, history, steps })
+    let mean = |m: &Monitor| if m.updates() > 0 { m.mean_nis() } else { f64::NAN };
+    let mean_nis = (mean(&velocity.monitor), mean(&encoder.monitor));
+    let mut findings = velocity.monitor.findings();
+    findings.extend(encoder.monitor.findings());
+    Ok(PassEnd { c_pn: sd.c_pn(), v_n: sd.v_n, corrections: corr, kf, theta_end, history, steps, findings, mean_nis })
 }

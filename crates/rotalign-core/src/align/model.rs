@@ -8,6 +8,19 @@
 //! ε̇ = n_rrw,   ∇̇ = n_arw,   ḃ_GM = −b_GM/τ + n_gm,   δK, M, r, clones constant
 //! ```
 //!
+//! The rest of a sensor specification enters the same way, as estimated or considered blocks
+//! (`kalman` module notes): the x/y scale factors and asymmetries (δK_i ω_i, δK_a,i |ω_i|), the
+//! four misalignments the turntable does not excite (M_xy ω_y, M_yx ω_x, M_zx ω_x, M_zy ω_y),
+//! and the time-varying bias profiles p(t) of gyros and accelerometers (drift, ramp, warm-up as
+//! specified), each scaled by an amplitude state a_i of prior 1σ = 1 (the specification gives
+//! the shape and the size; the sign and the exact size are unknown):
+//!
+//! ```text
+//! φ̇ ∋ −C (δK∘ω + δK_a∘|ω| + M ω + a_g∘p_g(t)),      δv̇ ∋ C (a_a∘p_a(t))
+//! ```
+//!
+//! ω is the gyro rate averaged over the step per axis; p(t) is taken at the middle of the step.
+//!
 //! ω_z is the rotation-axis gyro rate averaged over the step (the turntable rate plus the tiny
 //! Earth-rate share). C_p^n is taken at the middle of the step, because at 18 °/s the IMU turns
 //! 1.8° in 0.1 s. Discretisation: Φ = I + F·Δt + (F·Δt)²/2 and
@@ -43,10 +56,14 @@ pub struct StepInputs {
     pub omega_ie_n: Vector3<f64>,
     /// Specific force in n, m/s².
     pub f_n: Vector3<f64>,
-    /// Mean rotation-axis gyro rate over the step, rad/s.
-    pub omega_z: f64,
-    /// Mean of |ω_z| over the step, rad/s.
-    pub omega_z_abs: f64,
+    /// Mean gyro rate per axis over the step, rad/s (ω_z: the rotation axis).
+    pub omega: Vector3<f64>,
+    /// Mean of |ω| per axis over the step, rad/s.
+    pub omega_abs: Vector3<f64>,
+    /// Specified gyro bias profile p_g at the middle of the step, rad/s per axis.
+    pub gyro_drift: Vector3<f64>,
+    /// Specified accelerometer bias profile p_a at the middle of the step, m/s² per axis.
+    pub accel_drift: Vector3<f64>,
     /// Step length, s (negative when running backwards).
     pub dt: f64,
     /// Include the Coriolis block −2[ω_ie×] in the δv row.
@@ -83,22 +100,47 @@ pub fn system_matrix(layout: &StateLayout, s: &StepInputs, noise: &ProcessNoise,
         if let Some(ab) = layout.index(Block::AccelBias) {
             put3(f, dv, ab, &c);
         }
+        if let Some(k) = layout.index(Block::AccelDrift) {
+            for i in 0..3 {
+                let col: Vector3<f64> = c.column(i).into();
+                put_col(f, dv, k + i, &(col * s.accel_drift[i]));
+            }
+        }
     }
     if let Some(gb) = layout.index(Block::GyroBias) {
         put3(f, phi, gb, &(-c));
     }
-    let z_col: Vector3<f64> = c.column(2).into();
+    let col = |i: usize| -> Vector3<f64> { c.column(i).into() };
+    let (w, wa) = (s.omega, s.omega_abs);
     if let Some(k) = layout.index(Block::GyroScaleZ) {
-        put_col(f, phi, k, &(-z_col * s.omega_z));
+        put_col(f, phi, k, &(-col(2) * w.z));
     }
     if let Some(k) = layout.index(Block::GyroAsymmetryZ) {
-        put_col(f, phi, k, &(-z_col * s.omega_z_abs));
+        put_col(f, phi, k, &(-col(2) * wa.z));
     }
     if let Some(k) = layout.index(Block::GyroAxisMisalignment) {
-        let x_col: Vector3<f64> = c.column(0).into();
-        let y_col: Vector3<f64> = c.column(1).into();
-        put_col(f, phi, k, &(-x_col * s.omega_z));
-        put_col(f, phi, k + 1, &(-y_col * s.omega_z));
+        put_col(f, phi, k, &(-col(0) * w.z));
+        put_col(f, phi, k + 1, &(-col(1) * w.z));
+    }
+    if let Some(k) = layout.index(Block::GyroScaleXY) {
+        put_col(f, phi, k, &(-col(0) * w.x));
+        put_col(f, phi, k + 1, &(-col(1) * w.y));
+    }
+    if let Some(k) = layout.index(Block::GyroAsymmetryXY) {
+        put_col(f, phi, k, &(-col(0) * wa.x));
+        put_col(f, phi, k + 1, &(-col(1) * wa.y));
+    }
+    if let Some(k) = layout.index(Block::GyroCrossMisalignment) {
+        // [M_xy, M_yx, M_zx, M_zy]: gyro i's sensitivity to the rate about axis j.
+        put_col(f, phi, k, &(-col(0) * w.y));
+        put_col(f, phi, k + 1, &(-col(1) * w.x));
+        put_col(f, phi, k + 2, &(-col(2) * w.x));
+        put_col(f, phi, k + 3, &(-col(2) * w.y));
+    }
+    if let Some(k) = layout.index(Block::GyroDrift) {
+        for i in 0..3 {
+            put_col(f, phi, k + i, &(-col(i) * s.gyro_drift[i]));
+        }
     }
     if let Some(gm) = layout.index(Block::GyroMarkov) {
         put3(f, phi, gm, &(-c));
@@ -221,5 +263,121 @@ impl Discretizer {
             *q = (*q + qc) * half_dt;
         }
         (&self.phi_sparse, &self.qd)
+    }
+}
+
+/// A specified time-varying bias profile p(t) per axis (SI: rad/s or m/s²), the sum of the
+/// specification's drift, ramp and warm-up terms; t is the log's time from its start.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DriftProfile {
+    /// Linear drift a1 per axis (per s).
+    pub linear: [f64; 3],
+    /// Quadratic drift a2 per axis (per s²).
+    pub quadratic: [f64; 3],
+    /// Ramp from 0 to `delta` over `duration`, then held.
+    pub ramp: Option<crate::sensor::Ramp>,
+    /// Warm-up delta·exp(−t/τ).
+    pub warmup: Option<crate::sensor::Warmup>,
+}
+
+impl DriftProfile {
+    /// p(t) per axis.
+    pub fn value(&self, t: f64) -> Vector3<f64> {
+        let mut p = Vector3::new(
+            self.linear[0] * t + self.quadratic[0] * t * t,
+            self.linear[1] * t + self.quadratic[1] * t * t,
+            self.linear[2] * t + self.quadratic[2] * t * t,
+        );
+        if let Some(r) = &self.ramp {
+            let share = (t / r.duration).clamp(0.0, 1.0);
+            p += Vector3::from(r.delta) * share;
+        }
+        if let Some(w) = &self.warmup {
+            p += Vector3::from(w.delta) * (-t.max(0.0) / w.tau).exp();
+        }
+        p
+    }
+
+    /// True when the profile is zero at every time.
+    pub fn is_zero(&self) -> bool {
+        let zero3 = |v: &[f64; 3]| v.iter().all(|x| *x == 0.0);
+        zero3(&self.linear)
+            && zero3(&self.quadratic)
+            && self.ramp.is_none_or(|r| zero3(&r.delta))
+            && self.warmup.is_none_or(|w| zero3(&w.delta))
+    }
+}
+
+/// The sensor-specification terms beyond noise and constant biases, 1σ (SI): each enters the
+/// filter as an estimated block when asked for, otherwise as a considered block when non-zero,
+/// so that the reported σ covers it (all zero: the filter knows of none).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SpecPriors {
+    /// Gyro symmetric scale-factor errors δK per axis.
+    pub gyro_scale: [f64; 3],
+    /// Gyro asymmetries δK_a per axis.
+    pub gyro_asymmetry: [f64; 3],
+    /// Gyro misalignments [xy, xz, yx, yz, zx, zy], rad (gyro i's sensitivity to rate j).
+    pub gyro_misalignment: [f64; 6],
+    /// Specified time-varying gyro bias (amplitude states of prior 1).
+    pub gyro_drift: Option<DriftProfile>,
+    /// Specified time-varying accelerometer bias.
+    pub accel_drift: Option<DriftProfile>,
+}
+
+impl SpecPriors {
+    /// 1σ of a block's states from the specification, if the block is one of its terms.
+    pub fn sigma(&self, block: Block) -> Option<Vec<f64>> {
+        let g = &self.gyro_scale;
+        let a = &self.gyro_asymmetry;
+        let m = &self.gyro_misalignment;
+        let drift = |d: &Option<DriftProfile>| d.filter(|p| !p.is_zero()).map(|_| vec![1.0; 3]);
+        match block {
+            Block::GyroScaleXY => Some(vec![g[0], g[1]]),
+            Block::GyroScaleZ => Some(vec![g[2]]),
+            Block::GyroAsymmetryXY => Some(vec![a[0], a[1]]),
+            Block::GyroAsymmetryZ => Some(vec![a[2]]),
+            Block::GyroAxisMisalignment => Some(vec![m[1], m[3]]),
+            Block::GyroCrossMisalignment => Some(vec![m[0], m[2], m[4], m[5]]),
+            Block::GyroDrift => drift(&self.gyro_drift),
+            Block::AccelDrift => drift(&self.accel_drift),
+            _ => None,
+        }
+    }
+
+    /// The blocks of the specification that are non-zero, in a fixed order.
+    pub fn blocks(&self) -> Vec<Block> {
+        const ORDER: [Block; 8] = [
+            Block::GyroScaleZ,
+            Block::GyroAsymmetryZ,
+            Block::GyroAxisMisalignment,
+            Block::GyroScaleXY,
+            Block::GyroAsymmetryXY,
+            Block::GyroCrossMisalignment,
+            Block::GyroDrift,
+            Block::AccelDrift,
+        ];
+        ORDER.into_iter().filter(|&b| self.sigma(b).is_some_and(|s| s.iter().any(|x| *x != 0.0))).collect()
+    }
+}
+
+impl SpecPriors {
+    /// The terms of a sensor specification read as 1σ (a specified value is the size of an
+    /// error whose sign and exact value are unknown, as the constant biases are).
+    pub fn from_sensor(gyro: &crate::sensor::TriadErrors, accel: &crate::sensor::TriadErrors) -> Self {
+        let abs3 = |v: [f64; 3]| v.map(f64::abs);
+        let m = &gyro.misalignment;
+        let profile = |t: &crate::sensor::TriadErrors| {
+            let p =
+                DriftProfile { linear: t.drift_linear, quadratic: t.drift_quadratic, ramp: t.ramp, warmup: t.warmup };
+            (!p.is_zero()).then_some(p)
+        };
+        Self {
+            gyro_scale: abs3(gyro.scale_factor),
+            gyro_asymmetry: abs3(gyro.asymmetry),
+            gyro_misalignment: [m.xy, m.xz, m.yx, m.yz, m.zx, m.zy].map(f64::abs),
+            gyro_drift: profile(gyro),
+            accel_drift: profile(accel),
+        }
     }
 }

@@ -3,7 +3,7 @@
 
 use nalgebra::Vector3;
 use rotalign_core::align::coarse::{CoarseConfig, CoarseMethod};
-use rotalign_core::align::{AlignConfig, EncoderAid, FineConfig, ProcessNoise};
+use rotalign_core::align::{AlignConfig, EncoderAid, FineConfig, MonitorConfig, ProcessNoise, SpecPriors};
 use rotalign_core::attitude::dcm_from_heading_pitch_roll;
 use rotalign_core::earth::Site;
 use rotalign_core::scheme::{Scheme, SchemeKind, SchemeParams};
@@ -40,6 +40,8 @@ pub fn theory_fine() -> FineConfig {
         encoder: EncoderAid::Off,
         passes: 1,
         history_every: 1.0,
+        spec: SpecPriors::default(),
+        monitor: MonitorConfig::default(),
     }
 }
 
