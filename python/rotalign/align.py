@@ -189,7 +189,7 @@ class Tuning:
             / u.MICRO_G
             * u.STANDARD_GRAVITY,
         )
-        accel_bias = tuple(math.hypot(b, x) for b, x in zip(a.bias_ug, mis_ug))
+        accel_bias = tuple(math.hypot(b, x) for b, x in zip(a.bias_ug, mis_ug, strict=True))
         spec_terms = {
             "gyro": g.model_dump(
                 include={
