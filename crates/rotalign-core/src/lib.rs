@@ -10,6 +10,7 @@
 //! * [`scheme`] — rotation schedules, exact θ(t), θ̇(t), θ̈(t)
 //! * [`truth`] — exact increments for a still carrier with a turning IMU
 //! * [`sensor`] — the gyro/accelerometer error model, seeded streams
+//! * [`encoder`] — the encoder's error set of a simulated log (sense, scale, latency, LSB, offset)
 //! * [`modulation`] — period and window averages of each error term, predicted effects
 //! * [`strapdown`] — attitude and velocity update with coning/sculling
 //! * [`kalman`] — the error-state filter with named state blocks
@@ -23,6 +24,7 @@ pub mod align;
 pub mod allan;
 pub mod attitude;
 pub mod earth;
+pub mod encoder;
 pub mod error;
 pub mod findings;
 pub mod kalman;

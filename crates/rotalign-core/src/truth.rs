@@ -6,6 +6,13 @@
 //! * accel (triad at r, in p, from the axis point):
 //!   f^p = Rz(−θ)·C_n^b·f^n + θ̈ ẑ×r + θ̇² ẑ×(ẑ×r) + 2 ω_ie^p × (θ̇ ẑ×r)
 //!
+//! Installation tilt (the IMU's z axis not along the rotation axis): C_p^b = Rz(θ)·C_t with a
+//! fixed C_t = Rx(α_x)·Ry(α_y) ([`TruthConfig::with_axis_tilt`]). Write p' for the frame that
+//! turns with the table (C_p'^b = Rz(θ)); p is p' rotated by the constant C_t, so
+//! ω_ip^p = C_tᵀ·ω_ip'^p' and f^p = C_tᵀ·f^p' at every instant, and the increments are the
+//! untilted ones rotated by C_tᵀ (the triad at r in p sits at C_t·r in p'). Exact as before;
+//! the IMU's up axis cones about the rotation axis as θ turns.
+//!
 //! and the samples are Δθ = ∫ω dt, Δv = ∫f dt over (t_{k−1}, t_k]. Every integral is a closed
 //! form (∫θ̇ cos θ = Δ sin θ, ∫θ̇² for linear θ̇, ∫cos θ at constant rate via sinc) except
 //! ∫cos θ, ∫sin θ under acceleration, done by fine Gauss–Legendre — exact to round-off, not to
@@ -14,9 +21,10 @@
 //!
 //! API: [`Carrier`], [`TruthConfig`], [`ImuLog`] (the one sample layout of rotalign),
 //! [`TruthStream`] (streaming, memory-free), [`generate`] (collects a log),
-//! [`true_attitude_pn`], [`true_velocity_n`].
+//! [`true_attitude_pn`], [`true_velocity_n`] (untilted), [`imu_attitude_pn`],
+//! [`imu_velocity_n`] (the configured installation, tilt included).
 
-use crate::attitude::rz;
+use crate::attitude::{rx, ry, rz};
 use crate::earth::Site;
 use crate::error::{positive, CoreError, CoreResult};
 use crate::scheme::Scheme;
@@ -31,6 +39,9 @@ pub struct Carrier {
     pub c_bn: Matrix3<f64>,
 }
 
+/// Largest installation tilt accepted, rad (1°): beyond it the IMU is not on a single-axis table.
+const MAX_AXIS_TILT: f64 = std::f64::consts::PI / 180.0;
+
 /// How to sample the truth.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TruthConfig {
@@ -40,6 +51,8 @@ pub struct TruthConfig {
     pub duration: f64,
     /// Accelerometer triad position from the rotation axis point, in p, m.
     pub lever_arm: Vector3<f64>,
+    /// Installation tilt of the IMU on the table (α_x, α_y), rad: C_p^b = Rz(θ)·Rx(α_x)·Ry(α_y).
+    pub axis_tilt: [f64; 2],
 }
 
 impl TruthConfig {
@@ -56,7 +69,22 @@ impl TruthConfig {
         if !lever_arm.iter().all(|x| x.is_finite() && x.abs() <= 10.0) {
             return Err(CoreError::invalid("lever arm", "finite components within +-10 m"));
         }
-        Ok(Self { rate_hz, duration, lever_arm })
+        Ok(Self { rate_hz, duration, lever_arm, axis_tilt: [0.0; 2] })
+    }
+    /// The same configuration with the IMU tilted on the table by α_x about x, then α_y about y
+    /// (rad; |α| ≤ 1° — a mounting error, not a second axis).
+    pub fn with_axis_tilt(mut self, alpha_x: f64, alpha_y: f64) -> CoreResult<Self> {
+        for (name, a) in [("axis tilt x", alpha_x), ("axis tilt y", alpha_y)] {
+            if !(a.is_finite() && a.abs() <= MAX_AXIS_TILT) {
+                return Err(CoreError::invalid(name, "a finite angle within +-1 deg (3600 arcsec)"));
+            }
+        }
+        self.axis_tilt = [alpha_x, alpha_y];
+        Ok(self)
+    }
+    /// C_t = Rx(α_x)·Ry(α_y): the IMU frame in the frame that turns with the table.
+    pub fn c_tilt(&self) -> Matrix3<f64> {
+        rx(self.axis_tilt[0]) * ry(self.axis_tilt[1])
     }
     /// Number of samples: ⌊duration·rate⌉.
     pub fn samples(&self) -> usize {
@@ -118,6 +146,8 @@ pub struct TruthStream<'a> {
     w_b: Vector3<f64>,
     f_b: Vector3<f64>,
     lever: Vector3<f64>,
+    /// C_tᵀ when the IMU is tilted on the table (None: untouched increments, bit for bit).
+    c_tilt_t: Option<Matrix3<f64>>,
     dt: f64,
     k: usize,
     n: usize,
@@ -133,11 +163,15 @@ impl<'a> TruthStream<'a> {
     /// Start a stream at t = 0.
     pub fn new(scheme: &'a Scheme, carrier: &Carrier, cfg: &TruthConfig) -> Self {
         let c_nb = carrier.c_bn.transpose();
+        let tilted = cfg.axis_tilt != [0.0; 2];
+        let c_t = cfg.c_tilt();
         Self {
             scheme,
             w_b: c_nb * carrier.site.omega_ie_n(),
             f_b: c_nb * carrier.site.specific_force_n(),
-            lever: cfg.lever_arm,
+            // The increments are computed in p' (turning with the table), where the triad is at C_t·r.
+            lever: if tilted { c_t * cfg.lever_arm } else { cfg.lever_arm },
+            c_tilt_t: tilted.then(|| c_t.transpose()),
             dt: cfg.dt(),
             k: 0,
             n: cfg.samples(),
@@ -213,6 +247,10 @@ impl Iterator for TruthStream<'_> {
         self.t_prev = tb;
         self.theta_prev = theta_b;
         self.rate_prev = rate_b;
+        let (dtheta, dv) = match &self.c_tilt_t {
+            Some(c) => (c * dtheta, c * dv),
+            None => (dtheta, dv),
+        };
         Some(TruthSample { t: tb, dtheta, dv, theta: theta_b })
     }
 }
@@ -238,9 +276,20 @@ pub fn generate(scheme: &Scheme, carrier: &Carrier, cfg: &TruthConfig) -> ImuLog
     log
 }
 
-/// True IMU attitude C_p^n(t) = C_b^n·Rz(θ(t)).
+/// True IMU attitude C_p^n(t) = C_b^n·Rz(θ(t)) of an IMU mounted without tilt.
 pub fn true_attitude_pn(scheme: &Scheme, carrier: &Carrier, t: f64) -> Matrix3<f64> {
     carrier.c_bn * rz(scheme.theta(t))
+}
+
+/// True IMU attitude of the configured installation: C_p^n(t) = C_b^n·Rz(θ(t))·C_t.
+pub fn imu_attitude_pn(scheme: &Scheme, carrier: &Carrier, cfg: &TruthConfig, t: f64) -> Matrix3<f64> {
+    true_attitude_pn(scheme, carrier, t) * cfg.c_tilt()
+}
+
+/// True n-frame velocity of the triad of the configured installation:
+/// C_b^n·Rz(θ)·(θ̇ ẑ × C_t·r), m/s (the point circles the rotation axis).
+pub fn imu_velocity_n(scheme: &Scheme, carrier: &Carrier, cfg: &TruthConfig, t: f64) -> Vector3<f64> {
+    true_velocity_n(scheme, carrier, &(cfg.c_tilt() * cfg.lever_arm), t)
 }
 
 /// True n-frame velocity of the accelerometer triad: C_p^n (θ̇ ẑ × r), m/s.

@@ -7,13 +7,17 @@
 //! (⅙Δθ×(Δθ×Δv)); its own error is then O(ω³h⁴) per step, ≪ 1e-6" and 1e-6 m/s over 480 s, so
 //! a failure means the truth is not exact. Without a lever arm the true velocity is zero; with one it is
 //! C_p^n(θ̇ ẑ×r) (the sensor point circles the axis).
+//!
+//! A tilted IMU (C_p^b = Rz(θ)·C_t) is checked the same way against C_b^n·Rz(θ)·C_t: the
+//! strapdown written here knows nothing of the tilt, so it only lands on that attitude if the
+//! increments carry the coning of the IMU's up axis exactly.
 
 mod common;
 use common::*;
 use nalgebra::{Matrix3, Vector3};
 use rotalign_core::earth::Site;
 use rotalign_core::scheme::SchemeKind;
-use rotalign_core::truth::{generate, true_attitude_pn, true_velocity_n, Carrier, TruthConfig};
+use rotalign_core::truth::{generate, imu_attitude_pn, imu_velocity_n, Carrier, TruthConfig};
 use rotalign_core::units::*;
 
 fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
@@ -64,16 +68,21 @@ impl PlainStrapdown {
 }
 
 fn round_trip(kind: SchemeKind, lat: f64, rate_hz: f64, lever: Vector3<f64>) -> (f64, f64) {
+    round_trip_tilted(kind, lat, rate_hz, lever, [0.0, 0.0])
+}
+
+fn round_trip_tilted(kind: SchemeKind, lat: f64, rate_hz: f64, lever: Vector3<f64>, tilt: [f64; 2]) -> (f64, f64) {
     let s = scheme(kind);
     let site = Site::new(lat * DEG, 120.0).unwrap();
     let car = Carrier {
         site,
         c_bn: rotalign_core::attitude::dcm_from_heading_pitch_roll(217.0 * DEG, 0.4 * DEG, -1.1 * DEG),
     };
-    let log = generate(&s, &car, &TruthConfig::new(rate_hz, 480.0, lever).unwrap());
+    let cfg = TruthConfig::new(rate_hz, 480.0, lever).unwrap().with_axis_tilt(tilt[0], tilt[1]).unwrap();
+    let log = generate(&s, &car, &cfg);
     let mut sd = PlainStrapdown {
-        c: true_attitude_pn(&s, &car, 0.0),
-        v: true_velocity_n(&s, &car, &lever, 0.0),
+        c: imu_attitude_pn(&s, &car, &cfg, 0.0),
+        v: imu_velocity_n(&s, &car, &cfg, 0.0),
         w_ie: site.omega_ie_n(),
         g: site.gravity_n(),
         prev: (Vector3::zeros(), Vector3::zeros()),
@@ -84,8 +93,8 @@ fn round_trip(kind: SchemeKind, lat: f64, rate_hz: f64, lever: Vector3<f64>) -> 
         // Check every simulated second.
         if (k + 1) % rate_hz as usize == 0 {
             let t = log.t[k];
-            worst_att = worst_att.max(angle_between(&sd.c, &true_attitude_pn(&s, &car, t)));
-            worst_vel = worst_vel.max((sd.v - true_velocity_n(&s, &car, &lever, t)).norm());
+            worst_att = worst_att.max(angle_between(&sd.c, &imu_attitude_pn(&s, &car, &cfg, t)));
+            worst_vel = worst_vel.max((sd.v - imu_velocity_n(&s, &car, &cfg, t)).norm());
         }
     }
     (worst_att / ARCSEC, worst_vel)
@@ -111,4 +120,41 @@ fn lever_arm_centripetal_and_tangential() {
         assert!(att < 1e-3, "{}: {att:e}", kind.name());
         assert!(vel < 1e-4, "{}: {vel:e}", kind.name());
     }
+}
+
+#[test]
+fn tilted_imu_axis_cones_exactly() {
+    // 0.5° and −0.3°: far above any real installation error, so a wrong coning term (e.g. the
+    // table rate left on the IMU's z axis instead of C_tᵀẑ) would miss by ~tilt·θ̇·h per sample,
+    // i.e. degrees over the log, against the 1e-3" bound.
+    let tilt = [0.5 * DEG, -0.3 * DEG];
+    for kind in [SchemeKind::Improved, SchemeKind::Continuous, SchemeKind::TwoPosition] {
+        for lever in [Vector3::zeros(), Vector3::new(0.05, -0.03, 0.02)] {
+            let (att, vel) = round_trip_tilted(kind, 39.9, 100.0, lever, tilt);
+            assert!(att < 1e-3, "{}: attitude {att:e}\"", kind.name());
+            assert!(vel < 1e-4, "{}: velocity {vel:e} m/s", kind.name());
+        }
+    }
+}
+
+#[test]
+fn tilt_moves_the_imu_up_axis_off_the_table_axis() {
+    // The IMU's z axis in b is Rz(θ)·C_t·ẑ: at θ = 0, C_t·ẑ = Rx(αx)·Ry(αy)·ẑ =
+    // (sin αy, −sin αx cos αy, cos αx cos αy); its angle from the table axis is
+    // acos(cos αx cos αy), and it keeps that angle as θ turns (the cone): its horizontal part
+    // keeps the length √(sin²αy + sin²αx cos²αy) (compared as lengths: acos near 1 loses digits).
+    let s = scheme(SchemeKind::Continuous);
+    let car = Carrier { site: Site::new(0.7, 0.0).unwrap(), c_bn: Matrix3::identity() };
+    let (ax, ay) = (100.0 * ARCSEC, -60.0 * ARCSEC);
+    let cfg = TruthConfig::new(100.0, 30.0, Vector3::zeros()).unwrap().with_axis_tilt(ax, ay).unwrap();
+    let z0 = imu_attitude_pn(&s, &car, &cfg, 0.0) * Vector3::z();
+    assert!((z0 - Vector3::new(ay.sin(), -ax.sin() * ay.cos(), ax.cos() * ay.cos())).norm() < 1e-15);
+    let radius = (ay.sin().powi(2) + (ax.sin() * ay.cos()).powi(2)).sqrt();
+    for t in [3.0, 7.5, 12.0, 25.0] {
+        let z = imu_attitude_pn(&s, &car, &cfg, t) * Vector3::z();
+        assert!((z.xy().norm() - radius).abs() < 1e-15, "t = {t}");
+        // and it does turn: the direction follows θ.
+        assert!((z.xy() - z0.xy()).norm() > 1e-6 || (s.theta(t) / (2.0 * std::f64::consts::PI)).fract() < 1e-3);
+    }
+    assert!(TruthConfig::new(100.0, 1.0, Vector3::zeros()).unwrap().with_axis_tilt(0.02, 0.0).is_err());
 }
