@@ -40,6 +40,7 @@ _LAZY = {
     "build_scheme": "rotalign.schemes",
     "builtin_schemes": "rotalign.schemes",
     "simulate": "rotalign.sim",
+    "EncoderErrors": "rotalign.sim",
 }
 
 
@@ -55,6 +56,7 @@ def __getattr__(name: str) -> object:
 
 __all__ = [
     "ConfigError",
+    "EncoderErrors",
     "ImuLog",
     "InputError",
     "LogError",

@@ -83,6 +83,8 @@ def simulate(
     lever_arm: list[float] | tuple[float, float, float],
     sensor: dict[str, Any],
     seed: int,
+    encoder: dict[str, float] | None = None,
+    axis_tilt: list[float] | tuple[float, float] = (0.0, 0.0),
 ) -> dict[str, Any]: ...
 def parse_csv(data: bytes, source: str) -> dict[str, Any]: ...
 def write_csv(

@@ -318,6 +318,85 @@ def analyze(
     _write_json(json_out, result.to_dict())
 
 
+# simulate's fault options and their defaults (an exact encoder, an IMU square on its axis).
+_FAULT_DEFAULTS: dict[str, float] = {
+    "encoder_sign": 1,
+    "encoder_scale": 1.0,
+    "encoder_latency_s": 0.0,
+    "encoder_lsb_arcsec": 0.0,
+    "encoder_offset_arcsec": 0.0,
+    "axis_tilt_x_arcsec": 0.0,
+    "axis_tilt_y_arcsec": 0.0,
+}
+
+fault_options = _stack(
+    click.option(
+        "--encoder-sign",
+        type=click.Choice(["1", "-1"]),
+        default="1",
+        show_default=True,
+        callback=lambda _c, _p, v: int(v),
+        help="Encoder sense: -1 logs the angle counting the other way.",
+    ),
+    click.option(
+        "--encoder-scale",
+        type=FINITE,
+        default=1.0,
+        show_default=True,
+        help="Encoder scale factor (1 = exact; 57.29578 logs degrees).",
+    ),
+    click.option(
+        "--encoder-latency-s",
+        type=FINITE,
+        default=0.0,
+        show_default=True,
+        help="Encoder latency, s: the logged angle is the true angle this long before.",
+    ),
+    click.option(
+        "--encoder-lsb-arcsec",
+        type=FINITE,
+        default=0.0,
+        show_default=True,
+        help="Encoder quantisation step, arcsec (0 = off).",
+    ),
+    click.option(
+        "--encoder-offset-arcsec",
+        type=FINITE,
+        default=0.0,
+        show_default=True,
+        help="Encoder zero offset, arcsec.",
+    ),
+    click.option(
+        "--axis-tilt-x-arcsec",
+        type=FINITE,
+        default=0.0,
+        show_default=True,
+        help="IMU tilt on the table about x, arcsec: C_p^b = Rz(theta) Rx(tx) Ry(ty).",
+    ),
+    click.option(
+        "--axis-tilt-y-arcsec",
+        type=FINITE,
+        default=0.0,
+        show_default=True,
+        help="IMU tilt on the table about y, arcsec.",
+    ),
+)
+
+
+def _faults(values: dict[str, Any]) -> tuple[Any, tuple[float, float]]:
+    """Return simulate's ``EncoderErrors`` and axis tilt (arcsec) from the fault options."""
+    from rotalign.sim import EncoderErrors
+
+    encoder = EncoderErrors(
+        sign=values["encoder_sign"],
+        scale=values["encoder_scale"],
+        latency_s=values["encoder_latency_s"],
+        lsb_arcsec=values["encoder_lsb_arcsec"],
+        offset_arcsec=values["encoder_offset_arcsec"],
+    )
+    return encoder, (values["axis_tilt_x_arcsec"], values["axis_tilt_y_arcsec"])
+
+
 def _command_line(scheme: str, opts: dict[str, Any], fixed: dict[str, Any]) -> str:
     """Return the simulate command that reproduces a log (without --out: logs compare equal)."""
     parts = ["rotalign", "simulate", "--scheme", scheme]
@@ -349,6 +428,7 @@ def _command_line(scheme: str, opts: dict[str, Any], fixed: dict[str, Any]) -> s
     type=click.Path(dir_okay=False, path_type=Path),
     help="Output log: .csv (t,dthx,dthy,dthz,dvx,dvy,dvz,theta) or .npz.",
 )
+@fault_options
 def simulate(
     scheme: str,
     duration_s: float,
@@ -366,10 +446,13 @@ def simulate(
     """Simulate a still carrier whose IMU turns by a scheme, and write the log.
 
     The log holds increments over each interval in the IMU frame (right-front-up, rad and m/s)
-    and the encoder angle theta (rad); the seed, command, versions, scheme and sensor are
-    recorded as metadata.
+    and the encoder angle theta (rad); the seed, command, versions, scheme, sensor, encoder
+    errors, axis tilt and the truth at the last sample are recorded as metadata.
     """
     from rotalign.sim import simulate as simulate_log
+
+    faults = {k: opts.pop(k) for k in _FAULT_DEFAULTS}
+    encoder, tilt = _faults(faults)
 
     _positive("--duration-s", duration_s)
     _positive("--imu-rate-hz", imu_rate_hz)
@@ -384,6 +467,7 @@ def simulate(
         "roll_deg": roll_deg,
         "sensor": sensor,
         "seed": seed,
+        **{k: v for k, v in faults.items() if v != _FAULT_DEFAULTS[k]},
     }
     log = simulate_log(
         spec,
@@ -396,6 +480,8 @@ def simulate(
         duration_s=duration_s,
         sensor=sensor,
         seed=seed,
+        encoder=encoder,
+        axis_tilt_arcsec=tilt,
     )
     out.parent.mkdir(parents=True, exist_ok=True)
     write_log(out, log, {"command": _command_line(scheme, opts, fixed)})

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from statistics import NormalDist
 from typing import Any
@@ -165,6 +165,34 @@ class McResult:
         }
 
 
+def _rss(a: tuple[float, float, float], b: float) -> tuple[float, float, float]:
+    x, y, z = (math.hypot(v, b) for v in a)
+    return (x, y, z)
+
+
+def _widened(tuning: Tuning, gyro_dph: float, accel_ug: float) -> Tuning:
+    """Return the tuning derived from the simulated sensor with its bias priors widened.
+
+    The filter's bias prior must describe the biases the runs actually have. Run i's bias on
+    an axis is b0 + s*n_i (b0 the sensor's constant bias, the same in every run; s the turn-on
+    spread; n_i ~ N(0, 1)), so over the runs its mean square is b0^2 + s^2. The tuning derived
+    from the sensor reads b0 as the 1-sigma prior, so the prior that matches the runs is the
+    root-sum-square sqrt(b0^2 + s^2): with it the filter's sigma is the RMS error the study
+    should see (it is what a linear filter's covariance predicts when P0 is the second moment
+    of the initial state). A tuning the caller gives explicitly is the filter under study and
+    is left alone (a mismatched tuning is a legitimate study).
+    """
+    if gyro_dph == 0.0 and accel_ug == 0.0:
+        return tuning
+    return replace(
+        tuning,
+        name=f"{tuning.name}; bias priors RSS-widened by the turn-on spread "
+        f"({gyro_dph:g} deg/h, {accel_ug:g} ug)",
+        gyro_bias_dph=_rss(tuning.gyro_bias_dph, gyro_dph),
+        accel_bias_ug=_rss(tuning.accel_bias_ug, accel_ug),
+    )
+
+
 def monte_carlo(
     scheme: SchemeSpec | str,
     *,
@@ -204,7 +232,8 @@ def monte_carlo(
     sensor : SensorSpec or str or pathlib.Path
         The simulated IMU's errors.
     tuning : Tuning or SensorSpec or str or pathlib.Path, optional
-        The filter's sensor model (default: tuned from ``sensor``).
+        The filter's sensor model (default: tuned from ``sensor``, with the bias priors
+        widened to the root-sum-square of the sensor's bias and the turn-on spread).
     options : AlignOptions, optional
         Aligner settings.
     turn_on_gyro_dph, turn_on_accel_ug : float
@@ -231,7 +260,7 @@ def monte_carlo(
     sch = build_scheme(spec, duration_s=duration_s)
     sens = load_sensor(sensor)
     tun = (
-        Tuning.from_sensor(sens, name=str(sensor))
+        _widened(Tuning.from_sensor(sens, name=str(sensor)), turn_on_gyro_dph, turn_on_accel_ug)
         if tuning is None
         else (tuning if isinstance(tuning, Tuning) else Tuning.from_sensor(tuning))
     )

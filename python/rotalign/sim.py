@@ -3,13 +3,17 @@
 API
 ---
 simulate(scheme, *, lat_deg, height_m, heading_deg, pitch_deg, roll_deg, rate_hz, duration_s,
-         sensor, seed) -> ImuLog
-    Exact increments from the core's truth model plus the sensor model, with metadata.
+         sensor, seed, encoder, axis_tilt_arcsec) -> ImuLog
+    Exact increments from the core's truth model plus the sensor model, the encoder's errors
+    and the IMU's installation tilt, with metadata (including the truth at the last sample).
+EncoderErrors
+    The encoder's error set: sense, scale, latency (s), LSB (arcsec), offset (arcsec).
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
@@ -20,7 +24,58 @@ from rotalign.config import SchemeSpec, SensorSpec, load_sensor
 from rotalign.io import ImuLog
 from rotalign.schemes import build_scheme
 
-__all__ = ["simulate"]
+__all__ = ["EncoderErrors", "simulate"]
+
+
+@dataclass(frozen=True)
+class EncoderErrors:
+    """Errors of the logged encoder angle (the default is a perfect encoder).
+
+    The log holds theta_log(t) = Q(sign * scale * theta(t - latency_s) + offset), with theta the
+    true table angle (at rest at its start angle before t = 0) and Q rounding to whole LSB.
+
+    Attributes
+    ----------
+    sign : int
+        Sense, +1 or -1 (-1: the encoder counts the other way).
+    scale : float
+        Scale factor, 1 = exact (180/pi: an encoder logged in degrees).
+    latency_s : float
+        Latency, s: the logged angle is the true angle this long before (negative: it leads).
+    lsb_arcsec : float
+        Quantisation step, arcsec (0 = off).
+    offset_arcsec : float
+        Zero offset, arcsec.
+    """
+
+    sign: int = 1
+    scale: float = 1.0
+    latency_s: float = 0.0
+    lsb_arcsec: float = 0.0
+    offset_arcsec: float = 0.0
+
+    def __post_init__(self) -> None:
+        """Check every field, naming it."""
+        if self.sign not in (1, -1) or isinstance(self.sign, bool):
+            raise ConfigError(f"encoder_sign: expected +1 or -1, got {self.sign!r}")
+        scale = float(self.scale)
+        if not (math.isfinite(scale) and scale > 0.0):
+            raise ConfigError(
+                f"encoder_scale: expected a finite factor > 0 (1 = exact), got {self.scale!r}"
+            )
+        _finite("encoder_latency_s", self.latency_s, -10.0, 10.0)
+        _finite("encoder_lsb_arcsec", self.lsb_arcsec, 0.0)
+        _finite("encoder_offset_arcsec", self.offset_arcsec)
+
+    def to_core(self) -> dict[str, float]:
+        """Return the binding's SI dict (sign, scale, latency s, lsb rad, offset rad)."""
+        return {
+            "sign": float(self.sign),
+            "scale": float(self.scale),
+            "latency": float(self.latency_s),
+            "lsb": self.lsb_arcsec * u.ARCSEC,
+            "offset": self.offset_arcsec * u.ARCSEC,
+        }
 
 
 def _finite(name: str, value: float, lo: float = -math.inf, hi: float = math.inf) -> float:
@@ -43,6 +98,8 @@ def simulate(
     duration_s: float = 480.0,
     sensor: SensorSpec | str | Path = "ideal",
     seed: int = 0,
+    encoder: EncoderErrors | None = None,
+    axis_tilt_arcsec: tuple[float, float] = (0.0, 0.0),
 ) -> ImuLog:
     """Simulate an IMU log for a still carrier with the IMU turning by ``scheme``.
 
@@ -66,12 +123,18 @@ def simulate(
         Sensor errors: a spec, ``"ideal"``, ``"paper"`` or a sensor file.
     seed : int
         Seed of every random error term (recorded in ``meta``).
+    encoder : EncoderErrors, optional
+        Errors of the logged encoder angle (default: exact).
+    axis_tilt_arcsec : tuple of float
+        Installation tilt of the IMU on the table (about x, then y), arcsec:
+        C_p^b = Rz(theta) Rx(tilt_x) Ry(tilt_y); within +-3600 arcsec.
 
     Returns
     -------
     ImuLog
-        Samples with the encoder angle ``theta`` and metadata (seed, versions, scheme, sensor,
-        site, attitude).
+        Samples with the encoder angle ``theta`` (as logged) and metadata: seed, versions,
+        scheme, sensor, site, attitude, ``encoder``, ``axis_tilt_arcsec`` and ``truth`` (the
+        true IMU attitude and table angle at the last sample, deg).
     """
     lat = _finite("lat_deg", lat_deg, -89.9, 89.9)
     height = _finite("height_m", height_m)
@@ -85,6 +148,11 @@ def simulate(
     spec = scheme if isinstance(scheme, SchemeSpec) else SchemeSpec(name=str(scheme))
     sch = build_scheme(spec, duration_s=duration)
     sens = load_sensor(sensor)
+    enc = encoder or EncoderErrors()
+    tilt = [
+        _finite(f"axis_tilt_{a}_arcsec", v, -3600.0, 3600.0)
+        for a, v in zip("xy", axis_tilt_arcsec, strict=True)
+    ]
     lever = list(sens.mounting.lever_arm_m)
     d = _core.simulate(
         sch,
@@ -98,7 +166,10 @@ def simulate(
         lever,
         sens.to_core(),
         seed,
+        enc.to_core(),
+        [x * u.ARCSEC for x in tilt],
     )
+    h_end, p_end, r_end = (math.degrees(x) for x in d["imu_end"])
     meta: dict[str, Any] = {
         "seed": seed,
         "versions": {"rotalign": __version__},
@@ -109,6 +180,18 @@ def simulate(
         "imu_rate_hz": rate,
         "duration_s": duration,
         "frames": "IMU right-front-up, n East-North-Up, theta counter-clockwise about up",
+        "encoder": asdict(enc),
+        "axis_tilt_arcsec": {"x": tilt[0], "y": tilt[1]},
+        "truth": {
+            "carrier": {"heading_deg": heading, "pitch_deg": pitch, "roll_deg": roll},
+            "imu_end": {
+                "t_s": float(d["t"][-1]),
+                "heading_deg": h_end,
+                "pitch_deg": p_end,
+                "roll_deg": r_end,
+            },
+            "theta_end_deg": math.degrees(d["theta_end"]),
+        },
     }
     return ImuLog(
         t=d["t"], dtheta=d["dtheta"], dv=d["dv"], theta=d["theta"], meta=meta, source="simulation"

@@ -1,5 +1,6 @@
-//! `simulate`: exact truth plus the sensor model, and the sensor-model dict the Python
-//! config produces (SI; keys exactly the core's `TriadErrors` field names).
+//! `simulate`: exact truth plus the sensor model and the encoder's errors, and the
+//! sensor-model dict the Python config produces (SI; keys exactly the core's `TriadErrors`
+//! field names; the encoder dict's keys are the core's `EncoderErrors` field names).
 
 use crate::dictargs::{
     check_keys, finite, invalid, non_negative, positive, scalar, sub_dict, triple, FINITE, NON_NEG, POS,
@@ -10,10 +11,11 @@ use numpy::ndarray::Array2;
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rotalign_core::attitude::dcm_from_heading_pitch_roll;
+use rotalign_core::attitude::{dcm_from_heading_pitch_roll, heading_pitch_roll_from_dcm};
 use rotalign_core::earth::Site;
+use rotalign_core::encoder::{apply_encoder, EncoderErrors};
 use rotalign_core::sensor::{apply, GaussMarkov, Misalignment, Ramp, SensorModel, TriadErrors, Warmup};
-use rotalign_core::truth::{generate, Carrier, ImuLog, TruthConfig};
+use rotalign_core::truth::{generate, imu_attitude_pn, Carrier, ImuLog, TruthConfig};
 
 /// Largest log `simulate` builds in memory (10⁸ samples × 8 doubles ≈ 6.4 GB).
 const MAX_SAMPLES: usize = 100_000_000;
@@ -107,6 +109,23 @@ pub(crate) fn sensor_model_from_dict(d: &Bound<'_, PyDict>) -> PyResult<SensorMo
     Ok(model)
 }
 
+/// The encoder's errors from `{"sign", "scale", "latency", "lsb", "offset"}` (SI: s, rad; any
+/// key may be absent, meaning exact). Unknown keys are errors naming the key.
+fn encoder_from_dict(d: &Bound<'_, PyDict>) -> PyResult<EncoderErrors> {
+    let path = "encoder";
+    check_keys(d, path, &["sign", "scale", "latency", "lsb", "offset"])?;
+    let e = EncoderErrors::ideal();
+    let enc = EncoderErrors {
+        sign: scalar(d, "sign", path, |x| x == 1.0 || x == -1.0, "+1 or -1", e.sign)?,
+        scale: scalar(d, "scale", path, positive, POS, e.scale)?,
+        latency: scalar(d, "latency", path, finite, "a finite number", e.latency)?,
+        lsb: scalar(d, "lsb", path, non_negative, "a finite number >= 0", e.lsb)?,
+        offset: scalar(d, "offset", path, finite, "a finite number", e.offset)?,
+    };
+    enc.validate().map_err(to_py)?;
+    Ok(enc)
+}
+
 /// Convert a core log into a dict of numpy arrays (t, dtheta, dv, theta); moves, no copy.
 pub(crate) fn log_to_dict<'py>(py: Python<'py>, log: ImuLog) -> PyResult<Bound<'py, PyDict>> {
     let n = log.len();
@@ -141,10 +160,13 @@ pub(crate) fn carrier_from_args(lat: f64, height: f64, heading: f64, pitch: f64,
 /// Simulate a still carrier with a turning IMU: exact increments plus the sensor model.
 ///
 /// SI: lat, heading (clockwise from north), pitch, roll in rad; height m; rate_hz Hz;
-/// duration s; lever_arm m (accelerometer triad from the axis point, IMU frame). Returns a dict
-/// of numpy arrays t (n,), dtheta (n, 3), dv (n, 3), theta (n,) and the float t_start.
+/// duration s; lever_arm m (accelerometer triad from the axis point, IMU frame); encoder: the
+/// encoder's errors (None = exact); axis_tilt: (α_x, α_y) rad, C_p^b = Rz(θ)·Rx(α_x)·Ry(α_y).
+/// Returns a dict of numpy arrays t (n,), dtheta (n, 3), dv (n, 3), theta (n,) (as logged), the
+/// float t_start, and the truth at the last sample: `imu_end` = (heading, pitch, roll) of the
+/// IMU, rad, and `theta_end` = the true table angle, rad.
 #[pyfunction]
-#[pyo3(signature = (scheme, lat, height, heading, pitch, roll, rate_hz, duration, lever_arm, sensor, seed))]
+#[pyo3(signature = (scheme, lat, height, heading, pitch, roll, rate_hz, duration, lever_arm, sensor, seed, encoder=None, axis_tilt=[0.0, 0.0]))]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
@@ -159,10 +181,15 @@ fn simulate<'py>(
     lever_arm: [f64; 3],
     sensor: &Bound<'py, PyDict>,
     seed: u64,
+    encoder: Option<&Bound<'py, PyDict>>,
+    axis_tilt: [f64; 2],
 ) -> PyResult<Bound<'py, PyDict>> {
     let carrier = carrier_from_args(lat, height, heading, pitch, roll)?;
     let model = sensor_model_from_dict(sensor)?;
-    let cfg = TruthConfig::new(rate_hz, duration, lever_arm.into()).map_err(to_py)?;
+    let enc = encoder.map(encoder_from_dict).transpose()?.unwrap_or_else(EncoderErrors::ideal);
+    let cfg = TruthConfig::new(rate_hz, duration, lever_arm.into())
+        .and_then(|c| c.with_axis_tilt(axis_tilt[0], axis_tilt[1]))
+        .map_err(to_py)?;
     if cfg.samples() > MAX_SAMPLES {
         return Err(input_error(format!(
             "duration x imu rate: expected at most {MAX_SAMPLES} samples (about 7 GB in memory), got {}",
@@ -173,10 +200,16 @@ fn simulate<'py>(
     let log = py
         .detach(|| {
             let mut log = generate(scheme, &carrier, &cfg);
-            apply(&model, seed, &mut log).map(|()| log)
+            apply(&model, seed, &mut log)?;
+            apply_encoder(&enc, scheme, &mut log).map(|()| log)
         })
         .map_err(to_py)?;
-    log_to_dict(py, log)
+    let t_end = log.t.last().copied().unwrap_or(log.t_start);
+    let (h, p, r) = heading_pitch_roll_from_dcm(&imu_attitude_pn(scheme, &carrier, &cfg, t_end));
+    let out = log_to_dict(py, log)?;
+    out.set_item("imu_end", (h, p, r))?;
+    out.set_item("theta_end", scheme.theta(t_end))?;
+    Ok(out)
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
