@@ -8,8 +8,8 @@ column (the increments must be bit-identical), and the clean theta is the true t
 from __future__ import annotations
 
 import math
-from typing import Any
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
