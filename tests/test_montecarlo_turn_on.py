@@ -8,6 +8,7 @@ sensor's own bias), or the filter claims a sigma the runs cannot have.
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
@@ -74,3 +75,22 @@ def test_static_sigma_is_the_bias_limit_of_the_spread(white: Path) -> None:
     level = 60.0 * tilt / math.hypot(60.0, tilt)
     for axis in ("pitch", "roll"):
         assert s[axis]["sigma_arcsec"] == pytest.approx(level, rel=0.01), s[axis]
+
+
+def test_cli_widens_unless_the_prior_is_stated(cli, white: Path, tmp_path: Path) -> None:
+    # The CLI tunes from --sensor when --tune is absent: the same widening applies, and the
+    # static study lands on the bias-limited sigma (357.5" to 364", as above). A prior given
+    # on the command line (--gyro-bias-dph) is the user's statement and is kept.
+    base = ["montecarlo", "--scheme", "static", "--sensor", white, "--runs", "20"]
+    base += ["--duration-s", "240", "--encoder", "off", "--seed", "11"]
+    base += ["--turn-on-gyro-dph", "0.02", "--turn-on-accel-ug", "50"]
+    out = tmp_path / "mc.json"
+    r = cli(*base, "--json", out)
+    assert r.rc == 0, r.err
+    d = json.loads(out.read_text())
+    assert d["config"]["tuning"]["gyro_bias_dph"][0] == pytest.approx(GYRO_DPH, rel=1e-3)
+    assert 0.99 * 357.5 < d["summary"]["heading"]["sigma_arcsec"] < 1.01 * 364.0
+    r = cli(*base, "--gyro-bias-dph", "0.005", "--json", out)
+    assert r.rc == 0, r.err
+    d = json.loads(out.read_text())
+    assert d["config"]["tuning"]["gyro_bias_dph"] == [0.005] * 3

@@ -754,13 +754,17 @@ def montecarlo(
     """
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
-    from rotalign.montecarlo import monte_carlo
+    from rotalign.montecarlo import monte_carlo, widened_by_turn_on
     from rotalign.render import print_montecarlo
 
     _positive("--duration-s", duration_s)
     _positive("--imu-rate-hz", imu_rate_hz)
     spec = scheme_spec(scheme, {k: opts.pop(k, None) for k in _SCHEME_KEYS})
+    stated = any(opts[k] is not None for k in ("gyro_bias_dph", "accel_bias_ug"))
     tuning = _tuning(tune if tune is not None else sensor, opts)
+    if tune is None and not stated:
+        # Tuned from the simulated sensor: its bias priors must cover the turn-on spread.
+        tuning = widened_by_turn_on(tuning, turn_on_gyro_dph, turn_on_accel_ug)
     options = _align_options(opts)
     with Progress(
         TextColumn("[progress.description]{task.description}"),

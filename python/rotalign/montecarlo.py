@@ -11,6 +11,8 @@ McResult
     the noise bound) and ``.to_dict()``.
 chi_ratio_band(n, confidence)
     The chi-square band of RMS/sigma for n independent normal errors.
+widened_by_turn_on(tuning, gyro_dph, accel_ug)
+    A sensor-derived tuning with its bias priors widened by the turn-on spread (RSS).
 
 Errors are estimate minus truth; heading clockwise positive (= +phi_U).
 """
@@ -33,7 +35,7 @@ from rotalign.align import AlignOptions, Tuning, _core_config
 from rotalign.config import SchemeSpec, SensorSpec, load_sensor
 from rotalign.schemes import build_scheme
 
-__all__ = ["McResult", "chi_ratio_band", "monte_carlo"]
+__all__ = ["McResult", "chi_ratio_band", "monte_carlo", "widened_by_turn_on"]
 
 
 def chi_ratio_band(n: int, confidence: float = 0.99) -> tuple[float, float]:
@@ -170,9 +172,23 @@ def _rss(a: tuple[float, float, float], b: float) -> tuple[float, float, float]:
     return (x, y, z)
 
 
-def _widened(tuning: Tuning, gyro_dph: float, accel_ug: float) -> Tuning:
+def widened_by_turn_on(tuning: Tuning, gyro_dph: float, accel_ug: float) -> Tuning:
     """Return the tuning derived from the simulated sensor with its bias priors widened.
 
+    Parameters
+    ----------
+    tuning : Tuning
+        Tuned from the simulated sensor.
+    gyro_dph, accel_ug : float
+        The turn-on spread (1-sigma per axis), deg/h and ug.
+
+    Returns
+    -------
+    Tuning
+        With gyro and accelerometer bias priors sqrt(b^2 + s^2) per axis.
+
+    Notes
+    -----
     The filter's bias prior must describe the biases the runs actually have. Run i's bias on
     an axis is b0 + s*n_i (b0 the sensor's constant bias, the same in every run; s the turn-on
     spread; n_i ~ N(0, 1)), so over the runs its mean square is b0^2 + s^2. The tuning derived
@@ -260,7 +276,9 @@ def monte_carlo(
     sch = build_scheme(spec, duration_s=duration_s)
     sens = load_sensor(sensor)
     tun = (
-        _widened(Tuning.from_sensor(sens, name=str(sensor)), turn_on_gyro_dph, turn_on_accel_ug)
+        widened_by_turn_on(
+            Tuning.from_sensor(sens, name=str(sensor)), turn_on_gyro_dph, turn_on_accel_ug
+        )
         if tuning is None
         else (tuning if isinstance(tuning, Tuning) else Tuning.from_sensor(tuning))
     )
