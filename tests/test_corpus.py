@@ -15,7 +15,10 @@ Outcomes (see tests/corpus.py for the kinds):
   attitude right within 5 sigma;
 * hard: aligned (exit 0), every attitude right within 5 sigma unless a warning with one of the
   case's codes names the cause; other warnings may accompany;
-* clean: aligned, no warning at all, every attitude right within 5 sigma.
+* clean: aligned, no warning at all (JSON or stderr), every attitude right within 5 sigma.
+
+``--strict`` (exit 3 on any warning, JSON still written) is checked on one clean and one
+mistaken log.
 """
 
 from __future__ import annotations
@@ -112,10 +115,29 @@ def test_corpus_case(cli: Any, tmp_path: Path, case: Case) -> None:
     codes = _codes(result)
     detail = (case.what, misses, sorted(codes), result.get("warnings"))
     if case.kind == "clean":
-        assert result.get("warnings", []) == [], detail
+        # No finding at all: none in the JSON and no warning line on stderr.
+        assert result.get("warnings", []) == [] and run.err_lines == [], (*detail, run.err)
         assert not misses, detail
     elif misses:
         assert _named(run, result, case), detail
+
+
+@pytest.mark.parametrize("name", ["clean_improved", "encoder_reversed"])
+def test_strict_exits_3_on_a_warning(cli: Any, tmp_path: Path, name: str) -> None:
+    # Contract: --strict exits 3 on any warning and still writes the JSON; a clean log exits 0.
+    # A mistake may instead be refused (exit 2, no JSON).
+    case = next(c for c in CASES if c.name == name)
+    log = generate(case, tmp_path)
+    out = tmp_path / "strict.json"
+    run = cli(*case.align_args(log, out), "--strict")
+    if case.kind == "clean":
+        assert run.rc == 0, run.err
+        return
+    if _refused(run, out):
+        assert "--strict" not in run.err, run.err  # refused for the log, not for the option
+        return
+    assert run.rc == 3, (run.rc, run.err)
+    assert _codes(json.loads(out.read_text())) & case.codes
 
 
 def test_corpus_is_the_must_show() -> None:

@@ -6,6 +6,7 @@
 //! batch it was computed in, or on the other runs. The truth log is exact and the same for every
 //! run; it is generated once.
 //!
+//! The truth is the configured installation (axis tilt included, `truth::imu_attitude_pn`).
 //! Errors are estimate − truth: heading clockwise-positive (= +φ_U for a level IMU), pitch and
 //! roll as Euler-angle differences, all in rad, wrapped to (−π, π].
 //!
@@ -17,7 +18,7 @@ use crate::attitude::{heading_pitch_roll_from_dcm, wrap_pi};
 use crate::error::{CoreError, CoreResult};
 use crate::scheme::Scheme;
 use crate::sensor::{apply, SensorModel};
-use crate::truth::{generate, true_attitude_pn, Carrier, ImuLog, TruthConfig};
+use crate::truth::{generate, imu_attitude_pn, Carrier, ImuLog, TruthConfig};
 use nalgebra::Matrix3;
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
@@ -153,7 +154,7 @@ fn one_run(sc: &Scenario, truth_log: &ImuLog, index: usize) -> CoreResult<(RunOu
     apply(&sensor, seed, &mut log)?;
     let res = align(&log, &sc.align)?;
     let t_end = res.t_end;
-    let truth_end = true_attitude_pn(&sc.scheme, &sc.carrier, t_end);
+    let truth_end = imu_attitude_pn(&sc.scheme, &sc.carrier, &sc.truth, t_end);
     let imu_error = angle_errors(&res.imu.c_n, &truth_end);
     let carrier_error = res.carrier.map(|c| angle_errors(&c.c_n, &sc.carrier.c_bn));
     let history_error = res
@@ -162,11 +163,12 @@ fn one_run(sc: &Scenario, truth_log: &ImuLog, index: usize) -> CoreResult<(RunOu
         .iter()
         .zip(&res.history.attitude)
         .map(|(&t, a)| {
-            let (ht, pt, rt) = heading_pitch_roll_from_dcm(&true_attitude_pn(&sc.scheme, &sc.carrier, t));
+            let (ht, pt, rt) = heading_pitch_roll_from_dcm(&imu_attitude_pn(&sc.scheme, &sc.carrier, &sc.truth, t));
             [wrap_pi(a[0] - ht), wrap_pi(a[1] - pt), wrap_pi(a[2] - rt)]
         })
         .collect();
-    let coarse_error = angle_errors(&res.coarse.c_pn_start, &true_attitude_pn(&sc.scheme, &sc.carrier, log.t_start));
+    let coarse_error =
+        angle_errors(&res.coarse.c_pn_start, &imu_attitude_pn(&sc.scheme, &sc.carrier, &sc.truth, log.t_start));
     let outcome = RunOutcome {
         index,
         seed,
