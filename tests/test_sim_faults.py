@@ -138,3 +138,14 @@ def test_cli_bad_faults(cli, tmp_path: Path, args: tuple[str, ...], needle: str)
     r = cli("simulate", "--duration-s", "5", *args, "--out", out / "x.csv")
     assert_user_error(r, needle)
     assert no_files_left(out)
+
+
+def test_python_api_bad_faults_name_their_field() -> None:
+    from rotalign._errors import ConfigError
+
+    with pytest.raises(ConfigError, match="^encoder_sign: expected"):
+        EncoderErrors(sign=0)
+    with pytest.raises(ConfigError, match="^encoder_offset_arcsec: expected a finite"):
+        EncoderErrors(offset_arcsec=math.inf)
+    with pytest.raises(ConfigError, match=r"^axis_tilt_arcsec: expected \(x, y\)"):
+        simulate("improved", axis_tilt_arcsec=(1.0, 2.0, 3.0), duration_s=5.0)  # type: ignore[arg-type]

@@ -149,6 +149,8 @@ def simulate(
     sch = build_scheme(spec, duration_s=duration)
     sens = load_sensor(sensor)
     enc = encoder or EncoderErrors()
+    if len(axis_tilt_arcsec) != 2:
+        raise ConfigError(f"axis_tilt_arcsec: expected (x, y) in arcsec, got {axis_tilt_arcsec!r}")
     tilt = [
         _finite(f"axis_tilt_{a}_arcsec", v, -3600.0, 3600.0)
         for a, v in zip("xy", axis_tilt_arcsec, strict=True)
