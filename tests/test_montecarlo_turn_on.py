@@ -51,8 +51,9 @@ def _study(scheme: str, sensor: Path, seed: int, encoder: str) -> dict:
 def test_turn_on_spread_is_consistent(white: Path, scheme: str, encoder: str, seed: int) -> None:
     # Each final error is a linear function of the run's N(0, sigma^2) biases and noise, so
     # RMS/sigma over 60 independent runs follows sqrt(chi2_60/60): the two-sided 99 % band is
-    # [0.77, 1.24] (Wilson-Hilferty). Seeds are fixed, so the test is deterministic; with the
-    # turn-on spread left out of the priors the static ratios were ~100 (prior 0.0002 deg/h).
+    # [0.77, 1.24] (Wilson-Hilferty). Seeds are fixed, so the test is deterministic. With the
+    # spread left out of the priors (0.0002 deg/h, 0.5 ug floors) the same studies gave
+    # static heading 4.1, level 25-28, improved heading 1.9.
     s = _study(scheme, white, seed, encoder)
     lo, hi = chi_ratio_band(RUNS, 0.99)
     for axis in ("heading", "pitch", "roll"):
