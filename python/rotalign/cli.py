@@ -14,6 +14,9 @@ montecarlo
     N seeded simulate + align runs with a progress bar; RMS against the filter's sigma.
 paper
     The source paper reproduced end to end: an offline HTML report with figures and JSON.
+allan
+    Noise identification of a still log by Allan deviation; writes the curves, plots and a
+    sensor file.
 
 Adding a command: write ``@cli.command()`` function using the option helpers below
 (``scheme_options``, ``site_options``, ``attitude_options``, ``sensor_option``, ``json_option``)
@@ -770,6 +773,70 @@ def paper(out: Path, runs: int, seed: int, quick: bool) -> None:
 
         index = build_report(config, out, progress)
     click.echo(f"report: {index}")
+
+
+@cli.command()
+@click.argument("log", type=click.Path(dir_okay=False, path_type=Path))
+@click.option(
+    "--out",
+    "out_dir",
+    required=True,
+    type=click.Path(file_okay=False, path_type=Path),
+    help="Output directory: allan.json, allan.png, allan.svg, sensor.toml.",
+)
+@click.option(
+    "--still-only",
+    is_flag=True,
+    help="Use only the still segments of the log (pooled) instead of refusing a turning log.",
+)
+@click.option(
+    "--min-still-s", type=FINITE, default=60.0, show_default=True, help="Shortest still segment, s."
+)
+@click.option("--fit-tau-min-s", type=FINITE, default=0.0, help="Fit only tau >= this, s [0].")
+@click.option(
+    "--fit-tau-max-s", type=FINITE, default=None, help="Fit only tau <= this, s [no limit]."
+)
+def allan(
+    log: Path,
+    out_dir: Path,
+    still_only: bool,
+    min_still_s: float,
+    fit_tau_min_s: float,
+    fit_tau_max_s: float | None,
+) -> None:
+    """Noise identification of a still LOG by overlapping Allan deviation.
+
+    Per gyro and accelerometer axis: the Allan deviation with its 68 % chi-square band, and a
+    weighted fit of quantisation, white noise (ARW, VRW), bias instability and rate random
+    walk with 1-sigma and 95 % intervals. LOG is a rotalign .csv/.npz log or a PSINS .imu
+    file. A log that turns is refused unless --still-only. Writes DIR/allan.json,
+    DIR/allan.png, DIR/allan.svg and DIR/sensor.toml (for align/simulate --sensor).
+    """
+    from rotalign.allan_report import identify, print_allan, write_outputs
+
+    _positive("--min-still-s", min_still_s)
+    if fit_tau_max_s is None:
+        fit_tau_max_s = math.inf
+    if not 0.0 <= fit_tau_min_s < fit_tau_max_s:
+        raise ConfigError(
+            f"--fit-tau-min-s/--fit-tau-max-s: expected 0 <= min < max, got {fit_tau_min_s:g}, "
+            f"{fit_tau_max_s:g}"
+        )
+    if log.suffix.lower() == ".imu":
+        from rotalign.psins_imu import read_psins_imu
+
+        data = read_psins_imu(log)
+    else:
+        data = read_log(log)
+    result = identify(
+        data,
+        still_only=still_only,
+        min_still_s=min_still_s,
+        tau_range_s=(fit_tau_min_s, fit_tau_max_s),
+    )
+    print_allan(result, _console())
+    for path in write_outputs(result, out_dir):
+        click.echo(f"wrote {path}")
 
 
 def _one_line(text: str) -> str:
