@@ -319,7 +319,12 @@ def test_bad_input_is_one_line(cli, tmp_path: Path) -> None:
     assert_user_error(cli("allan", tmp_path / "none.imu", "--out", out), "no such file")
     short = tmp_path / "short.imu"
     short.write_text("0 0 0 0 0 0\n34 108 380 0 10 9.78\n0.1 0.1 0.1 125 125 125\n1 2 3 4 5 6\n")
-    assert_user_error(cli("allan", short, "--out", out), "short.imu", "at least 8 samples")
+    assert_user_error(cli("allan", short, "--out", out), "short.imu", "expected at least 100")
+    nan = tmp_path / "nan.npz"
+    log = _still(WHITE, seed=1, duration_s=100.0)
+    log.dtheta[50, 1] = np.nan
+    write_log(nan, log)
+    assert_user_error(cli("allan", nan, "--out", out), "nan.npz", "dthy", "finite")
     good = tmp_path / "still.npz"
     write_log(good, _still(WHITE, seed=1, duration_s=100.0))
     assert_user_error(

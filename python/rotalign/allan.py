@@ -23,7 +23,8 @@ taken from the model itself and edf from the noise type that dominates the model
 (iterated a few times; the standard edf approximations of the overlapping estimator, Howe,
 Allan and Barnes, as tabulated in NIST SP 1065). The non-negative solution is found
 exactly by trying every subset of terms (2^4). One-sigma errors of the coefficients come from
-the fit's covariance (A^T W A)^-1, mapped to the parameters by the delta method.
+the fit's covariance (A^T W A)^-1, multiplied by chi2/dof when that exceeds 1 (the model
+misses the curve), mapped to the parameters by the delta method.
 
 API
 ---
@@ -264,7 +265,8 @@ class NoiseFit:
         The parameters: step q (rad or m/s), density N (rad/sqrt(s) or m/s/sqrt(s)), bias
         instability B (rad/s or m/s^2), rate random walk K (rad/s/sqrt(s) or m/s^2/sqrt(s)).
     sigma : dict of str to float
-        Their 1-sigma (delta method on the fit's covariance; for a term fitted at zero, the
+        Their 1-sigma (delta method on the fit's covariance, scaled by chi2/dof when above 1;
+        for a term fitted at zero, the
         1-sigma of its coefficient mapped at one sigma: an upper scale, not a symmetric error).
     coefficients : tuple of float
         The fitted c_k of sigma^2 = sum c_k tau^p_k, in the order of ``TERMS``.
@@ -369,8 +371,9 @@ def fit_noise(
     ok = (
         (curve.count > 0)
         & (curve.sigma > 0.0)
-        & (curve.tau_s >= tau_range_s[0])
-        & (curve.tau_s <= tau_range_s[1])
+        # tau = m dt carries the rounding of dt (0.99999999 s for m = 100): a relative slack.
+        & (curve.tau_s >= tau_range_s[0] * (1.0 - 1e-9))
+        & (curve.tau_s <= tau_range_s[1] * (1.0 + 1e-9))
     )
     tau = curve.tau_s[ok]
     s2 = curve.sigma[ok] ** 2
@@ -416,6 +419,12 @@ def fit_noise(
         idx = [*support, k]
         aw = a[:, idx] * np.sqrt(w)[:, None]
         cov[k, k] = float(np.linalg.pinv(aw.T @ aw)[-1, -1])
+    chi2 = float(resid @ resid)
+    dof = max(len(tau) - len(support), 0)
+    # A model that misses the curve (chi2/dof > 1: vibration, a sinusoid, a hump) leaves
+    # residuals the weights do not explain: scale the covariance by that ratio (Birge).
+    if dof > 0 and chi2 > dof:
+        cov *= chi2 / dof
     sigma: dict[str, float] = {}
     values: dict[str, float] = {}
     for k, (name, _, scale) in enumerate(TERMS):
@@ -435,8 +444,8 @@ def fit_noise(
         covariance=cov,
         dominant=tuple(names[int(d)] for d in dom),
         tau_fit_s=tau,
-        chi2=float(resid @ resid),
-        dof=max(len(tau) - len(support), 0),
+        chi2=chi2,
+        dof=dof,
     )
 
 

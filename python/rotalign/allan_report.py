@@ -154,8 +154,9 @@ class AllanResult:
             "method": self.method,
             "estimator": "overlapping Allan deviation; weighted non-negative least squares of "
             "sigma^2 = q^2/(4 tau^2) + N^2/tau + (0.664 B)^2 + K^2 tau/3, weights edf/(2 "
-            "sigma^4); 1-sigma from the fit covariance, ci95 = the coefficient's normal "
-            "interval mapped through sqrt; curve bands: 68 % chi-square of the edf",
+            "sigma^4); 1-sigma from the fit covariance (times chi2/dof when above 1), "
+            "ci95 = the coefficient's normal interval mapped through sqrt; curve bands: "
+            "68 % chi-square of the edf",
             "warnings": list(self.warnings),
         }
         for sensor in ("gyro", "accel"):

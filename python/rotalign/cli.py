@@ -813,6 +813,7 @@ def allan(
     DIR/allan.png, DIR/allan.svg and DIR/sensor.toml (for align/simulate --sensor).
     """
     from rotalign.allan_report import identify, print_allan, write_outputs
+    from rotalign.io import validate_log
 
     _positive("--min-still-s", min_still_s)
     if fit_tau_max_s is None:
@@ -828,6 +829,8 @@ def allan(
         data = read_psins_imu(log)
     else:
         data = read_log(log)
+    # NaN, too short, non-increasing t and gaps (which would break the cluster times).
+    data = validate_log(data, still=False)
     result = identify(
         data,
         still_only=still_only,
