@@ -4,14 +4,15 @@ Every log is a simulated still (``static``) 1-hour log at 100 Hz with a fixed se
 expected values are the simulated sensor parameters (or, for the Gauss-Markov term, the
 closed-form curve), and the bands come from the estimator's own 1-sigma.
 
-Band argument used throughout (``K_SIGMA = 4``): the fit's covariance treats the Allan points
-as independent, but overlapping estimates at neighbouring tau (ratio 2.15) share data, which
-makes the true spread of a fitted term up to about sqrt(2) times the covariance's claim.
-4 covariance sigma is then at least 2.8 true sigma: a false failure below 0.5 % per check
-for a fixed seed. Each check also bounds the claimed sigma (1-10 %, and 30 % for the
-Gauss-Markov floor), so no estimate can pass by being uncertain and a wrong factor
-(sqrt(3), 2, sqrt(12)) is many sigma off; the factors themselves are checked exactly on the
-closed-form signatures.
+Band argument used throughout (``K_SIGMA = 4``): the fit's 1-sigma treats the Allan points as
+independent (floored at the single most informative point's), but overlapping estimates at
+neighbouring tau (ratio 2.15) share data, so the true spread of a fitted term is somewhat
+larger: up to about sqrt(2) if neighbours correlate by 1/2 (docs/allan.md; 45 simulated fits
+of white noise + RRW, seeds 0-14, gave z-scores of RMS 1.2 and 1.3). 4 claimed sigma is then
+at least 2.8 true sigma: a false failure below 0.5 % per check for a fixed seed. Each check
+also bounds the claimed sigma (1-15 %, 30 % for the Gauss-Markov terms), so no estimate can
+pass by being uncertain and a wrong factor (sqrt(3), 2, sqrt(12)) is many sigma off; the
+factors themselves are checked exactly on the closed-form signatures.
 """
 
 from __future__ import annotations

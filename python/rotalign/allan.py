@@ -23,8 +23,10 @@ taken from the model itself and edf from the noise type that dominates the model
 (iterated a few times; the standard edf approximations of the overlapping estimator, Howe,
 Allan and Barnes, as tabulated in NIST SP 1065). The non-negative solution is found
 exactly by trying every subset of terms (2^4). One-sigma errors of the coefficients come from
-the fit's covariance (A^T W A)^-1, multiplied by chi2/dof when that exceeds 1 (the model
-misses the curve), mapped to the parameters by the delta method.
+the fit's covariance (A^T W A)^-1, each variance raised to at least what the single most
+informative point gives (neighbouring overlapping estimates are correlated, which the
+covariance ignores), multiplied by chi2/dof when that exceeds 1 (the model misses the curve),
+and mapped to the parameters by the delta method.
 
 API
 ---
@@ -419,6 +421,12 @@ def fit_noise(
         idx = [*support, k]
         aw = a[:, idx] * np.sqrt(w)[:, None]
         cov[k, k] = float(np.linalg.pinv(aw.T @ aw)[-1, -1])
+    # Overlapping estimates at neighbouring tau share data, so the covariance (independent
+    # points) can claim more than the curve holds; a term is never reported more precise
+    # than the single most informative point makes it: Var c_k >= min_i 2 m_i^2 / (edf_i
+    # tau_i^(2 p_k)), the variance of c_k read off point i alone with the others known.
+    single = 2.0 * var_model[:, None] ** 2 / (edf[:, None] * a**2)
+    cov[np.diag_indices(len(TERMS))] = np.maximum(np.diag(cov), single.min(axis=0))
     chi2 = float(resid @ resid)
     dof = max(len(tau) - len(support), 0)
     # A model that misses the curve (chi2/dof > 1: vibration, a sinusoid, a hump) leaves
