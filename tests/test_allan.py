@@ -336,3 +336,10 @@ def test_bad_input_is_one_line(cli, tmp_path: Path) -> None:
         cli("allan", good, "--out", out, "--fit-tau-min-s", "20"), "Allan points to fit"
     )
     assert not out.exists()
+
+
+def test_help_names_every_option(cli) -> None:
+    r = cli("allan", "--help")
+    assert r.rc == 0
+    for opt in ("--out", "--still-only", "--min-still-s", "--fit-tau-min-s", "--fit-tau-max-s"):
+        assert opt in r.out
