@@ -293,7 +293,8 @@ def identify(
         source=name,
         dt_s=dt,
         samples=len(log),
-        segments_s=tuple((float(a * dt), float(b * dt)) for a, b in segs),
+        # Rounded to the microsecond: dt's last-bit error would show otherwise.
+        segments_s=tuple((round(a * dt, 6), round(b * dt, 6)) for a, b in segs),
         method=method,
         axes=tuple(axes),
         warnings=tuple(warnings),
