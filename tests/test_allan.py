@@ -333,7 +333,9 @@ def test_bad_input_is_one_line(cli, tmp_path: Path) -> None:
         "--fit-tau-min-s",
     )
     assert_user_error(
-        cli("allan", good, "--out", out, "--fit-tau-min-s", "20"), "Allan points to fit"
+        cli("allan", good, "--out", out, "--fit-tau-min-s", "20"),
+        "still.npz: gyro x:",
+        "Allan points to fit",
     )
     assert not out.exists()
 

@@ -280,8 +280,11 @@ def identify(
     axes: list[AxisResult] = []
     for sensor, data in (("gyro", log.dtheta), ("accel", log.dv)):
         for i, axis in enumerate(AXES):
-            curve = pooled_adev([data[a:b, i] for a, b in segs], dt)
-            fit = fit_noise(curve, tau_range_s)
+            try:
+                curve = pooled_adev([data[a:b, i] for a, b in segs], dt)
+                fit = fit_noise(curve, tau_range_s)
+            except LogError as e:
+                raise LogError(f"{name}: {sensor} {axis}: {e}") from None
             if fit.dof > 0 and fit.chi2 / fit.dof > 10.0:
                 warnings.append(
                     f"{sensor} {axis}: the noise model misses the curve (chi2/dof = "
