@@ -419,6 +419,20 @@ impl Kalman {
         std::mem::swap(&mut self.p, &mut self.p_next);
     }
 
+    /// The innovation of a scalar measurement without updating: z − h·x̂ and h P hᵀ + r (the
+    /// true variance, considered states included); None if the variance is not positive.
+    pub fn innovation(&self, h: &[(usize, f64)], z: f64, r: f64) -> Option<Innovation> {
+        let mut hph = 0.0;
+        for &(i, ci) in h {
+            for &(j, cj) in h {
+                hph += ci * cj * self.p.get(i, j);
+            }
+        }
+        let variance = hph + r;
+        (variance.is_finite() && variance > 0.0)
+            .then(|| Innovation { value: z - h.iter().map(|&(j, c)| c * self.x[j]).sum::<f64>(), variance })
+    }
+
     /// Scalar update with a sparse measurement row `h` ((index, coefficient) pairs), value z and
     /// noise variance r. Returns the innovation, or None if its variance is not positive.
     pub fn update_scalar(&mut self, h: &[(usize, f64)], z: f64, r: f64) -> Option<Innovation> {

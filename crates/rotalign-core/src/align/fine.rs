@@ -219,12 +219,51 @@ struct StepAccumulator {
     dtheta_sum: Vector3<f64>,
     dtheta_abs_sum: Vector3<f64>,
     c_mid: Option<Matrix3<f64>>,
+    /// Σ of squared second differences of the x and y gyro increments, and their count.
+    d2_sum: [f64; 2],
+    d2_count: usize,
 }
 
 impl StepAccumulator {
     fn new() -> Self {
-        Self { time: 0.0, dtheta_sum: Vector3::zeros(), dtheta_abs_sum: Vector3::zeros(), c_mid: None }
+        Self {
+            time: 0.0,
+            dtheta_sum: Vector3::zeros(),
+            dtheta_abs_sum: Vector3::zeros(),
+            c_mid: None,
+            d2_sum: [0.0; 2],
+            d2_count: 0,
+        }
     }
+}
+
+/// False-alarm probability per filter step of the gyro-noise excess test.
+const EXCESS_ALPHA: f64 = 1e-7;
+
+/// Angle variance (rad², per x/y axis) the gyros added over a step beyond their white noise,
+/// when significant. White increments of variance N²h have second differences of variance
+/// 6N²h; neighbouring differences overlap, so the χ² test uses half the count as degrees of
+/// freedom (conservative). A burst of vibration that the gyros integrate as rotation leaves a
+/// lasting attitude error the model has no term for: its size is this excess, so it is added
+/// to the attitude covariance (the filter then neither trusts the old attitude nor explains
+/// the step as a heading-driven tilt). The rotation-axis gyro is not tested (the turntable's
+/// accelerations dominate its second differences); it is given the x/y mean.
+fn gyro_excess(acc: &StepAccumulator, gyro_white: &[f64; 3], h: f64) -> Option<[f64; 2]> {
+    if acc.d2_count < 4 {
+        return None;
+    }
+    let dof = 0.5 * acc.d2_count as f64;
+    let bound = crate::findings::chi2_upper(dof, EXCESS_ALPHA) / dof;
+    let mut out = [0.0; 2];
+    let mut any = false;
+    for i in 0..2 {
+        let expected = 6.0 * gyro_white[i] * gyro_white[i] * h * acc.d2_count as f64;
+        if expected > 0.0 && acc.d2_sum[i] > bound * expected {
+            out[i] = (acc.d2_sum[i] - expected) / 6.0;
+            any = true;
+        }
+    }
+    any.then_some(out)
 }
 
 /// State indices of the blocks a pass uses, looked up once.
@@ -249,15 +288,34 @@ impl Indices {
     }
 }
 
-/// One measurement stream: its noise variance and its innovation monitor.
+/// One measurement stream: its noise variance, its innovation monitor and what it does with an
+/// outlier.
 struct Stream {
     r: f64,
     monitor: Monitor,
+    /// For the zero-velocity stream: an outlier is an unmodelled velocity step (a disturbance
+    /// of the base, or a burst of vibration the accelerometers integrate into a lasting
+    /// velocity error), so its excess ν² − s is added to the variance of that velocity-error
+    /// state before the update, which then goes into δv instead of tilting the attitude. For
+    /// the encoder stream (None) an outlier is down-weighted (Huber) instead.
+    absorb_in_velocity: bool,
 }
 
 impl Stream {
-    /// One scalar update z = h·x + noise, down-weighted past the gate and recorded at time t.
-    fn update(&mut self, kf: &mut Kalman, h: &[(usize, f64)], z: f64, t: f64) -> Option<f64> {
+    /// One scalar update z = h·x + noise at time t; `state` is the velocity-error index the
+    /// row measures (for the absorbing policy). Returns the innovation.
+    fn update(&mut self, kf: &mut Kalman, h: &[(usize, f64)], z: f64, t: f64, state: usize) -> Option<f64> {
+        if self.absorb_in_velocity {
+            let pre = kf.innovation(h, z, self.r)?;
+            let nis = pre.value * pre.value / pre.variance;
+            if nis > self.monitor.gate {
+                let excess = pre.value * pre.value - pre.variance;
+                kf.p.add(state, state, excess);
+                kf.update_scalar(h, z, self.r)?;
+                self.monitor.record(t, nis, true);
+                return Some(pre.value);
+            }
+        }
         let (inn, down) = kf.update_robust(h, z, self.r, self.monitor.gate)?;
         self.monitor.record(t, inn.value * inn.value / inn.variance, down);
         Some(inn.value)
@@ -292,7 +350,7 @@ fn zero_velocity_update(
         if let Some(r0) = ix.lever_arm {
             h_row.extend((0..3).map(|j| (r0 + j, h_lever[(i, j)])));
         }
-        *iv = stream.update(kf, &h_row, v_axis[i], t).unwrap_or(f64::NAN);
+        *iv = stream.update(kf, &h_row, v_axis[i], t, ix.dv + i).unwrap_or(f64::NAN);
     }
     innov
 }
@@ -307,7 +365,7 @@ fn encoder_update(kf: &mut Kalman, ix: &Indices, stream: &mut Stream, t: f64, de
     };
     let mut innov_u = f64::NAN;
     for (axis, clone) in rows {
-        if let Some(v) = stream.update(kf, &[(ix.phi + axis, 1.0), (clone, -1.0)], delta[axis], t) {
+        if let Some(v) = stream.update(kf, &[(ix.phi + axis, 1.0), (clone, -1.0)], delta[axis], t, clone) {
             if axis == 2 {
                 innov_u = v;
             }
@@ -403,9 +461,13 @@ pub fn run_pass(
     let mut velocity = Stream {
         r: cfg.velocity_noise * cfg.velocity_noise,
         monitor: Monitor::new("innovation_velocity", Some("disturbance"), mon.window_s, mon.gate),
+        absorb_in_velocity: true,
     };
-    let mut encoder =
-        Stream { r: sigma_enc * sigma_enc, monitor: Monitor::new("innovation_encoder", None, mon.window_s, mon.gate) };
+    let mut encoder = Stream {
+        r: sigma_enc * sigma_enc,
+        monitor: Monitor::new("innovation_encoder", None, mon.window_s, mon.gate),
+        absorb_in_velocity: false,
+    };
     let mut disc = Discretizer::new(kf.layout.len());
     let mut history = History::default();
     let mut acc = StepAccumulator::new();
@@ -415,6 +477,8 @@ pub fn run_pass(
     let mut steps = 0usize;
     // Mean z rate of the previous sample, to extrapolate the rate to the sample instant.
     let mut prev_rate_z: Option<f64> = None;
+    // The last two corrected gyro increments, for the noise-excess test.
+    let mut prev_dth: [Option<Vector3<f64>>; 2] = [None, None];
     let order: Box<dyn Iterator<Item = usize>> = if backward { Box::new((0..n).rev()) } else { Box::new(0..n) };
     for (count, k) in order.enumerate() {
         let h = log.dt(k);
@@ -436,6 +500,13 @@ pub fn run_pass(
         acc.time += h;
         acc.dtheta_sum += dth;
         acc.dtheta_abs_sum += dth.abs();
+        if let (Some(p1), Some(p2)) = (prev_dth[0], prev_dth[1]) {
+            let d2: Vector3<f64> = dth - 2.0 * p1 + p2;
+            acc.d2_sum[0] += d2.x * d2.x;
+            acc.d2_sum[1] += d2.y * d2.y;
+            acc.d2_count += 1;
+        }
+        prev_dth = [Some(dth), prev_dth[0]];
         let mean_rate_z = dth.z / h;
         // Rate at the end of the interval (the instant the velocity refers to): the interval mean
         // extrapolated by half a step, so the lever-arm velocity is right during accelerations.
@@ -465,6 +536,16 @@ pub fn run_pass(
         };
         let (phi_m, q_m) = disc.step(&kf.layout, &inputs, &cfg.noise);
         kf.predict_sparse(phi_m, q_m);
+        if let Some(ex) = gyro_excess(&acc, &cfg.noise.gyro_white, h) {
+            let ez = 0.5 * (ex[0] + ex[1]);
+            let add = c_now * Matrix3::from_diagonal(&Vector3::new(ex[0], ex[1], ez)) * c_now.transpose();
+            for r in 0..3 {
+                for c in 0..3 {
+                    kf.p.add(ix.phi + r, ix.phi + c, add[(r, c)]);
+                }
+            }
+            velocity.monitor.mark(t_now);
+        }
         let (v_axis, h_lever) = axis_velocity(&c_now, &sd.v_n, rate_z_now, &corr.lever_arm);
         let innov_v = zero_velocity_update(&mut kf, &ix, &mut velocity, t_now, &v_axis, &h_lever);
         // θ at the step's end: t_k forward, t_{k−1} backward (none at t_start, where the log

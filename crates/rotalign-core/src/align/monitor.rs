@@ -84,6 +84,11 @@ impl Monitor {
         }
     }
 
+    /// Mark a disturbance at time t found by another test (no update): it joins the bursts.
+    pub fn mark(&mut self, t: f64) {
+        self.down_weighted.push(t);
+    }
+
     /// Number of updates recorded.
     pub fn updates(&self) -> usize {
         self.updates
