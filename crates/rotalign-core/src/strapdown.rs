@@ -17,8 +17,9 @@
 //! with Δθ, Δv negated and set `direction = −1`; ζ and the gravity/Coriolis term then change
 //! sign and the update is the inverse of the forward one to second order.
 //!
-//! API: [`Compensation`], [`Strapdown::new`], [`Strapdown::update`], [`Strapdown::c_pn`],
-//! [`Strapdown::correct_attitude`].
+//! API: [`Compensation`], [`Strapdown::new`], [`Strapdown::inertial`] (no Earth rate, no
+//! gravity: the coarse stage's inertial-frame integrals), [`Strapdown::update`],
+//! [`Strapdown::c_pn`], [`Strapdown::correct_attitude`].
 
 use crate::attitude::{quat_from_dcm, quat_from_rotvec, skew};
 use crate::earth::Site;
@@ -85,6 +86,16 @@ impl Strapdown {
             pending: None,
             frame_turn: (f64::NAN, UnitQuaternion::identity()),
         }
+    }
+
+    /// The same integrator in a non-rotating frame without gravity (Ω = 0, g = 0): the
+    /// attitude is then C_p^{i}(t) relative to the inertial frame of the start attitude and
+    /// `v_n` is ∫C_p^{i} f^p dt, the integrals the inertial-frame coarse alignment needs.
+    pub fn inertial(mut self) -> Self {
+        self.omega_ie_n = Vector3::zeros();
+        self.g_n = Vector3::zeros();
+        self.frame_turn = (f64::NAN, UnitQuaternion::identity());
+        self
     }
 
     /// Current C_p^n.

@@ -4,35 +4,35 @@
 //! f̄^p and ω̄^p, against f^n = [0, 0, g] and ω_ie^n, solved by TRIAD. Only valid while the IMU
 //! is still (the means of a turning IMU are smeared).
 //!
-//! **Inertial frame** (theory.md §2.5, PSINS `aligni0`): C_p^n(t) = C_{i0}^n(t)·C_{ib0}^{i0}·
-//! C_p^{ib0}(t). C_p^{ib0} is integrated from the gyros (so the turntable motion is handled by
-//! the gyros themselves), V^{ib0}(t) = ∫C_p^{ib0} f^p dt from the accelerometers, and the
-//! analytic V^{i0}(t) = ∫C_n^{i0}(τ) f^n dτ of gravity seen from the inertial frame frozen at
-//! t0. The constant C_{ib0}^{i0} is the Wahba (SVD) solution over epochs every second; at t0
-//! it is C_p^n(t0) itself.
+//! **Inertial frame** (PSINS `aligni0`): C_p^n(t) = C_{i0}^n(t)·C_{ib0}^{i0}·C_p^{ib0}(t).
+//! C_p^{ib0} and V^{ib0}(t) = ∫C_p^{ib0} f^p dt come from [`Strapdown`] run in a non-rotating,
+//! gravity-free frame ([`Strapdown::inertial`]), so the turntable motion is handled by the gyros
+//! themselves with the same coning/sculling as the navigation solution; V^{i0}(t) =
+//! ∫C_n^{i0}(τ) f^n dτ is analytic. The constant C_{ib0}^{i0} = C_p^n(t0) is solved over epochs
+//! every second (at most 200 epochs) by [`solve`]: a q-method start refined by Gauss–Newton on
+//! (δ, ∇) whose steps are SVD least-squares solves of the stacked Jacobian (never the normal
+//! equations, which square the 1/(Ω cos L τ) conditioning and lose the heading on short windows).
+//! The accelerometer bias enters V^{ib0} as A(t)·∇ with A(t) = ∫C_p^{ib0} dt and is estimated
+//! jointly with the prior N(0, σ_∇²); on a still IMU its horizontal part is inseparable from the
+//! tilt and stays at the prior.
 //!
-//! The accelerometer bias enters V^{ib0} as A(t)·∇ with A(t) = ∫C_p^{ib0} dt, known from the
-//! gyros. While the IMU turns, its horizontal part does not grow with t and spoils the tiny
-//! cross-gravity component of V that carries the heading (a 50 µg bias costs ≈ 1° after 60 s
-//! of scheme (c)). So ∇ is estimated jointly with the attitude: Gauss–Newton on (δ, ∇) from
-//! the plain Wahba solution, with the prior N(0, σ_∇²) on ∇. On a still IMU A = t·I and the
-//! horizontal ∇ is unobservable (absorbed by the tilt as in any static method), so the joint
-//! estimate is used only when the window's modulation residual |⟨Rz(θ)⟩| is below ½.
-//!
-//! **Error estimate.** The heading information of the i0 solution is the slow turn of gravity
-//! in inertial space, i.e. the gyrocompass signal over the window T. Its white-noise floor is
-//! the least-squares bound of the tilt-drift fit: σ²_ψ,noise = (N_g²/T + 12 N_a²/(g²T³))/(Ω cos L)²
-//! (gyro random walk observed through the tilt; accelerometer white noise on the slope of a
-//! fitted line). The two-epoch/Wahba solution is not efficient (theory.md §2.5: 2–3× the CRB),
-//! so the estimate doubles this floor. The bias part is the unmodulated share of the bias prior:
-//! the horizontal gyro bias times the modulation residual |⟨Rz(θ)⟩| of the window (1 when still)
-//! gives −ε/(Ω cos L); the accelerometer bias gives level ∇/g and heading tan L·∇/g.
+//! **Error estimate.** The covariance of this estimator to first order: the solution is linear
+//! in the epoch errors at convergence, and those are modelled from the priors (ARW, VRW, gyro and
+//! accelerometer bias), see [`solve`]. Heading σ therefore follows the modulation of the scheme
+//! (the gyro bias enters through ∫∫C_p^{ib0}) and the latitude (the heading rows scale as cos L).
+//! The analytic method keeps the classical estimate: σ_ψ² = (N_g²/T + 12N_a²/(g²T³))/(Ω cos L)²
+//! + (ε/(Ω cos L))² + (tan L·∇/g)², level ∇/g.
 
-use crate::attitude::{quat_from_rotvec, skew};
+mod solve;
+
+use crate::attitude::quat_from_rotvec;
 use crate::earth::Site;
 use crate::error::{CoreError, CoreResult};
+use crate::findings::Finding;
+use crate::strapdown::{Compensation, Strapdown};
 use crate::truth::ImuLog;
-use nalgebra::{Matrix3, Matrix3x6, Matrix6, UnitQuaternion, Vector3, Vector6, SVD};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+pub use solve::{q_method, Epoch, Priors};
 
 /// Which coarse method.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -86,6 +86,24 @@ pub struct CoarseResult {
     pub sigma_heading: f64,
     /// Modulation residual |⟨Rz(θ)⟩| over the window (1 for a still IMU).
     pub modulation_residual: f64,
+    /// Covariance of φ (E, N, U) at t_start, rad² (heading error = φ_U).
+    pub phi_covariance: Matrix3<f64>,
+    /// Accelerometer bias estimated with the attitude (p frame), m/s² (zero for analytic).
+    pub accel_bias: Vector3<f64>,
+    /// Window requested, s (`duration` is less when the log is shorter).
+    pub requested: f64,
+}
+
+impl CoarseResult {
+    /// `short_window` when the log was shorter than the requested window (values in s).
+    pub fn findings(&self) -> Vec<Finding> {
+        // Half a second of slack: the window ends on a sample.
+        if self.requested > self.duration + 0.5 {
+            vec![Finding::new("short_window", vec![("requested_s", self.requested), ("used_s", self.duration)])]
+        } else {
+            Vec::new()
+        }
+    }
 }
 
 /// TRIAD: the C with C·p1 ∥ n1 exactly and C·p2 in the (n1, n2) plane.
@@ -101,18 +119,6 @@ fn triad(n1: &Vector3<f64>, n2: &Vector3<f64>, p1: &Vector3<f64>, p2: &Vector3<f
     }
 }
 
-/// Wahba problem: the rotation C minimising Σ|r_k − C b_k|², by SVD of Σ r_k b_kᵀ.
-fn wahba(pairs: &[(Vector3<f64>, Vector3<f64>)]) -> CoreResult<Matrix3<f64>> {
-    let b: Matrix3<f64> = pairs.iter().map(|(r, bb)| r * bb.transpose()).sum();
-    let svd = SVD::new(b, true, true);
-    let (u, vt) = match (svd.u, svd.v_t) {
-        (Some(u), Some(vt)) => (u, vt),
-        _ => return Err(CoreError::data("coarse alignment", "the Wahba problem has no solution")),
-    };
-    let d = (u * vt).determinant().signum();
-    Ok(u * Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, d)) * vt)
-}
-
 /// Run coarse alignment on the first `cfg.duration` seconds of the log.
 pub fn coarse_align(
     log: &ImuLog,
@@ -126,31 +132,30 @@ pub fn coarse_align(
     if window < 5.0 {
         return Err(CoreError::invalid("coarse duration", "a window of at least 5 s of data"));
     }
-    // Attitude relative to the start (ib0), integrated with the one-plus-previous coning term.
-    let mut q = UnitQuaternion::identity();
-    let mut prev_th = Vector3::zeros();
-    let mut v_ib0 = Vector3::zeros();
-    let (mut sum_w, mut sum_f, mut cos_sum, mut sin_sum, mut max_rate) =
-        (Vector3::zeros(), Vector3::zeros(), 0.0, 0.0, 0.0f64);
     let omega_ie = site.omega_ie_n();
     let g = site.gravity();
     let f_n = site.specific_force_n();
-    let mut pairs = Vec::new();
-    let mut a_mats = Vec::new();
-    let mut a_int = Matrix3::zeros();
+    // C_p^{ib0} and V^{ib0}: the navigation strapdown without Earth rate and gravity.
+    let mut sd =
+        Strapdown::new(&Matrix3::identity(), Vector3::zeros(), site, Compensation::OnePlusPrevious, 1.0).inertial();
+    let (mut sum_w, mut sum_f, mut cos_sum, mut sin_sum, mut max_rate) =
+        (Vector3::zeros(), Vector3::zeros(), 0.0, 0.0, 0.0f64);
+    let mut epochs = Vec::new();
+    let (mut a_int, mut d_int) = (Matrix3::zeros(), Matrix3::zeros());
+    // Epochs every second (every window/200 s on long windows: the covariance is 3N × 3N).
+    let spacing = (window / 200.0).max(1.0);
     let mut next_epoch = t0 + 5.0f64.min(0.2 * window);
     let mut prev_rate_z: Option<f64> = None;
-    // C_p^{ib0} at the start of the current sample (the end of the previous one).
-    let mut c = Matrix3::identity();
     for k in 0..end {
         let h = log.dt(k);
         let dth = Vector3::from(log.dtheta[k]);
         let dv = Vector3::from(log.dv[k]);
-        v_ib0 += c * (dv + 0.5 * dth.cross(&dv));
-        // A(t) = ∫C_p^{ib0} dt, midpoint rule (C changes by ≤ 0.2° per sample at 18 °/s).
-        a_int += quat_mid(&q, &dth) * h;
-        q *= quat_from_rotvec(&(dth + prev_th.cross(&dth) / 12.0));
-        prev_th = dth;
+        // A(t) = ∫C_p^{ib0} dt (midpoint rule: C changes by ≤ 0.2° per sample at 18 °/s) and
+        // D(t) = ∫A dt (trapezoid), the gyro-bias sensitivity of the error estimate.
+        let a_prev = a_int;
+        a_int += quat_mid(&sd.q_pn(), &dth) * h;
+        d_int += (a_prev + a_int) * (0.5 * h);
+        sd.update(&dth, &dv, h);
         sum_w += dth;
         sum_f += dv;
         // z rate at the sample instant (interval mean extrapolated by half a step).
@@ -158,7 +163,7 @@ pub fn coarse_align(
         let rate_z_now = mean_rate_z + prev_rate_z.map_or(0.0, |p| 0.5 * (mean_rate_z - p));
         prev_rate_z = Some(mean_rate_z);
         max_rate = max_rate.max(dth.z.abs() / h);
-        c = q.to_rotation_matrix().into_inner();
+        let c = sd.c_pn();
         // Azimuth of the IMU relative to its start, for the modulation residual.
         let yaw = c[(1, 0)].atan2(c[(0, 0)]);
         cos_sum += yaw.cos() * h;
@@ -167,14 +172,24 @@ pub fn coarse_align(
         if t >= next_epoch - 1e-9 || k + 1 == end {
             let tau = t - t0;
             // Axis-point velocity: remove the lever-arm velocity C (ω × r).
-            let v_axis = v_ib0 - c * Vector3::new(0.0, 0.0, rate_z_now).cross(lever_arm);
-            pairs.push((gravity_integral(&omega_ie, &f_n, tau), v_axis));
-            a_mats.push(a_int);
-            next_epoch += 1.0;
+            let b = sd.v_n - c * Vector3::new(0.0, 0.0, rate_z_now).cross(lever_arm);
+            epochs.push(Epoch { tau, r: gravity_integral(&omega_ie, &f_n, tau), b, a: a_int, d: d_int });
+            next_epoch += spacing;
         }
     }
     let residual = (cos_sum.powi(2) + sin_sum.powi(2)).sqrt() / window;
-    let c_start = match cfg.method {
+    let base = CoarseResult {
+        method: cfg.method,
+        c_pn_start: Matrix3::identity(),
+        duration: window,
+        sigma_level: 0.0,
+        sigma_heading: 0.0,
+        modulation_residual: residual,
+        phi_covariance: Matrix3::zeros(),
+        accel_bias: Vector3::zeros(),
+        requested: cfg.duration,
+    };
+    match cfg.method {
         CoarseMethod::Analytic => {
             if max_rate > 1.0f64.to_radians() {
                 return Err(CoreError::invalid(
@@ -182,89 +197,43 @@ pub fn coarse_align(
                     "inertial for a turning IMU (analytic coarse alignment needs a still IMU)",
                 ));
             }
-            triad(&f_n, &omega_ie, &sum_f, &sum_w)?
+            let c = triad(&f_n, &omega_ie, &sum_f, &sum_w)?;
+            let a = omega_ie.y; // Ω cos L
+            let noise = (cfg.gyro_white.powi(2) / window + 12.0 * cfg.accel_white.powi(2) / (g * g * window.powi(3)))
+                .sqrt()
+                / a;
+            let level = cfg.accel_bias / g;
+            let sigma_heading = (noise.powi(2) + (cfg.gyro_bias / a).powi(2) + (site.lat.tan() * level).powi(2)).sqrt();
+            let sigma_level = (level.powi(2) + 3.0 * (cfg.accel_white / g).powi(2) / window).sqrt();
+            let phi_covariance =
+                Matrix3::from_diagonal(&Vector3::new(sigma_level.powi(2), sigma_level.powi(2), sigma_heading.powi(2)));
+            Ok(CoarseResult { c_pn_start: c, sigma_level, sigma_heading, phi_covariance, ..base })
         }
         CoarseMethod::Inertial => {
-            if pairs.len() < 2 {
-                return Err(CoreError::invalid("coarse duration", "at least two epochs (a window of several seconds)"));
-            }
-            // Only a turning IMU separates ∇ from the tilt; on a still one the joint estimate
-            // would only wander along the unobservable tilt/∇ direction.
-            if residual < 0.5 {
-                solve_with_accel_bias(&pairs, &a_mats, cfg, window)?
-            } else {
-                wahba(&pairs)?
-            }
+            let priors = Priors {
+                gyro_white: cfg.gyro_white,
+                accel_white: cfg.accel_white,
+                gyro_bias: cfg.gyro_bias,
+                accel_bias: cfg.accel_bias,
+            };
+            let sol = solve::solve(&epochs, &priors, true)?;
+            // C_true = Ĉ exp([δ×]) = exp([Ĉδ×]) Ĉ: φ = −Ĉδ, same covariance shape.
+            let p = sol.c * sol.p_delta * sol.c.transpose();
+            Ok(CoarseResult {
+                c_pn_start: sol.c,
+                sigma_level: (0.5 * (p[(0, 0)] + p[(1, 1)])).max(0.0).sqrt(),
+                sigma_heading: p[(2, 2)].max(0.0).sqrt(),
+                phi_covariance: p,
+                accel_bias: sol.accel_bias,
+                ..base
+            })
         }
-    };
-    let a = omega_ie.y; // Ω cos L
-    let t = window;
-    let noise = 2.0 * (cfg.gyro_white.powi(2) / t + 12.0 * cfg.accel_white.powi(2) / (g * g * t.powi(3))).sqrt() / a;
-    let gyro_part = cfg.gyro_bias * residual / a;
-    let accel_level = cfg.accel_bias * residual / g;
-    let tan_l = site.lat.tan();
-    let sigma_heading = (noise.powi(2) + gyro_part.powi(2) + (tan_l * accel_level).powi(2)).sqrt();
-    let level_noise = (cfg.accel_white / g) / t.sqrt() * 3f64.sqrt();
-    let sigma_level = (accel_level.powi(2) + level_noise.powi(2)).sqrt();
-    Ok(CoarseResult {
-        method: cfg.method,
-        c_pn_start: c_start,
-        duration: window,
-        sigma_level,
-        sigma_heading,
-        modulation_residual: residual,
-    })
+    }
 }
 
 /// C_p^{ib0} at the middle of a sample, from the attitude at its start.
 fn quat_mid(q: &UnitQuaternion<f64>, dth: &Vector3<f64>) -> Matrix3<f64> {
     (q * quat_from_rotvec(&(0.5 * dth))).to_rotation_matrix().into_inner()
-}
-
-/// Wahba with the accelerometer bias estimated jointly: Gauss–Newton on the six unknowns
-/// (δ, ∇) of b_k ≈ Ĉᵀr_k + [u_k×]δ + A_k∇ with u_k = Ĉᵀr_k and Ĉ ← Ĉ·exp([δ×]), started from
-/// the plain Wahba solution (the model is linear in ∇ and nearly linear in δ: three steps).
-fn solve_with_accel_bias(
-    pairs: &[(Vector3<f64>, Vector3<f64>)],
-    a_mats: &[Matrix3<f64>],
-    cfg: &CoarseConfig,
-    window: f64,
-) -> CoreResult<Matrix3<f64>> {
-    // Weights: velocity noise of an epoch ~ VRW·√T; prior of each bias component σ_∇.
-    let sigma_v2 = (cfg.accel_white * window.sqrt()).powi(2).max(1e-12);
-    let prior = if cfg.accel_bias > 0.0 { sigma_v2 / cfg.accel_bias.powi(2) } else { 1e30 };
-    let mut c = wahba(pairs)?;
-    let mut bias = Vector3::zeros();
-    for _ in 0..4 {
-        let mut normal = Matrix6::<f64>::zeros();
-        let mut rhs = Vector6::<f64>::zeros();
-        for ((r, b), a) in pairs.iter().zip(a_mats) {
-            let u = c.transpose() * r;
-            let e = b - u - a * bias;
-            let mut j = Matrix3x6::<f64>::zeros();
-            j.fixed_view_mut::<3, 3>(0, 0).copy_from(&skew(&u));
-            j.fixed_view_mut::<3, 3>(0, 3).copy_from(a);
-            normal += j.transpose() * j;
-            rhs += j.transpose() * e;
-        }
-        for i in 3..6 {
-            normal[(i, i)] += prior;
-        }
-        // The prior pulls ∇ (not its increment) to zero.
-        let pull = prior * bias;
-        for i in 0..3 {
-            rhs[3 + i] -= pull[i];
-        }
-        let step = normal
-            .cholesky()
-            .ok_or_else(|| CoreError::data("coarse alignment", "the attitude/bias problem is singular"))?
-            .solve(&rhs);
-        let delta = Vector3::new(step[0], step[1], step[2]);
-        // b ≈ (Ĉ exp([δ×]))ᵀ r = exp(−[δ×])Ĉᵀr = u − δ×u = u + [u×]δ.
-        c *= quat_from_rotvec(&delta).to_rotation_matrix().into_inner();
-        bias += Vector3::new(step[3], step[4], step[5]);
-    }
-    Ok(c)
 }
 
 /// V^{i0}(τ) = ∫₀^τ C_n^{i0}(s) f^n ds for a still site: the n frame turns at ω_ie about its own
