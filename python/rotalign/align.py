@@ -233,8 +233,11 @@ class AlignOptions:
         when the tuning has a Gauss-Markov term.
     passes : int
         1, 3, 5 ...: forward, backward, forward ... over the stored data.
-    level_prior_arcsec, heading_prior_deg, velocity_prior_mps : float
-        Initial 1-sigma of the level angles, the heading and the velocity.
+    level_prior_arcsec, velocity_prior_mps : float
+        Initial 1-sigma of the level angles (arcsec) and the velocity (m/s).
+    heading_prior_deg : float or None
+        Initial heading 1-sigma of the fine filter, deg; None (default) = the coarse stage's
+        own 1-sigma, so the fine filter starts from an honest prior whatever the window.
     velocity_noise_mps : float
         Zero-velocity measurement 1-sigma per update, m/s (1 mm/s on a turntable).
     compensation : str
@@ -253,7 +256,7 @@ class AlignOptions:
     states: tuple[str, ...] = ()
     passes: int = 1
     level_prior_arcsec: float = 60.0
-    heading_prior_deg: float = 0.5
+    heading_prior_deg: float | None = None
     velocity_prior_mps: float = 0.1
     velocity_noise_mps: float = 0.001
     compensation: str = "one-plus-previous"
@@ -266,6 +269,7 @@ class AlignOptions:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise ConfigError(f"{name}: expected a finite number > 0, got {v!r}")
+        optional = ("heading_prior_deg",)
         for name in (
             "level_prior_arcsec",
             "heading_prior_deg",
@@ -273,6 +277,8 @@ class AlignOptions:
             "history_every_s",
         ):
             v = getattr(self, name)
+            if v is None and name in optional:
+                continue
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
                 raise ConfigError(f"{name}: expected a finite number >= 0, got {v!r}")
         if self.coarse_method not in ("inertial", "analytic"):
@@ -494,7 +500,10 @@ def _core_config(
         "compensation": options.compensation,
         "coriolis": options.coriolis,
         "sigma_level": options.level_prior_arcsec * u.ARCSEC,
-        "sigma_heading": options.heading_prior_deg * u.DEG,
+        # None: the core takes the coarse stage's own heading 1-sigma.
+        "sigma_heading": None
+        if options.heading_prior_deg is None
+        else options.heading_prior_deg * u.DEG,
         "sigma_velocity": options.velocity_prior_mps,
         "sigma_gyro_bias": [x * dph for x in tuning.gyro_bias_dph],
         "sigma_accel_bias": [x * ug for x in tuning.accel_bias_ug],

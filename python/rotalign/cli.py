@@ -463,9 +463,9 @@ filter_options = _stack(
     click.option(
         "--heading-prior-deg",
         type=FINITE,
-        default=0.5,
-        show_default=True,
-        help="Initial heading 1-sigma of the fine filter, deg.",
+        default=None,
+        help="Initial heading 1-sigma of the fine filter, deg [default: the coarse stage's "
+        "own 1-sigma].",
     ),
     click.option(
         "--level-prior-arcsec",

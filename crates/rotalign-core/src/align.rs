@@ -100,7 +100,31 @@ pub struct AlignConfig {
     pub fine: FineConfig,
     /// A known C_p^n at the start of the log; when given, the coarse stage only reports.
     pub initial_c_pn: Option<Matrix3<f64>>,
+    /// Where the fine filter's initial heading σ comes from.
+    pub heading_prior: HeadingPrior,
 }
+
+/// Source of the fine filter's initial heading 1σ.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HeadingPrior {
+    /// `FineConfig::sigma_heading` as given (an explicit prior).
+    Given,
+    /// The coarse stage's own σ_heading (the default of the CLI and Python API); ignored when
+    /// `initial_c_pn` is given.
+    FromCoarse,
+}
+
+/// Largest coarse heading σ a single linearised fine pass is started from, rad. A 3σ start
+/// error ψ makes the neglected second-order terms of the small-angle φ model (1 − cos ψ against
+/// sin ψ) ψ/2 of the first-order ones; 5% allows 3σ = 0.1 rad, i.e. σ ≈ 1.9°. Above it the fine
+/// pass is iterated (forward, backward, forward: each pass relinearised at the previous answer)
+/// and `coarse_sigma_large` is raised.
+pub const COARSE_SIGMA_LINEAR: f64 = 0.1 / 3.0;
+
+/// Largest coarse heading σ the alignment starts from at all, rad (30°): beyond it the coarse
+/// heading is not even small-angle at 1σ, iterating the linear filter has no basin to converge
+/// in, and the alignment is refused (a longer window is the fix).
+pub const COARSE_SIGMA_REFUSE: f64 = std::f64::consts::PI / 6.0;
 
 /// An attitude with 1σ.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -265,6 +289,8 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
         return Err(CoreError::data("log", "too short: at least 10 samples are needed"));
     }
     let coarse = coarse_align(log, &cfg.site, &cfg.coarse, &cfg.fine.lever_arm)?;
+    let (fine_cfg, findings) = handover(cfg, &coarse)?;
+    let cfg = &AlignConfig { fine: fine_cfg, ..cfg.clone() };
     let with_theta = log.theta.is_some();
     // Initial velocity of the accelerometer point: C (ω × r) with the first sample's rate.
     let omega0 = Vector3::new(0.0, 0.0, log.dtheta[0][2] / log.dt(0));
@@ -298,9 +324,45 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
         t_end: *log.t.last().unwrap_or(&log.t_start),
         theta_end: end.theta_end,
         steps: end.steps,
-        findings: Vec::new(),
+        findings,
         diagnostics: Diagnostics::new(),
     })
+}
+
+/// The fine configuration actually run: its heading prior from the coarse σ (unless given) and,
+/// when that σ is beyond the linear limit, at least three passes; plus the coarse findings.
+fn handover(cfg: &AlignConfig, coarse: &CoarseResult) -> CoreResult<(FineConfig, Vec<Finding>)> {
+    let mut fine = cfg.fine.clone();
+    let mut findings = coarse.findings();
+    if cfg.heading_prior == HeadingPrior::FromCoarse && cfg.initial_c_pn.is_none() {
+        if coarse.sigma_heading.is_nan() || coarse.sigma_heading > COARSE_SIGMA_REFUSE {
+            return Err(CoreError::data(
+                "coarse alignment",
+                format!(
+                    "heading 1-sigma {:.0} deg after a {:.0} s window at latitude {:.2} deg is beyond the \
+                     {:.0} deg the fine filter can start from; use a longer log or coarse window",
+                    coarse.sigma_heading.to_degrees(),
+                    coarse.duration,
+                    cfg.site.lat.to_degrees(),
+                    COARSE_SIGMA_REFUSE.to_degrees()
+                ),
+            ));
+        }
+        fine.sigma_heading = coarse.sigma_heading;
+        if coarse.sigma_heading > COARSE_SIGMA_LINEAR {
+            fine.passes = fine.passes.max(3);
+            findings.push(Finding::new(
+                "coarse_sigma_large",
+                vec![
+                    ("sigma_heading_rad", coarse.sigma_heading),
+                    ("limit_rad", COARSE_SIGMA_LINEAR),
+                    ("coarse_window_s", coarse.duration),
+                    ("passes", fine.passes as f64),
+                ],
+            ));
+        }
+    }
+    Ok((fine, findings))
 }
 
 fn collect_estimates(kf: &Kalman, c: &Corrections) -> Vec<Estimate> {

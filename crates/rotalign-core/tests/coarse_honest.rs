@@ -50,7 +50,7 @@ fn coarse_sigma_is_consistent_with_monte_carlo() {
     for (name, s) in &schemes {
         for lat in [0.0, 39.9, 80.0, 89.5] {
             let site = Site::new(lat * DEG, 50.0).unwrap();
-            let car = Carrier { site, c_bn: dcm_from_heading_pitch_roll(30.0 * DEG, 1.0 * DEG, -1.0 * DEG) };
+            let car = Carrier { site, c_bn: dcm_from_heading_pitch_roll(30.0 * DEG, 1.0 * DEG, -DEG) };
             let truth_log = truth(s, &car, 120.0, 100.0);
             let (ht, pt, rt) = heading_pitch_roll_from_dcm(&true_attitude_pn(s, &car, truth_log.t_start));
             let mut cfg = theory_align(lat);

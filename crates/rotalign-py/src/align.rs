@@ -11,7 +11,9 @@ use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rotalign_core::align::coarse::{CoarseConfig, CoarseMethod};
-use rotalign_core::align::{align, AlignConfig, AlignResult, AttitudeEstimate, EncoderAid, FineConfig, ProcessNoise};
+use rotalign_core::align::{
+    align, AlignConfig, AlignResult, AttitudeEstimate, EncoderAid, FineConfig, HeadingPrior, ProcessNoise,
+};
 use rotalign_core::earth::Site;
 use rotalign_core::kalman::Block;
 use rotalign_core::montecarlo::{run, Scenario, TurnOnSpread};
@@ -126,7 +128,8 @@ fn fine_from_dict(d: &Bound<'_, PyDict>) -> PyResult<FineConfig> {
         compensation,
         coriolis,
         sigma_level: nn("sigma_level")?,
-        sigma_heading: nn("sigma_heading")?,
+        // None (or absent) = from the coarse stage (`heading_prior`); the value is then unused.
+        sigma_heading: if heading_from_coarse(d)? { 0.0 } else { nn("sigma_heading")? },
         sigma_velocity: nn("sigma_velocity")?,
         sigma_gyro_bias: nn3("sigma_gyro_bias")?,
         sigma_accel_bias: nn3("sigma_accel_bias")?,
@@ -150,6 +153,12 @@ fn fine_from_dict(d: &Bound<'_, PyDict>) -> PyResult<FineConfig> {
     })
 }
 
+/// True when the fine dict leaves the heading prior to the coarse stage (`sigma_heading`
+/// absent or None).
+fn heading_from_coarse(d: &Bound<'_, PyDict>) -> PyResult<bool> {
+    Ok(d.get_item("sigma_heading")?.is_none_or(|v| v.is_none()))
+}
+
 /// The whole alignment configuration from `{"lat", "height", "coarse": {...}, "fine": {...},
 /// "initial_c_pn": 3×3 or None}` (SI).
 pub(crate) fn align_config_from_dict(d: &Bound<'_, PyDict>) -> PyResult<AlignConfig> {
@@ -165,11 +174,14 @@ pub(crate) fn align_config_from_dict(d: &Bound<'_, PyDict>) -> PyResult<AlignCon
             Some(Matrix3::from_fn(|i, j| rows[i][j]))
         }
     };
+    let fine = required(d, "fine", "align")?;
+    let heading_prior = if heading_from_coarse(&fine)? { HeadingPrior::FromCoarse } else { HeadingPrior::Given };
     Ok(AlignConfig {
         site,
         coarse: coarse_from_dict(&required(d, "coarse", "align")?)?,
-        fine: fine_from_dict(&required(d, "fine", "align")?)?,
+        fine: fine_from_dict(&fine)?,
         initial_c_pn,
+        heading_prior,
     })
 }
 

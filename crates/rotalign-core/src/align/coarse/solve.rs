@@ -181,7 +181,7 @@ pub fn solve(epochs: &[Epoch], pr: &Priors, estimate_bias: bool) -> CoreResult<S
     if with_bias {
         // Prior rows carry −∇/σ_∇: unit variance after the weight.
         let m_p = pinv.columns(ne, 3);
-        p += &m_p * m_p.transpose();
+        p += m_p * m_p.transpose();
     }
     let p_delta = Matrix3::from_fn(|i, k| p[(i, k)]);
     Ok(Solution { c, accel_bias: bias, p_delta })
