@@ -250,5 +250,10 @@ def test_foreign_frame_and_rates_convert_at_the_edge(cli, tmp_path: Path) -> Non
     assert r.rc == 0, r.err
     da, db = json.loads(a.read_text()), json.loads(b.read_text())
     for frame in ("imu", "carrier"):
-        for k in ("heading_deg", "pitch_deg", "roll_deg", "heading_sigma_arcsec"):
+        for k in ("heading_deg", "pitch_deg", "roll_deg"):
             assert db[frame][k] == pytest.approx(da[frame][k], rel=1e-9, abs=1e-9)
+        # The heading prior now comes from the coarse sigma; the covariance recursion (with the
+        # encoder clone, condition ~1e7) amplifies round-off of the start to ~4e-9 relative.
+        assert db[frame]["heading_sigma_arcsec"] == pytest.approx(
+            da[frame]["heading_sigma_arcsec"], rel=1e-7
+        )

@@ -236,8 +236,9 @@ class AlignOptions:
     level_prior_arcsec, velocity_prior_mps : float
         Initial 1-sigma of the level angles (arcsec) and the velocity (m/s).
     heading_prior_deg : float or None
-        Initial heading 1-sigma of the fine filter, deg; None (default) = the coarse stage's
-        own 1-sigma, so the fine filter starts from an honest prior whatever the window.
+        Initial heading 1-sigma of the fine filter, deg; None (default) = three times the
+        coarse stage's own 1-sigma (the fine filter reads the coarse window again, so a 1-sigma
+        prior would count it twice), whatever the window and latitude.
     velocity_noise_mps : float
         Zero-velocity measurement 1-sigma per update, m/s (1 mm/s on a turntable).
     compensation : str

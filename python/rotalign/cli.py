@@ -464,8 +464,8 @@ filter_options = _stack(
         "--heading-prior-deg",
         type=FINITE,
         default=None,
-        help="Initial heading 1-sigma of the fine filter, deg [default: the coarse stage's "
-        "own 1-sigma].",
+        help="Initial heading 1-sigma of the fine filter, deg [default: 3x the coarse "
+        "stage's own 1-sigma].",
     ),
     click.option(
         "--level-prior-arcsec",

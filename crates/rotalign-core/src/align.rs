@@ -109,10 +109,17 @@ pub struct AlignConfig {
 pub enum HeadingPrior {
     /// `FineConfig::sigma_heading` as given (an explicit prior).
     Given,
-    /// The coarse stage's own σ_heading (the default of the CLI and Python API); ignored when
-    /// `initial_c_pn` is given.
+    /// From the coarse stage's own σ_heading, times [`COARSE_PRIOR_SCALE`] (the default of the
+    /// CLI and Python API); ignored when `initial_c_pn` is given.
     FromCoarse,
 }
+
+/// The fine filter's heading prior is this many coarse σ. The coarse window is part of the log
+/// the fine filter reads again, so the coarse σ is not independent information: as a prior at
+/// 1σ it would count the coarse window twice (−10% on the final σ of a 480 s log with a 60 s
+/// window, below the white-noise bound). At 3σ the prior still covers the coarse error, and the
+/// twice-counted share is 1/9 of the coarse information (≤ 1.5% on σ).
+pub const COARSE_PRIOR_SCALE: f64 = 3.0;
 
 /// Largest coarse heading σ a single linearised fine pass is started from, rad. A 3σ start
 /// error ψ makes the neglected second-order terms of the small-angle φ model (1 − cos ψ against
@@ -348,7 +355,7 @@ fn handover(cfg: &AlignConfig, coarse: &CoarseResult) -> CoreResult<(FineConfig,
                 ),
             ));
         }
-        fine.sigma_heading = coarse.sigma_heading;
+        fine.sigma_heading = COARSE_PRIOR_SCALE * coarse.sigma_heading;
         if coarse.sigma_heading > COARSE_SIGMA_LINEAR {
             fine.passes = fine.passes.max(3);
             findings.push(Finding::new(

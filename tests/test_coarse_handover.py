@@ -1,0 +1,77 @@
+"""Issue #7, the coarse stage and its hand-over, through the CLI: the three logs that came out
+confidently wrong (20 s ideal log; a 10 s coarse window on a two-position log; 89.5 deg N) now
+give a carrier heading within 3 sigma of the truth, and a hopeless coarse sigma is refused.
+
+Each check is one run at a fixed seed: for an honest sigma |error|/sigma < 3 fails with
+probability 0.27 % per run (the Monte Carlo consistency is tested in the cargo tests
+`coarse_honest` and `align_handover`). The carrier heading is 30 deg: the old solve returned
+a heading near 0 on short windows whatever the truth, so a carrier heading of 0 hid it.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from conftest import Run, assert_user_error
+
+
+def _heading_z(
+    cli: Callable[..., Run], tmp_path: Path, sim: list[str], align: list[str]
+) -> dict[str, Any]:
+    log, out = tmp_path / "log.npz", tmp_path / "out.json"
+    assert cli("simulate", *sim, "--heading-deg", "30", "--out", log).rc == 0
+    r = cli("align", log, *align, "--json", out)
+    assert r.rc == 0, r.err
+    d = json.loads(out.read_text())
+    c = d["carrier"]
+    err = ((c["heading_deg"] - 30.0 + 180.0) % 360.0 - 180.0) * 3600.0
+    return {"err": err, "sigma": c["heading_sigma_arcsec"], "coarse": d["coarse"]}
+
+
+@pytest.mark.parametrize(
+    ("sim", "align"),
+    [
+        # Was -80,047" off with sigma 1,474" (54 sigma): the coarse solve lost the heading.
+        (["--duration-s", "20", "--sensor", "ideal"], ["--lat-deg", "39.9"]),
+        # Was +3,289" off with sigma 58.6": a 0.5 deg prior after a 4,350" (1-sigma) coarse.
+        (
+            ["--sensor", "paper", "--scheme", "two-position", "--seed", "3"],
+            ["--lat-deg", "39.9", "--coarse-s", "10"],
+        ),
+        # Was +19,829" off with sigma 1,680": the heading information falls as cos L.
+        (["--sensor", "paper", "--lat-deg", "89.5", "--seed", "4"], ["--lat-deg", "89.5"]),
+    ],
+    ids=["ideal-20s", "two-position-coarse-10s", "paper-89.5N"],
+)
+def test_heading_within_three_sigma(
+    cli: Callable[..., Run], tmp_path: Path, sim: list[str], align: list[str]
+) -> None:
+    r = _heading_z(cli, tmp_path, sim, align)
+    assert abs(r["err"]) < 3.0 * r["sigma"], r
+
+
+def test_ideal_log_is_far_inside_its_sigma(cli: Callable[..., Run], tmp_path: Path) -> None:
+    # Error-free data: the coarse start is exact to the strapdown's own error (< 1"), and the
+    # fine filter adds nothing, so the error is a tiny fraction of the prior-limited sigma.
+    r = _heading_z(
+        cli, tmp_path, ["--duration-s", "20", "--sensor", "ideal"], ["--lat-deg", "39.9"]
+    )
+    assert abs(r["err"]) < 0.01 * r["sigma"], r
+
+
+def test_hopeless_coarse_sigma_is_refused(cli: Callable[..., Run], tmp_path: Path) -> None:
+    # 89.5 deg N, a 20 s log (10 s coarse window): the coarse heading sigma is beyond 30 deg.
+    log, out = tmp_path / "log.npz", tmp_path / "out.json"
+    assert cli("simulate", "--duration-s", "20", "--lat-deg", "89.5", "--out", log).rc == 0
+    run = cli("align", log, "--lat-deg", "89.5", "--json", out)
+    assert_user_error(run, "coarse alignment", "heading 1-sigma", "longer log")
+    assert not out.exists()
+    # An explicit prior takes the responsibility and runs.
+    assert (
+        cli("align", log, "--lat-deg", "89.5", "--heading-prior-deg", "10", "--json", out).rc == 0
+    )
