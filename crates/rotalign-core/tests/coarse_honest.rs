@@ -111,3 +111,45 @@ fn heading_sigma_follows_cos_latitude() {
     // Modulated scheme: the ∇ term is estimated, so it is small; allow 10%.
     assert!((scaled / out[0] - 1.0).abs() < 0.1, "σ(0°) {}\", σ(80°)·cos80° {}\"", out[0] / ARCSEC, scaled / ARCSEC);
 }
+
+/// The analytic (still IMU) method's classical estimate against Monte Carlo, same truth and
+/// band as above: static IMU, 60 s and 120 s, 0°–80°.
+#[test]
+fn analytic_sigma_is_consistent_with_monte_carlo() {
+    use rotalign_core::align::coarse::CoarseMethod;
+    let mut sensor = SensorModel::ideal();
+    sensor.gyro.white = [0.001 * DEG_PER_SQRT_HOUR; 3];
+    sensor.accel.white = [10.0 * MICRO_G_PER_SQRT_HZ; 3];
+    let spread = TurnOnSpread { gyro_bias: [0.02 * DEG_PER_HOUR; 3], accel_bias: [50.0 * MICRO_G; 3] };
+    let (lo_h, hi_h) = chi_ratio_band(RUNS as usize, Z99);
+    let (lo_l, hi_l) = chi_ratio_band(2 * RUNS as usize, Z99);
+    let s = scheme(SchemeKind::Static);
+    let mut case = 0;
+    for lat in [0.0, 39.9, 80.0] {
+        let car = carrier(lat, 30.0);
+        let truth_log = truth(&s, &car, 120.0, 100.0);
+        let (ht, pt, rt) = heading_pitch_roll_from_dcm(&true_attitude_pn(&s, &car, truth_log.t_start));
+        let mut cfg = theory_align(lat);
+        cfg.coarse.method = CoarseMethod::Analytic;
+        for w in [60.0, 120.0] {
+            case += 1;
+            cfg.coarse.duration = w;
+            let (mut eh, mut sh, mut el, mut sl) = (0.0, 0.0, 0.0, 0.0);
+            for i in 0..RUNS {
+                let seed = run_seed(2000 + case, i);
+                let mut log = truth_log.clone();
+                apply(&spread.draw(&sensor, seed), seed, &mut log).unwrap();
+                let r = coarse_align(&log, &cfg.site, &cfg.coarse, &Vector3::zeros()).unwrap();
+                let (h, p, rl) = heading_pitch_roll_from_dcm(&r.c_pn_start);
+                eh += wrap_pi(h - ht).powi(2);
+                sh += r.sigma_heading.powi(2);
+                el += (p - pt).powi(2) + wrap_pi(rl - rt).powi(2);
+                sl += 2.0 * r.sigma_level.powi(2);
+            }
+            let (rh, rl) = ((eh / sh).sqrt(), (el / sl).sqrt());
+            println!("analytic lat {lat} window {w} s: heading RMS/σ {rh:.3}, level RMS/σ {rl:.3}");
+            assert!(rh > lo_h && rh < hi_h, "analytic lat {lat} {w} s: heading RMS/σ {rh:.3}");
+            assert!(rl > lo_l && rl < hi_l, "analytic lat {lat} {w} s: level RMS/σ {rl:.3}");
+        }
+    }
+}

@@ -65,7 +65,7 @@ pub struct CoarseConfig {
     pub gyro_white: f64,
     /// Accelerometer VRW used for the error estimate, m/s/√s.
     pub accel_white: f64,
-    /// Horizontal gyro bias 1σ, rad/s.
+    /// Gyro bias 1σ (each axis; the horizontal ones matter), rad/s.
     pub gyro_bias: f64,
     /// Accelerometer bias 1σ, m/s².
     pub accel_bias: f64,

@@ -132,9 +132,11 @@ pub fn solve(epochs: &[Epoch], pr: &Priors, estimate_bias: bool) -> CoreResult<S
     }
     let last = &epochs[epochs.len() - 1];
     // Row scale: the epoch noise at the end of the window (floored so an ideal tuning still
-    // weights the prior rows sensibly); the prior rows are scaled by 1/σ_∇.
+    // weights the prior rows sensibly), with the specific force |V|/τ seen in the data; the
+    // prior rows are scaled by 1/σ_∇.
+    let f = last.b.norm() / last.tau;
     let s_e =
-        (pr.accel_white.powi(2) * last.tau + (9.8 * pr.gyro_white).powi(2) * last.tau.powi(3) / 3.0).sqrt().max(1e-9);
+        (pr.accel_white.powi(2) * last.tau + (f * pr.gyro_white).powi(2) * last.tau.powi(3) / 3.0).sqrt().max(1e-9);
     let with_bias = estimate_bias && pr.accel_bias > 0.0;
     let nx = if with_bias { 6 } else { 3 };
     let rows = 3 * epochs.len() + if with_bias { 3 } else { 0 };
