@@ -16,25 +16,27 @@ use nalgebra::Vector3;
 use rotalign_core::align::coarse::coarse_align;
 use rotalign_core::attitude::{dcm_from_heading_pitch_roll, heading_pitch_roll_from_dcm, wrap_pi};
 use rotalign_core::earth::{Site, OMEGA_IE};
-use rotalign_core::scheme::SchemeKind;
+use rotalign_core::scheme::{Scheme, SchemeKind, SchemeParams};
 use rotalign_core::truth::{true_attitude_pn, Carrier};
 use rotalign_core::units::*;
 
 const DV_STRAPDOWN: f64 = 1e-6;
 
+fn scheme_early(kind: SchemeKind) -> Scheme {
+    let mut p = SchemeParams::paper();
+    if kind == SchemeKind::TwoPosition {
+        p.dwell = 30.0;
+    }
+    Scheme::builtin(kind, &p).unwrap()
+}
+
 #[test]
 fn coarse_is_exact_on_ideal_data() {
-    let kinds = [
-        SchemeKind::Static,
-        SchemeKind::TwoPosition,
-        SchemeKind::Continuous,
-        SchemeKind::Typical,
-        SchemeKind::Typical4,
-        SchemeKind::Improved,
-    ];
+    // Every built-in scheme; two-position with the move at 30 s so the windows include it.
+    let kinds = SchemeKind::BUILTIN;
     for kind in kinds {
         for lat in [39.9, -39.9, 80.0, -80.0] {
-            let s = scheme(kind);
+            let s = scheme_early(kind);
             let site = Site::new(lat * DEG, 50.0).unwrap();
             let car = Carrier { site, c_bn: dcm_from_heading_pitch_roll(30.0 * DEG, 2.0 * DEG, -3.0 * DEG) };
             let log = truth(&s, &car, 121.0, 100.0);
