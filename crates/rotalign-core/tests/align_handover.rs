@@ -81,3 +81,38 @@ fn hopeless_coarse_sigma_is_refused_unless_the_prior_is_given() {
     cfg.heading_prior = HeadingPrior::Given;
     assert!(align(&log, &cfg).is_ok());
 }
+
+/// The reported σ stays honest when the coarse σ is beyond the linear limit and the fine pass is
+/// iterated: short logs (20 s at 39.9° with a 10 s coarse window, coarse σ ≈ 3.7°; 40 s at 80°
+/// with 20 s, ≈ 2°), same truth model as above, pooled over both. The last of the three passes
+/// starts from the earlier passes' attitude and sensor-error estimates but reports its own
+/// single-pass covariance, so it is never over-confident (RMS/σ below the upper 99% edge) and
+/// conservative by at most √passes (re-using the data three times cannot cut the error variance
+/// by more than 3): RMS/σ above the lower edge / √3. Measured: 0.71.
+#[test]
+fn iterated_short_logs_stay_consistent() {
+    use nalgebra::Vector3;
+    use rotalign_core::truth::TruthConfig;
+    let mut zs = Vec::new();
+    for (k, (lat, dur, window)) in [(39.9, 20.0, 10.0), (80.0, 40.0, 20.0)].into_iter().enumerate() {
+        let mut sc = matched_study(SchemeKind::Improved, 700 + k as u64);
+        sc.carrier.site = Site::new(lat * DEG, 50.0).unwrap();
+        sc.align.site = sc.carrier.site;
+        sc.truth = TruthConfig::new(100.0, dur, Vector3::zeros()).unwrap();
+        sc.align.coarse.duration = window;
+        sc.align.heading_prior = HeadingPrior::FromCoarse;
+        let res = run(&sc, 0, 2 * RUNS, &AtomicUsize::new(0)).unwrap();
+        assert!(res.runs.iter().all(|r| r.coarse_sigma[1] > COARSE_SIGMA_LINEAR), "lat {lat}: not iterated");
+        for r in &res.runs {
+            let z = r.imu_error[0] / r.imu_sigma[0];
+            assert!(z.abs() < 3.5, "lat {lat} {dur} s run {} (seed {}): heading {z:.1}σ", r.index, r.seed);
+            zs.push(z);
+        }
+    }
+    let n = zs.len();
+    let ratio = (zs.iter().map(|z| z * z).sum::<f64>() / n as f64).sqrt();
+    let (lo, hi) = chi_ratio_band(n, Z99);
+    let lo = lo / 3f64.sqrt();
+    println!("iterated short logs: RMS/σ {ratio:.3} over {n} runs, band [{lo:.3}, {hi:.3}]");
+    assert!(ratio > lo && ratio < hi, "pooled RMS/σ {ratio:.3} outside [{lo:.3}, {hi:.3}]");
+}
