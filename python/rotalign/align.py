@@ -275,8 +275,12 @@ class AlignOptions:
         when the tuning has a Gauss-Markov term.
     passes : int
         1, 3, 5 ...: forward, backward, forward ... over the stored data.
-    level_prior_arcsec, heading_prior_deg, velocity_prior_mps : float
-        Initial 1-sigma of the level angles, the heading and the velocity.
+    level_prior_arcsec, velocity_prior_mps : float
+        Initial 1-sigma of the level angles (arcsec) and the velocity (m/s).
+    heading_prior_deg : float or None
+        Initial heading 1-sigma of the fine filter, deg; None (default) = three times the
+        coarse stage's own 1-sigma (the fine filter reads the coarse window again, so a 1-sigma
+        prior would count it twice), whatever the window and latitude.
     velocity_noise_mps : float
         Zero-velocity measurement 1-sigma per update, m/s (1 mm/s on a turntable).
     compensation : str
@@ -297,7 +301,7 @@ class AlignOptions:
     states: tuple[str, ...] = ()
     passes: int = 1
     level_prior_arcsec: float = 60.0
-    heading_prior_deg: float = 0.5
+    heading_prior_deg: float | None = None
     velocity_prior_mps: float = 0.1
     velocity_noise_mps: float = 0.001
     compensation: str = "auto"
@@ -310,6 +314,7 @@ class AlignOptions:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise ConfigError(f"{name}: expected a finite number > 0, got {v!r}")
+        optional = ("heading_prior_deg",)
         for name in (
             "level_prior_arcsec",
             "heading_prior_deg",
@@ -317,6 +322,8 @@ class AlignOptions:
             "history_every_s",
         ):
             v = getattr(self, name)
+            if v is None and name in optional:
+                continue
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
                 raise ConfigError(f"{name}: expected a finite number >= 0, got {v!r}")
         if self.coarse_method not in ("inertial", "analytic"):
@@ -549,7 +556,10 @@ def _core_config(
         "compensation": options.compensation,
         "coriolis": options.coriolis,
         "sigma_level": options.level_prior_arcsec * u.ARCSEC,
-        "sigma_heading": options.heading_prior_deg * u.DEG,
+        # None: the core takes the coarse stage's own heading 1-sigma.
+        "sigma_heading": None
+        if options.heading_prior_deg is None
+        else options.heading_prior_deg * u.DEG,
         "sigma_velocity": options.velocity_prior_mps,
         "sigma_gyro_bias": [x * dph for x in tuning.gyro_bias_dph],
         "sigma_accel_bias": [x * ug for x in tuning.accel_bias_ug],
