@@ -73,7 +73,7 @@ SCHEMES: tuple[tuple[str, str], ...] = (
 
 @dataclass(frozen=True)
 class PaperConfig:
-    """Settings of the paper report; the defaults are the paper's (theory.md section 7).
+    """Settings of the paper report; the defaults are the paper's (docs/theory.md §7).
 
     Attributes
     ----------
@@ -92,7 +92,7 @@ class PaperConfig:
     imu_rate_hz : float
         IMU output rate, Hz.
     sensor : str
-        The simulated error set (``"paper"``: section 3.1.5 with theory.md section 5 accels).
+        The simulated error set (``"paper"``: section 3.1.5 with docs/theory.md §5 accels).
     turn_on_gyro_dph, turn_on_accel_ug : float
         1-sigma turn-on spread added per run / per installation, deg/h and micro-g (equal to
         the filter's bias prior).
@@ -154,6 +154,8 @@ class Table:
     columns: Sequence[str]
     rows: Sequence[Sequence[str]]
     note: str = ""
+    #: Rendered folded (an HTML ``<details>`` element): the full version of a short table.
+    collapsed: bool = False
 
 
 @dataclass(frozen=True)

@@ -22,6 +22,7 @@ import numpy as np
 from rotalign import units as u
 from rotalign.align import AlignOptions, Tuning
 from rotalign.montecarlo import McResult, chi_ratio_band, monte_carlo
+from rotalign.paper import literal
 from rotalign.paper.common import (
     SCHEMES,
     Context,
@@ -101,7 +102,7 @@ def _fig_rms(mcs: dict[tuple[str, str], McResult], ctx: Context, arw: float) -> 
             ax.set_title(f"{mode_label}: RMS (solid) and σ (dashed)")
             ax.set_xlabel("time (s)")
             ax.set_ylim(10.0, 1e4)
-        axes[0].set_ylabel("heading error RMS / 1σ (arcsec)")
+        axes[0].set_ylabel("heading error: RMS and 1σ (arcsec)")
         axes[0].legend(loc="upper right", fontsize=7)
         save_figure(fig, "c_rms", ctx.figures_dir)
     return FigureSpec(
@@ -112,23 +113,34 @@ def _fig_rms(mcs: dict[tuple[str, str], McResult], ctx: Context, arw: float) -> 
     )
 
 
+def _median_run(m: McResult) -> int:
+    """Index of the run whose final heading error is the median of the runs."""
+    err = m.error_arcsec[:, 0]
+    return int(np.argsort(err)[(len(err) - 1) // 2])
+
+
 def _fig_one_run(mcs: dict[tuple[str, str], McResult], ctx: Context) -> FigureSpec:
+    shown = []
     with style():
-        fig = new_figure(7.0, 3.3)
+        fig = new_figure(7.0, 3.5)
         ax = fig.add_subplot()
         for name, label in SCHEMES:
             m = mcs[(name, "off")]
-            ax.plot(m.history_t_s, m.history_error_arcsec[0, :, 0], label=label)
+            i = _median_run(m)
+            shown.append(f"{label.split(' (')[0]} run {i}")
+            ax.plot(m.history_t_s, m.history_error_arcsec[i, :, 0], label=label)
         ax.set_ylim(-800, 800)
         ax.set_xlabel("time (s)")
         ax.set_ylabel("heading error (arcsec, + = clockwise)")
-        ax.set_title("One run per scheme (run 0, the same draws), encoder aid off — as fig. 6")
-        ax.legend(loc="lower right", ncol=2)
+        ax.set_title("The median run of each scheme (median final error), encoder aid off")
+        handles, names = ax.get_legend_handles_labels()
+        fig.legend(handles, names, loc="outside lower center", ncol=3)
         save_figure(fig, "c_one_run", ctx.figures_dir)
     return FigureSpec(
         "c_one_run",
-        "One run of each scheme with the same noise and turn-on draws, as the paper's fig. 6 "
-        "shows one run per scheme.",
+        "One run per scheme, as the paper's fig. 6 shows one: for each scheme the run whose "
+        "final heading error is the median of its runs (" + "; ".join(shown) + "), so the "
+        "curve is typical, not an extreme draw.",
     )
 
 
@@ -223,9 +235,15 @@ def run(ctx: Context) -> Section:
         ),
     )
     figs = [_fig_rms(mcs, ctx, arw), _fig_one_run(mcs, ctx)]
+    lit = literal.run_literal(ctx)
+    slow = literal.run_slow_drift(ctx)
     imp_off, imp_on = stats["improved"]["off"], stats["improved"]["heading"]
+    typ_off, tp_off = stats["typical"]["off"], stats["two-position"]["off"]
+    rot_rms = min(imp_off["rms_arcsec"], typ_off["rms_arcsec"])
+    warm = slow["cases"]["warmup"]["heading_arcsec"]
+    ramp = slow["cases"]["ramp"]["heading_arcsec"]
     st = stats["static"]["off"]
-    # theory.md 1.2: the east drift's share of the heading, -eps_E / (Omega cos L).
+    # docs/theory.md §1.2: the east drift's share of the heading, -eps_E / (Omega cos L).
     eps_e = sens.gyro.bias_dph[0]
     om_cl = u.OMEGA_IE * math.cos(math.radians(cfg.lat_deg))
     bias_limit = -eps_e * u.DEG_PER_HOUR / om_cl / u.ARCSEC
@@ -238,10 +256,15 @@ def run(ctx: Context) -> Section:
             "biases, so a turn-on spread equal to the filter's prior is added to them: the "
             "static case is then the bias-limited random quantity the filter's σ describes. "
             "The paper's filter has no encoder aid, so the first row of each scheme runs "
-            "without it; the second row switches it on."
+            "without it; the second row switches it on.\n\n"
+            "The second table runs the paper's set as printed instead: fixed biases, no "
+            'turn-on spread, 10 runs, no aid. The paper does not say whether its 120", 30" '
+            'and 45" are 10-run standard deviations or RMS values, so each is read both ways '
+            "against the sampling distribution of 10 runs (appendix, statistics). The third "
+            "table holds the slow drifts for which rotation is the remedy."
         ),
         figures=figs,
-        tables=[table],
+        tables=[table, literal.literal_table(lit), literal.slow_drift_table(slow)],
         summary={
             "config": {
                 "runs": cfg.runs,
@@ -253,6 +276,8 @@ def run(ctx: Context) -> Section:
             },
             "arw_eff_dpsh": arw,
             "schemes": stats,
+            "paper_literal": lit,
+            "slow_drift": slow,
         },
         notes=[
             f'Static: deterministic {st["deterministic_arcsec"]:+.0f}", spread '
@@ -265,5 +290,29 @@ def run(ctx: Context) -> Section:
             f'{imp_on["rms_arcsec"]:.1f}" against σ {imp_on["sigma_arcsec"]:.1f}".',
             "The rotating schemes (a), (b), (c) share one white-noise σ; two-position is a "
             "little worse, static is bias-limited.",
+            "Rotation against two-position, with the paper's filter (no aid): two-position's "
+            f"RMS {tp_off['rms_arcsec']:.0f}\" is about half of (b)'s "
+            f'{typ_off["rms_arcsec"]:.0f}" and (c)\'s {imp_off["rms_arcsec"]:.0f}" '
+            f"(ratio {tp_off['rms_arcsec'] / rot_rms:.2f}): the unmodulated rotation-axis "
+            "asymmetry costs the rotating schemes more than rotation gains. The paper's claim "
+            "holds only with the aid (RMS "
+            f'{imp_on["rms_arcsec"]:.0f}" against '
+            f'{stats["two-position"]["heading"]["rms_arcsec"]:.0f}") '
+            "or for drifts the filter does not model (next point).",
+            "Where rotation does win: the slow drifts of the last table. Warm-up: static "
+            f'{warm["static"]:+.0f}", two-position {warm["two-position"]:+.0f}", (b) '
+            f'{warm["typical"]:+.1f}", (c) {warm["improved"]:+.1f}"; ramp: static '
+            f'{ramp["static"]:+.0f}", two-position {ramp["two-position"]:+.1f}", (b) '
+            f'{ramp["typical"]:+.1f}", (c) {ramp["improved"]:+.1f}".',
+            "Improved (c) against typical (b): no measurable advantage. Under the filter the "
+            f'horizontal ramp leaves {ramp["typical"]:+.1f}" (b) and {ramp["improved"]:+.1f}" '
+            "(c); the modulation analysis (section a) puts (b) slightly ahead on slow drift, "
+            "since only (c) leaks a ramp in quadrature through its first moment. Without the "
+            "aid the "
+            f'deterministic parts are {typ_off["deterministic_arcsec"]:+.0f}" (b) and '
+            f'{imp_off["deterministic_arcsec"]:+.0f}" (c), with the aid '
+            f'{stats["typical"]["heading"]["deterministic_arcsec"]:+.1f}" and '
+            f'{imp_on["deterministic_arcsec"]:+.1f}": differences of a few arcsec under a σ of '
+            f'{imp_on["sigma_arcsec"]:.0f}".',
         ],
     )

@@ -30,7 +30,12 @@ h2 { font-size: 1.3em; margin: 2em 0 0.4em; border-bottom: 2px solid #345; paddi
 h3 { font-size: 1.05em; margin: 1.2em 0 0.3em; }
 p { margin: 0.4em 0 0.7em; }
 header .cite { color: #333; font-style: italic; }
-nav ol { columns: 2; margin: 0.5em 0; }
+nav ul { columns: 2; margin: 0.5em 0; list-style: none; padding-left: 1em; }
+details { margin: 0.8em 0 1.2em; }
+details > summary { cursor: pointer; font-weight: bold; }
+.verdicts td:nth-child(2) { font-weight: bold; }
+dl.appendix dt { font-weight: bold; margin-top: 0.6em; }
+dl.appendix dd { margin: 0.2em 0 0.4em 1.2em; }
 figure { margin: 1.2em 0; text-align: center; break-inside: avoid; page-break-inside: avoid; }
 figure img { max-width: 100%; height: auto; border: 1px solid #ddd; }
 figcaption { font-size: 0.9em; color: #222; text-align: left; margin-top: 0.3em; }
@@ -67,7 +72,7 @@ def _paragraphs(text: str) -> str:
     return "".join(f"<p>{escape(p.strip())}</p>" for p in text.split("\n\n") if p.strip())
 
 
-def _table(t: Table, number: str) -> str:
+def _table(t: Table, number: str, cls: str = "") -> str:
     head = "".join(f'<th scope="col">{escape(c)}</th>' for c in t.columns)
     body = "".join(
         "<tr>"
@@ -79,10 +84,18 @@ def _table(t: Table, number: str) -> str:
         for row in t.rows
     )
     note = f'<p class="note">{escape(t.note)}</p>' if t.note else ""
-    return (
-        f'<div class="tablewrap"><table><caption>Table {number}. {escape(t.title)}</caption>'
-        f"<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>{note}</div>"
+    klass = f' class="{cls}"' if cls else ""
+    html = (
+        f'<div class="tablewrap"><table{klass}><caption>Table {number}. {escape(t.title)}'
+        f"</caption><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>{note}</div>"
     )
+    if t.collapsed:
+        # Folded: the short table above carries what matters; this is the full record.
+        return (
+            f"<details><summary>Table {number}. {escape(t.title)} ({len(t.rows)} rows; "
+            f"click to open)</summary>{html}</details>"
+        )
+    return html
 
 
 def _figure(stem: str, caption: str, number: str, figures_dir: Path) -> str:
@@ -104,7 +117,10 @@ def render(sections: Sequence[Section], header: dict[str, Any], figures_dir: Pat
     sections : sequence of Section
         Sections a-f in order.
     header : dict
-        ``title``, ``citation``, ``intro`` (text), ``config`` (list of (name, value) strings).
+        ``title``, ``citation``, ``intro`` (text), ``config`` (list of (name, value) strings),
+        ``footer`` and ``front``: ``summary_lead``, ``verdicts`` (Table), ``schemes``
+        (FigureSpec), ``assumptions`` (Table), ``encoder_aid``, ``appendix_lead`` (text) and
+        ``appendix`` ((title, text) pairs).
     figures_dir : pathlib.Path
         Where ``<stem>.png`` of every figure is.
 
@@ -117,9 +133,15 @@ def render(sections: Sequence[Section], header: dict[str, Any], figures_dir: Pat
         f"<tr><td>{escape(k)}</td><td>{escape(v)}</td></tr>" for k, v in header["config"]
     )
     nav = "".join(
-        f'<li><a href="#section-{s.key}">{escape(s.key)}. {escape(s.title)}</a></li>'
-        for s in sections
+        f'<li><a href="#{ref}">{escape(label)}</a></li>'
+        for ref, label in [
+            ("summary", "Summary: the verdicts"),
+            ("schemes", "The schemes, the assumptions, the encoder aid"),
+        ]
+        + [(f"section-{s.key}", f"{s.key}. {s.title}") for s in sections]
+        + [("appendix", "Appendix: what a reader needs")]
     )
+    front = header["front"]
     parts = [
         "<!DOCTYPE html>",
         '<html lang="en"><head><meta charset="utf-8">',
@@ -127,11 +149,21 @@ def render(sections: Sequence[Section], header: dict[str, Any], figures_dir: Pat
         f"<title>{escape(header['title'])}</title><style>{_CSS}</style></head><body>",
         f"<header><h1>{escape(header['title'])}</h1>",
         f'<p class="cite">{escape(header["citation"])}</p>',
+        '<section id="summary"><h2>Summary: the verdicts</h2>',
+        _paragraphs(front["summary_lead"]),
+        _table(front["verdicts"], "S1", "verdicts"),
+        "</section>",
+        f"<nav><h3>Contents</h3><ul>{nav}</ul></nav>",
         _paragraphs(header["intro"]),
         '<table class="config"><caption>Configuration (everything here is also in '
         "summary.json)</caption>"
         f"<tbody>{cfg_rows}</tbody></table>",
-        f'<nav><h3>Contents</h3><ol type="a">{nav}</ol></nav></header><main>',
+        '<section id="schemes"><h2>The schemes, the assumptions, the encoder aid</h2>',
+        _figure(front["schemes"].stem, front["schemes"].caption, "S1", figures_dir),
+        _table(front["assumptions"], "S2"),
+        "<h3>The encoder aid (rotalign's, not the paper's)</h3>",
+        _paragraphs(front["encoder_aid"]),
+        "</section></header><main>",
     ]
     for s in sections:
         parts.append(f'<section id="section-{s.key}"><h2>{escape(s.key)}. {escape(s.title)}</h2>')
@@ -149,7 +181,13 @@ def render(sections: Sequence[Section], header: dict[str, Any], figures_dir: Pat
                 + "</ul>"
             )
         parts.append("</section>")
+    appendix = "".join(
+        f"<dt>{escape(title)}</dt><dd>{escape(text)}</dd>" for title, text in front["appendix"]
+    )
     parts.append(
-        f'</main><footer><p class="note">{escape(header["footer"])}</p></footer></body></html>'
+        '</main><aside id="appendix"><h2>Appendix: what a reader needs</h2>'
+        f"{_paragraphs(front['appendix_lead'])}"
+        f'<dl class="appendix">{appendix}</dl></aside>'
+        f'<footer><p class="note">{escape(header["footer"])}</p></footer></body></html>'
     )
     return "\n".join(parts) + "\n"

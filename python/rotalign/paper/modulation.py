@@ -97,7 +97,7 @@ def _eq5(cfg: PaperConfig) -> dict[str, Any]:
 
     e(t) = a0 + a1 t + a2 t^2 on x and c0 + c1 t + c2 t^2 on y (code frame), absolute time.
     The period average is M0 e(t0) + M1 e'(t0) + M2 a2 with the schedule's moments (exact);
-    the corrected closed form (theory.md 3.3, in the code frame's counter-clockwise sense) is
+    the corrected closed form (docs/theory.md §3.3, in the code frame's counter-clockwise sense) is
     exp(i theta0) [-i e'(t_m)/w + e''/w^2].
     """
     sch = build_scheme(scheme_spec("continuous", cfg), duration_s=cfg.duration_s)
@@ -128,8 +128,9 @@ def _eq5(cfg: PaperConfig) -> dict[str, Any]:
     closed = complex(math.cos(ws["theta_start"]), math.sin(ws["theta_start"])) * (
         -1j * complex(der(a, tm), der(c, tm)) / w + 2.0 * e2 / w**2
     )
-    # The printed form's horizontal entries, evaluated with T in s: deg/h/s and deg/h/s^2.
-    printed = {"c2_T_dph_per_s": c[2] * period, "a2_T_over_rate_dph_per_s2": -a[2] * period / w}
+    # The printed form's horizontal entries, evaluated with T in s: c2 T is deg/h per s (it
+    # lacks 1/w); a2 T / w is a rate, deg/h (rad is dimensionless).
+    printed = {"c2_T_dph_per_s": c[2] * period, "a2_T_over_rate_dph": -a[2] * period / w}
     return {
         "scheme": "continuous",
         "period_s": period,
@@ -155,6 +156,35 @@ def _first_moments(cfg: PaperConfig) -> dict[str, list[float]]:
     return {
         n: list(_period_stats(n, cfg)["first_moment"])
         for n in ("continuous", "typical", "improved")
+    }
+
+
+#: The unequal pair of the eq. 15 check, arcsec: delta_1 above, delta_2 below the diagonal.
+EQ15_DELTAS_ARCSEC = (10.0, 5.0)
+
+
+def _eq15_block(ws: dict[str, Any], dwell_s: float) -> dict[str, Any]:
+    """Period average of Rz(theta) M Rz(theta)^T for M = [[0, d1], [d2, 0]] (docs/theory.md §3.6).
+
+    With P = [[0, 1], [1, 0]] and J = [[0, 1], [-1, 0]], M = (d1 + d2)/2 P + (d1 - d2)/2 J;
+    Rz J Rz^T = J, and Rz P Rz^T = [[-sin 2theta, cos 2theta], [cos 2theta, sin 2theta]].
+    """
+    d1, d2 = EQ15_DELTAS_ARCSEC
+    sym, anti = (d1 + d2) / 2.0, (d1 - d2) / 2.0
+    period, mean_cos2, imp_sin2 = ws["duration"], ws["mean_cos2"], ws["mean_sin2"]
+    # The paper's form with Delta_zx = d1, Delta_xz = d2, on both off-diagonal entries.
+    return {
+        "period_s": period,
+        "dwell_s": dwell_s,
+        "delta_1_arcsec": d1,
+        "delta_2_arcsec": d2,
+        "mean_cos2": mean_cos2,
+        "mean_sin2": imp_sin2,
+        "four_ts_over_t": 4.0 * dwell_s / period,
+        "upper_arcsec": sym * mean_cos2 + anti,
+        "lower_arcsec": sym * mean_cos2 - anti,
+        "diagonal_arcsec": [-sym * imp_sin2, sym * imp_sin2],
+        "paper_arcsec": sym + 2.0 * (d1 - d2) * dwell_s / period,
     }
 
 
@@ -194,6 +224,8 @@ def _equations(cfg: PaperConfig, an: dict[str, Analysis]) -> tuple[Table, dict[s
             "paper_formula_arcsec": (10.0 + 5.0) / 2.0 + 2.0 * (10.0 - 5.0) * ts / ws["duration"],
         }
     mis = _find(imp, "misalignment", "turntable")
+    mis_earth = {n: _find(an[n], "misalignment", "Earth").heading_arcsec for n, _ in SCHEMES}
+    eq15_block = _eq15_block(_period_stats("improved", cfg), cfg.dwell_s)
 
     # eq. 22 with unequal horizontal ARW (x 0.001, y 0.0005 deg/sqrt(h)): time average of
     # Rz diag(N^2) Rz^T, horizontal entries as effective ARW.
@@ -229,6 +261,8 @@ def _equations(cfg: PaperConfig, an: dict[str, Analysis]) -> tuple[Table, dict[s
             "heading_arcsec": {n: asym[n].heading_arcsec for n in asym},
         },
         "eq15": {
+            "earth_rate_block": eq15_block,
+            "earth_rate_heading_arcsec": mis_earth,
             "by_dwell_s": mis_rate,
             "window_mean_b_dph": mis.window_mean_b,
             "level_arcsec": mis.level_arcsec,
@@ -251,14 +285,16 @@ def _equations(cfg: PaperConfig, an: dict[str, Analysis]) -> tuple[Table, dict[s
         [
             "5 (time-varying drift)",
             "⟨ε^b⟩ = [c₂T, b₁t + b₂t², −a₂T/ρ̇]ᵀ",
-            "Dimensionally wrong (c₂T is °/h per s, a₂T/ρ̇ is °/h per s²). Correct (code frame, "
-            "θ counter-clockwise): ⟨E^b_x + iE^b_y⟩ = e^{iθ₀}[−i ė(t_m)/ω + ë/ω²]: the drift "
-            "change over one radian of rotation, not a constant. The schemes leak a ramp "
-            "through M1 = (1/T)∫Rz(θ)(t − t₀)dt (theory §3.3, TV5).",
+            "Incomplete, and c₂T has the wrong dimension (°/h per s: it lacks 1/ω); a₂T/ρ̇ "
+            "is a rate (°/h), as it should be. Correct (code frame, θ counter-clockwise): "
+            "⟨E^b_x + iE^b_y⟩ = e^{iθ₀}[−i ė(t_m)/ω + ë/ω²], i.e. in the paper's frame "
+            "−(c₁ + c₂T)/ω + 2a₂/ω² and (a₁ + a₂T)/ω + 2c₂/ω²: the drift change over one "
+            "radian of rotation, not a constant. The schemes leak a ramp through "
+            "M1 = (1/T)∫Rz(θ)(t − t₀)dt (docs/theory.md §3.3).",
             f"(a), one period, test drift: moments {_vec(e5['numeric_mean_b_dph'], 6)} °/h, "
             f"closed form {_vec(e5['closed_form_mean_b_dph'], 6)} °/h; the printed entries "
             f"evaluate to c₂T = {e5['paper_printed_values']['c2_T_dph_per_s']:.3g} °/h/s and "
-            f"−a₂T/ρ̇ = {e5['paper_printed_values']['a2_T_over_rate_dph_per_s2']:.3g} °/h/s². "
+            f"−a₂T/ρ̇ = {e5['paper_printed_values']['a2_T_over_rate_dph']:.3g} °/h. "
             f"M1 [in-phase, quadrature] s: (a) {_vec(m1['continuous'], 4)}, "
             f"(b) {_vec(m1['typical'], 4)}, (c) {_vec(m1['improved'], 4)}",
         ],
@@ -289,19 +325,26 @@ def _equations(cfg: PaperConfig, an: dict[str, Analysis]) -> tuple[Table, dict[s
         ],
         [
             "15 (gyro misalignment)",
-            "(Δδ_zx + Δδ_xz)/2 + 2(Δδ_zx − Δδ_xz)T_s/T off-diagonal",
-            "The rate average ⟨Rz(θ)θ̇⟩ of the turntable-rate term is zero over any whole "
-            "period, for any T_s: no T_s/T term. Its integral Δφ(θ) depends on θ only (TV6); "
-            "the filter mistakes its IMU-fixed part for an accelerometer bias and leaves a "
-            "level error ≈ m.",
-            "(c): |⟨Rz θ̇⟩| = "
+            "(Δδ_zx + Δδ_xz)/2 + 2(Δδ_zx − Δδ_xz)T_s/T on both off-diagonal entries",
+            "The T_s/T term exists; the paper swaps the sum and the difference and gives both "
+            "entries one sign. The Earth-rate block M = [[0, δ₁], [δ₂, 0]] averages to "
+            "⟨Rz M Rzᵀ⟩ = ±(δ₁ − δ₂)/2 (antisymmetric part, unchanged by rotation) + "
+            "(δ₁ + δ₂)/2 · ⟨cos 2θ⟩ (symmetric part) off the diagonal, ∓(δ₁ + δ₂)/2 · ⟨sin 2θ⟩ "
+            "on it. Dwells at 0°/180° make ⟨cos 2θ⟩ ≈ 4T_s/T, so the symmetric coefficient is "
+            "≈ 2(δ₁ + δ₂)T_s/T: the paper's 2·T_s/T on the wrong combination. The same "
+            "⟨cos 2θ⟩ appears in the eq. 9 and eq. 22 rows. The turntable-rate pair is a "
+            "separate effect (level, docs/theory.md §3.6).",
+            f'(c), δ₁ = {eq15_block["delta_1_arcsec"]:g}", δ₂ = '
+            f'{eq15_block["delta_2_arcsec"]:g}": ⟨cos 2θ⟩ = {eq15_block["mean_cos2"]:.4f} '
+            f"(4T_s/T = {eq15_block['four_ts_over_t']:.4f}); entries "
+            f'{eq15_block["upper_arcsec"]:+.2f}" and {eq15_block["lower_arcsec"]:+.2f}" '
+            f"against the paper's {eq15_block['paper_arcsec']:.2f}\" on both. With the "
+            "paper's 10\" on all six angles the heading effect (misalignment × Earth rate) is "
             + ", ".join(
-                f"{max(abs(x) for x in v['mean_rate_trig_radps']):.1e} rad/s (T_s = {k} s; "
-                f'paper\'s formula for 10"/5": {v["paper_formula_arcsec"]:.2f}")'
-                for k, v in mis_rate.items()
-            )
-            + f'; predicted level [φ_E, φ_N] {_vec(mis.level_arcsec)}" for m = '
-            f'{sens.gyro.misalignment_arcsec.xz:g}"',
+                f'{lab.split(" ")[0]} {mis_earth[n]:+.1f}"'
+                for n, lab in SCHEMES
+                if mis_earth[n] is not None
+            ),
         ],
         [
             "22 (angle random walk)",
@@ -325,7 +368,7 @@ def _equations(cfg: PaperConfig, an: dict[str, Analysis]) -> tuple[Table, dict[s
         ["eq.", "the paper prints", "correct form and the discrepancy", "our value (computed)"],
         rows,
         note="Code frame: x right, y front (horizontal), z up = rotation axis; the paper's "
-        "frame is front-up-right with rotation about y (theory.md, frames paragraph).",
+        "frame is front-up-right with rotation about y (docs/theory.md §0).",
     )
     return table, s
 
@@ -385,7 +428,7 @@ def _term_table(an: dict[str, Analysis]) -> tuple[Table, dict[str, Any]]:
             ]
         )
     table = Table(
-        "Every error term × scheme (the paper's §3.1.5 set, 480 s, 39.9°N)",
+        "Every error term × scheme, in full (the paper's §3.1.5 set, 480 s, 39.9°N)",
         [
             "error term",
             "scheme",
@@ -398,14 +441,46 @@ def _term_table(an: dict[str, Analysis]) -> tuple[Table, dict[str, Any]]:
         ],
         rows,
         note="Static and two-position have no period (–). Heading + = clockwise = +φ_U.",
+        collapsed=True,
     )
     return table, summ
+
+
+#: Terms below this predicted heading effect in every scheme are left to the full table, arcsec.
+_MATTERS_ARCSEC = 1.0
+
+
+def _term_pivot(summ: dict[str, Any]) -> Table:
+    """Predicted heading per term (rows) and scheme (columns), only the terms that matter."""
+    terms = list(summ["improved"]["terms"])
+
+    def h(name: str, term: str) -> float | None:
+        t = summ[name]["terms"].get(term)
+        return None if t is None else t["heading_arcsec"]
+
+    def size(term: str) -> float:
+        return max(abs(h(n, term) or 0.0) for n, _ in SCHEMES)
+
+    kept = sorted((t for t in terms if size(t) >= _MATTERS_ARCSEC), key=size, reverse=True)
+    rows = [[t] + [_num(h(n, t), "+.1f") for n, _ in SCHEMES] for t in kept]
+    rows.append(
+        ["total (all terms)"] + [_num(summ[n]["heading_arcsec"], "+.1f") for n, _ in SCHEMES]
+    )
+    dropped = len(terms) - len(kept)
+    return Table(
+        'Predicted heading error after 480 s (") of each term that matters, per scheme',
+        ["error term"] + [lab for _, lab in SCHEMES],
+        rows,
+        note=f'Sorted by size; the {dropped} terms below {_MATTERS_ARCSEC:g}" in every scheme '
+        "are in the full table below (and in summary.json). The rotation-axis terms dominate "
+        "every rotating scheme; constant drift dominates static alignment.",
+    )
 
 
 def _fig_terms(an: dict[str, Analysis], ctx: Context) -> FigureSpec:
     terms = [_term_name(t) for t in an["improved"].terms if t.heading_arcsec is not None]
     with style():
-        fig = new_figure(7.0, 4.2)
+        fig = new_figure(7.0, 4.6)
         ax = fig.add_subplot()
         h = 0.8 / len(SCHEMES)
         y = np.arange(len(terms))
@@ -424,9 +499,15 @@ def _fig_terms(an: dict[str, Analysis], ctx: Context) -> FigureSpec:
         )
         ax.invert_yaxis()
         ax.set_xscale("symlog", linthresh=1.0)
-        ax.set_xlabel("predicted heading error after 480 s (arcsec, symlog scale)")
+        # Decades only, with plain labels: the default symlog labels crowd around zero.
+        ticks = [-1000.0, -100.0, -10.0, -1.0, 0.0, 1.0, 10.0, 100.0]
+        ax.set_xticks(ticks, [f"{t:+g}" if t else "0" for t in ticks])
+        ax.set_xticks([], minor=True)
+        ax.set_xlim(-1000.0, 100.0)
+        ax.set_xlabel('predicted heading error after 480 s (", symlog: linear within ±1")')
         ax.set_title("Predicted heading error per gyro error term and scheme")
-        ax.legend(loc="lower left")
+        handles, names = ax.get_legend_handles_labels()
+        fig.legend(handles, names, loc="outside lower center", ncol=5, fontsize=7)
         save_figure(fig, "a_terms", ctx.figures_dir)
     return FigureSpec(
         "a_terms",
@@ -468,7 +549,7 @@ def _fig_residual(ctx: Context) -> tuple[FigureSpec, dict[str, Any]]:
             "a_residual",
             "Window residual of a constant horizontal drift, |⟨Rz(θ)⟩| over [0, T] (floored at "
             "1e-6 for the log axis): zero at every period boundary of the reciprocating "
-            "schemes, not at 480 s, which is 10.6 periods (theory §3.2).",
+            "schemes, not at 480 s, which is 10.6 periods (docs/theory.md §3.2).",
         ),
         out,
     )
@@ -538,15 +619,19 @@ def run(ctx: Context) -> Section:
             f"{imp['windows_on_period_boundaries_s'][1]:.1f} s."
         ),
         figures=figs,
-        tables=[eqs, terms],
+        tables=[eqs, _term_pivot(summ), terms],
         summary={"schemes": summ, "equations": eq_summ, "window_residual_480s": residual},
         notes=[
             "Eq. 12 is the consequential error: the rotation-axis asymmetry is an unmodulated "
             f"vertical drift of {eq_summ['eq12']['equivalent_vertical_drift_dph']:.3f} °/h, "
             f'worth {eq_summ["eq12"]["heading_arcsec"]["improved"]:+.1f}" of heading for (c).',
-            "Eq. 5 cannot be evaluated as printed (wrong dimensions); the corrected form agrees "
-            "with the schedule's exact moments.",
-            "Eq. 15's T_s/T term does not exist: the turntable-rate misalignment term averages "
-            "to zero over any whole period; it shows up as a level error instead.",
+            "Eq. 5 is incomplete and its c₂T entry has the wrong dimension (°/h per s); "
+            "a₂T/ρ̇ is a rate (°/h). The corrected form agrees with the schedule's exact "
+            "moments.",
+            "Eq. 15's T_s/T term exists: ⟨cos 2θ⟩ = "
+            f"{eq_summ['eq15']['earth_rate_block']['mean_cos2']:.3f} ≈ 4T_s/T for (b)/(c). "
+            "The paper swaps the sum and the difference of the two angles and gives both "
+            "entries one sign; the effect on heading is about "
+            f'{eq_summ["eq15"]["earth_rate_heading_arcsec"]["improved"]:+.1f}" for (c).',
         ],
     )

@@ -26,8 +26,26 @@ from rotalign import __version__
 from rotalign._errors import ConfigError
 from rotalign.align import Tuning
 from rotalign.io import atomic_write
-from rotalign.paper import comparison, html, modulation, single_factor, tradeoff, turntable, versus
-from rotalign.paper.common import Context, PaperConfig, Progress, Section, clean, paper_sensor
+from rotalign.paper import (
+    comparison,
+    frontmatter,
+    html,
+    modulation,
+    single_factor,
+    tradeoff,
+    turntable,
+    verdicts,
+    versus,
+)
+from rotalign.paper.common import (
+    Context,
+    PaperConfig,
+    Progress,
+    Section,
+    Table,
+    clean,
+    paper_sensor,
+)
 
 __all__ = ["CITATION", "build_report", "summary_bytes"]
 
@@ -39,6 +57,13 @@ CITATION = (
 
 _REPORT_FILES = ("index.html", "summary.json")
 
+_SUMMARY_LEAD = (
+    "Each claim of the paper, the verdict after rerunning it, and the number that settles it. "
+    "'Aid' is rotalign's encoder heading-constancy measurement, which the paper does not have "
+    "(defined below); every verdict on the paper's own numbers uses the paper's filter "
+    "without it. The sections a–f show the derivations and runs behind each row."
+)
+
 
 def _command(config: PaperConfig) -> str:
     return f"rotalign paper --runs {config.runs} --seed {config.seed}" + (
@@ -46,7 +71,17 @@ def _command(config: PaperConfig) -> str:
     )
 
 
-def summary_bytes(sections: list[Section], config: PaperConfig) -> bytes:
+def _assumptions_table() -> Table:
+    return Table(
+        "Assumptions: what the paper does not state and we had to choose",
+        ["topic", "assumed", "why, and what changes with it"],
+        [list(r) for r in frontmatter.ASSUMPTIONS],
+    )
+
+
+def summary_bytes(
+    sections: list[Section], config: PaperConfig, front: dict[str, Any] | None = None
+) -> bytes:
     """Return ``summary.json``: configuration, seed, sensor, tuning and every section's numbers.
 
     Parameters
@@ -55,6 +90,8 @@ def summary_bytes(sections: list[Section], config: PaperConfig) -> bytes:
         The built sections a-f.
     config : PaperConfig
         The report's configuration.
+    front : dict, optional
+        Front-matter numbers: ``verdicts`` (rows) and ``schemes_timing``.
 
     Returns
     -------
@@ -77,6 +114,12 @@ def summary_bytes(sections: list[Section], config: PaperConfig) -> bytes:
             "heading clockwise from north; errors are estimate minus truth in arcsec, a heading "
             "error is +phi_U"
         ),
+        "verdicts": (front or {}).get("verdicts", []),
+        "schemes_timing": (front or {}).get("schemes_timing", {}),
+        "assumptions": [
+            {"topic": t, "assumed": a, "why": w} for t, a, w in frontmatter.ASSUMPTIONS
+        ],
+        "theory": "docs/theory.md (derivations behind every closed form in this report)",
         "sections": {
             s.key: {
                 "title": s.title,
@@ -122,7 +165,7 @@ def _header(config: PaperConfig) -> dict[str, Any]:
             f'misalignment {g.misalignment_arcsec.xy:g}" (all six)',
         ),
         (
-            "accelerometers (theory.md §5; the paper gives none)",
+            "accelerometers (assumed: the paper gives none; docs/theory.md §5)",
             f"bias {list(a.bias_ug)} µg; VRW {a.vrw_ug_per_sqrt_hz[0]:g} µg/√Hz",
         ),
         (
@@ -131,14 +174,15 @@ def _header(config: PaperConfig) -> dict[str, Any]:
         ),
         (
             "filter",
-            "12-state Kalman filter, theory.md §7 tuning: ARW 0.001 °/√h, VRW 10 µg/√Hz, priors "
+            "12-state Kalman filter, docs/theory.md §7 tuning: ARW 0.001 °/√h, VRW 10 µg/√Hz, "
+            "priors "
             '0.02 °/h, 50 µg, heading 0.5°, level 60"; zero-velocity σ 1 mm/s; step 0.1 s; '
             "coarse alignment in the inertial frame over 60 s",
         ),
         (
             "encoder aid",
-            'heading-constancy measurement from the logged encoder angle, σ 2" (theory §2.4); '
-            "'off' rows are the paper's filter",
+            'heading-constancy measurement from the logged encoder angle, σ 2" (defined below; '
+            "docs/theory.md §2.4); 'off' rows are the paper's filter",
         ),
         (
             "turntable test (section d)",
@@ -167,7 +211,11 @@ def _header(config: PaperConfig) -> dict[str, Any]:
             "IMU turns about up by the encoder angle θ, counter-clockwise positive; headings "
             'clockwise from north; errors are estimate minus truth in arcsec ("), a heading '
             "error is +φ_U. The paper's front-up-right axes map to ours as paper x → y, "
-            "y → z, z → x."
+            "y → z, z → x.\n\n"
+            "Every closed form used here (the noise bound, the period averages, the filter "
+            "model, the asymmetry, tilt coupling and misalignment) is derived in the project's "
+            "docs/theory.md, cited by section as 'docs/theory.md §n'; the appendix at the end "
+            "carries what a reader needs without it."
         ),
         "config": cfg,
         "footer": (
@@ -224,10 +272,26 @@ def build_report(
         for mod in (modulation, single_factor, comparison, turntable, tradeoff):
             sections.append(mod.run(ctx))
         sections.append(versus.run(ctx, {s.key: s for s in sections}))
+        by_key = {s.key: s for s in sections}
+        schemes_fig, timing = frontmatter.scheme_figure(ctx)
         ctx.progress("writing the report", 0, 1)
-        summary = summary_bytes(sections, config)
+        rows = verdicts.verdict_rows(by_key)
+        summary = summary_bytes(sections, config, {"verdicts": rows, "schemes_timing": timing})
         atomic_write(tmp / "summary.json", lambda fh: fh.write(summary))
-        page = html.render(sections, _header(config), figures).encode("utf-8")
+        header = _header(config)
+        header["front"] = {
+            "summary_lead": _SUMMARY_LEAD,
+            "verdicts": verdicts.verdict_table(by_key),
+            "schemes": schemes_fig,
+            "assumptions": _assumptions_table(),
+            "encoder_aid": frontmatter.ENCODER_AID,
+            "appendix_lead": (
+                "Short statements of the results this report relies on. The derivations are "
+                "in docs/theory.md of the rotalign repository, section by section."
+            ),
+            "appendix": frontmatter.APPENDIX,
+        }
+        page = html.render(sections, header, figures).encode("utf-8")
         atomic_write(tmp / "index.html", lambda fh: fh.write(page))
         os.chmod(tmp, 0o777 & ~_umask())
         old = None

@@ -21,6 +21,7 @@ import numpy as np
 
 from rotalign.align import AlignOptions, Tuning
 from rotalign.montecarlo import chi_ratio_band, monte_carlo
+from rotalign.paper import stats
 from rotalign.paper.common import (
     AlignRun,
     Context,
@@ -97,6 +98,15 @@ def _case_summary(r: AlignRun, duration_s: float) -> dict[str, Any]:
     }
 
 
+#: The y-range of a panel is set by the curves after this time, s (the coarse start and the
+#: first filter transient reach hundreds of arcsec and would squash the steady part).
+_ZOOM_FROM_S = 150.0
+
+
+def _span(r: AlignRun) -> float:
+    return float(np.max(np.abs(r.heading_error_arcsec[r.t_s >= _ZOOM_FROM_S])))
+
+
 def _figure(
     stem: str,
     title: str,
@@ -105,38 +115,58 @@ def _figure(
     ctx: Context,
 ) -> FigureSpec:
     labels = {k: lab for k, lab, _, _ in CASES}
+    insets = []
     with style():
-        fig = new_figure(7.0, 3.9)
-        axes = fig.subplots(1, 2, sharey=True)
-        lim = 0.0
+        fig = new_figure(7.0, 4.1)
+        axes = fig.subplots(1, 2)
         for ax, (mode, mode_label) in zip(axes, ENCODER_MODES, strict=True):
             band_key = "arw" if "arw" in keys else keys[-1]
             band = runs[(band_key, mode)]
-            ax.fill_between(
-                band.t_s,
-                -band.heading_sigma_arcsec,
-                band.heading_sigma_arcsec,
-                color="0.85",
-                label="filter ±1σ",
-            )
+            for sign in (-1.0, 1.0):
+                ax.plot(
+                    band.t_s,
+                    sign * band.heading_sigma_arcsec,
+                    color="0.55",
+                    ls="--",
+                    lw=0.9,
+                    label="filter ±1σ" if sign > 0 else None,
+                )
+            spans = {}
             for k in keys:
                 r = runs[(k, mode)]
                 ax.plot(r.t_s, r.heading_error_arcsec, label=labels[k])
-                tail = r.t_s >= 60.0
-                lim = max(lim, float(np.max(np.abs(r.heading_error_arcsec[tail]))))
-            ax.set_title(f"{title} — {mode_label}")
+                spans[k] = _span(r)
+            lim = max(5.0, 1.3 * max(spans.values()))
+            ax.set_ylim(-lim, lim)
+            ax.set_title(f"{mode_label}", fontsize=8.5)
             ax.set_xlabel("time (s)")
-        lim = max(20.0, 1.3 * lim)
-        axes[0].set_ylim(-lim, lim)
+            # A curve much larger than the others hides them: zoom on the small ones.
+            small = [k for k in keys if k != "ideal" and spans[k] < lim / 8.0]
+            if small:
+                ins = ax.inset_axes((0.45, 0.06, 0.52, 0.38))
+                zl = max(2.0, 1.3 * max(spans[k] for k in small))
+                for i, k in enumerate(keys):
+                    if k in small:
+                        r = runs[(k, mode)]
+                        ins.plot(r.t_s, r.heading_error_arcsec, color=f"C{i}", lw=1.0)
+                ins.set_xlim(_ZOOM_FROM_S, float(band.t_s[-1]))
+                ins.set_ylim(-zl, zl)
+                ins.tick_params(labelsize=6)
+                ins.set_title(f'zoom ±{zl:.0f}"', fontsize=6.5, pad=2)
+                insets.append(mode_label)
         axes[0].set_ylabel("heading error (arcsec, + = clockwise)")
+        fig.suptitle(title, fontsize=9.5)
         handles, names = axes[0].get_legend_handles_labels()
         fig.legend(handles, names, loc="outside lower center", ncol=2)
         save_figure(fig, stem, ctx.figures_dir)
+    zoom = " Insets zoom on the small curves (" + ", ".join(insets) + ")." if insets else ""
     return FigureSpec(
         stem,
-        f"{title} of the paper, reproduced: heading error vs time, scheme (c), 480 s; the "
-        "grey band is the filter's ±1σ. Left: the paper's filter (no encoder aid); right: "
-        "with the encoder heading-constancy measurement.",
+        f"{title} of the paper, reproduced: heading error vs time, scheme (c), 480 s. Each "
+        f"panel's scale is set by the curves after {_ZOOM_FROM_S:g} s, so the coarse start and "
+        "the first transient run off-scale; the dashed lines are the filter's ±1σ. Left: the "
+        "paper's filter (no encoder aid); right: with the encoder heading-constancy "
+        "measurement." + zoom,
     )
 
 
@@ -247,6 +277,10 @@ def run(ctx: Context) -> Section:
         ),
     )
     figs = [_figure(stem, title, keys, runs, ctx) for stem, title, keys in _FIGURES]
+    # The paper's fig. 5 is one run at about 10": its probability under N(0, sigma^2).
+    p_one = stats.normal_abs_below(10.0, a_off["sigma_arcsec"])
+    p_std10 = stats.p_std_below(10.0, a_off["sigma_arcsec"], 10)
+    summary["arw_paper_10_arcsec"] = {"p_one_run_abs_below": p_one, "p_10run_std_below": p_std10}
     asym_off = summary["cases"]["asymmetry"]["off"]["final_error_arcsec"]
     asym_on = summary["cases"]["asymmetry"]["heading"]["final_error_arcsec"]
     return Section(
@@ -269,7 +303,9 @@ def run(ctx: Context) -> Section:
             "Constant drift: the vertical gyro's 0.05 °/h is not modulated and lags the "
             "heading by about ε_U·T/2; the encoder aid observes it.",
             f"Random walk 0.0005 °/√h: the RMS over {a_off['runs']} runs is "
-            f'{a_off["rms_arcsec"]:.1f}" against a bound of {a_off["noise_bound_arcsec"]:.1f}"; '
-            "the paper's 10\" is below the bound.",
+            f'{a_off["rms_arcsec"]:.1f}" (σ {a_off["sigma_arcsec"]:.1f}", bound '
+            f'{a_off["noise_bound_arcsec"]:.1f}"). Fig. 5 shows one run: |e| ≤ 10" has '
+            f"P = {p_one:.2f} for one run, so the figure is not below the bound; only as a "
+            f'10-run std would 10" be improbable (P = {p_std10:.1e}).',
         ],
     )

@@ -1,4 +1,4 @@
-"""Section e: the rate/dwell trade-off (the paper's section 2, theory.md section 4).
+"""Section e: the rate/dwell trade-off (the paper's section 2, docs/theory.md §4).
 
 For scheme (c), every (rate, dwell) of the grid: the deterministic final heading error of the
 paper's set (noise-free sensor, section 7 tuning), the filter's 1-sigma (the covariance does
@@ -72,6 +72,48 @@ def _fig_maps(grid: dict[str, Any], rates: list[float], dwells: list[float], ctx
         cb.set_ticks([math.log10(t) for t in ticks], labels=[str(t) for t in ticks])
         cb.set_label("combined heading error (arcsec)")
         save_figure(fig, "e_maps", ctx.figures_dir)
+
+
+def _flatness(g: dict[str, Any], rates: list[float], dwells: list[float]) -> dict[str, Any]:
+    """How sharp the grid's optimum is: on the grid's edge, and its margin over the neighbours.
+
+    Reads only the grid's data (``combined_arcsec``, ``optimum_index``).
+    """
+    comb = np.asarray(g["combined_arcsec"])
+    bi, bj = g["optimum_index"]
+    best = float(comb[bi, bj])
+    neigh = [
+        float(comb[i, j])
+        for i, j in ((bi - 1, bj), (bi + 1, bj), (bi, bj - 1), (bi, bj + 1))
+        if 0 <= i < len(rates) and 0 <= j < len(dwells)
+    ]
+    # Within this margin of the optimum, arcsec, a grid point is as good for practical purposes.
+    margin = 1.0
+    return {
+        "on_rate_edge": bi in (0, len(rates) - 1),
+        "on_dwell_edge": bj in (0, len(dwells) - 1),
+        "margin_over_neighbours_arcsec": (min(neigh) - best) if neigh else 0.0,
+        "points_within_1_arcsec": int(np.sum(comb <= best + margin)),
+        "points": int(comb.size),
+        "range_arcsec": [best, float(comb.max())],
+    }
+
+
+def _flat_text(mode_label: str, f: dict[str, Any], o: dict[str, Any]) -> str:
+    where = []
+    if f["on_rate_edge"]:
+        where.append("on the edge of the rate grid")
+    if f["on_dwell_edge"]:
+        where.append("on the edge of the dwell grid")
+    edge = (
+        (" sits " + " and ".join(where) + ", so the true optimum may lie outside") if where else ""
+    )
+    return (
+        f"{mode_label}: the grid's best point, {o['rate_dps']:g} °/s and {o['dwell_s']:g} s "
+        f'({o["combined_arcsec"]:.1f}"),{edge}; it beats its nearest neighbours by '
+        f'{f["margin_over_neighbours_arcsec"]:.1f}", and {f["points_within_1_arcsec"]} of '
+        f'{f["points"]} grid points are within 1" of it. No sharp optimum: the choice is flat.'
+    )
 
 
 def _rect(x: float, y: float, ec: str) -> Any:
@@ -204,7 +246,7 @@ def run(ctx: Context) -> Section:
                 ]
             full_rows.append(cells)
     full = Table(
-        "Every grid point",
+        "Every grid point (the full table; the 18 °/s, 1 s row and the optima are above)",
         [
             "rate (°/s)",
             "dwell (s)",
@@ -216,10 +258,12 @@ def run(ctx: Context) -> Section:
             'aid on: combined (")',
         ],
         full_rows,
+        collapsed=True,
     )
     _fig_maps(grid, rates, dwells, ctx)
     _fig_lines(grid, rates, dwells, ctx)
     off, on = grid["off"]["optimum"], grid["heading"]["optimum"]
+    flat = {mode: _flatness(grid[mode], rates, dwells) for mode, _ in ENCODER_MODES}
     return Section(
         key="e",
         title="The rate/dwell trade-off (the paper's §2)",
@@ -246,10 +290,13 @@ def run(ctx: Context) -> Section:
             ),
         ],
         tables=[table, full],
-        summary={"rates_dps": rates, "dwells_s": dwells, "grid": grid},
+        summary={"rates_dps": rates, "dwells_s": dwells, "grid": grid, "flatness": flat},
         notes=[
-            f"Without the aid the optimum of the grid is {off['rate_dps']:g} °/s, "
-            f'{off["dwell_s"]:g} s ({off["combined_arcsec"]:.1f}"); with it '
-            f'{on["rate_dps"]:g} °/s, {on["dwell_s"]:g} s ({on["combined_arcsec"]:.1f}").',
+            _flat_text("Without the aid", flat["off"], off),
+            _flat_text("With the aid", flat["heading"], on),
+            "Without the aid fewer moves mean less asymmetry error, so the slowest rate and "
+            "the longest dwell of the grid do best; with it the white-noise σ is the floor at "
+            "any rate and dwell. Either way the paper's 18 °/s, 1 s is not an optimum of this "
+            "error set, and with the aid nothing distinguishes it from its neighbours.",
         ],
     )

@@ -41,6 +41,7 @@ from rotalign.paper.common import (
     Section,
     Table,
     new_figure,
+    noise_free,
     paper_sensor,
     save_figure,
     simulate_align,
@@ -143,7 +144,7 @@ def _std(x: list[float]) -> float:
 
 def _fig(rows: list[dict[str, Any]], ctx: Context) -> FigureSpec:
     with style():
-        fig = new_figure(7.0, 3.4)
+        fig = new_figure(7.0, 3.7)
         axes = fig.subplots(1, 3)
         names = (("pitch", "pitch"), ("roll", "roll"), ("heading", "heading"))
         for ax, (key, label) in zip(axes, names, strict=True):
@@ -170,7 +171,8 @@ def _fig(rows: list[dict[str, Any]], ctx: Context) -> FigureSpec:
             ax.set_xlabel("turntable heading (deg)")
             ax.set_ylabel(f"{label} error (arcsec)")
             ax.set_title(label)
-        axes[2].legend(loc="lower right", fontsize=6.5)
+        handles, names = axes[2].get_legend_handles_labels()
+        fig.legend(handles, names, loc="outside lower center", ncol=4, fontsize=7)
         save_figure(fig, "d_turntable", ctx.figures_dir)
     return FigureSpec(
         "d_turntable",
@@ -275,6 +277,10 @@ def run(ctx: Context) -> Section:
             x[inst == j] -= x[inst == j].mean()
         demeaned[angle_name] = float(np.sqrt(np.sum(x**2) / (n - len(installs))))
     fit = paper_level_fit()
+    # The constant offset the paper's filter (no aid) would leave: the set's deterministic part.
+    c_off = simulate_align(
+        cfg, spec, noise_free(base), encoder="off", tuning=tuning
+    ).final_error_arcsec
     sigma_h = float(np.sqrt(np.mean(np.square(col("heading_sigma_arcsec")))))
     # Expected heading scatter: the filter's sigma and the installations' mounting spread.
     expected_h = math.hypot(sigma_h, cfg.mounting_heading_arcsec)
@@ -283,7 +289,7 @@ def run(ctx: Context) -> Section:
         _std([p[i] * 3600.0 for p in PAPER_TABLE1]) for i in (2, 3, 4)
     ]  # recomputed from the printed rows
     arw = float(np.sqrt((base.gyro.arw_dpsh[0] ** 2 + base.gyro.arw_dpsh[1] ** 2) / 2.0))
-    # The white-noise bound N / (Omega cos L sqrt(T)) of the simulated gyro (theory.md 1.3).
+    # The white-noise bound N / (Omega cos L sqrt(T)) of the simulated gyro (docs/theory.md §1.3).
     bound = (
         arw
         * u.DEG_PER_SQRT_HOUR
@@ -444,6 +450,10 @@ def run(ctx: Context) -> Section:
         "arw_for_paper_heading_dpsh": arw_for_paper,
         "scheme": spec.to_dict(),
         "encoder": "heading",
+        "hidden_constant_offset_without_aid_arcsec": c_off,
+        "paper_heading_mean_per_installation_arcsec": {
+            j: fit[j]["heading"]["mean_arcsec"] for j in sorted(fit)
+        },
     }
     return Section(
         key="d",
@@ -457,6 +467,16 @@ def run(ctx: Context) -> Section:
             f'{cfg.mounting_heading_arcsec:g}" on heading) and a fresh tilt of the turntable '
             f'top ({cfg.table_tilt_arcsec:g}" 1σ about east and north, fixed in the navigation '
             "frame); the errors are the carrier estimate minus the nominal turntable position."
+            "\n\n"
+            "This is a consistency check, not a reproduction. The level spreads are inputs "
+            'chosen so that the level std comes out near the paper\'s 3.7"/2.7": the level '
+            "match is tuned in and confirms nothing. The paper's heading std is taken with the "
+            "installation means removed (its columns are near zero-mean per installation: "
+            + ", ".join(f'{fit[j]["heading"]["mean_arcsec"]:+.1f}"' for j in sorted(fit))
+            + "), so a constant heading offset common to all rows, such as the "
+            f'{c_off:+.0f}" the rotation-axis asymmetry leaves without the encoder aid '
+            "(section c), is invisible in it. What the check can show is whether the scatter "
+            "fits the filter's σ; it cannot show the paper's absolute accuracy."
         ),
         figures=[_fig(rows, ctx)],
         tables=[table, inst_table, fit_table],

@@ -1,7 +1,7 @@
 """Section f: each number the paper reports beside ours, with the reason for every difference.
 
-Built only from the other sections' summaries (and closed forms of theory.md sections 1.2,
-1.3 and 4, evaluated here), so every "ours" value is one the report shows elsewhere.
+Built only from the other sections' summaries (and closed forms of docs/theory.md §1.2, §1.3
+and §4, evaluated here), so every "ours" value is one the report shows elsewhere.
 
 API
 ---
@@ -19,6 +19,12 @@ from rotalign.paper.common import Context, Section, Table, paper_sensor
 __all__ = ["run"]
 
 
+def _tail(p: float) -> str:
+    """Return the probability of the paper's value or further out on its side, for display."""
+    t = min(p, 1.0 - p)
+    return f"= {t:.2g}" if t >= 1e-4 else "< 1e-4"
+
+
 def run(ctx: Context, sections: dict[str, Section]) -> Section:
     """Build section f from sections a-e."""
     cfg = ctx.config
@@ -29,7 +35,7 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
     ramp = sens.gyro.ramp.delta_dph[0] * u.DEG_PER_HOUR if sens.gyro.ramp else 0.0
     accel_e = sens.accel.bias_ug[0] * u.MICRO_G
     g = u.STANDARD_GRAVITY
-    # theory.md 1.2: delta psi = -eps_E / (Omega cos L) + tan L * grad_E / g.
+    # docs/theory.md §1.2: delta psi = -eps_E / (Omega cos L) + tan L * grad_E / g.
     static_bias = -eps / om_cl / u.ARCSEC
     static_ramp = -ramp / om_cl / u.ARCSEC
     static_accel = math.tan(math.radians(cfg.lat_deg)) * accel_e / g / u.ARCSEC
@@ -50,9 +56,47 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
     demeaned = d["std_installation_means_removed_arcsec"]
     eq12 = a["equations"]["eq12"]
     n_runs = imp["off"]["runs"]
+    lit = c["paper_literal"]["schemes"]
+    slow = c["slow_drift"]["cases"]
+    # Section a's static terms: the filter-weighted share of every term; they sum to the total.
+    st_terms = a["schemes"]["static"]["terms"]
 
-    def ci10(sigma: float) -> str:
-        return f'[{0.61 * sigma:.0f}, {1.37 * sigma:.0f}]"'
+    def term(label_part: str) -> float:
+        return float(
+            sum(v["heading_arcsec"] or 0.0 for k, v in st_terms.items() if label_part in k)
+        )
+
+    decomposition = {
+        "gyro bias (constant)": term("gyro bias (constant)"),
+        "gyro ramp": term("gyro ramp"),
+        "accel bias": term("accel bias"),
+        "misalignment x Earth rate": term("misalignment (x Earth rate)"),
+        "other terms": 0.0,
+    }
+    decomposition["other terms"] = a["schemes"]["static"]["heading_arcsec"] - sum(
+        decomposition.values()
+    )
+
+    def readings(name: str) -> str:
+        r = lit[name]
+        return (
+            f"as a 10-run std {r['as_std']} (P {_tail(r['p_std_below'])}); as a 10-run RMS "
+            f"{r['as_rms']} (P {_tail(r['p_rms_below'])})"
+        )
+
+    a_ramp = {
+        n: float(
+            sum(
+                v["heading_arcsec"] or 0.0
+                for k, v in a["schemes"][n]["terms"].items()
+                if "ramp" in k
+            )
+        )
+        for n in ("typical", "improved")
+    }
+    warm = slow["warmup"]["heading_arcsec"]
+    ramp_kf = slow["ramp"]["heading_arcsec"]
+    p_one = b["arw_paper_10_arcsec"]["p_one_run_abs_below"]
 
     def fin(key: str, mode: str = "off") -> float:
         return float(cases[key][mode]["final_error_arcsec"])
@@ -63,40 +107,87 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
             '30" (1σ) heading in 8 min (experiment)',
             f'(c) with the aid: RMS {imp["heading"]["rms_arcsec"]:.1f}" over {n_runs} runs, '
             f'σ {imp["heading"]["sigma_arcsec"]:.1f}"; turntable std '
-            f'{tt["std_arcsec"]["heading"]:.1f}"; bound {bound:.1f}"',
-            "Below the white-noise bound of the stated gyro (ARW 0.001 °/√h, 480 s, 39.9°N). The "
-            'paper itself reports three different figures for it (30", 45", 12.5").',
+            f'{tt["std_arcsec"]["heading"]:.1f}"; bound {bound:.1f}" for ARW 0.001 °/√h',
+            "The experiment's gyro ARW is not stated; 0.001 °/√h is the simulations' value, "
+            'for which 30" would be below the white-noise bound. So 30" says the real gyros '
+            "are better than the simulated ones, or the statistic differs. The paper reports "
+            'three figures for its accuracy (30", 45", 12.5").',
         ],
         [
             "§3.1.5, fig. 6",
             'single-position: "within 120""',
-            f'deterministic {st["deterministic_arcsec"]:+.0f}"; {n_runs} runs: mean '
-            f'{st["mean_arcsec"]:+.0f}", std {st["std_arcsec"]:.0f}", σ '
-            f'{st["sigma_arcsec"]:.0f}"',
-            f'Bias-limited: −ε_E/(Ω cos L) = {static_bias:+.1f}" for 0.02 °/h east, the ramp '
-            f'{static_ramp:+.1f}", tan L·∇_E/g {static_accel:+.1f}" (theory §1.2). 120" needs '
-            f"ε_E ≈ {eps_for_120:.4f} °/h, or a statistic other than the error.",
+            f"the paper's 10 runs: mean {lit['static']['mean_arcsec']:+.0f}\", std "
+            f'{lit["static"]["std_arcsec"]:.0f}", RMS {lit["static"]["rms_arcsec"]:.0f}"; '
+            f'deterministic {st["deterministic_arcsec"]:+.0f}" = '
+            + " + ".join(f'{v:+.1f}" ({k})' for k, v in decomposition.items())
+            + " (section a)",
+            f"{readings('static')}. Bias-limited: the closed form −ε_E/(Ω cos L) is "
+            f'{static_bias:+.1f}" for 0.02 °/h east (the filter reports a share of it plus the '
+            f"vertical lag), the ramp's held value would give {static_ramp:+.1f}\" but the "
+            f'filter weights its history ({decomposition["gyro ramp"]:+.1f}"), tan L·∇_E/g '
+            f'{static_accel:+.1f}" (docs/theory.md §1.2). 120" needs ε_E ≈ '
+            f"{eps_for_120:.4f} °/h.",
         ],
         [
             "§3.1.5, fig. 6",
             'two-position: "within 30.0′" (printed in arcmin)',
-            f'RMS {tp["rms_arcsec"]:.1f}" (σ {tp["sigma_arcsec"]:.1f}", deterministic '
-            f'{tp["deterministic_arcsec"]:+.1f}")',
-            '30′ = 1800" is far above any plausible value; read as 30" it is below the '
-            f'two-position noise level (σ ≈ {tp["sigma_arcsec"]:.0f}") and below the '
-            f'{bound:.0f}" bound. A misprint either way.',
+            f"the paper's 10 runs: std {lit['two-position']['std_arcsec']:.1f}\", RMS "
+            f'{lit["two-position"]["rms_arcsec"]:.1f}"; σ {tp["sigma_arcsec"]:.1f}", '
+            f'deterministic {lit["two-position"]["mu_arcsec"]:+.1f}"',
+            '30′ = 1800" is far above any plausible value; read as 30": '
+            f"{readings('two-position')}. Improbable under either reading, not a mere "
+            "misprint.",
         ],
         [
             "§3.1.5, fig. 6",
             'improved scheme: "within 45.0""',
-            f'aid off: RMS {imp["off"]["rms_arcsec"]:.1f}" (deterministic '
-            f'{imp["off"]["deterministic_arcsec"]:+.1f}", σ {imp["off"]["sigma_arcsec"]:.1f}"); '
-            f'aid on: RMS {imp["heading"]["rms_arcsec"]:.1f}"',
-            "With the rotation-axis asymmetry k′|θ̇| (7 ppm) the paper's own set carries a "
-            f'deterministic {imp["off"]["deterministic_arcsec"]:+.0f}" (eq. 12 is wrong). 45" '
-            "is reproducible only with the asymmetry absent or compensated: then a 10-run std "
-            f'has a 90 % interval of {ci10(imp["heading"]["sigma_arcsec"])}, which holds 45". '
-            f'It also equals the bound at 34°N ({bound_34:.1f}").',
+            f"the paper's 10 runs: std {lit['improved']['std_arcsec']:.1f}\", RMS "
+            f'{lit["improved"]["rms_arcsec"]:.1f}"; deterministic '
+            f'{lit["improved"]["mu_arcsec"]:+.1f}" ('
+            f'{lit["improved"]["mu_without_axis_asymmetry_arcsec"]:+.1f}" without the '
+            f'rotation-axis asymmetry), σ {lit["improved"]["sigma_arcsec"]:.1f}"',
+            f"{readings('improved')}; as an RMS without the axis asymmetry "
+            f"{lit['improved']['as_rms_without_axis_asymmetry']} (P "
+            f'{_tail(lit["improved"]["p_rms_below_without_axis_asymmetry"])}). So "45" needs '
+            'the asymmetry absent" holds only if 45" is an RMS; as a 10-run std it is '
+            f"consistent with the asymmetry present. It also equals the bound at 34°N "
+            f'({bound_34:.1f}").',
+        ],
+        [
+            "§2, §3.1.5",
+            "the improved scheme (c) is better than the typical (b) for time-varying drift",
+            f'ramp term (section a): (b) {a_ramp["typical"]:+.1f}", (c) '
+            f'{a_ramp["improved"]:+.1f}"; filter runs, horizontal ramp: (b) '
+            f'{slow["ramp"]["heading_arcsec"]["typical"]:+.1f}", (c) '
+            f'{slow["ramp"]["heading_arcsec"]["improved"]:+.1f}"; full set with the aid: (b) '
+            f'{cs["typical"]["heading"]["deterministic_arcsec"]:+.1f}", (c) '
+            f'{imp["heading"]["deterministic_arcsec"]:+.1f}"',
+            "Not supported. (c) leaks a ramp in quadrature through its first moment "
+            "(≈ 2/ω · slope), (b) does not, so on slow drift (b) is if anything slightly "
+            'better; every difference is a few arcsec against σ ≈ 53".',
+        ],
+        [
+            "§3.1.5, §4",
+            "rotation beats single- and two-position alignment",
+            f"paper's filter (no aid), RMS over {n_runs} runs: two-position "
+            f'{tp["rms_arcsec"]:.0f}", (b) {cs["typical"]["off"]["rms_arcsec"]:.0f}", (c) '
+            f'{imp["off"]["rms_arcsec"]:.0f}"; with the aid: two-position '
+            f'{cs["two-position"]["heading"]["rms_arcsec"]:.0f}", (c) '
+            f'{imp["heading"]["rms_arcsec"]:.0f}"',
+            "Against single-position: yes. Against two-position: reversed with the paper's set "
+            "and filter — two-position has about half the RMS of (b)/(c), because the "
+            "rotation-axis asymmetry is not modulated. With the encoder aid rotation wins "
+            'narrowly (white noise only: σ 53.5" against 59").',
+        ],
+        [
+            "§2",
+            "rotation copes with the warm-up drift of a FOG after turn-on",
+            f'warm-up 0.01·e^(−t/300 s) °/h: static {warm["static"]:+.0f}", two-position '
+            f'{warm["two-position"]:+.0f}", (b) {warm["typical"]:+.1f}", (c) '
+            f'{warm["improved"]:+.1f}"; ramp: static {ramp_kf["static"]:+.0f}", two-position '
+            f'{ramp_kf["two-position"]:+.1f}", (c) {ramp_kf["improved"]:+.1f}"',
+            "Supported: here rotation wins clearly. A drift the filter does not model looks "
+            "like a heading error to static and two-position alignment; rotation modulates it.",
         ],
         [
             "§3.1.1, fig. 2",
@@ -109,15 +200,16 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
             'constant drift 0.05 °/h: within 1"',
             f'aid off {fin("constant"):+.1f}", aid on {fin("constant", "heading"):+.1f}"',
             "The vertical gyro's drift is not modulated by rotation about the vertical: the "
-            'heading lags by about ε_U·T/2 (theory §2.2). 1" needs ε_U observed (encoder aid) '
-            "or absent.",
+            'heading lags by about ε_U·T/2 (docs/theory.md §2.2). 1" needs ε_U observed '
+            "(encoder aid) or absent.",
         ],
         [
             "§3.1.1, fig. 2",
             'time-varying drift "0.01 °/h": 10"',
             f'aid off {fin("ramp"):+.1f}", aid on {fin("ramp", "heading"):+.1f}"',
-            "Read as a ramp to 0.01 °/h in 200 s (as §3.1.5). Reciprocating rotation leaks a "
-            'ramp only through the first moment M1 (TV5); 10" needs a larger or faster drift.',
+            "Read as a ramp to 0.01 °/h in 200 s (as §3.1.5; an assumption). Reciprocating "
+            'rotation leaks a ramp only through the first moment M1 (docs/theory.md §3.3); 10" '
+            "needs a larger or faster drift.",
         ],
         [
             "§3.1.2, fig. 3",
@@ -125,7 +217,8 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
             f'final {fin("scale"):+.1f}", max |err| over the second half '
             f'{cases["scale"]["off"]["max_abs_error_second_half_arcsec"]:.1f}"',
             "Agrees: k_z·θ̇ is bounded under reversal, peak 180°·k_z = "
-            f'{math.pi * sens.gyro.scale_factor_ppm[2] * 1e-6 / u.ARCSEC:.1f}" (theory §4).',
+            f'{math.pi * sens.gyro.scale_factor_ppm[2] * 1e-6 / u.ARCSEC:.1f}" '
+            "(docs/theory.md §4).",
         ],
         [
             "§3.1.2, fig. 3",
@@ -142,16 +235,16 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
             f'{cases["misalignment"]["off"]["carrier_pitch_error_arcsec"]:+.1f}", '
             f'{cases["misalignment"]["off"]["carrier_roll_error_arcsec"]:+.1f}"',
             "Heading is barely touched; the turntable-rate misalignment shows up as a level "
-            "error ≈ m (theory §3.6), which the paper does not plot.",
+            "error ≈ m (docs/theory.md §3.6), which the paper does not plot.",
         ],
         [
             "§3.1.4, fig. 5",
-            'ARW 0.0005 °/√h: about 10"',
+            'ARW 0.0005 °/√h: about 10" (one run shown)',
             f'RMS {arw_mc["rms_arcsec"]:.1f}" over {arw_mc["runs"]} runs, σ '
             f'{arw_mc["sigma_arcsec"]:.1f}", bound {arw_mc["noise_bound_arcsec"]:.1f}"',
-            '10" in 8 min is below the noise bound: it needs ARW ≤ '
-            f"{arw_needed_10:.5f} °/√h, or T ≈ {t_for_10 / 60:.0f} min. As the mean of 10 runs "
-            f'it would be consistent (σ/√10 = {arw_mc["sigma_arcsec"] / math.sqrt(10):.1f}").',
+            f'One run at |e| ≤ 10" has P = {p_one:.2f} (σ {arw_mc["sigma_arcsec"]:.1f}"): '
+            'not below the bound, an unremarkable draw. As a 1σ accuracy 10" would need ARW '
+            f"≤ {arw_needed_10:.5f} °/√h or T ≈ {t_for_10 / 60:.0f} min.",
         ],
         [
             "§3.2, table 1",
@@ -174,16 +267,17 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
             'heading std 12.5"',
             f'{tt["std_arcsec"]["heading"]:.1f}" over 24 rows (expected '
             f'{tt["expected_heading_std_arcsec"]:.1f}")',
-            f'Below the {tt["noise_bound_arcsec"]:.1f}" bound of the stated gyro: the real '
-            f"gyros must have ARW ≲ {tt['arw_for_paper_heading_dpsh']:.5f} °/√h, or the "
-            "statistic is not a 1σ scatter.",
+            f"Below the {tt['noise_bound_arcsec']:.1f}\" bound of the simulations' ARW 0.001 "
+            "°/√h; the experiment's ARW is not stated. 12.5\" as a 1σ scatter implies ARW ≲ "
+            f"{tt['arw_for_paper_heading_dpsh']:.5f} °/√h. The std is taken with the "
+            "installation means removed, which hides any constant offset (section d).",
         ],
         [
             "§2",
             "0.35 s from forward to reverse at 18 °/s",
             f"{accel_time:.4f} s to reach 18 °/s; {2 * accel_time:.3f} s for a full reversal",
             f"With J = 1.4043 kg·m², τ = 1.4 N·m: 0.35 s is the time to {rate_for_035:.1f} °/s "
-            "(theory §3.1).",
+            "(docs/theory.md §3.1).",
         ],
         [
             "§2",
@@ -219,6 +313,7 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
         "arw_for_10_arcsec_dpsh": arw_needed_10,
         "duration_for_10_arcsec_s": t_for_10,
         "rate_for_0p35_s_dps": rate_for_035,
+        "static_decomposition_arcsec": decomposition,
         "rows": [{"where": r[0], "paper": r[1], "ours": r[2], "reason": r[3]} for r in rows],
     }
     return Section(
