@@ -68,7 +68,7 @@ def test_psins_made_log_aligns_within_three_sigma(tuning: Tuning) -> None:
 
 
 def test_tuning_in_datasheet_units_reproduces_theory_table() -> None:
-    # theory.md section 7: (c), ARW 0.001, VRW 10, 0.02 deg/h, 50 ug, 0.5 deg heading prior,
+    # docs/theory.md §7: (c), ARW 0.001, VRW 10, 0.02 deg/h, 50 ug, 0.5 deg heading prior,
     # sigma_v 1 mm/s, 0.1 s step: 53.5" at 39.9 deg and 49.5" at 34 deg; through the Python
     # tuning (deg/sqrt(h), ug/sqrt(Hz) ...) the same numbers must come out, which checks every
     # unit conversion on the way to the core. 3 % as in the core's covariance test.
@@ -82,7 +82,7 @@ def test_tuning_in_datasheet_units_reproduces_theory_table() -> None:
         assert abs(_wrap_arcsec(r.imu.heading_deg + r.theta_end_deg - r.carrier.heading_deg)) < 1e-6
         # An ideal log aligns exactly (the filter is linear about the truth): < 1".
         assert abs(_wrap_arcsec(r.carrier.heading_deg - 0.0)) < 1.0
-    # Encoder aid with a 1 deg/h epsilon_U prior still gives 53.3" (theory section 2.4).
+    # Encoder aid with a 1 deg/h epsilon_U prior still gives 53.3" (docs/theory.md §2.4).
     loose = Tuning.navigation_grade()
     loose = Tuning(**{**loose.__dict__, "gyro_bias_dph": (0.02, 0.02, 1.0)})
     log = simulate("improved", lat_deg=39.9, duration_s=480.0, sensor="ideal")
@@ -94,7 +94,7 @@ def test_tuning_in_datasheet_units_reproduces_theory_table() -> None:
 
 def test_estimates_are_in_user_units(tmp_path: Path) -> None:
     # A gyro bias of (0.3, -0.2, 1.5) deg/h on a rotating IMU with the encoder: the vertical
-    # bias becomes observable through the heading-constancy measurement (theory section 2.4) and
+    # bias becomes observable through the heading-constancy measurement (docs/theory.md §2.4) and
     # is estimated to well inside its prior; the horizontal ones are harmless, not estimated
     # (section 2.2), so only the z value is checked against the injected one (3 sigma).
     sensor = tmp_path / "s.toml"
@@ -196,7 +196,7 @@ def test_multipass_and_optional_states_run_from_the_cli(cli, tmp_path: Path) -> 
     assert {"gyro_scale_z_ppm", "gyro_asymmetry_z_ppm", "gyro_axis_misalignment_arcsec"} <= set(
         d["estimates"]
     )
-    # The paper set has M_xz = M_yz = 10": the misalignment states see them (theory 2.3: they
+    # Paper set M_xz = M_yz = 10": the misalignment states see them (docs/theory.md §2.3: they
     # are observable with rotation) - within 3 sigma of 10".
     m = d["estimates"]["gyro_axis_misalignment_arcsec"]
     for v, s in zip(m["value"], m["sigma"], strict=True):

@@ -1,4 +1,4 @@
-"""`rotalign analyze` and rotalign.analysis against theory.md numbers.
+"""`rotalign analyze` and rotalign.analysis against docs/theory.md numbers.
 
 The analysis itself is the core's (tested there against TV1-TV6); these tests check what the
 Python face adds: unit conversion, the schedule summary, the JSON contract and the CLI.
@@ -21,7 +21,7 @@ OMEGA = 7.292115e-5
 
 @pytest.mark.parametrize(("lat", "bound"), [(39.9, 49.0), (34.0, 45.3)])
 def test_noise_bound_matches_theory_table(lat: float, bound: float) -> None:
-    # theory.md 1.3: N / (Omega cos L sqrt(T)) for ARW 0.001 deg/sqrt(h), T = 480 s: 49.0" at
+    # docs/theory.md §1.3: N / (Omega cos L sqrt(T)) for ARW 0.001 deg/sqrt(h), T = 480 s: 49.0" at
     # 39.9 N and 45.3" at 34 N (quoted to 0.1"); the end-point variant is twice that.
     a = analyze("improved", window_s=480.0, lat_deg=lat, sensor="paper")
     assert abs(a.noise["heading_bound_arcsec"] - bound) < 0.05
@@ -32,7 +32,7 @@ def test_noise_bound_matches_theory_table(lat: float, bound: float) -> None:
 
 
 def test_rotation_axis_asymmetry_is_an_equivalent_vertical_drift() -> None:
-    # theory.md 3.5: k_a,z |theta-dot| never cancels; it acts as a vertical drift
+    # docs/theory.md §3.5: k_a,z |theta-dot| never cancels; it acts as a vertical drift
     # k_a <|theta-dot|>: 7e-6 x 15.91 deg/s = 0.40 deg/h for (c) at 18 deg/s, Ts = 1 s.
     # On the equator the up gyro's input is theta-dot alone, so the equivalence is exact; at
     # 39.9 N it sees theta-dot + Omega sin L and the mean moves by ~ Omega sin L / 15.9 deg/s
@@ -59,7 +59,7 @@ def test_accel_bias_in_micro_g_and_the_level_rule() -> None:
     (row,) = [t for t in a.terms if t.triad == "accel"]
     assert row.unit == "ug"
     assert row.window_mean_n == pytest.approx([0.0, 0.0, 50.0], abs=1e-9)
-    # Static scheme: a horizontal bias stays and gives phi = -/+ bias/g (theory.md 1.2):
+    # Static scheme: a horizontal bias stays and gives phi = -/+ bias/g (docs/theory.md §1.2):
     # 50 ug on x (east at heading 0) -> phi_N = +50e-6 g0 / g, in arcsec.
     spec = validate(SensorSpec, {"accel": {"bias_ug": [50, 0, 0]}}, "test")
     a = analyze("static", window_s=480.0, lat_deg=39.9, sensor=spec)
@@ -70,7 +70,7 @@ def test_accel_bias_in_micro_g_and_the_level_rule() -> None:
 
 
 def test_static_east_drift_heading_rule() -> None:
-    # theory.md 1.2: a static IMU with east drift e leaves heading -e/(Omega cos L):
+    # docs/theory.md §1.2: a static IMU with east drift e leaves heading -e/(Omega cos L):
     # 0.02 deg/h at 39.9 N -> -357.5". At heading 0 the IMU x axis points east.
     spec = validate(SensorSpec, {"gyro": {"bias_dph": [0.02, 0, 0]}}, "test")
     a = analyze("static", window_s=480.0, lat_deg=39.9, sensor=spec)

@@ -49,12 +49,12 @@ def test_analyze_prints_period_and_writes_json(cli, tmp_path: Path) -> None:
     out = tmp_path / "a.json"
     r = cli("analyze", "--scheme", "improved", "--rate-dps", "18", "--dwell-s", "1", "--json", out)
     assert r.rc == 0, r.err
-    # theory.md 3.1: T_p = 45.2605 s, printed in seconds.
+    # docs/theory.md §3.1: T_p = 45.2605 s, printed in seconds.
     printed = re.search(r"^\s*period\s+([0-9.]+) s\s*$", r.out, re.MULTILINE)
     assert printed and abs(float(printed.group(1)) - 45.2605) < 5e-5
     data = json.loads(out.read_text())
     assert abs(data["schedule"]["period_s"] - 45.2605) < 5e-5
-    # 480 s holds 10.6 periods; the nearest boundaries are 10 and 11 periods (theory.md 3.2).
+    # 480 s holds 10.6 periods; the nearest boundaries are 10 and 11 periods (docs/theory.md §3.2).
     assert [round(x, 1) for x in data["schedule"]["windows_on_period_boundaries_s"]] == [
         452.6,
         497.9,

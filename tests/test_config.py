@@ -1,4 +1,4 @@
-"""Sensor and scheme specs: unit conversions against theory.md numbers, presets, spellings."""
+"""Sensor and scheme specs: unit conversions against docs/theory.md numbers, presets, spellings."""
 
 from __future__ import annotations
 
@@ -18,9 +18,9 @@ def test_paper_preset_in_code_frame() -> None:
     assert g["bias"] == pytest.approx([0.02 * DPH] * 3, rel=1e-15)
     # Paper (x front, y up, z right) SF (1, 1.5, 2)e-5 -> code (x right, y front, z up).
     assert g["scale_factor"] == pytest.approx([2e-5, 1e-5, 1.5e-5], rel=1e-15)
-    # The rotation-axis (code z = paper y) asymmetry is the paper's 7e-6 (theory.md 4).
+    # The rotation-axis (code z = paper y) asymmetry is the paper's 7e-6 (docs/theory.md §4).
     assert g["asymmetry"] == pytest.approx([1e-5, 5e-6, 7e-6], rel=1e-15)
-    # theory.md 0: 0.001 deg/sqrt(h) = 2.909e-7 rad/sqrt(s); 10 ug/sqrt(Hz) = 9.8e-5.
+    # docs/theory.md §0: 0.001 deg/sqrt(h) = 2.909e-7 rad/sqrt(s); 10 ug/sqrt(Hz) = 9.8e-5.
     assert g["white"] == pytest.approx([2.909e-7] * 3, abs=5e-11)
     assert a["white"] == pytest.approx([9.8e-5] * 3, abs=1e-6)
     assert a["bias"] == pytest.approx([50e-6 * 9.80665] * 3, rel=1e-15)

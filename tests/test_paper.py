@@ -1,6 +1,6 @@
 """The paper report: the physics of its summary, reproducibility, its files, its failure modes.
 
-Every expected value below is a closed form of theory.md (sections 1.2, 1.3, 3, 4, 7) or a
+Every expected value below is a closed form of docs/theory.md (§1.2, §1.3, §3, §4, §7) or a
 number it quotes, with the tolerance argued where it is used; the report's own flags and bands
 are never the reference. One quick report (the full physics, a 3 x 2 sweep grid, 20 runs per
 scheme) is built once for the module through the command line.
@@ -28,7 +28,7 @@ SEED = 11
 LAT = 39.9
 T = 480.0
 OM_CL = u.OMEGA_IE * math.cos(math.radians(LAT))
-# theory.md 1.3: N / (Omega cos L sqrt(T)) for ARW 0.001 deg/sqrt(h) = 49.0".
+# docs/theory.md §1.3: N / (Omega cos L sqrt(T)) for ARW 0.001 deg/sqrt(h) = 49.0".
 BOUND = 0.001 * u.DEG_PER_SQRT_HOUR / (OM_CL * math.sqrt(T)) / u.ARCSEC
 # Two-sided 99.9 % normal quantile, for means of the Monte Carlo runs.
 Z999 = 3.29
@@ -50,7 +50,7 @@ def res(summary: dict[str, Any], key: str) -> dict[str, Any]:
 
 
 def test_noise_bound_is_the_closed_form(built: tuple[Path, dict[str, Any], str]) -> None:
-    # The report's bound for the paper's ARW 0.001 deg/sqrt(h) must be theory's 49.0".
+    # The report's bound for the paper's ARW 0.001 deg/sqrt(h) must be docs/theory.md's 49.0".
     assert BOUND == pytest.approx(49.0, abs=0.05)
     c = res(built[1], "c")["schemes"]["improved"]["heading"]
     assert c["noise_bound_arcsec"] == pytest.approx(BOUND, rel=1e-6)
@@ -58,13 +58,13 @@ def test_noise_bound_is_the_closed_form(built: tuple[Path, dict[str, Any], str])
 
 def test_improved_rms_inside_chi2_band_of_sigma(built: tuple[Path, dict[str, Any], str]) -> None:
     # With the encoder aid the deterministic part of the paper's set is a few arcsec against
-    # sigma ~53" (theory section 4: +6.1" for (c)); it raises the expected RMS by
+    # sigma ~53" (docs/theory.md §4: +6.1" for (c)); it raises the expected RMS by
     # sqrt(1 + (6/53)^2) - 1 < 0.7 %, far inside the 99 % chi-square band of 20 runs.
     c = res(built[1], "c")["schemes"]["improved"]["heading"]
     assert c["runs"] == RUNS
     lo, hi = chi_ratio_band(RUNS, 0.99)
     assert lo < c["rms_arcsec"] / c["sigma_arcsec"] < hi, c
-    # The filter's sigma: theory section 7, rotating scheme plus encoder measurement 53.3"
+    # The filter's sigma: docs/theory.md §7, rotating scheme plus encoder measurement 53.3"
     # (3 %: discretisation and the coarse start); never below the white-noise bound.
     assert c["sigma_arcsec"] == pytest.approx(53.3, rel=0.03)
     assert c["sigma_arcsec"] > BOUND
@@ -73,7 +73,7 @@ def test_improved_rms_inside_chi2_band_of_sigma(built: tuple[Path, dict[str, Any
 def test_improved_without_aid_carries_the_asymmetry(
     built: tuple[Path, dict[str, Any], str],
 ) -> None:
-    # The paper's filter: the deterministic part is theory section 4's -97" for (c) with
+    # The paper's filter: the deterministic part is docs/theory.md §4's -97" for (c) with
     # k_a|w| (10 %, the quoted KF tolerance of section 7); the runs scatter about it with the
     # filter's sigma: the mean within 3.29 standard errors (99.9 %), std/sigma in the
     # chi-square band of n - 1 degrees of freedom.
@@ -88,9 +88,9 @@ def test_improved_without_aid_carries_the_asymmetry(
 
 
 def test_static_is_bias_limited(built: tuple[Path, dict[str, Any], str]) -> None:
-    # theory.md 1.2 at heading 0: delta psi = -eps_E/(Omega cos L) + tan L grad_E/g with the
+    # docs/theory.md §1.2 at heading 0: delta psi = -eps_E/(Omega cos L) + tan L grad_E/g with the
     # constant 0.02 deg/h, the ramp's held 0.005 deg/h and 50 ug: -357.5 - 89.4 + 8.6 = -438".
-    # The filter reports a share 0.96 of it, weights the ramp by its history (theory: -73"
+    # The filter reports a share 0.96 of it, weights the ramp by its history (docs/theory.md: -73"
     # instead of -89") and adds the vertical lag -5": 10 % covers these.
     eps = -0.02 * u.DEG_PER_HOUR / OM_CL / u.ARCSEC
     assert eps == pytest.approx(-357.5, abs=0.1)
@@ -101,7 +101,7 @@ def test_static_is_bias_limited(built: tuple[Path, dict[str, Any], str]) -> None
     assert st["deterministic_arcsec"] == pytest.approx(closed, rel=0.10)
     # The turn-on spread equals the prior, so the filter's sigma is the Bayesian posterior of
     # a 1800" heading prior against the unobservable sqrt(357.5^2 + 8.6^2)" (3 %: the noise
-    # and the ramp's share; theory section 7 quotes 354").
+    # and the ramp's share; docs/theory.md §7 quotes 354").
     b = math.hypot(eps, accel)
     posterior = 1.0 / math.sqrt(1.0 / 1800.0**2 + 1.0 / b**2)
     assert st["sigma_arcsec"] == pytest.approx(posterior, rel=0.03)
@@ -117,7 +117,7 @@ def test_static_is_bias_limited(built: tuple[Path, dict[str, Any], str]) -> None
 def test_rotating_schemes_share_one_white_noise_sigma(
     built: tuple[Path, dict[str, Any], str],
 ) -> None:
-    # theory section 7: continuous, (b), (c) 53.5" without the aid; two-position 59.1".
+    # docs/theory.md §7: continuous, (b), (c) 53.5" without the aid; two-position 59.1".
     s = res(built[1], "c")["schemes"]
     for name in ("continuous", "typical", "improved"):
         assert s[name]["off"]["sigma_arcsec"] == pytest.approx(53.5, rel=0.03), name
@@ -152,24 +152,24 @@ def test_turntable_heading_scatter_matches_the_noise_bound(
 
 def test_single_factors_reproduce_theory(built: tuple[Path, dict[str, Any], str]) -> None:
     cases = res(built[1], "b")["cases"]
-    # theory section 4: the y-gyro asymmetry 7 ppm gives -96" for (c), -0.1" with the aid.
+    # docs/theory.md §4: the y-gyro asymmetry 7 ppm gives -96" for (c), -0.1" with the aid.
     assert cases["asymmetry"]["off"]["final_error_arcsec"] == pytest.approx(-96.0, rel=0.10)
     assert abs(cases["asymmetry"]["heading"]["final_error_arcsec"]) < 1.0
-    # The vertical 0.05 deg/h is not modulated: a lag of about eps_U T/2 (theory 2.2), 12".
+    # The vertical 0.05 deg/h is not modulated: a lag of about eps_U T/2 (docs/theory.md §2.2), 12".
     lag = 0.05 * u.DEG_PER_HOUR * T / 2.0 / u.ARCSEC
     assert cases["constant"]["off"]["final_error_arcsec"] == pytest.approx(-lag, rel=0.15)
-    # Symmetric SF under reversal is bounded by 180 deg x k_z = 9.7" (theory section 4); the
+    # Symmetric SF under reversal is bounded by 180 deg x k_z = 9.7" (docs/theory.md §4); the
     # filter's response may overshoot the open-loop peak slightly (20 %).
     peak = math.pi * 15e-6 / u.ARCSEC
     assert cases["scale"]["off"]["max_abs_error_second_half_arcsec"] < 1.2 * peak
-    # Misalignment 10": heading < 1.5", level about m (theory 3.6: 8.7-11.2").
+    # Misalignment 10": heading < 1.5", level about m (docs/theory.md §3.6: 8.7-11.2").
     mis = cases["misalignment"]["off"]
     assert abs(mis["final_error_arcsec"]) < 1.5
     for k in ("carrier_pitch_error_arcsec", "carrier_roll_error_arcsec"):
         assert 7.0 < abs(mis[k]) < 13.0
     # The ideal IMU aligns to round-off.
     assert abs(cases["ideal"]["off"]["final_error_arcsec"]) < 0.05
-    # The random walk 0.0005: RMS inside the chi-square band of its sigma (theory 7: 29.6"),
+    # Random walk 0.0005: RMS inside the chi-square band of its sigma (docs/theory.md §7: 29.6"),
     # whose bound is half of 49".
     mc = res(built[1], "b")["arw_monte_carlo"]["off"]
     lo, hi = chi_ratio_band(RUNS, 0.99)
@@ -184,7 +184,7 @@ def test_equations_against_closed_forms(built: tuple[Path, dict[str, Any], str])
     assert all(abs(x) < 1e-12 for x in eq["eq2"]["period_mean_b_dph"][:2])
     assert all(abs(x) < 1e-12 for x in eq["eq2"]["boundary_window_mean_b_dph"][:2])
     assert abs(eq["eq2"]["window_mean_b_dph"][1]) > 1e-4  # 480 s is not whole periods
-    # eq. 5: the schedule's exact moments against theory 3.3's corrected closed form, derived
+    # eq. 5: the schedule's exact moments against docs/theory.md §3.3's corrected form, derived
     # here in the code's counter-clockwise sense: <E^b_x + i E^b_y> = exp(i theta0)
     # [-i e'(t_m)/w + e''/w^2], theta0 the angle at the period start (whole turns after the
     # spin-up, which sweeps w^2/(2 alpha)). 7 printed digits: rel 1e-5.
@@ -225,7 +225,7 @@ def test_tradeoff_asymmetry_grows_with_rate(built: tuple[Path, dict[str, Any], s
     assert det == sorted(det)
     c = res(built[1], "c")["schemes"]["improved"]["off"]["deterministic_arcsec"]
     assert e["grid"]["off"]["paper_point"]["deterministic_arcsec"] == pytest.approx(c, abs=1e-6)
-    # sigma does not depend on the rate for white noise (theory 1.3): within 3 % over the grid.
+    # sigma does not depend on the rate for white noise (docs/theory.md §1.3): 3 % over the grid.
     sig = [e["grid"]["heading"]["sigma_arcsec"][i][j] for i in range(len(rates))]
     assert max(sig) / min(sig) < 1.03
 

@@ -1,4 +1,4 @@
-"""Simulated ideal logs and scheme kinematics against closed forms (theory.md sections 0, 3)."""
+"""Simulated ideal logs and scheme kinematics against closed forms (docs/theory.md §0, §3)."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from rotalign import SchemeSpec, build_scheme, simulate
 from rotalign.schemes import mean_abs_rate, travel
 
 OMEGA = 7.292115e-5  # WGS-84 Earth rate, rad/s
-# Paper drive (theory.md 3.1): alpha = 1.4 N m / 1.4043 kg m^2, 18 deg/s, Ts = 1 s.
+# Paper drive (docs/theory.md §3.1): alpha = 1.4 N m / 1.4043 kg m^2, 18 deg/s, Ts = 1 s.
 ALPHA = 1.4 / 1.4043
 W = math.radians(18.0)
 
@@ -73,7 +73,7 @@ def test_vertical_angle_is_encoder_angle_plus_earth_rate(scheme: str) -> None:
 
 @pytest.mark.parametrize("scheme", ["improved", "typical", "typical4"])
 def test_horizontal_earth_rate_cancels_over_a_period(scheme: str) -> None:
-    # theory.md TV1: over a whole period the horizontal block of the average of Rz(theta) is
+    # docs/theory.md TV1: over a whole period the horizontal block of the average of Rz(theta) is
     # exactly zero, so the horizontal gyros integrate to zero Earth rate (the turning IMU
     # sees Rz(-theta) C_n^b omega_ie). The truth model is exact, so only round-off remains.
     lat = 39.9
@@ -92,13 +92,13 @@ def test_horizontal_earth_rate_cancels_over_a_period(scheme: str) -> None:
 
 
 def test_paper_periods_and_mean_rate() -> None:
-    # theory.md 3.1: T_m = pi/w + w/alpha = 10.3151 s, T_p = 4 (T_m + Ts) = 45.2605 s.
+    # docs/theory.md §3.1: T_m = pi/w + w/alpha = 10.3151 s, T_p = 4 (T_m + Ts) = 45.2605 s.
     tm = math.pi / W + W / ALPHA
     for name in ("improved", "typical"):
         sch = build_scheme(name)
         assert sch.period == pytest.approx(4 * (tm + 1.0), rel=1e-12)
         assert sch.move_duration(math.pi) == pytest.approx(tm, rel=1e-12)
-        # theory.md 3.5: <|theta-dot|> = 720 deg / T_p = 15.91 deg/s (four 180 deg moves).
+        # docs/theory.md §3.5: <|theta-dot|> = 720 deg / T_p = 15.91 deg/s (four 180 deg moves).
         assert travel(sch, 0.0, sch.period) == pytest.approx(4 * math.pi, rel=1e-12)
         assert math.degrees(mean_abs_rate(sch, 0.0, sch.period)) == pytest.approx(
             720.0 / (4 * (tm + 1.0)), rel=1e-12
@@ -121,7 +121,7 @@ def test_two_position_default_centres_the_move() -> None:
 
 
 def test_drive_from_inertia_and_torque() -> None:
-    # theory.md 3.1: alpha = tau / J = 1.4 / 1.4043 = 0.99693 rad/s^2 (five figures, cut, so
+    # docs/theory.md §3.1: alpha = tau / J = 1.4 / 1.4043 = 0.99693 rad/s^2 (five figures, cut, so
     # the true value lies in [0.99693, 0.99694)); half the inertia doubles it.
     assert 0.99693 <= SchemeSpec().accel_radps2 < 0.99694
     spec = SchemeSpec(inertia_kgm2=1.4043 / 2, torque_nm=1.4)

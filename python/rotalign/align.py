@@ -18,7 +18,7 @@ AlignResult
     result JSON of ``rotalign align``.
 
 Conventions: headings clockwise from true north in [0, 360) deg; errors are estimate minus
-truth, and a heading error is +phi_U (theory.md section 0). The carrier attitude is
+truth, and a heading error is +phi_U (docs/theory.md §0). The carrier attitude is
 C_b^n = C_p^n Rz(theta)^T at the last sample and needs the encoder column; its heading sigma
 adds the encoder error.
 """
@@ -52,7 +52,7 @@ __all__ = [
 
 Vec3 = tuple[float, float, float]
 
-#: Optional state blocks of the fine filter (theory.md section 2.3), by configuration name.
+#: Optional state blocks of the fine filter (docs/theory.md §2.3), by configuration name.
 OPTIONAL_STATES: tuple[str, ...] = (
     "gyro_scale_z",
     "gyro_asymmetry_z",
@@ -124,7 +124,7 @@ class Tuning:
 
     @classmethod
     def navigation_grade(cls) -> Tuning:
-        """Return the default: a navigation-grade FOG IMU (theory.md section 7 tuning).
+        """Return the default: a navigation-grade FOG IMU (docs/theory.md §7 tuning).
 
         ARW 0.001 deg/sqrt(h), VRW 10 ug/sqrt(Hz), gyro bias 0.02 deg/h, accel bias 50 ug.
         """
@@ -445,7 +445,7 @@ class AlignResult:
     warnings: list[str] = field(default_factory=list)
 
     def to_dict(self) -> dict[str, Any]:
-        """Return the result JSON (design.md).
+        """Return the result JSON (README, "The result JSON").
 
         Keys: ``imu``, ``carrier`` (when known), ``t_end_s``, ``theta_end_deg``, ``estimates``,
         ``coarse``, ``config``, ``warnings``, ``conventions``.

@@ -739,7 +739,7 @@ def paper(out: Path, runs: int, seed: int, quick: bool) -> None:
     """Reproduce the source paper end to end as a report (He Changjiu et al. 2016).
 
     Uses the paper's parameters: 8 min, 18 deg/s, Ts = 1 s, its section 3.1.5 error set with
-    theory.md accelerometers, latitude 39.9 deg. Sections: a modulation of every error term,
+    docs/theory.md accelerometers, latitude 39.9 deg. Sections: a modulation of every error term,
     b single-factor studies (figs. 2-5), c Monte Carlo of five schemes (fig. 6), d the
     turntable test (table 1), e the rate/dwell trade-off, f the paper's numbers beside ours.
     Writes DIR/index.html (self-contained), DIR/summary.json and DIR/figures/*.png|svg.

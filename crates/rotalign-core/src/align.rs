@@ -8,7 +8,7 @@
 //! lot on an [`ImuLog`] and returns an [`AlignResult`] (final attitude of the IMU and, when the
 //! log has θ, of the carrier, each with 1σ; estimated sensor errors with 1σ; the history).
 //!
-//! Multi-pass (theory.md §2.6): passes = 1, 3, 5 … run forward, backward, forward … over the
+//! Multi-pass (docs/theory.md §2.6): passes = 1, 3, 5 … run forward, backward, forward … over the
 //! stored data; each pass starts from the previous one's attitude and sensor-error estimates
 //! with the prior covariance P0 again, so the reported covariance is that of a single pass over
 //! the window — honest, never the over-optimistic P of re-used data.
@@ -29,7 +29,7 @@ use fine::{new_filter, run_pass, Corrections, PassStart};
 pub use model::ProcessNoise;
 use nalgebra::{Matrix3, Vector3};
 
-/// Encoder aiding of the fine filter (theory.md §2.4).
+/// Encoder aiding of the fine filter (docs/theory.md §2.4).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum EncoderAid {
     /// No encoder measurement.

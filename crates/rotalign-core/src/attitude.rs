@@ -1,6 +1,6 @@
 //! Attitude algebra: DCMs, quaternions, rotation vectors, Euler angles.
 //!
-//! Conventions (design.md): frames are right-handed; `c_ab` maps vectors from frame b to frame
+//! Conventions (docs/theory.md §0): frames are right-handed; `c_ab` maps vectors from frame b to frame
 //! a (v_a = C_b^a v_b). Euler angles follow PSINS: C_b^n = Rz(yaw)·Rx(pitch)·Ry(roll), yaw
 //! positive counter-clockwise seen from above; users see heading = −yaw (clockwise from north).
 //! The φ-angle attitude error is defined by Ĉ_p^n = (I − [φ×])·C_p^n.

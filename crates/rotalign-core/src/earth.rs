@@ -110,7 +110,7 @@ mod tests {
 
     #[test]
     fn earth_rate_and_radii() {
-        // theory.md §0: Ω cos 39.9° = 11.539 °/h, Ω sin 39.9° = 9.648 °/h.
+        // docs/theory.md §0: Ω cos 39.9° = 11.539 °/h, Ω sin 39.9° = 9.648 °/h.
         let w = site(39.9, 0.0).omega_ie_n() / crate::units::DEG_PER_HOUR;
         assert!((w.y - 11.539).abs() < 5e-4 && (w.z - 9.648).abs() < 5e-4 && w.x == 0.0);
         // Southern hemisphere: vertical component reverses.

@@ -3,7 +3,7 @@
 //! The state is a concatenation of [`Block`]s chosen at run time ([`StateLayout`]); every index
 //! is looked up by name, never written as a number. The base blocks of fine alignment are
 //! φ(3), δv(3), ε^p(3), ∇^p(3) (PSINS `alignvn`'s 12 states); the optional ones follow
-//! theory.md §2.3–§2.4.
+//! docs/theory.md §2.3–§2.4.
 //!
 //! Numerics: time update P ← Φ P Φᵀ + Q_d; measurement update one scalar at a time (R is
 //! diagonal) in Joseph form, P ← (I − k h)P(I − k h)ᵀ + k r kᵀ, written as

@@ -493,7 +493,7 @@ mod tests {
         assert_eq!(q.line_of_row(0), 2);
     }
 
-    // The exact messages users see (brief and design.md): source, line, column, expectation.
+    // The exact messages users see (docs/formats.md): source, line, column, expectation.
     #[test]
     fn broken_logs_name_line_column_and_expectation() {
         let head = "# c\nt,dthx,dthy,dthz,dvx,dvy,dvz\n";

@@ -18,12 +18,12 @@
 //! * [`carrier_moments`] / [`CarrierMoments`] — (1/T)∫C_p^b e^p dt and (1/T)∫C_p^b e^p (t − t0) dt
 //!   for any p-frame error e^p(t, θ, θ̇).
 //! * [`misalignment_path_b`] — the attitude path Δφ^b(θ) from the x/y gyros' sensitivity to the
-//!   turntable rate (theory §3.6).
+//!   turntable rate (docs/theory.md §3.6).
 //! * [`NoiseBound`] / [`noise_bound`] — σ_ψ ≥ N_eff/(Ω cos L √T) and its end-point variant.
 //! * [`analyze`] → [`Analysis`]: one [`TermRow`] per active error term of a
 //!   [`SensorModel`], plus the averaged white-noise PSDs ([`NoiseAnalysis`]).
 //!
-//! Prediction rules (theory.md; n components via C_b^n, arcsec). "Settled mean" is the mean over
+//! Prediction rules (docs/theory.md; n components via C_b^n, arcsec). "Settled mean" is the mean over
 //! the whole periods the window contains, [t0, t0 + n·T_p] (the window itself for aperiodic
 //! schemes or windows shorter than a period): the incomplete last period leaves only a bounded
 //! tilt ripple (≈ ε/ω), which the filter does not read as heading — modulated biases are
@@ -32,7 +32,7 @@
 //!   residual; with ARW the only noise, the best drift estimate is the end-to-end tilt change, so
 //!   the mean is uniform in time). Exact for drift fixed in n (static carrier, tilted rotation
 //!   axis §4); for a slowly varying drift under rotation it is an upper estimate, since the
-//!   filter's bias states track part of the per-period leak (theory §3.3 table: ≤ 0.3").
+//!   filter's bias states track part of the per-period leak (docs/theory.md §3.3 table: ≤ 0.3").
 //! * gyro rotation-axis drift ε_U: open-loop heading φ_U(t1) = −∫ε_U dt, and the lag rule: the
 //!   filter takes the window mean φ̄_U as the heading, leaving φ_U(t1) − φ̄_U =
 //!   −(1/T)∫ε_U(t)(t − t0) dt (§2.2: half of −ε_U T for a constant ε_U, 4.8" for 0.02 °/h over
@@ -123,7 +123,7 @@ pub struct WindowStats {
     pub mean_cos: f64,
     /// ⟨sin θ⟩.
     pub mean_sin: f64,
-    /// First moment (1/T)∫(cos θ, sin θ)(t − t0) dt, s (ramp leakage, theory §3.3).
+    /// First moment (1/T)∫(cos θ, sin θ)(t − t0) dt, s (ramp leakage, docs/theory.md §3.3).
     pub first_moment: [f64; 2],
     /// Second moment (1/T)∫(cos θ, sin θ)(t − t0)² dt, s² (quadratic drift).
     pub second_moment: [f64; 2],
@@ -133,7 +133,7 @@ pub struct WindowStats {
     pub mean_sin2: f64,
     /// ⟨θ̇⟩, rad/s.
     pub mean_rate: f64,
-    /// ⟨|θ̇|⟩, rad/s (drives the rotation-axis asymmetry, theory §3.5).
+    /// ⟨|θ̇|⟩, rad/s (drives the rotation-axis asymmetry, docs/theory.md §3.5).
     pub mean_abs_rate: f64,
     /// θ(t0), rad.
     pub theta_start: f64,
@@ -145,7 +145,7 @@ pub struct WindowStats {
     pub travel: f64,
     /// Number of moves (maximal runs of motion) that overlap the window.
     pub moves: usize,
-    /// ⟨(cos θ, sin θ)·θ̇⟩, rad/s: the rate average of a turntable-rate error (theory §3.6).
+    /// ⟨(cos θ, sin θ)·θ̇⟩, rad/s: the rate average of a turntable-rate error (docs/theory.md §3.6).
     pub mean_rate_trig: [f64; 2],
 }
 
@@ -345,18 +345,18 @@ fn misalignment_matrix(m: &Misalignment) -> Matrix3<f64> {
 /// rad: Δφ^b = −∫C_p^b·M·[0, 0, θ̇] dt (from φ̇ = −C_p^n δω^p, Earth coupling neglected).
 ///
 /// Only M_xz and M_yz (the x/y gyros' sensitivity to the z rate) enter. The integrand is
-/// Rz(θ)dθ, so the result depends on θ(t0) and θ(t1) only, not on the path (theory §3.6, TV6).
+/// Rz(θ)dθ, so the result depends on θ(t0) and θ(t1) only, not on the path (docs/theory.md §3.6, TV6).
 pub fn misalignment_path_b(scheme: &Scheme, m: &Misalignment, t0: f64, t1: f64) -> CoreResult<Vector3<f64>> {
     let col = misalignment_matrix(m).column(2).into_owned();
     let mo = carrier_moments(scheme, t0, t1, f64::INFINITY, &[], |_, _, rate| col * rate)?;
     Ok(-mo.mean * (t1 - t0))
 }
 
-/// The white-noise heading bound of theory §1.3 (and Appendix A.5).
+/// The white-noise heading bound of docs/theory.md §1.3 (and Appendix A.5).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NoiseBound {
     /// N_eff = √((N_x² + N_y²)/2), rad/√s: the arithmetic mean for unequal horizontal ARW, which
-    /// the theory recommends for planning (§1.3, assumption 5).
+    /// docs/theory.md recommends for planning (§1.3, assumption 5).
     pub arw_eff: f64,
     /// σ_ψ ≥ N_eff/(Ω cos L √T), arcsec (biases modulated or known, ε_U known).
     pub heading_arcsec: f64,
@@ -413,7 +413,7 @@ pub struct TermRow {
 /// Averaged white-noise PSDs and the heading bound.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NoiseAnalysis {
-    /// ⟨Rz diag(N_g²) Rzᵀ⟩ over the window, rad²/s (corrected eq. 22, theory §3.7: N_z never
+    /// ⟨Rz diag(N_g²) Rzᵀ⟩ over the window, rad²/s (corrected eq. 22, docs/theory.md §3.7: N_z never
     /// mixes into x/y; the horizontal entries are (N_x² + N_y²)/2 when ⟨cos 2θ⟩ = ⟨sin 2θ⟩ = 0,
     /// see [`WindowStats::mean_rz_diag_rzt`]).
     pub gyro_psd_window_b: Matrix3<f64>,
@@ -535,7 +535,7 @@ fn check_vec(field: &str, v: &[f64; 3]) -> CoreResult<()> {
     }
 }
 
-/// Time-only terms shared by both triads: bias, polynomial drift, ramp, warm-up (theory §3.2,
+/// Time-only terms shared by both triads: bias, polynomial drift, ramp, warm-up (docs/theory.md §3.2,
 /// §3.3, §6). Time t is the sensor's own time from t = 0, as in [`crate::sensor`].
 fn time_terms(triad: Triad, e: &TriadErrors, rule: Rule, terms: &mut Vec<Term>) -> CoreResult<()> {
     let name = triad.name();
@@ -882,14 +882,14 @@ pub fn analyze(
         let n = triad.name();
         if e.markov.is_some() {
             not_covered.push(format!(
-                "{n}.markov: random, see theory §6 (modulation moves its PSD to the rotation frequency)"
+                "{n}.markov: random, see docs/theory.md §6 (modulation moves its PSD to the rotation frequency)"
             ));
         }
         if any_nonzero(&e.random_walk) {
             not_covered.push(format!("{n}.random_walk: random, not a period average"));
         }
         if e.quantization != 0.0 {
-            not_covered.push(format!("{n}.quantization: round-off of increments, see theory §6"));
+            not_covered.push(format!("{n}.quantization: round-off of increments, see docs/theory.md §6"));
         }
     }
     Ok(Analysis {

@@ -642,7 +642,7 @@ mod tests {
         Scheme::builtin(kind, &SchemeParams::paper()).unwrap()
     }
 
-    // theory.md §3.1: T_m = π/ω + ω/α = 10.3151 s and T_p = 4(T_m + Ts) = 45.2605 s.
+    // docs/theory.md §3.1: T_m = π/ω + ω/α = 10.3151 s and T_p = 4(T_m + Ts) = 45.2605 s.
     #[test]
     fn paper_move_and_period() {
         for k in [SchemeKind::Typical, SchemeKind::Improved] {

@@ -13,7 +13,7 @@
 //! algorithm over sample pairs (φ = Δθ₁+Δθ₂ + ⅔Δθ₁×Δθ₂, scull = ⅔(Δθ₁×Δv₂ + Δv₁×Δθ₂)), in which
 //! case the state advances every second sample.
 //!
-//! Backward processing (multi-pass alignment, theory.md §2.6): feed the samples in reverse order
+//! Backward processing (multi-pass alignment, docs/theory.md §2.6): feed the samples in reverse order
 //! with Δθ, Δv negated and set `direction = −1`; ζ and the gravity/Coriolis term then change
 //! sign and the update is the inverse of the forward one to second order.
 //!

@@ -55,10 +55,10 @@ pub const PPM: f64 = 1e-6;
 mod tests {
     use super::*;
 
-    // Independent values quoted in theory.md §0.
+    // Independent values quoted in docs/theory.md §0.
     #[test]
     fn arw_and_vrw_conversions_match_theory_section_0() {
-        // 0.001 °/√h = 2.909e-7 rad/√s (four significant figures in theory.md).
+        // 0.001 °/√h = 2.909e-7 rad/√s (four significant figures in docs/theory.md).
         assert!((0.001 * DEG_PER_SQRT_HOUR - 2.909e-7).abs() < 5e-11);
         // The same ARW is 0.06 °/h/√Hz: rad/√s → °/h/√Hz multiplies by 3600/DEG.
         assert!((0.001 * DEG_PER_SQRT_HOUR / DEG_PER_HOUR - 0.06).abs() < 1e-12);

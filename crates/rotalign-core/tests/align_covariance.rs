@@ -1,8 +1,8 @@
-//! The fine filter's σ against theory.md §7 and the §1.3 noise bound.
+//! The fine filter's σ against docs/theory.md §7 and the §1.3 noise bound.
 //!
 //! The filter covariance of a linear stationary model depends only on the schedule, the tuning
 //! and the data-independent C_p^n(t), so an ideal (error-free) log gives the same σ as a noisy
-//! one. theory.md's numbers come from the same linear covariance recipe (Appendix A: Φ to
+//! one. docs/theory.md's numbers come from the same linear covariance recipe (Appendix A: Φ to
 //! second order with C at mid-step, Q_d = ½(ΦQΦᵀ+Q)dt, Joseph update, σ_v = 1 mm/s per 0.1 s
 //! step). Our filter differs only in taking C_p^n from its own (error-free here) strapdown and in
 //! the Coriolis term, both far below 1%; we allow 3% against the printed three-figure values.
@@ -103,7 +103,7 @@ fn acceptance_table_arw_latitude_and_priors() {
 
 #[test]
 fn sigma_history_of_scheme_c() {
-    // theory.md §1.3 regression values for (c), ARW 0.001: 360" at 60 s … 53.5" at 480 s.
+    // docs/theory.md §1.3 regression values for (c), ARW 0.001: 360" at 60 s … 53.5" at 480 s.
     let r = run(SchemeKind::Improved, 39.9, |_| {});
     let h = &r.history;
     for (t, want) in
@@ -119,7 +119,7 @@ fn sigma_history_of_scheme_c() {
 
 #[test]
 fn two_position_second_azimuth() {
-    // theory.md §2.2: 59.1" at 180°, 63.6" at 135°, 82.0" at 90°.
+    // docs/theory.md §2.2: 59.1" at 180°, 63.6" at 135°, 82.0" at 90°.
     for (az, want) in [(180.0, 59.1), (135.0, 63.6), (90.0, 82.0)] {
         let mut p = rotalign_core::scheme::SchemeParams::paper();
         p.dwell = 240.0 - 0.5 * 10.3151;

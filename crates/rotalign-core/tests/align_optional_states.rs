@@ -1,4 +1,4 @@
-//! The optional state blocks do what theory.md §2.3 says they are for.
+//! The optional state blocks do what docs/theory.md §2.3 says they are for.
 
 mod common;
 use common::*;
@@ -16,7 +16,7 @@ fn lever_arm_states_learn_an_unknown_offset() {
     // The accelerometers sit 4 cm right and 3 cm behind the axis, the filter is told nothing
     // (r̂ = 0, prior 5 cm): under rotation the sensor velocity C(ω×r) is observed directly by
     // the zero-velocity measurement at the axis, so r is estimated (to within 3σ) and the
-    // heading is not wrecked as it is without the states (theory.md §6: uncompensated 5 cm
+    // heading is not wrecked as it is without the states (docs/theory.md §6: uncompensated 5 cm
     // costs tens of arcseconds in (b)/(c)).
     let s = scheme(SchemeKind::Improved);
     let car = carrier(39.9, 0.0);
@@ -41,7 +41,7 @@ fn lever_arm_states_learn_an_unknown_offset() {
 
 #[test]
 fn rotation_axis_states_with_encoder_estimate_scale_factor_and_asymmetry() {
-    // theory.md §2.3: δK_z and δK_a,z enter through the turntable rate and are observable with
+    // docs/theory.md §2.3: δK_z and δK_a,z enter through the turntable rate and are observable with
     // the encoder measurement. Continuous rotation with 15 ppm and (b) with 7 ppm asymmetry:
     // the estimates land within 3σ and the heading error stays within 3σ of the filter's σ.
     for (kind, k, k_a) in [(SchemeKind::Continuous, 15e-6, 0.0), (SchemeKind::Typical, 0.0, 7e-6)] {
@@ -74,7 +74,7 @@ fn rotation_axis_states_with_encoder_estimate_scale_factor_and_asymmetry() {
 
 #[test]
 fn gauss_markov_states_keep_two_position_honest() {
-    // theory.md §6: a Gauss–Markov gyro bias of 0.01 °/h, τ = 600 s alone costs a two-position
+    // docs/theory.md §6: a Gauss–Markov gyro bias of 0.01 °/h, τ = 600 s alone costs a two-position
     // alignment 57" of heading σ; the system is linear in the GM σ, so 0.02 °/h costs 114". With
     // the GM states the filter's σ must account for it, √(59.1² + 114²) = 128" (10%), and the
     // RMS over runs stay in the 99% χ² band of σ; without them the filter keeps σ = 59.1" and

@@ -1,9 +1,9 @@
-//! Deterministic single-factor responses of the fine filter (theory.md §1.2, §3–§4, §6).
+//! Deterministic single-factor responses of the fine filter (docs/theory.md §1.2, §3–§4, §6).
 //!
 //! Each error is injected into exact truth increments by its closed-form integral over every
 //! sample interval, written here (independent of the sensor module). The expected values are
-//! theory.md's 12-state covariance/error-propagation results; they depend on tuning, so the
-//! issue allows ~10%. Where theory's value is near zero (|v| < 2"), a 1" absolute band is used
+//! docs/theory.md's 12-state covariance/error-propagation results; they depend on tuning, so the
+//! issue allows ~10%. Where docs/theory.md's value is near zero (|v| < 2"), a 1" absolute band is used
 //! instead, since 10% of a fraction of an arcsecond is below the filter's linearisation error.
 
 mod common;
@@ -83,7 +83,7 @@ fn rotation_axis_terms(log: &mut ImuLog, k: f64, k_a: f64, m_xz: f64, m_yz: f64)
 fn static_bias_limit_s1() {
     // S1: ε^p = 0.02 °/h and ∇^p = 50 µg on all axes, heading 0 (so ε_E = ε_x): φ_N = +10.0",
     // φ_E = −10.2", δψ = −341". The physical limit is −ε_E/(Ω cos L) + tan L·∇_E/g = −349";
-    // theory's −341" assumes the filter starts with no heading error, we start from the (equally
+    // docs/theory.md's −341" assumes the filter starts with no heading error, we start from the (equally
     // bias-limited) coarse solution, which moves the result towards −349"; both are within 10%.
     let (eps, nab) = (0.02 * DEG_PER_HOUR, 50.0 * MICRO_G);
     let phi = plain(SchemeKind::Static, &|l| {
@@ -128,14 +128,14 @@ fn rotation_axis_asymmetry_with_and_without_encoder() {
             c.fine.encoder = EncoderAid::Heading { sigma: 2.0 * ARCSEC }
         });
         assert!(aided.z.abs() < 5.0, "{} with encoder: {:.2}\"", kind.name(), aided.z);
-        // theory.md §4 table: −0.1" with the encoder measurement (1" band near zero).
+        // docs/theory.md §4 table: −0.1" with the encoder measurement (1" band near zero).
         near(aided.z, -0.1, &format!("{} with encoder", kind.name()));
     }
 }
 
 #[test]
 fn misalignment_to_the_rotation_axis_becomes_level_error() {
-    // §3.6: M_xz = M_yz = 10" (theory's M_zy, M_xy): level (φ_N, φ_E) = (11.1", 8.7") for (b),
+    // §3.6: M_xz = M_yz = 10" (the paper frame's M_zy, M_xy): level (φ_N, φ_E) = (11.1", 8.7") for (b),
     // (11.2", 8.8") for (c), (10.5", −9.5") for (a); 2-position ±10" (half the 2|m| path at 180°).
     let m = 10.0 * ARCSEC;
     for (kind, n, e) in
@@ -222,7 +222,7 @@ fn lever_arm_compensation() {
     // §6: the accelerometers 5 cm from the axis. Compensated (known r, measurement at the axis
     // point) the alignment is exact to the filter's round-off; uncompensated along the front axis
     // the 2-position move's velocity transient (ω·r = 16 mm/s against σ_v = 1 mm/s) wrecks the
-    // heading (theory: −723"), and (b)/(c) lose tens of arcseconds (theory −53").
+    // heading (docs/theory.md: −723"), and (b)/(c) lose tens of arcseconds (docs/theory.md: −53").
     let car = carrier(39.9, 0.0);
     for kind in [SchemeKind::TwoPosition, SchemeKind::Typical, SchemeKind::Improved, SchemeKind::Continuous] {
         for r in [Vector3::new(0.05, 0.0, 0.0), Vector3::new(0.0, 0.05, 0.0), Vector3::new(0.03, -0.04, 0.01)] {

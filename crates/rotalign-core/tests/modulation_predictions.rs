@@ -1,10 +1,10 @@
-//! Predicted alignment effects of the modulation analysis against theory.md: the closed-form
-//! rules of §1.2, §1.3, §2.2, §3.6 and §4, and the deterministic 12-state KF numbers theory
-//! tabulates (§3.3, §3.6, §4), which theory §7 expects rules to meet "to within about 10%,
+//! Predicted alignment effects of the modulation analysis against docs/theory.md: the closed-form
+//! rules of §1.2, §1.3, §2.2, §3.6 and §4, and the deterministic 12-state KF numbers docs/theory.md
+//! tabulates (§3.3, §3.6, §4), which docs/theory.md §7 expects rules to meet "to within about 10%,
 //! since they depend on KF tuning".
 //!
 //! Sign convention throughout: heading error (estimate − truth, clockwise +) = +φ_U; level
-//! [φ_E, φ_N]. theory.md's note frame lists levels as (φ_N, φ_E) (its n = N-U-E).
+//! [φ_E, φ_N]. The paper's frame lists levels as (φ_N, φ_E) (its n = N-U-E).
 
 #[path = "modulation_support.rs"]
 mod support;
@@ -36,7 +36,7 @@ fn row<'a>(an: &'a Analysis, term: &str, label: &str) -> &'a TermRow {
         .unwrap_or_else(|| panic!("no row {term}/{label}"))
 }
 
-/// Within `rel` of a KF value from theory.md.
+/// Within `rel` of a KF value from docs/theory.md.
 fn near(got: f64, kf: f64, rel: f64) -> bool {
     (got - kf).abs() <= rel * kf.abs()
 }
@@ -96,7 +96,7 @@ fn accel_bias_level_and_heading() {
 
 // §1.2 S1 (static, heading 0, ε^p = 0.02 °/h and ∇^p = 50 µg on all axes): KF φ_N = +10.0",
 // φ_E = −10.2", δψ = −341". The rules give −357.5 + 8.6 − 4.8 (vertical lag) = −353.7 and
-// ±10.3": theory explains the KF's −341 as 0.96 of the bias part (prior sharing, which the rule
+// ±10.3": docs/theory.md §1.2 explains the KF's −341 as 0.96 of the bias part (prior sharing, which the rule
 // leaves out, 4%) — inside the 10% band.
 #[test]
 fn s1_static_combined() {
@@ -249,7 +249,7 @@ fn misalignment_leaves_level_error() {
 }
 
 // §4: a tilted carrier leaks the rotation-axis bias into heading: axis tilt towards east β_E
-// shifts the heading by −ε sin β_E/(Ω cos L). Theory: ε = 0.364 °/h, (c), 0.67° tilt: level
+// shifts the heading by −ε sin β_E/(Ω cos L). docs/theory.md §4: ε = 0.364 °/h, (c), 0.67° tilt: level
 // −87.1", tilted −11.2" and −163.0", predicted shift ±76.1". The axis direction in n,
 // written out from C_b^n = Rz(−ψ)Rx(p)Ry(r): ẑ_b = [cψ sin r − sψ sin p cos r,
 // −sψ sin r − cψ sin p cos r, cos p cos r]; the rule on it: heading =
@@ -285,7 +285,7 @@ fn tilted_axis_leaks_vertical_bias() {
 
 // §1.3: σ_ψ ≥ N/(Ω cos L √T): 49.0" (0.001 °/√h, 39.9°, 480 s), 45.3" at 34°, 61.9" at 300 s,
 // 43.8" at 600 s; the end-point variant is twice that. Unequal ARW: arithmetic mean N_eff² =
-// (N_x² + N_y²)/2 (theory's planning rule).
+// (N_x² + N_y²)/2 (docs/theory.md §1.3 planning rule).
 #[test]
 fn noise_bound_numbers() {
     let arw = 0.001 * DEG_PER_SQRT_HOUR;

@@ -1,4 +1,4 @@
-//! Closed forms shared by the modulation tests, written from theory.md §3.1 and independent of
+//! Closed forms shared by the modulation tests, written from docs/theory.md §3.1 and independent of
 //! the library's integrator. Included by the other `modulation_*` tests with `#[path]`; as a
 //! test crate of its own it only checks its own quadrature.
 #![allow(dead_code)]
@@ -10,7 +10,7 @@ use std::f64::consts::PI;
 
 /// Cruise rate of the paper's schemes, 18 °/s in rad/s.
 pub const RATE: f64 = 18.0 * PI / 180.0;
-/// α = τ/J = 1.4 N·m / 1.4043 kg·m² (theory §3.1).
+/// α = τ/J = 1.4 N·m / 1.4043 kg·m² (docs/theory.md §3.1).
 pub const ALPHA: f64 = 1.4 / 1.4043;
 /// Dwell after each move, s.
 pub const TS: f64 = 1.0;
@@ -74,7 +74,7 @@ pub fn s_move() -> f64 {
     2.0 / RATE * theta_acc().cos() + 2.0 * ends
 }
 
-/// Beijing, as in theory.md: L = 39.9°, sea level.
+/// Beijing, as in docs/theory.md: L = 39.9°, sea level.
 pub fn beijing() -> Site {
     Site::new(39.9f64.to_radians(), 0.0).unwrap()
 }
@@ -92,9 +92,9 @@ fn simpson_is_exact_enough() {
     // ∫0^1 sin(πt/2) dt = 2/π; Simpson error (h⁴/180)(π/2)⁴ ≈ 3e-18 at h = 1e-4.
     let v = simpson(|t| (0.5 * PI * t).sin(), 0.0, 1.0, 10_000);
     assert!((v - 2.0 / PI).abs() < 1e-14);
-    // TV2 printed value 6.36881 s (theory §3.2). Its own closed form gives 6.368797 (so does
+    // TV2 printed value 6.36881 s (docs/theory.md §3.2). Its own closed form gives 6.368797 (so does
     // the series 2/ω + ω³/(12α²) = 6.3687975); the printed digits come from the 1 ms trapezoid
-    // runs of theory Appendix A.1, which theory itself rates at ~1e-5: band 2e-5.
+    // runs of docs/theory.md Appendix A.1, which theory itself rates at ~1e-5: band 2e-5.
     assert!((s_move() - 6.36881).abs() < 2e-5, "S = {}", s_move());
     let series = 2.0 / RATE + RATE.powi(3) / (12.0 * ALPHA * ALPHA);
     assert!((s_move() - series).abs() < 1e-6);

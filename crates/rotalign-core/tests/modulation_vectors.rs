@@ -1,10 +1,10 @@
-//! theory.md §3 test vectors (TV1–TV6, corrected eq. 5 and eq. 22, §3.2 window residuals,
+//! docs/theory.md §3 test vectors (TV1–TV6, corrected eq. 5 and eq. 22, §3.2 window residuals,
 //! §3.5 ⟨|θ̇|⟩) reproduced by the modulation analysis.
 //!
 //! The library integrates exactly (Gauss–Legendre per schedule piece, round-off limited), so the
 //! closed forms are asserted to 1e-12 relative where the quantity is O(1) and the integrand's
-//! magnitude is of the size of the result; theory's printed numbers are asserted to half a unit
-//! of their last printed digit, except those theory obtained from 1 ms trapezoid runs (its
+//! magnitude is of the size of the result; docs/theory.md's printed numbers are asserted to half a unit
+//! of their last printed digit, except those docs/theory.md obtained from 1 ms trapezoid runs (its
 //! Appendix A.1, rated there at ~1e-5), which get a 2e-5 band: S = 6.36881 (closed form
 //! 6.368797) and ⟨cos θ⟩ = −0.088366 (closed form −Ts/(T_m + Ts) = −0.0883773).
 
@@ -40,7 +40,7 @@ fn whole_periods() -> Vec<(Scheme, f64, f64)> {
     out
 }
 
-// TV1 (theory §3.2): any constant ε^p over a whole period of (a), (b), (c), b4 averages to
+// TV1 (docs/theory.md §3.2): any constant ε^p over a whole period of (a), (b), (c), b4 averages to
 // [0, 0, ε_z] in b. Integrand magnitude |ε|, so round-off is ~1e-16·|ε| per panel: 1e-12·|ε|.
 #[test]
 fn tv1_constant_error_cancels_over_whole_periods() {
@@ -66,7 +66,7 @@ fn tv2_single_move_integral() {
     assert!((s_num - s_move()).abs() < 1e-12 * s_move(), "{s_num} vs {}", s_move());
     assert!((s_num - 6.36881).abs() < 2e-5);
     assert!((st.mean_cos * st.duration).abs() < 1e-12);
-    // Ideal 2/ω = 6.36620 s for comparison (theory): the ramp adds ≈ ω³/(12α²).
+    // Ideal 2/ω = 6.36620 s for comparison (docs/theory.md): the ramp adds ≈ ω³/(12α²).
     let approx = 2.0 / RATE + RATE.powi(3) / (12.0 * ALPHA * ALPHA);
     assert!((s_num - approx).abs() < 1e-5);
 }
@@ -109,7 +109,7 @@ fn tv4_half_period() {
 // (c) moves θ = u, π − u, −u, −π + u: the cos part is as in (b) (Ts/2), and
 //   ∫t sin θ = T_mS/2 + (T1 S + T_mS/2) − (2T1 S + T_mS/2) − (3T1 S + T_mS/2) = −4T1 S,
 // so ⟨S t⟩ = −S and M1 = [[Ts/2, +S], [−S, Ts/2]] = (Ts/2)I₂ + S·[[0, 1], [−1, 0]].
-// Theory's note-frame matrix S·[[0, −1], [1, 0]] is the same ⟨S t⟩ = −S in R_y's layout
+// The paper frame's matrix S·[[0, −1], [1, 0]] is the same ⟨S t⟩ = −S in R_y's layout
 // [[C, S], [−S, C]]: only the place of the minus sign differs.
 #[test]
 fn tv5_ramp_leakage_first_moment() {
@@ -138,7 +138,7 @@ fn continuous_m1_from_zero() -> Complex<f64> {
     (line + spin - line_part) / t
 }
 
-// TV5 (a): the quadrature term is 1/ω and the start-up adds ≈ −t_a/2 in phase (theory: 3.183 s
+// TV5 (a): the quadrature term is 1/ω and the start-up adds ≈ −t_a/2 in phase (docs/theory.md: 3.183 s
 // and −0.157 s). Over a turn after the spin-up, (1/T)∫τ e^{i(θ0 + ωτ)}dτ = −i e^{iθ0}/ω.
 #[test]
 fn tv5_continuous_first_moment() {
@@ -167,7 +167,7 @@ fn dphi_closed(m: &Misalignment, th0: f64, th1: f64) -> Vector3<f64> {
     -Vector3::new(ds * m.xz + dc * m.yz, -dc * m.xz + ds * m.yz, 0.0)
 }
 
-// TV6 (theory §3.6): the misalignment path Δφ^b depends on θ only: zero at θ ≡ 0 (mod 360°),
+// TV6 (docs/theory.md §3.6): the misalignment path Δφ^b depends on θ only: zero at θ ≡ 0 (mod 360°),
 // magnitude 2|m| at 180°, the same for (a), (b), (c); its rate average is zero over a period.
 // Integrand |m|·ω; the path is ~|m|·π, so 1e-12·|m| absolute.
 #[test]
@@ -272,12 +272,12 @@ fn mean_cos2_b_c() -> f64 {
     (TS + c2) / (t_move() + TS)
 }
 
-// Corrected eq. 22 (theory §3.7): ⟨Rz diag(Nx², Ny², Nz²) Rzᵀ⟩ = diag((Nx²+Ny²)/2, same, Nz²) —
+// Corrected eq. 22 (docs/theory.md §3.7): ⟨Rz diag(Nx², Ny², Nz²) Rzᵀ⟩ = diag((Nx²+Ny²)/2, same, Nz²) —
 // the paper's σ_y in the horizontal entries is a label slip: N_z never mixes into x/y.
 // In general the horizontal block is ((Nx²+Ny²)/2)I + ((Nx²−Ny²)/2)[[⟨cos2θ⟩, ⟨sin2θ⟩],
 // [⟨sin2θ⟩, −⟨cos2θ⟩]]; ⟨cos 2θ⟩ and ⟨sin 2θ⟩ vanish over whole periods of (a) and b4, but for
 // (b) and (c), which dwell only at 0° and 180°, ⟨cos 2θ⟩ = 0.1162 (closed form above): the
-// corrected eq. 22 is exact for them only when Nx = Ny, which is the case theory's table uses.
+// corrected eq. 22 is exact for them only when Nx = Ny, which is the case docs/theory.md's table uses.
 // Over a part period, checked against a brute-force trapezoid average of Rz D Rzᵀ sampled from
 // scheme.theta at 1 ms (error ≈ (h²/12)·|f''| ≤ 1e-7·ω²·9 ≈ 1e-8; 1e-7·9 allowed).
 #[test]
@@ -416,9 +416,9 @@ fn continuous_mean_from_zero(t_end: f64) -> Complex<f64> {
     (line + spin - line_part) / t_end
 }
 
-// §3.2 window residuals over [0, 480 s]. theory.md prints the note-frame R_y block
+// §3.2 window residuals over [0, 480 s]. the paper's frame has the R_y block
 // [[⟨c⟩, ⟨s⟩], [−⟨s⟩, ⟨c⟩]]: (b) [[0.0069, −0.0058], …] means ⟨sin θ⟩ = −0.0058, (c) ⟨sin θ⟩ =
-// +0.0207, 2-position +0.0133 (θ is the same physical angle in both frames, and theory's
+// +0.0207, 2-position +0.0133 (θ is the same physical angle in both frames, and docs/theory.md's
 // schemes turn θ positive first, as SchemeParams::paper() does). The code's Rz block
 // [[⟨c⟩, −⟨s⟩], [⟨s⟩, ⟨c⟩]] therefore has the opposite sign in the upper-right entry:
 // (b) [[0.0069, +0.0058], [−0.0058, 0.0069]], (c) [[0.0069, −0.0207], [0.0207, 0.0069]],

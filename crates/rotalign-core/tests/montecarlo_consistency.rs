@@ -48,7 +48,7 @@ fn heading_rms_inside_the_99_percent_band_of_sigma() {
 
 #[test]
 fn multi_pass_is_not_better_than_the_information_allows() {
-    // theory.md §2.6: three passes over the same 480 s cannot beat the single-pass σ (53.5"),
+    // docs/theory.md §2.6: three passes over the same 480 s cannot beat the single-pass σ (53.5"),
     // nor the 49" CRB: their RMS must not fall below the lower 99% band of the single-pass σ.
     let (lo, hi) = chi_ratio_band(RUNS, Z99);
     let single = study(SchemeKind::Improved, 21, |_| {});

@@ -1,4 +1,4 @@
-//! The core strapdown on exact increments (design.md quality bar): a still carrier stays put —
+//! The core strapdown on exact increments (docs/alignment.md): a still carrier stays put —
 //! velocity < 1e-6 m/s and attitude drift < 1e-3" over 480 s at 100 Hz while the IMU turns at
 //! 18 °/s — with both coning/sculling algorithms, forward and backward in time.
 

@@ -77,7 +77,7 @@ def _stats(m: McResult, deterministic: float) -> dict[str, Any]:
 
 
 def _bound_curve(t: np.ndarray, arw_dpsh: float, lat_deg: float) -> np.ndarray:
-    """N / (Omega cos L sqrt(t)), arcsec (theory.md 1.3)."""
+    """N / (Omega cos L sqrt(t)), arcsec (docs/theory.md §1.3)."""
     n = arw_dpsh * u.DEG_PER_SQRT_HOUR
     return n / (u.OMEGA_IE * math.cos(math.radians(lat_deg)) * np.sqrt(t)) / u.ARCSEC
 
@@ -271,7 +271,7 @@ def run(ctx: Context) -> Section:
                 "seed": seed,
                 "turn_on_gyro_dph": cfg.turn_on_gyro_dph,
                 "turn_on_accel_ug": cfg.turn_on_accel_ug,
-                "tuning": "Tuning.navigation_grade() (theory.md section 7)",
+                "tuning": "Tuning.navigation_grade() (docs/theory.md §7)",
                 "common_random_numbers": True,
             },
             "arw_eff_dpsh": arw,

@@ -4,7 +4,7 @@
 //! f̄^p and ω̄^p, against f^n = [0, 0, g] and ω_ie^n, solved by TRIAD. Only valid while the IMU
 //! is still (the means of a turning IMU are smeared).
 //!
-//! **Inertial frame** (theory.md §2.5, PSINS `aligni0`): C_p^n(t) = C_{i0}^n(t)·C_{ib0}^{i0}·
+//! **Inertial frame** (docs/theory.md §2.5, PSINS `aligni0`): C_p^n(t) = C_{i0}^n(t)·C_{ib0}^{i0}·
 //! C_p^{ib0}(t). C_p^{ib0} is integrated from the gyros (so the turntable motion is handled by
 //! the gyros themselves), V^{ib0}(t) = ∫C_p^{ib0} f^p dt from the accelerometers, and the
 //! analytic V^{i0}(t) = ∫C_n^{i0}(τ) f^n dτ of gravity seen from the inertial frame frozen at
@@ -23,7 +23,7 @@
 //! in inertial space, i.e. the gyrocompass signal over the window T. Its white-noise floor is
 //! the least-squares bound of the tilt-drift fit: σ²_ψ,noise = (N_g²/T + 12 N_a²/(g²T³))/(Ω cos L)²
 //! (gyro random walk observed through the tilt; accelerometer white noise on the slope of a
-//! fitted line). The two-epoch/Wahba solution is not efficient (theory.md §2.5: 2–3× the CRB),
+//! fitted line). The two-epoch/Wahba solution is not efficient (docs/theory.md §2.5: 2–3× the CRB),
 //! so the estimate doubles this floor. The bias part is the unmodulated share of the bias prior:
 //! the horizontal gyro bias times the modulation residual |⟨Rz(θ)⟩| of the window (1 when still)
 //! gives −ε/(Ω cos L); the accelerometer bias gives level ∇/g and heading tan L·∇/g.

@@ -1,6 +1,6 @@
 //! The fine-alignment error model: continuous F and G·Q_c·Gᵀ, and their discretisation.
 //!
-//! Stationary model (theory.md §2.1, written in ENU):
+//! Stationary model (docs/theory.md §2.1, written in ENU):
 //!
 //! ```text
 //! φ̇  = −[ω_ie×]φ − C_p^n (ε + b_GM + ẑ δK_z ω_z + ẑ δK_a |ω_z| + [M_xz ω_z, M_yz ω_z, 0]ᵀ) − C_p^n n_g

@@ -1,4 +1,4 @@
-//! Shared scenario builders for the integration tests: theory.md §7 tuning and truth logs.
+//! Shared scenario builders for the integration tests: docs/theory.md §7 tuning and truth logs.
 #![allow(dead_code)]
 
 use nalgebra::Vector3;
@@ -11,7 +11,7 @@ use rotalign_core::strapdown::Compensation;
 use rotalign_core::truth::{generate, Carrier, ImuLog, TruthConfig};
 use rotalign_core::units::*;
 
-/// theory.md §7: 12-state KF, heading prior 0.5°, level 60", ε 0.02 °/h, ∇ 50 µg, ARW 0.001,
+/// docs/theory.md §7: 12-state KF, heading prior 0.5°, level 60", ε 0.02 °/h, ∇ 50 µg, ARW 0.001,
 /// VRW 10 µg/√Hz, σ_v = 1 mm/s, KF step 0.1 s.
 pub fn theory_fine() -> FineConfig {
     FineConfig {
@@ -62,7 +62,7 @@ pub fn theory_align(lat_deg: f64) -> AlignConfig {
 pub fn scheme(kind: SchemeKind) -> Scheme {
     let mut p = SchemeParams::paper();
     if kind == SchemeKind::TwoPosition {
-        // "move in the middle" of 480 s (theory.md §7).
+        // "move in the middle" of 480 s (docs/theory.md §7).
         p.dwell = 240.0 - 0.5 * 10.3151;
     }
     Scheme::builtin(kind, &p).unwrap()

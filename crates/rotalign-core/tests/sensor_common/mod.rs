@@ -15,7 +15,7 @@ use rotalign_core::units::{
 /// Unit roundoff of f64.
 pub const EPS: f64 = f64::EPSILON / 2.0;
 
-/// Latitude of the reference runs (theory.md: Beijing).
+/// Latitude of the reference runs (docs/theory.md: Beijing).
 pub const LAT_DEG: f64 = 39.9;
 
 /// The paper's improved scheme (c) at 18 °/s.
@@ -77,7 +77,7 @@ pub fn samples(log: &ImuLog, t: Triad) -> &[[f64; 3]] {
     }
 }
 
-/// A model with every term of both triads on, at navigation-grade sizes (theory.md §5):
+/// A model with every term of both triads on, at navigation-grade sizes (docs/theory.md §5):
 /// gyro 0.02 °/h bias, 0.001 °/√h ARW, 0.003 °/h GM over 300 s …; accel 50 µg, 10 µg/√Hz ….
 pub fn full_model() -> SensorModel {
     let gyro = TriadErrors {
