@@ -14,6 +14,7 @@ import re
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 
 from conftest import assert_user_error
@@ -245,7 +246,8 @@ def test_report_has_all_sections_and_figures(built: tuple[Path, dict[str, Any], 
         assert "<svg" in svg
         assert f'id="fig-{stem}"' in page
     # Self-contained: every figure embedded, no scripts, no external references.
-    assert page.count('src="data:image/png;base64,') == len(stems)
+    # (plus the front matter's schemes figure)
+    assert page.count('src="data:image/png;base64,') == len(stems) + 1
     assert "<script" not in page and "<link" not in page
     assert not re.search(r"(src|href)=\"(?!data:|#)", page)
     assert "http://" not in page and "https://" not in page
@@ -335,3 +337,144 @@ def test_cli_final_line_names_the_report(tmp_path: Path, cli: Any) -> None:
     run = cli("paper", "--out", tmp_path / "r", "--runs", "2", "--quick")
     assert run.rc == 0, run.err
     assert run.out.strip().splitlines()[-1] == f"report: {tmp_path / 'r' / 'index.html'}"
+
+
+def _cos2_closed_form(rate_dps: float, dwell_s: float) -> tuple[float, float]:
+    """<cos 2 theta> over a period of (b)/(c) and the period, s (docs/theory.md §3.6).
+
+    Per 180 deg move: cruise -sin(2 theta_a)/w, the two acceleration phases
+    2 int_0^{t_a} cos(alpha tau^2) d tau (Simpson on 2001 points: error ~1e-14 s).
+    """
+    w = rate_dps * u.DEG_PER_S
+    alpha = 1.4 / 1.4043
+    ta = w / alpha
+    theta_a = w**2 / (2.0 * alpha)
+    tau = np.linspace(0.0, ta, 2001)
+    f = np.cos(alpha * tau**2)
+    h = tau[1] - tau[0]
+    simpson = h / 3.0 * (f[0] + f[-1] + 4.0 * f[1:-1:2].sum() + 2.0 * f[2:-1:2].sum())
+    per_move = 2.0 * simpson - math.sin(2.0 * theta_a) / w
+    period = 4.0 * (math.pi / w + w / alpha + dwell_s)
+    return 4.0 * (dwell_s + per_move) / period, period
+
+
+def test_eq15_average_against_a_numerical_period_average(
+    built: tuple[Path, dict[str, Any], str],
+) -> None:
+    from rotalign.paper.common import PaperConfig
+    from rotalign.paper.modulation import scheme_spec
+    from rotalign.schemes import build_scheme
+
+    b = res(built[1], "a")["equations"]["eq15"]["earth_rate_block"]
+    # <cos 2 theta> from the closed form of the schedule (independent of the core): 7 digits.
+    c2, period = _cos2_closed_form(18.0, 1.0)
+    # summary.json keeps 7 significant digits: 5e-7 relative at most.
+    assert b["period_s"] == pytest.approx(period, rel=1e-6)
+    assert b["mean_cos2"] == pytest.approx(c2, rel=1e-5)
+    assert c2 == pytest.approx(0.1162, abs=5e-5)
+    # The average of Rz(theta) M Rz(theta)^T over one period of (c), by the trapezoid rule on
+    # theta(t) at 1 ms (the integrand is smooth between the schedule's corners: error ~dt^2,
+    # below 1e-5" here), for M = [[0, 10"], [5", 0]].
+    sch = build_scheme(scheme_spec("improved", PaperConfig()), duration_s=480.0)
+    t = np.linspace(0.0, sch.period, int(round(sch.period / 1e-3)) + 1)
+    th = sch.theta(t)
+    d1, d2 = b["delta_1_arcsec"], b["delta_2_arcsec"]
+    m = np.array([[0.0, d1], [d2, 0.0]])
+    c, s = np.cos(th), np.sin(th)
+    r = np.array([[c, -s], [s, c]])  # (2, 2, m)
+    rmr = np.einsum("ijk,jl,mlk->imk", r, m, r)
+    avg = np.trapezoid(rmr, t, axis=2) / (t[-1] - t[0])
+    assert avg[0, 1] == pytest.approx(b["upper_arcsec"], abs=1e-4)
+    assert avg[1, 0] == pytest.approx(b["lower_arcsec"], abs=1e-4)
+    assert abs(avg[0, 0]) < 1e-6 and abs(avg[1, 1]) < 1e-6
+    # docs/theory.md §3.6 check values: +3.37" and -1.63", against the paper's 7.72" on both.
+    assert avg[0, 1] == pytest.approx(3.37, abs=0.005)
+    assert avg[1, 0] == pytest.approx(-1.63, abs=0.005)
+    assert b["paper_arcsec"] == pytest.approx(7.5 + 2.0 * 5.0 / period, rel=1e-6)
+    # The symmetric coefficient is about 2 (d1 + d2) T_s / T: 4 T_s / T is the dwells' share.
+    assert b["four_ts_over_t"] == pytest.approx(4.0 / period, rel=1e-6)
+
+
+def test_paper_literal_monte_carlo_readings(built: tuple[Path, dict[str, Any], str]) -> None:
+    from rotalign.paper import stats
+
+    lit = res(built[1], "c")["paper_literal"]
+    assert lit["runs"] == 10 and lit["turn_on_spread"] == 0.0 and lit["encoder"] == "off"
+    n = lit["runs"]
+    lo, hi = chi_ratio_band(n - 1, 0.99)
+    for name in ("two-position", "improved"):
+        s = lit["schemes"][name]
+        # Fixed biases: the runs scatter only by the white noise the filter's sigma describes
+        # (docs/theory.md §1.3): std/sigma in the 99 % chi-square band of n - 1 = 9 dof, the
+        # mean within 3.29 standard errors (99.9 %) of the noise-free run's mu.
+        assert lo < s["std_arcsec"] / s["filter_sigma_arcsec"] < hi, s
+        assert abs(s["mean_arcsec"] - s["mu_arcsec"]) < Z999 * s["sigma_arcsec"] / math.sqrt(n)
+        # The readings are the closed-form probabilities of the stated model.
+        assert s["p_std_below"] == pytest.approx(
+            stats.chi2_cdf((n - 1) * (s["paper_arcsec"] / s["sigma_arcsec"]) ** 2, n - 1)
+        )
+    imp, tp = lit["schemes"]["improved"], lit["schemes"]["two-position"]
+    # sigma is the filter's 53.5" / 59.1" (3 %, docs/theory.md §7), so P(s <= 45") is
+    # P(χ²₉ <= 9 (45/53.5)²) = 0.30 (0.27-0.33 over the 3 %) and P(s <= 30") = 0.015
+    # (0.012-0.018): 45" as a std is consistent with the asymmetry, 30" is improbable.
+    assert 0.26 < imp["p_std_below"] < 0.34 and imp["as_std"] == "consistent"
+    assert 0.011 < tp["p_std_below"] < 0.019 and tp["as_std"] == "improbable"
+    # As an RMS: with the asymmetry mu ~ -97" (docs/theory.md §4), so RMS ~ 111" and 45" is
+    # improbable; without it (mu within a few arcsec) it is consistent.
+    assert imp["mu_arcsec"] == pytest.approx(-97.0, rel=0.10)
+    assert abs(imp["mu_without_axis_asymmetry_arcsec"]) < 5.0
+    assert imp["as_rms"] == "improbable" and imp["p_rms_below"] < 1e-4
+    assert imp["as_rms_without_axis_asymmetry"] == "consistent"
+    # Static: bias-limited mu (docs/theory.md §1.2, -444" with every term), 120" far off both ways.
+    st = lit["schemes"]["static"]
+    assert st["mu_arcsec"] == pytest.approx(-444.0, rel=0.10)
+    assert st["as_std"] == st["as_rms"] == "improbable"
+
+
+def test_report_front_matter(built: tuple[Path, dict[str, Any], str]) -> None:
+    out, summary, page = built
+    # The verdicts first, then the contents (no doubled "a. a."), the schemes figure and the
+    # appendix; long tables folded into <details>.
+    assert page.index('id="summary"') < page.index("<h3>Contents</h3>") < page.index("<main>")
+    assert "a. a." not in page and 'type="a"' not in page
+    assert 'id="fig-schemes"' in page and (out / "figures" / "schemes.png").exists()
+    assert 'id="appendix"' in page and "docs/theory.md §3.6" in page
+    assert page.count("<details>") >= 2
+    verdicts = {v["claim"]: v for v in summary["verdicts"]}
+    assert any("45" in k for k in verdicts) and any("eq. 15" in k for k in verdicts)
+    assert {a["topic"] for a in summary["assumptions"]} >= {
+        "latitude",
+        "asymmetry convention",
+        "time-varying drift",
+        "accelerometers",
+    }
+    # The two-position timing of the schemes figure: the move centred in the window.
+    tim = summary["schemes_timing"]
+    assert (tim["move_start_s"] + tim["move_end_s"]) / 2.0 == pytest.approx(T / 2.0, abs=0.2)
+    # Section f's static decomposition adds up to section a's static total.
+    f = res(summary, "f")["static_decomposition_arcsec"]
+    total = res(summary, "a")["schemes"]["static"]["heading_arcsec"]
+    assert sum(f.values()) == pytest.approx(total, abs=1e-3)
+    assert f["gyro ramp"] == pytest.approx(-72.0, abs=2.0)  # not the held value's -89"
+    assert f["misalignment x Earth rate"] == pytest.approx(-18.5, abs=1.0)
+
+
+def test_repository_cites_only_itself() -> None:
+    # The physics notes outside the repository must not be cited: every "theory.md" is the
+    # project's docs/theory.md, and nothing names design.md or the shared directory.
+    root = Path(__file__).resolve().parent.parent
+    bad = []
+    for path in [*root.glob("*.md"), *root.glob("docs/*.md")] + [
+        p
+        for d in ("python", "tests", "crates", "bench")
+        for p in (root / d).rglob("*")
+        if p.suffix in (".py", ".rs", ".md", ".toml")
+        and "target" not in p.parts
+        and p != Path(__file__).resolve()  # this test spells the patterns out
+    ]:
+        for i, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+            if (re.search(r"(?<!docs/)theory\.md", line) and path.name != "theory.md") or re.search(
+                r"design\.md|/work/shared|\.\./shared|theory §", line
+            ):
+                bad.append(f"{path.relative_to(root)}:{i}: {line.strip()}")
+    assert bad == []
