@@ -223,6 +223,19 @@ def test_report_loads_cleanly_and_is_not_blank(browser: Browser, report: Path) -
         {"expression": "document.querySelectorAll('main > section h2').length"},
     )["result"]["value"]
     assert sections == 6
+    # The front matter: the verdict table (one row per claim) before the contents, and the
+    # schemes figure decoded.
+    front = browser.call(
+        "Runtime.evaluate",
+        {
+            "expression": "JSON.stringify([document.querySelectorAll('#summary tbody tr').length,"
+            " document.querySelector('#fig-schemes img').naturalWidth,"
+            " document.querySelectorAll('details').length])",
+            "returnByValue": True,
+        },
+    )["result"]["value"]
+    rows, width, folded = json.loads(front)
+    assert rows >= 10 and width > 100 and folded >= 2
     assert not is_blank(browser.screenshot())
 
 

@@ -7,6 +7,10 @@ scheme uses the same base seed (common random numbers: run i draws the same nois
 turn-on biases in every scheme), once with the encoder aid off (the paper's filter) and once
 with it on. A noise-free run of the same set gives the deterministic part on its own.
 
+Two more tables come from ``rotalign.paper.literal``: the paper's set as printed (10 runs,
+fixed biases, no aid) with both readings of its 120"/30"/45", and the slow drifts (ramp,
+warm-up) where rotation wins.
+
 API
 ---
 run(ctx) -> Section

@@ -485,8 +485,9 @@ def run(ctx: Context) -> Section:
             f'Heading std {std["heading"]:.1f}" over {n} rows against the expected '
             f'{expected_h:.1f}" (filter σ and mounting): ratio '
             f"{std['heading'] / expected_h:.2f}, 99 % band [{lo:.2f}, {hi:.2f}]. The white-"
-            f'noise bound of the simulated gyro is {bound:.1f}"; the paper\'s 12.5" is below '
-            f"it, which needs ARW ≲ {arw_for_paper:.5f} °/√h.",
+            f"noise bound of the simulated gyro (ARW 0.001 °/√h, the paper's simulation value) "
+            f'is {bound:.1f}"; the experiment\'s ARW is not stated, and 12.5" as a 1σ scatter '
+            f"implies ARW ≲ {arw_for_paper:.5f} °/√h.",
             f'Level std {std["pitch"]:.1f}" / {std["roll"]:.1f}" comes from the mounting and '
             'table-tilt spreads we assumed (about the paper\'s 3.7"/2.7" by construction); the '
             "level means carry the misalignment's level error ≈ m (section a, eq. 15).",
