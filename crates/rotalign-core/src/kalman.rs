@@ -3,7 +3,7 @@
 //! The state is a concatenation of [`Block`]s chosen at run time ([`StateLayout`]); every index
 //! is looked up by name, never written as a number. The base blocks of fine alignment are
 //! φ(3), δv(3), ε^p(3), ∇^p(3) (PSINS `alignvn`'s 12 states); the optional ones follow
-//! theory.md §2.3–§2.4.
+//! docs/theory.md §2.3–§2.4.
 //!
 //! A block is either *estimated* or *considered*. A considered block c is never estimated (its
 //! gain is zero) and the estimated states' gains are those of the filter that ignores c

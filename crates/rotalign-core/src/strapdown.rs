@@ -25,7 +25,7 @@
 //! specific force: the start-frame velocity increment is h·M(α)⁻¹Δv_xy (+ Δv_z), rotated by
 //! ½u×. M is singular only at α = 2π; the algorithm is used for |α| ≤ 1 rad per sample.
 //!
-//! Backward processing (multi-pass alignment, theory.md §2.6): feed the samples in reverse order
+//! Backward processing (multi-pass alignment, docs/theory.md §2.6): feed the samples in reverse order
 //! with Δθ, Δv negated and set `direction = −1`; ζ and the gravity/Coriolis term then change
 //! sign and the update is the inverse of the forward one to second order.
 //!

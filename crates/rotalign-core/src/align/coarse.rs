@@ -4,7 +4,7 @@
 //! f̄^p and ω̄^p, against f^n = [0, 0, g] and ω_ie^n, solved by TRIAD. Only valid while the IMU
 //! is still (the means of a turning IMU are smeared).
 //!
-//! **Inertial frame** (PSINS `aligni0`): C_p^n(t) = C_{i0}^n(t)·C_{ib0}^{i0}·C_p^{ib0}(t).
+//! **Inertial frame** (docs/theory.md §2.5, PSINS `aligni0`): C_p^n(t) = C_{i0}^n(t)·C_{ib0}^{i0}·C_p^{ib0}(t).
 //! C_p^{ib0} and V^{ib0}(t) = ∫C_p^{ib0} f^p dt come from [`Strapdown`] run in a non-rotating,
 //! gravity-free frame ([`Strapdown::inertial`]), so the turntable motion is handled by the gyros
 //! themselves with the same coning/sculling as the navigation solution; V^{i0}(t) =
