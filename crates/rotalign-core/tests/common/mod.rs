@@ -58,7 +58,7 @@ pub fn theory_align(lat_deg: f64) -> AlignConfig {
         },
         fine: theory_fine(),
         initial_c_pn: None,
-        // The theory.md test vectors are stated for the fixed 0.5° prior.
+        // The docs/theory.md test vectors are stated for the fixed 0.5° prior.
         heading_prior: rotalign_core::align::HeadingPrior::Given,
     }
 }
