@@ -9,15 +9,19 @@ BIN := $(CURDIR)/$(VENV)/bin
 export VIRTUAL_ENV := $(CURDIR)/$(VENV)
 RUST_SRCS := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock
 PY_DIRS := python tests bench
-# Dependencies are read from pyproject.toml (project + dev), so they are listed once.
-DEPS_CMD := import tomllib; p = tomllib.load(open('pyproject.toml', 'rb'))['project']; \
+# Dependencies are read from pyproject.toml (project + dev), so they are listed once. Python
+# 3.10 has no tomllib: tomli (the same parser) is installed into the venv first there.
+DEPS_CMD := import importlib, sys; \
+	tomllib = importlib.import_module('tomllib' if sys.version_info >= (3, 11) else 'tomli'); \
+	p = tomllib.load(open('pyproject.toml', 'rb'))['project']; \
 	print('\n'.join(p['dependencies'] + p['optional-dependencies']['dev']))
 
-.PHONY: test lint bench demo browser venv clean
+.PHONY: test lint bench demo browser venv wheel clean
 
 # Virtual environment with every Python dependency from PyPI.
 $(VENV)/.deps: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -c "import sys; sys.exit(sys.version_info < (3, 11))" || $(BIN)/pip install -q "tomli>=2"
 	$(BIN)/python -c "$(DEPS_CMD)" > $(VENV)/requirements.txt
 	$(BIN)/pip install -q -r $(VENV)/requirements.txt
 	touch $@
@@ -49,9 +53,17 @@ bench: $(VENV)/.ext
 	cargo bench -p rotalign-core --benches
 	for f in bench/*.py; do $(BIN)/python "$$f"; done
 
+# A release wheel for users without a Rust toolchain: abi3 (one wheel for CPython >= 3.10),
+# tagged manylinux when the toolchain allows (maturin checks the symbols it links), in dist/.
+wheel: $(VENV)/.deps
+	rm -f dist/rotalign-*.whl
+	$(BIN)/maturin build --release --strip --out dist -q
+	@ls dist/rotalign-*.whl
+
 # The end-to-end demo on defaults: a scheme analysis, a log, and the paper reproduced as a
 # report in out/paper/ (index.html, summary.json, figures/).
 demo: $(VENV)/.ext
+	mkdir -p out
 	$(BIN)/rotalign analyze --scheme improved --json out/analyze.json && $(BIN)/rotalign simulate --scheme improved --sensor paper --seed 1 --out out/demo.csv && $(BIN)/rotalign paper --out out/paper
 
 # Debian's chromium for the report's headless-browser test (installed only when missing;
@@ -63,4 +75,4 @@ browser:
 	@command -v chromium
 
 clean:
-	rm -rf $(VENV) out target
+	rm -rf $(VENV) out target dist

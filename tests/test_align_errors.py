@@ -111,10 +111,10 @@ def test_encoder_aid_without_theta(cli, tmp_path: Path, good: ImuLog) -> None:
 @pytest.mark.parametrize(
     ("args", "needle"),
     [
-        (("--passes", "2"), "passes: expected an odd integer"),
-        (("--states", "warp_drive"), "states: expected names among"),
-        (("--kf-dt-s", "0"), "kf_dt_s: expected a finite number > 0"),
-        (("--arw-dpsh", "-1"), "arw_dpsh: expected one or three finite numbers >= 0"),
+        (("--passes", "2"), "--passes: expected an odd integer"),
+        (("--states", "warp_drive"), "--states: expected names among"),
+        (("--kf-dt-s", "0"), "--kf-dt-s: expected a finite number > 0"),
+        (("--arw-dpsh", "-1"), "--arw-dpsh: expected one or three finite numbers >= 0"),
         (("--sensor", "nope.toml"), "nope.toml"),
     ],
 )

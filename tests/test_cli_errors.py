@@ -40,7 +40,8 @@ def test_nan_latitude_is_refused(cli, tmp_path: Path) -> None:
 
 def test_latitude_out_of_range_is_refused(cli, tmp_path: Path) -> None:
     r = cli(*SIM, "--lat-deg", "95", "--out", tmp_path / "x.csv")
-    assert_user_error(r, "lat_deg", "-89.9, 89.9")
+    # The option as typed, and the range as it is: open at the poles (heading undefined there).
+    assert_user_error(r, "--lat-deg", "strictly between -90 and 90")
     assert no_files_left(tmp_path)
 
 

@@ -63,6 +63,7 @@ def test_analyze_prints_period_and_writes_json(cli, tmp_path: Path) -> None:
 
 def test_simulate_writes_the_design_csv_with_theta(cli, tmp_path: Path) -> None:
     out = tmp_path / "sub" / "LOG.csv"
+    out.parent.mkdir()  # output directories are never created silently (test_output_paths.py)
     r = cli(
         "simulate",
         "--scheme",

@@ -80,7 +80,7 @@ def test_cli_montecarlo(cli, tmp_path: Path) -> None:
     ("args", "needle"),
     [
         (("--runs", "0"), "--runs"),
-        (("--turn-on-gyro-dph", "-1"), "turn_on_gyro_dph"),
+        (("--turn-on-gyro-dph", "-1"), "--turn-on-gyro-dph"),
         (("--scheme", "nope"), "scheme: expected one of"),
         (("--sensor", "missing.toml"), "missing.toml"),
     ],

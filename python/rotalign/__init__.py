@@ -8,9 +8,16 @@ A Rust core (``rotalign._core``) with a Python face. Modules, one job each:
 * ``rotalign.sim`` - simulate a still carrier with a turning IMU
 * ``rotalign.io`` - the ImuLog layout, CSV/NPZ reading and writing, validation
 * ``rotalign.analysis`` - modulation analysis of a scheme (tables, JSON)
-* ``rotalign.align`` - coarse and fine alignment of a log (Tuning, AlignOptions, AlignResult)
+* ``rotalign.align`` - coarse and fine alignment of a log (Tuning, AlignOptions, AlignResult);
+  the module is callable: ``rotalign.align(log, lat_deg=...)``
 * ``rotalign.montecarlo`` - seeded simulate + align studies with chi-square statistics
-* ``rotalign.render`` - terminal tables of results
+* ``rotalign.render`` - terminal tables of results (numbers through ``rotalign.fmt``)
+* ``rotalign.plots`` - figures of an alignment and of a Monte Carlo study (PNG and SVG)
+* ``rotalign.axes``, ``rotalign.truth`` - the user's axes and input record; errors against a
+  simulated log's truth
+* ``rotalign.output``, ``rotalign.messages`` - output paths (``-`` is stdout), option names
+  in errors
+* ``rotalign.views`` - short reprs and DataFrames of results
 * ``rotalign.cli`` - the ``rotalign`` command
 
 Conventions: n = East-North-Up; carrier and IMU frames right-front-up; the IMU turns about up
@@ -40,11 +47,17 @@ _LAZY = {
     "build_scheme": "rotalign.schemes",
     "builtin_schemes": "rotalign.schemes",
     "simulate": "rotalign.sim",
+    "monte_carlo": "rotalign.montecarlo",
 }
 
 
 def __getattr__(name: str) -> object:
     """Import the public names of the submodules on first access."""
+    if name == "align":
+        # The submodule is callable (``rotalign.align(log, ...)``); importing it binds it here.
+        import importlib
+
+        return importlib.import_module("rotalign.align")
     module = _LAZY.get(name)
     if module is None:
         raise AttributeError(f"module 'rotalign' has no attribute {name!r}")
@@ -63,9 +76,11 @@ __all__ = [
     "SchemeSpec",
     "SensorSpec",
     "__version__",
+    "align",
     "build_scheme",
     "builtin_schemes",
     "load_sensor",
+    "monte_carlo",
     "read_log",
     "simulate",
     "validate_log",

@@ -27,6 +27,8 @@ from __future__ import annotations
 
 import math
 import os
+import sys
+import types
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -381,6 +383,18 @@ class AlignHistory:
         "innovation_encoder_arcsec",
     )
 
+    def __repr__(self) -> str:
+        """Return one line (record count, time span); the arrays are the attributes."""
+        from rotalign.views import history_repr
+
+        return history_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """Return the history as a pandas DataFrame, one row per record, ``COLUMNS`` named."""
+        from rotalign.views import history_dataframe
+
+        return history_dataframe(self)
+
     def table(self) -> np.ndarray:
         """Return the history as one (m, 14) array in the order of ``COLUMNS``."""
         return np.column_stack(
@@ -443,6 +457,12 @@ class AlignResult:
     t_end_s: float
     theta_end_deg: float | None
     warnings: list[str] = field(default_factory=list)
+
+    def __repr__(self) -> str:
+        """Return a few lines: the attitudes with 1-sigma; the data are the attributes."""
+        from rotalign.views import align_result_repr
+
+        return align_result_repr(self)
 
     def to_dict(self) -> dict[str, Any]:
         """Return the result JSON (design.md).
@@ -646,3 +666,15 @@ def align(
         theta_end_deg=math.degrees(theta_end) if theta_end is not None else None,
         warnings=warnings,
     )
+
+
+class _CallableModule(types.ModuleType):
+    """The module made callable: ``rotalign.align(log, ...)`` is ``rotalign.align.align``."""
+
+    def __call__(self, *args: Any, **kwargs: Any) -> AlignResult:
+        return align(*args, **kwargs)
+
+
+# ``rotalign.align`` is both this module (``from rotalign.align import Tuning``) and, like
+# ``rotalign.simulate``, the function users call; a module subclass serves both.
+sys.modules[__name__].__class__ = _CallableModule

@@ -36,7 +36,9 @@ from rich.console import Console
 from rotalign import __version__
 from rotalign._errors import ConfigError, InputError, RotalignError
 from rotalign.align import OPTIONAL_STATES, AlignOptions, Tuning
-from rotalign.io import atomic_write, read_log, write_log
+from rotalign.io import read_log, write_log
+from rotalign.messages import as_typed
+from rotalign.output import check_directory, check_target, table_to_stderr, write_output
 
 if TYPE_CHECKING:
     from rotalign.config import SchemeSpec
@@ -181,11 +183,34 @@ sensor_option = click.option(
     help="Sensor errors: 'ideal', 'paper' (the paper's set) or a TOML/JSON sensor file.",
 )
 
+
+def _checked_output(ctx: click.Context, param: click.Parameter, value: Path | None) -> Any:
+    # Checked while parsing, so a bad path fails before any work and leaves nothing behind.
+    check_target(value, (param.opts or [f"--{param.name}"])[0])
+    return value
+
+
+def _checked_plot_dir(ctx: click.Context, param: click.Parameter, value: Path | None) -> Any:
+    # The figure directory itself may be created (like `paper --out`), its parent may not.
+    if value is not None:
+        check_directory(value, "--plot")
+    return value
+
+
 json_option = click.option(
     "--json",
     "json_out",
     type=click.Path(dir_okay=False, path_type=Path),
-    help="Also write the result as JSON to this file.",
+    callback=_checked_output,
+    help="Also write the result as JSON to this file ('-': stdout, the table then to stderr).",
+)
+
+plot_option = click.option(
+    "--plot",
+    "plot_dir",
+    type=click.Path(file_okay=False, path_type=Path),
+    callback=_checked_plot_dir,
+    help="Write figures (PNG and SVG) into this directory (created if only it is missing).",
 )
 
 _SCHEME_KEYS = (
@@ -234,12 +259,13 @@ def _write_json(path: Path | None, data: dict[str, Any]) -> None:
     if path is None:
         return
     text = (json.dumps(data, indent=2, sort_keys=True) + "\n").encode()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    atomic_write(path, lambda fh: fh.write(text))
+    write_output(path, text, "--json")
 
 
-def _console() -> Console:
-    return Console(width=None if sys.stdout.isatty() else 130, highlight=False)
+def _console(stderr: bool = False) -> Console:
+    # stderr when the data go to stdout (`--json -`), so a pipe gets nothing but the data.
+    stream = sys.stderr if stderr else sys.stdout
+    return Console(width=None if stream.isatty() else 130, highlight=False, stderr=stderr)
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100})
@@ -314,7 +340,7 @@ def analyze(
         roll_deg=roll_deg,
         sensor=sensor,
     )
-    print_analysis(result, _console())
+    print_analysis(result, _console(stderr=table_to_stderr(json_out)))
     _write_json(json_out, result.to_dict())
 
 
@@ -347,6 +373,7 @@ def _command_line(scheme: str, opts: dict[str, Any], fixed: dict[str, Any]) -> s
     "out",
     required=True,
     type=click.Path(dir_okay=False, path_type=Path),
+    callback=_checked_output,
     help="Output log: .csv (t,dthx,dthy,dthz,dvx,dvy,dvz,theta) or .npz.",
 )
 def simulate(
@@ -397,7 +424,6 @@ def simulate(
         sensor=sensor,
         seed=seed,
     )
-    out.parent.mkdir(parents=True, exist_ok=True)
     write_log(out, log, {"command": _command_line(scheme, opts, fixed)})
     click.echo(
         f"wrote {out}: {len(log)} samples, {duration_s:g} s at {imu_rate_hz:g} Hz, "
@@ -549,8 +575,11 @@ def _align_options(opts: dict[str, Any]) -> AlignOptions:
     "--history",
     "history_out",
     type=click.Path(dir_okay=False, path_type=Path),
-    help="Write the filter history (time, attitude, 1-sigma, innovations) as CSV or NPZ.",
+    callback=_checked_output,
+    help="Write the filter history (time, attitude, 1-sigma, innovations) as CSV or NPZ "
+    "('-': CSV to stdout).",
 )
+@plot_option
 def align(
     log: Path,
     lat_deg: float,
@@ -561,6 +590,7 @@ def align(
     accel_units: str,
     json_out: Path | None,
     history_out: Path | None,
+    plot_dir: Path | None,
     **opts: Any,
 ) -> None:
     """Align LOG (CSV or NPZ; IMU increments, theta optional): IMU and carrier attitude.
@@ -574,19 +604,37 @@ def align(
     in arcsec; a heading error is +phi_U. The JSON is written only when everything succeeded.
     """
     from rotalign.align import align as run_align
+    from rotalign.axes import estimates_in_user_axes, input_record, user_axes
     from rotalign.convert import convert_log
     from rotalign.render import print_alignment
+    from rotalign.truth import simulation_truth, truth_errors
 
+    if table_to_stderr(json_out) and table_to_stderr(history_out):
+        raise ConfigError("--history: only one of --json and --history can be '-' (stdout)")
     tuning = _tuning(sensor, opts)
     options = _align_options(opts)
+    axes = user_axes(imu_frame)
     data = convert_log(
         read_log(log), imu_frame=imu_frame, gyro_units=gyro_units, accel_units=accel_units
     )
     result = run_align(data, lat_deg=lat_deg, height_m=height_m, tuning=tuning, options=options)
-    print_alignment(result, _console())
+    theta_end = None if data.theta is None else float(data.theta[-1])
+    truth = truth_errors(result, data.meta, theta_end)
+    print_alignment(result, _console(stderr=table_to_stderr(json_out, history_out)), truth)
+    if plot_dir is not None:
+        from rotalign.plots import alignment_figures, save_figures
+
+        plot_dir.mkdir(exist_ok=True)
+        figures = alignment_figures(result, data.theta, data.t, simulation_truth(data.meta))
+        save_figures(figures, plot_dir)
     if history_out is not None:
         _write_history(history_out, result)
-    _write_json(json_out, result.to_dict())
+    doc = result.to_dict()
+    doc["input"] = input_record(log, axes, gyro_units=gyro_units, accel_units=accel_units)
+    doc["estimates_user_axes"] = estimates_in_user_axes(result.estimates, axes)
+    if truth is not None:
+        doc["truth"] = truth
+    _write_json(json_out, doc)
 
 
 def _write_history(path: Path, result: Any) -> None:
@@ -596,15 +644,14 @@ def _write_history(path: Path, result: Any) -> None:
 
     table = result.history.table()
     cols = result.history.COLUMNS
-    if path.suffix == ".npz":
+    if path.suffix == ".npz" and str(path) != "-":
         buf = io.BytesIO()
         np.savez(buf, **{c: table[:, i] for i, c in enumerate(cols)})
         data = buf.getvalue()
     else:
         lines = [",".join(cols)] + [",".join(repr(float(x)) for x in row) for row in table]
         data = ("\n".join(lines) + "\n").encode()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    atomic_write(path, lambda fh: fh.write(data))
+    write_output(path, data, "--history")
 
 
 @cli.command()
@@ -643,6 +690,7 @@ def _write_history(path: Path, result: Any) -> None:
 )
 @filter_options
 @json_option
+@plot_option
 def montecarlo(
     scheme: str,
     duration_s: float,
@@ -659,6 +707,7 @@ def montecarlo(
     turn_on_gyro_dph: float,
     turn_on_accel_ug: float,
     json_out: Path | None,
+    plot_dir: Path | None,
     **opts: Any,
 ) -> None:
     """Run N seeded simulate + align runs in parallel and compare the RMS with the filter's sigma.
@@ -703,7 +752,12 @@ def montecarlo(
             turn_on_accel_ug=turn_on_accel_ug,
             progress=lambda done, total: bar.update(task, completed=done),
         )
-    print_montecarlo(result, _console())
+    print_montecarlo(result, _console(stderr=table_to_stderr(json_out)))
+    if plot_dir is not None:
+        from rotalign.plots import montecarlo_figures, save_figures
+
+        plot_dir.mkdir(exist_ok=True)
+        save_figures(montecarlo_figures(result), plot_dir)
     _write_json(json_out, result.to_dict())
 
 
@@ -825,7 +879,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         error(_click_message(e))
         return 2
     except (InputError, RotalignError) as e:
-        error(str(e))
+        error(as_typed(str(e)))
         return 2
     except OSError as e:
         error(f"{e.filename + ': ' if e.filename else ''}{e.strerror or e}")

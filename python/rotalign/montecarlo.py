@@ -101,6 +101,18 @@ class McResult:
     config: dict[str, Any]
     noise_bound_arcsec: float
 
+    def __repr__(self) -> str:
+        """Return a few lines: runs, seed, final RMS against sigma; data are the attributes."""
+        from rotalign.views import montecarlo_repr
+
+        return montecarlo_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """Return one row per run (seed, final errors and 1-sigma, arcsec) as a DataFrame."""
+        from rotalign.views import montecarlo_dataframe
+
+        return montecarlo_dataframe(self)
+
     @property
     def runs(self) -> int:
         """Number of runs."""

@@ -10,9 +10,11 @@ print_montecarlo(result, console)
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from rich.table import Table
+
+from rotalign import fmt
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -23,7 +25,9 @@ if TYPE_CHECKING:
 __all__ = ["print_alignment", "print_montecarlo"]
 
 
-def print_alignment(result: AlignResult, console: Console) -> None:
+def print_alignment(
+    result: AlignResult, console: Console, truth: dict[str, Any] | None = None
+) -> None:
     """Print an alignment result.
 
     Parameters
@@ -32,8 +36,10 @@ def print_alignment(result: AlignResult, console: Console) -> None:
         The result.
     console : rich.console.Console
         Where to print.
+    truth : dict, optional
+        ``rotalign.truth.truth_errors`` of a simulated log: adds the error against the truth.
     """
-    t = Table(title=f"Attitude at t = {result.t_end_s:g} s (1-sigma in arcsec)")
+    t = Table(title=f"Attitude at t = {fmt.seconds(result.t_end_s)} s (1-sigma in arcsec)")
     for col in (
         "frame",
         "heading (deg)",
@@ -50,12 +56,12 @@ def print_alignment(result: AlignResult, console: Console) -> None:
     for name, a in rows:
         t.add_row(
             name,
-            f"{a.heading_deg:.6f}",
-            f"{a.heading_sigma_arcsec:.1f}",
-            f"{a.pitch_deg:.6f}",
-            f"{a.pitch_sigma_arcsec:.2f}",
-            f"{a.roll_deg:.6f}",
-            f"{a.roll_sigma_arcsec:.2f}",
+            fmt.angle_deg(a.heading_deg),
+            fmt.arcsec(a.heading_sigma_arcsec),
+            fmt.angle_deg(a.pitch_deg),
+            fmt.fixed(a.pitch_sigma_arcsec, 2),
+            fmt.angle_deg(a.roll_deg),
+            fmt.fixed(a.roll_sigma_arcsec, 2),
         )
     console.print(t)
     e = Table(title="Estimated sensor errors (IMU frame x right, y front, z up)")
@@ -65,17 +71,27 @@ def print_alignment(result: AlignResult, console: Console) -> None:
     for name, v in result.estimates.items():
         e.add_row(
             name,
-            ", ".join(f"{x:+.4g}" for x in v["value"]),
-            ", ".join(f"{x:.3g}" for x in v["sigma"]),
+            ", ".join(fmt.sig(x, 4, signed=True) for x in v["value"]),
+            ", ".join(fmt.sig(x, 3) for x in v["sigma"]),
         )
     console.print(e)
     c = result.coarse
     console.print(
-        f"coarse ({c['method']}, {c['duration_s']:g} s): estimated 1-sigma heading "
-        f'{c["heading_sigma_arcsec"]:.0f}", level {c["level_sigma_arcsec"]:.1f}"; '
+        f"coarse ({c['method']}, {fmt.seconds(c['duration_s'])} s): estimated 1-sigma heading "
+        f'{fmt.fixed(c["heading_sigma_arcsec"], 0)}", level '
+        f'{fmt.fixed(c["level_sigma_arcsec"], 1)}"; '
         f"encoder aid: {result.config['options']['encoder_used']}; "
         f"tuning: {result.config['tuning']['name']}"
     )
+    if truth is not None:
+        for frame in ("imu", "carrier"):
+            if frame in truth:
+                parts = [
+                    f'{name} {fmt.arcsec(e["error_arcsec"], signed=True)}" '
+                    f"({fmt.fixed(e['error_over_sigma'] or 0.0, 1, signed=True)} sigma)"
+                    for name, e in truth[frame].items()
+                ]
+                console.print(f"error against the simulation truth ({frame}): {', '.join(parts)}")
     for w in result.warnings:
         console.print(f"warning: {w}")
 
@@ -102,15 +118,15 @@ def print_montecarlo(result: McResult, console: Console) -> None:
         r = s[name]
         t.add_row(
             name,
-            f"{r['rms_arcsec']:.2f}",
-            f"{r['mean_arcsec']:+.2f}",
-            f"{r['std_arcsec']:.2f}",
-            f"{r['sigma_arcsec']:.2f}",
-            f"{r['rms_over_sigma']:.3f}",
+            fmt.fixed(r["rms_arcsec"], 2),
+            fmt.fixed(r["mean_arcsec"], 2, signed=True),
+            fmt.fixed(r["std_arcsec"], 2),
+            fmt.fixed(r["sigma_arcsec"], 2),
+            fmt.fixed(r["rms_over_sigma"], 3),
             "yes" if r["consistent"] else "NO",
         )
     console.print(t)
     console.print(
         f"white-noise heading bound N/(Omega cos L sqrt(T)) of the simulated gyro: "
-        f'{s["noise_bound_arcsec"]:.1f}"'
+        f'{fmt.arcsec(s["noise_bound_arcsec"])}"'
     )

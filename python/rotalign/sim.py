@@ -73,7 +73,10 @@ def simulate(
         Samples with the encoder angle ``theta`` and metadata (seed, versions, scheme, sensor,
         site, attitude).
     """
-    lat = _finite("lat_deg", lat_deg, -89.9, 89.9)
+    lat = _finite("lat_deg", lat_deg)
+    if not abs(lat) < 90.0:
+        # At a pole the Earth rate is vertical: heading is undefined (the core refuses it too).
+        raise ConfigError(f"lat_deg: expected a latitude strictly between -90 and 90, got {lat:g}")
     height = _finite("height_m", height_m)
     heading = _finite("heading_deg", heading_deg)
     pitch = _finite("pitch_deg", pitch_deg, -89.9, 89.9)

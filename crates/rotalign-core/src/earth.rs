@@ -34,11 +34,15 @@ pub struct Site {
 }
 
 impl Site {
-    /// A validated site: latitude within ±90° (exclusive of the poles, where heading is
-    /// undefined) and height within −1 km … +20 km.
+    /// A validated site: latitude strictly inside (−90°, 90°) (at a pole the Earth rate has no
+    /// horizontal part, so heading is unobservable and East/North undefined) and height within
+    /// −1 km … +20 km.
     pub fn new(lat: f64, height: f64) -> CoreResult<Self> {
-        if !lat.is_finite() || lat.abs() >= 89.9f64.to_radians() {
-            return Err(CoreError::invalid("lat", "a finite latitude between -89.9 and 89.9 deg"));
+        if !lat.is_finite() || lat.abs() >= std::f64::consts::FRAC_PI_2 {
+            return Err(CoreError::invalid(
+                "lat",
+                "a latitude strictly between -90 and 90 deg (at a pole heading is undefined)",
+            ));
         }
         if !height.is_finite() || !(-1000.0..=20_000.0).contains(&height) {
             return Err(CoreError::invalid("height", "a finite height between -1000 and 20000 m"));
@@ -124,6 +128,9 @@ mod tests {
     fn rejects_bad_sites() {
         assert!(Site::new(f64::NAN, 0.0).is_err());
         assert!(Site::new(95f64.to_radians(), 0.0).is_err());
+        // The poles are refused, any latitude short of them is accepted (89.9° included).
+        assert!(Site::new(std::f64::consts::FRAC_PI_2, 0.0).is_err());
+        assert!(Site::new(89.9f64.to_radians(), 0.0).is_ok());
         assert!(Site::new(0.5, 1e6).is_err());
     }
 }
