@@ -45,10 +45,11 @@ def _pandas() -> Any:
 
 
 def _attitude(a: AttitudeResult) -> str:
+    # Sigmas to 2 significant digits: a level sigma of 0.04" must not print as 0.0".
     return (
-        f'heading {fmt.angle_deg(a.heading_deg)} deg +- {fmt.arcsec(a.heading_sigma_arcsec)}", '
-        f'pitch {fmt.angle_deg(a.pitch_deg)} deg +- {fmt.arcsec(a.pitch_sigma_arcsec)}", '
-        f'roll {fmt.angle_deg(a.roll_deg)} deg +- {fmt.arcsec(a.roll_sigma_arcsec)}"'
+        f'heading {fmt.angle_deg(a.heading_deg)} deg +- {fmt.sig(a.heading_sigma_arcsec, 2)}", '
+        f'pitch {fmt.angle_deg(a.pitch_deg)} deg +- {fmt.sig(a.pitch_sigma_arcsec, 2)}", '
+        f'roll {fmt.angle_deg(a.roll_deg)} deg +- {fmt.sig(a.roll_sigma_arcsec, 2)}"'
     )
 
 
