@@ -16,7 +16,7 @@ DEPS_CMD := import importlib, sys; \
 	p = tomllib.load(open('pyproject.toml', 'rb'))['project']; \
 	print('\n'.join(p['dependencies'] + p['optional-dependencies']['dev']))
 
-.PHONY: test lint bench demo browser venv wheel clean
+.PHONY: test lint bench demo browser venv wheel requirements clean
 
 # Virtual environment with every Python dependency from PyPI.
 $(VENV)/.deps: pyproject.toml
@@ -55,10 +55,16 @@ bench: $(VENV)/.ext
 
 # A release wheel for users without a Rust toolchain: abi3 (one wheel for CPython >= 3.10),
 # tagged manylinux when the toolchain allows (maturin checks the symbols it links), in dist/.
+DIST ?= dist
 wheel: $(VENV)/.deps
-	rm -f dist/rotalign-*.whl
-	$(BIN)/maturin build --release --strip --out dist -q
-	@ls dist/rotalign-*.whl
+	rm -f $(DIST)/rotalign-*.whl
+	$(BIN)/maturin build --release --strip --out $(DIST) -q
+	@ls $(DIST)/rotalign-*.whl
+
+# The dependency list as `make venv` reads it, with any interpreter (tests/test_wheel.py runs
+# it under Python 3.10, which has no tomllib).
+requirements:
+	@$(PYTHON) -c "$(DEPS_CMD)"
 
 # The end-to-end demo on defaults: a scheme analysis, a log, and the paper reproduced as a
 # report in out/paper/ (index.html, summary.json, figures/).
