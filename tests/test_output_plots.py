@@ -95,3 +95,14 @@ def test_montecarlo_figure_draws_every_run_and_the_bound(cli, tmp_path: Path) ->
     assert r.rc == 0, r.err
     assert (tmp_path / "mc" / "montecarlo.png").is_file()
     assert (tmp_path / "mc" / "montecarlo.svg").is_file()
+
+
+def test_attitude_figure_without_encoder_draws_the_imu_angles_and_sigma(log) -> None:
+    res = rotalign.align(log, lat_deg=39.9)
+    ax = alignment_figures(res)["attitude"].axes  # no theta given: the IMU's own angles
+    # The three angle axes first, then their twin 1-sigma axes.
+    assert [a.get_ylabel() for a in ax[:3]] == ["heading (deg)", "pitch (deg)", "roll (deg)"]
+    assert [a.get_ylabel() for a in ax[3:]] == ["1-sigma (arcsec)"] * 3
+    heading = ax[0].get_lines()[0].get_ydata()
+    np.testing.assert_array_equal(heading, res.history.attitude_deg[:, 0])
+    np.testing.assert_array_equal(ax[3].get_lines()[0].get_ydata(), res.history.sigma_arcsec[:, 0])

@@ -3,8 +3,10 @@
 Alignment (``rotalign align LOG --plot DIR``):
 
 * ``attitude``: heading, pitch and roll against time as the difference from a reference, in
-  arcsec, with the filter's +-1-sigma band. The reference is the simulation truth when the log
-  carries it, else the final estimate (the curve then shows convergence onto the answer). With
+  arcsec, with the filter's +-1-sigma band (a log without the encoder column: the IMU's own
+  angles, deg, which turn with the table, and their 1-sigma, arcsec, on a second axis). The
+  reference is the simulation truth when the log carries it, else the final estimate (the
+  curve then shows convergence onto the answer). With
   the encoder column the carrier's angles are drawn (constant for a still carrier; the IMU's
   turn with the table); the band is the IMU Euler angles' 1-sigma, the same as the carrier's
   for heading and, for pitch and roll, up to how the level sigma is shared between East and
@@ -73,6 +75,8 @@ def _attitude_figure(
 ) -> Figure:
     h = result.history
     carrier = theta is not None and t_theta is not None and result.carrier is not None
+    if not carrier:
+        return _imu_attitude_figure(result)
     if carrier:
         assert t_theta is not None and theta is not None and result.carrier is not None
         att = _carrier_history(result, t_theta, theta)
@@ -108,6 +112,26 @@ def _attitude_figure(
             ax.set_ylim(-4.0 * span, 4.0 * span)
         ax.grid(True, alpha=0.3)
         ax.legend(loc="upper right", fontsize=8)
+    axes[-1].set_xlabel("time (s)")
+    return fig
+
+
+def _imu_attitude_figure(result: AlignResult) -> Figure:
+    # Without the encoder angle the IMU's angles turn with the table, so a difference from the
+    # final value shows the turning, not the filter: draw the angles (deg) and, on a second
+    # axis, their 1-sigma (arcsec), which is the convergence.
+    h = result.history
+    fig, axes = _figure(3)
+    fig.suptitle("IMU attitude (no encoder column) and the filter's 1-sigma")
+    for i, (ax, name) in enumerate(zip(axes, _ANGLES, strict=True)):
+        ax.plot(h.t_s, h.attitude_deg[:, i], color="tab:red", lw=1.0, label=f"IMU {name}")
+        ax.set_ylabel(f"{name} (deg)")
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper left", fontsize=8)
+        sx = ax.twinx()
+        sx.semilogy(h.t_s, h.sigma_arcsec[:, i], color="tab:blue", lw=1.0, label="1σ (filter)")
+        sx.set_ylabel("1-sigma (arcsec)")
+        sx.legend(loc="upper right", fontsize=8)
     axes[-1].set_xlabel("time (s)")
     return fig
 
