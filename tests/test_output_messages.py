@@ -98,3 +98,12 @@ def test_terminal_output_has_rounded_times_and_no_negative_zero(cli, tmp_path: P
     assert re.search(r"Attitude at t = 29\.99 s", r.out), r.out
     assert not re.search(r"-0\.0+\b(?!\d)", r.out)
     assert "0000000" not in r.out
+
+
+def test_analyze_prints_no_negative_zero(cli) -> None:
+    # The typical scheme cancels several terms exactly: their values round to zero, and a zero
+    # is printed without a sign.
+    r = cli("analyze", "--scheme", "typical", "--sensor", "paper")
+    assert r.rc == 0, r.err
+    assert not re.search(r"-0\.0+(?![0-9])", r.out), r.out
+    assert not re.search(r"(?<![0-9.e])-0(?![.0-9])", r.out)

@@ -31,6 +31,7 @@ from rotalign import _core
 from rotalign import units as u
 from rotalign._errors import ConfigError
 from rotalign.config import SchemeSpec, SensorSpec, load_sensor
+from rotalign.fmt import no_negative_zero
 from rotalign.schemes import build_scheme
 
 __all__ = ["Analysis", "TermEffect", "analyze", "print_analysis"]
@@ -273,7 +274,7 @@ def _f(v: Any, spec: str = ".6g", unit: str = "", tiny: float = 0.0) -> str:
         return "0"
     if isinstance(v, int) and not isinstance(v, bool):
         return str(v)
-    return f"{v:{spec}}" + (f" {unit}" if unit else "")
+    return no_negative_zero(f"{v:{spec}}") + (f" {unit}" if unit else "")
 
 
 def _row(table: Table, *cells: str) -> None:

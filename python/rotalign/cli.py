@@ -606,7 +606,7 @@ def align(
     from rotalign.align import align as run_align
     from rotalign.axes import estimates_in_user_axes, input_record, user_axes
     from rotalign.convert import convert_log
-    from rotalign.render import print_alignment
+    from rotalign.render import print_alignment, print_user_axes
     from rotalign.truth import simulation_truth, truth_errors
 
     if table_to_stderr(json_out) and table_to_stderr(history_out):
@@ -620,7 +620,11 @@ def align(
     result = run_align(data, lat_deg=lat_deg, height_m=height_m, tuning=tuning, options=options)
     theta_end = None if data.theta is None else float(data.theta[-1])
     truth = truth_errors(result, data.meta, theta_end)
-    print_alignment(result, _console(stderr=table_to_stderr(json_out, history_out)), truth)
+    console = _console(stderr=table_to_stderr(json_out, history_out))
+    print_alignment(result, console, truth)
+    user_estimates = estimates_in_user_axes(result.estimates, axes)
+    if axes.name != "rfu":
+        print_user_axes(user_estimates, console)
     if plot_dir is not None:
         from rotalign.plots import alignment_figures, save_figures
 
@@ -631,7 +635,7 @@ def align(
         _write_history(history_out, result)
     doc = result.to_dict()
     doc["input"] = input_record(log, axes, gyro_units=gyro_units, accel_units=accel_units)
-    doc["estimates_user_axes"] = estimates_in_user_axes(result.estimates, axes)
+    doc["estimates_user_axes"] = user_estimates
     if truth is not None:
         doc["truth"] = truth
     _write_json(json_out, doc)

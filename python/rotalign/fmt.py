@@ -16,16 +16,19 @@ angle_deg(x_deg)
     An angle in deg to 1e-6 deg (0.0036 arcsec, below any alignment's sigma).
 arcsec(x_arcsec)
     An angle in arcsec to 0.1 arcsec below 1000 arcsec, whole arcsec above.
+no_negative_zero(text)
+    Drop the sign of an already formatted zero.
 """
 
 from __future__ import annotations
 
 import math
 
-__all__ = ["angle_deg", "arcsec", "fixed", "seconds", "sig"]
+__all__ = ["angle_deg", "arcsec", "fixed", "no_negative_zero", "seconds", "sig"]
 
 
-def _no_negative_zero(text: str) -> str:
+def no_negative_zero(text: str) -> str:
+    """Return a formatted number without the sign of a zero (``-0.00`` -> ``0.00``)."""
     # "-0.00", "-0", "-0e+00" all mean zero: the sign only tells how the float was rounded.
     if text.startswith("-") and not any(c in "123456789" for c in text.split("e")[0]):
         return text[1:]
@@ -51,7 +54,7 @@ def fixed(x: float, decimals: int, signed: bool = False) -> str:
     """
     if not math.isfinite(x):
         return str(x)
-    text = _no_negative_zero(f"{x:.{decimals}f}")
+    text = no_negative_zero(f"{x:.{decimals}f}")
     if signed and not text.startswith("-") and any(c in "123456789" for c in text):
         text = "+" + text
     return text
@@ -76,7 +79,7 @@ def sig(x: float, digits: int = 3, signed: bool = False) -> str:
     """
     if not math.isfinite(x):
         return str(x)
-    text = _no_negative_zero(f"{x:.{digits}g}")
+    text = no_negative_zero(f"{x:.{digits}g}")
     if signed and not text.startswith("-") and text != "0":
         text = "+" + text
     return text

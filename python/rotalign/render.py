@@ -4,6 +4,8 @@ API
 ---
 print_alignment(result, console)
     The IMU and carrier attitude with 1-sigma, the sensor-error estimates, the coarse stage.
+print_user_axes(estimates, console)
+    The vector estimates again in the log's own axes (logs not in right-front-up).
 print_montecarlo(result, console)
     Final RMS, sigma, RMS/sigma against its chi-square band, and the noise bound.
 """
@@ -22,7 +24,7 @@ if TYPE_CHECKING:
     from rotalign.align import AlignResult
     from rotalign.montecarlo import McResult
 
-__all__ = ["print_alignment", "print_montecarlo"]
+__all__ = ["print_alignment", "print_montecarlo", "print_user_axes"]
 
 
 def print_alignment(
@@ -94,6 +96,24 @@ def print_alignment(
                 console.print(f"error against the simulation truth ({frame}): {', '.join(parts)}")
     for w in result.warnings:
         console.print(f"warning: {w}")
+
+
+def print_user_axes(estimates: dict[str, Any], console: Console) -> None:
+    """Print the vector estimates in the log's own axes (``estimates_in_user_axes``).
+
+    Parameters
+    ----------
+    estimates : dict
+        ``rotalign.axes.estimates_in_user_axes`` of the result.
+    console : rich.console.Console
+        Where to print.
+    """
+    axes = ", ".join(f"{c} {n}" for c, n in zip("xyz", estimates["axes"], strict=True))
+    for name, v in estimates.items():
+        if isinstance(v, dict):
+            value = ", ".join(fmt.sig(x, 4, signed=True) for x in v["value"])
+            sigma = ", ".join(fmt.sig(x, 3) for x in v["sigma"])
+            console.print(f"in the log's axes ({axes}): {name} {value} (1-sigma {sigma})")
 
 
 def print_montecarlo(result: McResult, console: Console) -> None:
