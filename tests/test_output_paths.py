@@ -65,10 +65,18 @@ def test_simulate_out_and_analyze_json_refuse_missing_directories(cli, tmp_path:
     assert not (tmp_path / "nope").exists()
 
 
+def test_simulate_out_is_never_stdout(cli) -> None:
+    r = cli("simulate", "--duration-s", "20", "--out", "-")
+    assert_user_error(r, "--out: expected a file name")
+    assert not (Path.cwd() / "-").exists()
+
+
 def test_analyze_json_dash(cli) -> None:
     r = cli("analyze", "--duration-s", "120", "--json", "-")
     assert r.rc == 0, r.err
-    assert "window_s" in json.dumps(json.loads(r.out)) or json.loads(r.out)
+    doc = json.loads(r.out)  # stdout holds only the document; the tables went to stderr
+    assert doc["window_s"] == 120.0
+    assert "predicted heading error" in r.err
 
 
 def test_plot_directory_may_be_new_but_not_its_parent(cli, log_file: Path, tmp_path: Path) -> None:

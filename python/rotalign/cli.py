@@ -190,6 +190,13 @@ def _checked_output(ctx: click.Context, param: click.Parameter, value: Path | No
     return value
 
 
+def _checked_log_out(ctx: click.Context, param: click.Parameter, value: Path | None) -> Any:
+    # A log is a file (CSV or NPZ with metadata), never stdout.
+    if value is not None and str(value) == "-":
+        raise ConfigError("--out: expected a file name (a log is not written to stdout)")
+    return _checked_output(ctx, param, value)
+
+
 def _checked_plot_dir(ctx: click.Context, param: click.Parameter, value: Path | None) -> Any:
     # The figure directory itself may be created (like `paper --out`), its parent may not.
     if value is not None:
@@ -373,7 +380,7 @@ def _command_line(scheme: str, opts: dict[str, Any], fixed: dict[str, Any]) -> s
     "out",
     required=True,
     type=click.Path(dir_okay=False, path_type=Path),
-    callback=_checked_output,
+    callback=_checked_log_out,
     help="Output log: .csv (t,dthx,dthy,dthz,dvx,dvy,dvz,theta) or .npz.",
 )
 def simulate(

@@ -50,6 +50,8 @@ FIELD_OPTIONS: dict[str, str] = {
     "turn_on_gyro_dph": "--turn-on-gyro-dph",
     "turn_on_accel_ug": "--turn-on-accel-ug",
     "scheme": "--scheme",
+    "window_s": "--duration-s",
+    "imu_frame": "--imu-frame",
     # the core's configuration keys (possibly dotted: ``fine.kf_dt``)
     "lat": "--lat-deg",
     "height": "--height-m",
