@@ -148,7 +148,7 @@ def test_huge_logs_are_refused_before_allocating(cli, tmp_path: Path) -> None:
     r = cli("simulate", "--duration-s", "1e9", "--imu-rate-hz", "10000", "--out", tmp_path / "x")
     assert_user_error(r, "duration x imu rate: expected at most 100000000 samples")
     assert no_files_left(tmp_path)
-    assert_user_error(cli("analyze", "--duration-s", "1e9"), "window_s: expected a number in")
+    assert_user_error(cli("analyze", "--duration-s", "1e9"), "--duration-s: expected a number in")
 
 
 def test_no_command_prints_the_overview(cli) -> None:

@@ -47,7 +47,7 @@ def main() -> None:
         "t,dthx,dthy,dthz,dvx,dvy,dvz,theta",
     ]
     for k in range(len(log)):
-        vals = [log.t[k], *gyro[k], *accel[k], -log.theta[k]]
+        vals = [log.t[k], *gyro[k], *accel[k], 0.0 - log.theta[k]]  # 0 - x: no "-0"
         rows.append(",".join(f"{v:.10g}" for v in vals))
     out = Path(__file__).with_name("frd_rates.csv")
     out.write_text("\n".join(rows) + "\n")

@@ -17,20 +17,27 @@ input_record(path, axes, gyro_units=..., accel_units=...)
     The ``input`` object of the result JSON.
 estimates_in_user_axes(estimates, axes)
     The ``estimates_user_axes`` object of the result JSON.
+result_extras(result, log, path, axes, gyro_units=..., accel_units=...)
+    Everything ``rotalign align`` adds to ``AlignResult.to_dict()``: ``input``,
+    ``estimates_user_axes`` and, for a simulated log, ``truth``.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from rotalign._errors import ConfigError
 from rotalign.convert import _THETA_SIGN, _TO_RFU, IMU_FRAMES
 
-__all__ = ["UserAxes", "estimates_in_user_axes", "input_record", "user_axes"]
+if TYPE_CHECKING:
+    from rotalign.align import AlignResult
+    from rotalign.io import ImuLog
+
+__all__ = ["UserAxes", "estimates_in_user_axes", "input_record", "result_extras", "user_axes"]
 
 _AXIS_NAMES = {"rfu": ("right", "front", "up"), "frd": ("front", "right", "down")}
 _AXIS_NAMES["flu"] = ("front", "left", "up")
@@ -171,3 +178,46 @@ def estimates_in_user_axes(
                 "sigma": axes.sigma_to_user(e["sigma"]).tolist(),
             }
     return out
+
+
+def result_extras(
+    result: AlignResult,
+    log: ImuLog,
+    path: str | Path,
+    axes: UserAxes,
+    *,
+    gyro_units: str = "rad",
+    accel_units: str = "m/s",
+) -> dict[str, Any]:
+    """Return what the result JSON records beyond ``AlignResult.to_dict()``.
+
+    Parameters
+    ----------
+    result : AlignResult
+        The alignment.
+    log : ImuLog
+        The log as aligned (converted to rotalign's layout; its metadata as read).
+    path : str or pathlib.Path
+        The log file.
+    axes : UserAxes
+        The log's axis mapping.
+    gyro_units, accel_units : str
+        Units of the log's sensor columns.
+
+    Returns
+    -------
+    dict
+        ``input``, ``estimates_user_axes`` and, when the log carries its simulation truth,
+        ``truth`` (``rotalign.truth.truth_errors``).
+    """
+    from rotalign.truth import truth_errors
+
+    extras: dict[str, Any] = {
+        "input": input_record(path, axes, gyro_units=gyro_units, accel_units=accel_units),
+        "estimates_user_axes": estimates_in_user_axes(result.estimates, axes),
+    }
+    theta_end = None if log.theta is None else float(log.theta[-1])
+    truth = truth_errors(result, log.meta, theta_end)
+    if truth is not None:
+        extras["truth"] = truth
+    return extras

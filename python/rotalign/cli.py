@@ -611,10 +611,9 @@ def align(
     in arcsec; a heading error is +phi_U. The JSON is written only when everything succeeded.
     """
     from rotalign.align import align as run_align
-    from rotalign.axes import estimates_in_user_axes, input_record, user_axes
+    from rotalign.axes import result_extras, user_axes
     from rotalign.convert import convert_log
     from rotalign.render import print_alignment, print_user_axes
-    from rotalign.truth import simulation_truth, truth_errors
 
     if table_to_stderr(json_out) and table_to_stderr(history_out):
         raise ConfigError("--history: only one of --json and --history can be '-' (stdout)")
@@ -625,27 +624,27 @@ def align(
         read_log(log), imu_frame=imu_frame, gyro_units=gyro_units, accel_units=accel_units
     )
     result = run_align(data, lat_deg=lat_deg, height_m=height_m, tuning=tuning, options=options)
-    theta_end = None if data.theta is None else float(data.theta[-1])
-    truth = truth_errors(result, data.meta, theta_end)
+    extras = result_extras(result, data, log, axes, gyro_units=gyro_units, accel_units=accel_units)
     console = _console(stderr=table_to_stderr(json_out, history_out))
-    print_alignment(result, console, truth)
-    user_estimates = estimates_in_user_axes(result.estimates, axes)
+    print_alignment(result, console, extras.get("truth"))
     if axes.name != "rfu":
-        print_user_axes(user_estimates, console)
+        print_user_axes(extras["estimates_user_axes"], console)
     if plot_dir is not None:
-        from rotalign.plots import alignment_figures, save_figures
+        from rotalign.plots import alignment_figures
+        from rotalign.truth import simulation_truth
 
-        plot_dir.mkdir(exist_ok=True)
-        figures = alignment_figures(result, data.theta, data.t, simulation_truth(data.meta))
-        save_figures(figures, plot_dir)
+        truth = simulation_truth(data.meta)
+        _save_plots(plot_dir, alignment_figures(result, data.theta, data.t, truth))
     if history_out is not None:
         _write_history(history_out, result)
-    doc = result.to_dict()
-    doc["input"] = input_record(log, axes, gyro_units=gyro_units, accel_units=accel_units)
-    doc["estimates_user_axes"] = user_estimates
-    if truth is not None:
-        doc["truth"] = truth
-    _write_json(json_out, doc)
+    _write_json(json_out, {**result.to_dict(), **extras})
+
+
+def _save_plots(directory: Path, figures: dict[str, Any]) -> None:
+    from rotalign.plots import save_figures
+
+    directory.mkdir(exist_ok=True)  # its parent was checked while parsing
+    save_figures(figures, directory)
 
 
 def _write_history(path: Path, result: Any) -> None:
@@ -765,10 +764,9 @@ def montecarlo(
         )
     print_montecarlo(result, _console(stderr=table_to_stderr(json_out)))
     if plot_dir is not None:
-        from rotalign.plots import montecarlo_figures, save_figures
+        from rotalign.plots import montecarlo_figures
 
-        plot_dir.mkdir(exist_ok=True)
-        save_figures(montecarlo_figures(result), plot_dir)
+        _save_plots(plot_dir, montecarlo_figures(result))
     _write_json(json_out, result.to_dict())
 
 
