@@ -86,3 +86,11 @@ def test_plot_directory_may_be_new_but_not_its_parent(cli, log_file: Path, tmp_p
     r = cli("align", log_file, "--lat-deg", "39.9", "--plot", tmp_path / "figs")
     assert r.rc == 0, r.err
     assert (tmp_path / "figs" / "attitude.png").is_file()
+
+
+def test_montecarlo_json_dash(cli) -> None:
+    r = cli("montecarlo", "--runs", "2", "--duration-s", "30", "--imu-rate-hz", "20", "--json", "-")
+    assert r.rc == 0, r.err
+    doc = json.loads(r.out)
+    assert doc["summary"]["runs"] == 2 and doc["config"]["seed"] == 1
+    assert "final IMU errors" in r.err
