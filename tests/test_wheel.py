@@ -1,10 +1,11 @@
 """The release wheel: built by `make wheel`, installed into a fresh venv with no Rust on PATH.
 
-Marked ``wheel`` (about 1-2 min: one release build, which reuses target/, and a pip install per
-interpreter from pip's cache); ``pytest -m "not wheel"`` leaves it out. Python 3.10 is the
-oldest interpreter the package claims (abi3-py310): when a Python 3.10 is found (on PATH or
-installed by pyenv) the same wheel is installed and run there too, and the Makefile's
-dependency list (which must work without tomllib) is read with it.
+Marked ``wheel`` (about 2 min: one release build, which reuses target/, a pip install per
+interpreter from pip's cache, and the output tests under 3.10); ``pytest -m "not wheel"``
+leaves it out. Python 3.10 is the oldest interpreter the package claims (abi3-py310): when a
+Python 3.10 is found (on PATH or installed by pyenv) the same wheel is installed and run there
+too, the Makefile's dependency list (which must work without tomllib) is read with it, and the
+``tests/test_output_*.py`` suite runs against the installed wheel.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import os
 import shutil
 import subprocess
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -68,15 +70,35 @@ def _interpreters() -> list[str]:
     return [sys.executable] + ([PY310] if PY310 is not None else [])
 
 
-@pytest.mark.parametrize("python", _interpreters())
-def test_wheel_installs_and_runs_without_rust(wheel: Path, tmp_path: Path, python: str) -> None:
-    venv = tmp_path / "venv"
-    subprocess.run([python, "-m", "venv", str(venv)], check=True)
+def _env(venv: Path) -> dict[str, str]:
     env = {k: v for k, v in os.environ.items() if not k.startswith(("CARGO", "RUSTUP", "VIRTUAL"))}
     env["PATH"] = _no_rust_path(venv)
+    return env
+
+
+@pytest.fixture(scope="module")
+def venvs(wheel: Path, tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Path]:
+    """Return ``get(python)``: a fresh venv of that interpreter with the wheel installed."""
+    made: dict[str, Path] = {}
+
+    def get(python: str) -> Path:
+        if python not in made:
+            venv = tmp_path_factory.mktemp("venv") / "venv"
+            subprocess.run([python, "-m", "venv", str(venv)], check=True)
+            pip = [str(venv / "bin" / "pip"), "install", "-q", str(wheel)]
+            subprocess.run(pip, env=_env(venv), check=True, capture_output=True)
+            made[python] = venv
+        return made[python]
+
+    return get
+
+
+@pytest.mark.parametrize("python", _interpreters())
+def test_wheel_installs_and_runs_without_rust(venvs, tmp_path: Path, python: str) -> None:
+    venv = venvs(python)
+    env = _env(venv)
     assert shutil.which("cargo", path=env["PATH"]) is None
     run = {"cwd": tmp_path, "env": env, "check": True, "capture_output": True, "text": True}
-    subprocess.run([str(venv / "bin" / "pip"), "install", "-q", str(wheel)], **run)
     where = subprocess.run(
         [str(venv / "bin" / "python"), "-c", "import rotalign, sys; print(rotalign.__file__)"],
         **run,
@@ -96,14 +118,14 @@ def test_wheel_installs_and_runs_without_rust(wheel: Path, tmp_path: Path, pytho
     assert (ROOT / "LICENSE").read_text().startswith("MIT License")
 
 
-@pytest.mark.skipif(PY310 is None, reason="no Python 3.10 interpreter on this machine")
-def test_makefile_reads_the_dependencies_without_tomllib(tmp_path: Path) -> None:
-    # A 3.10 venv with only tomli, as `make venv` prepares it there.
-    venv = tmp_path / "venv"
+needs_310 = pytest.mark.skipif(PY310 is None, reason="no Python 3.10 interpreter on this machine")
+
+
+@needs_310
+def test_makefile_reads_the_dependencies_without_tomllib(venvs) -> None:
+    # The 3.10 venv has tomli (a dependency there) and no tomllib, as `make venv` prepares it.
     assert PY310 is not None
-    subprocess.run([PY310, "-m", "venv", str(venv)], check=True)
-    subprocess.run([str(venv / "bin" / "pip"), "install", "-q", "tomli>=2"], check=True)
-    py = str(venv / "bin" / "python")
+    py = str(venvs(PY310) / "bin" / "python")
     assert subprocess.run([py, "-c", "import tomllib"], capture_output=True).returncode != 0
     out = subprocess.run(
         ["make", "-s", "requirements", f"PYTHON={py}"],
@@ -113,3 +135,32 @@ def test_makefile_reads_the_dependencies_without_tomllib(tmp_path: Path) -> None
         text=True,
     ).stdout.split()
     assert "numpy>=1.24" in out and "maturin>=1.5,<2" in out
+
+
+@needs_310
+def test_the_output_suite_passes_under_python_310(venvs) -> None:
+    # The installed wheel under 3.10 with pytest and pandas: the user-facing tests (messages,
+    # API, JSON, figures, which run simulate, align and Monte Carlo), so code that needs 3.11
+    # fails here.
+    assert PY310 is not None
+    venv = venvs(PY310)
+    pip = [str(venv / "bin" / "pip"), "install", "-q", "pytest>=7", "pandas>=1.5"]
+    subprocess.run(pip, env=_env(venv), check=True, capture_output=True)
+    files = ["test_output_messages.py", "test_output_api.py", "test_output_json.py"]
+    files += ["test_output_plots.py"]
+    r = subprocess.run(
+        [str(venv / "bin" / "python"), "-m", "pytest", "-q", "-p", "no:cacheprovider"]
+        + [f"tests/{f}" for f in files],
+        cwd=ROOT,
+        env=_env(venv),
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-2000:]
+    assert (
+        "passed" in r.stdout
+        and "3.10"
+        in subprocess.run(
+            [str(venv / "bin" / "python"), "--version"], capture_output=True, text=True
+        ).stdout
+    )
