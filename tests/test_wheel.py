@@ -146,8 +146,8 @@ def test_the_output_suite_passes_under_python_310(venvs) -> None:
     venv = venvs(PY310)
     pip = [str(venv / "bin" / "pip"), "install", "-q", "pytest>=7", "pandas>=1.5"]
     subprocess.run(pip, env=_env(venv), check=True, capture_output=True)
-    files = ["test_output_messages.py", "test_output_api.py", "test_output_json.py"]
-    files += ["test_output_plots.py"]
+    files = sorted(p.name for p in (ROOT / "tests").glob("test_output_*.py"))
+    assert len(files) >= 5
     r = subprocess.run(
         [str(venv / "bin" / "python"), "-m", "pytest", "-q", "-p", "no:cacheprovider"]
         + [f"tests/{f}" for f in files],
