@@ -24,6 +24,7 @@ from rotalign.messages import as_typed
         # A path is not a field: sensor-file messages keep their file and field.
         ("s.toml: gyro.arw: unknown field", "s.toml: gyro.arw: unknown field"),
         ("unknown_thing: x", "unknown_thing: x"),
+        ("log.seed: no such file", "log.seed: no such file"),  # a file name, not a field
     ],
 )
 def test_as_typed(message: str, expected: str) -> None:

@@ -64,6 +64,9 @@ FIELD_OPTIONS: dict[str, str] = {
     "gyro_markov": "--states",
 }
 
+# Sections of the binding's configuration dict (``rotalign.align._core_config``).
+_CORE_SECTIONS = ("fine", "coarse", "align", "fine.encoder")
+
 # A message that starts with a bare (possibly dotted) identifier and a colon names a field; a
 # message that starts with a path (``sensor.toml: gyro.arw: ...``) does not match.
 _LEADING_FIELD = re.compile(r"^(?P<field>[a-z_][a-z0-9_]*(?:\.[a-z_][a-z0-9_]*)*): ")
@@ -92,7 +95,12 @@ def as_typed(message: str) -> str:
     if m is None:
         return message
     field = m.group("field")
-    option = FIELD_OPTIONS.get(field) or FIELD_OPTIONS.get(field.rsplit(".", 1)[-1])
+    parent, _, leaf = field.rpartition(".")
+    # Dotted names are the core's configuration paths (``fine.kf_dt``); any other dotted
+    # prefix is a file name (``paper.toml: ...``) and stays as it is.
+    option = FIELD_OPTIONS.get(field) if not parent else None
+    if parent in _CORE_SECTIONS:
+        option = FIELD_OPTIONS.get(leaf)
     if option is None:
         return message
     return option + message[len(field) :]
