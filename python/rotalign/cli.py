@@ -39,7 +39,9 @@ from rich.console import Console
 from rotalign import __version__
 from rotalign._errors import ConfigError, InputError, RotalignError
 from rotalign.align import OPTIONAL_STATES, AlignOptions, Tuning
-from rotalign.io import atomic_write, read_log, write_log
+from rotalign.io import read_log, write_log
+from rotalign.messages import as_typed
+from rotalign.output import check_directory, check_target, table_to_stderr, write_output
 
 if TYPE_CHECKING:
     from rotalign.config import SchemeSpec
@@ -184,11 +186,41 @@ sensor_option = click.option(
     help="Sensor errors: 'ideal', 'paper' (the paper's set) or a TOML/JSON sensor file.",
 )
 
+
+def _checked_output(ctx: click.Context, param: click.Parameter, value: Path | None) -> Any:
+    # Checked while parsing, so a bad path fails before any work and leaves nothing behind.
+    check_target(value, (param.opts or [f"--{param.name}"])[0])
+    return value
+
+
+def _checked_log_out(ctx: click.Context, param: click.Parameter, value: Path | None) -> Any:
+    # A log is a file (CSV or NPZ with metadata), never stdout.
+    if value is not None and str(value) == "-":
+        raise ConfigError("--out: expected a file name (a log is not written to stdout)")
+    return _checked_output(ctx, param, value)
+
+
+def _checked_plot_dir(ctx: click.Context, param: click.Parameter, value: Path | None) -> Any:
+    # The figure directory itself may be created (like `paper --out`), its parent may not.
+    if value is not None:
+        check_directory(value, "--plot")
+    return value
+
+
 json_option = click.option(
     "--json",
     "json_out",
     type=click.Path(dir_okay=False, path_type=Path),
-    help="Also write the result as JSON to this file.",
+    callback=_checked_output,
+    help="Also write the result as JSON to this file ('-': stdout, the table then to stderr).",
+)
+
+plot_option = click.option(
+    "--plot",
+    "plot_dir",
+    type=click.Path(file_okay=False, path_type=Path),
+    callback=_checked_plot_dir,
+    help="Write figures (PNG and SVG) into this directory (created if only it is missing).",
 )
 
 _SCHEME_KEYS = (
@@ -237,12 +269,13 @@ def _write_json(path: Path | None, data: dict[str, Any]) -> None:
     if path is None:
         return
     text = (json.dumps(data, indent=2, sort_keys=True) + "\n").encode()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    atomic_write(path, lambda fh: fh.write(text))
+    write_output(path, text, "--json")
 
 
-def _console() -> Console:
-    return Console(width=None if sys.stdout.isatty() else 130, highlight=False)
+def _console(stderr: bool = False) -> Console:
+    # stderr when the data go to stdout (`--json -`), so a pipe gets nothing but the data.
+    stream = sys.stderr if stderr else sys.stdout
+    return Console(width=None if stream.isatty() else 130, highlight=False, stderr=stderr)
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100})
@@ -317,7 +350,7 @@ def analyze(
         roll_deg=roll_deg,
         sensor=sensor,
     )
-    print_analysis(result, _console())
+    print_analysis(result, _console(stderr=table_to_stderr(json_out)))
     _write_json(json_out, result.to_dict())
 
 
@@ -429,6 +462,7 @@ def _command_line(scheme: str, opts: dict[str, Any], fixed: dict[str, Any]) -> s
     "out",
     required=True,
     type=click.Path(dir_okay=False, path_type=Path),
+    callback=_checked_log_out,
     help="Output log: .csv (t,dthx,dthy,dthz,dvx,dvy,dvz,theta) or .npz.",
 )
 @fault_options
@@ -486,7 +520,6 @@ def simulate(
         encoder=encoder,
         axis_tilt_arcsec=tilt,
     )
-    out.parent.mkdir(parents=True, exist_ok=True)
     write_log(out, log, {"command": _command_line(scheme, opts, fixed)})
     click.echo(
         f"wrote {out}: {len(log)} samples, {duration_s:g} s at {imu_rate_hz:g} Hz, "
@@ -638,8 +671,11 @@ def _align_options(opts: dict[str, Any]) -> AlignOptions:
     "--history",
     "history_out",
     type=click.Path(dir_okay=False, path_type=Path),
-    help="Write the filter history (time, attitude, 1-sigma, innovations) as CSV or NPZ.",
+    callback=_checked_output,
+    help="Write the filter history (time, attitude, 1-sigma, innovations) as CSV or NPZ "
+    "('-': CSV to stdout).",
 )
+@plot_option
 def align(
     log: Path,
     lat_deg: float,
@@ -650,6 +686,7 @@ def align(
     accel_units: str,
     json_out: Path | None,
     history_out: Path | None,
+    plot_dir: Path | None,
     **opts: Any,
 ) -> None:
     """Align LOG (CSV or NPZ; IMU increments, theta optional): IMU and carrier attitude.
@@ -663,19 +700,40 @@ def align(
     in arcsec; a heading error is +phi_U. The JSON is written only when everything succeeded.
     """
     from rotalign.align import align as run_align
+    from rotalign.axes import result_extras, user_axes
     from rotalign.convert import convert_log
-    from rotalign.render import print_alignment
+    from rotalign.render import print_alignment, print_user_axes
 
+    if table_to_stderr(json_out) and table_to_stderr(history_out):
+        raise ConfigError("--history: only one of --json and --history can be '-' (stdout)")
     tuning = _tuning(sensor, opts)
     options = _align_options(opts)
+    axes = user_axes(imu_frame)
     data = convert_log(
         read_log(log), imu_frame=imu_frame, gyro_units=gyro_units, accel_units=accel_units
     )
     result = run_align(data, lat_deg=lat_deg, height_m=height_m, tuning=tuning, options=options)
-    print_alignment(result, _console())
+    extras = result_extras(result, data, log, axes, gyro_units=gyro_units, accel_units=accel_units)
+    console = _console(stderr=table_to_stderr(json_out, history_out))
+    print_alignment(result, console, extras.get("truth"))
+    if axes.name != "rfu":
+        print_user_axes(extras["estimates_user_axes"], console)
+    if plot_dir is not None:
+        from rotalign.plots import alignment_figures
+        from rotalign.truth import simulation_truth
+
+        truth = simulation_truth(data.meta)
+        _save_plots(plot_dir, alignment_figures(result, data.theta, data.t, truth))
     if history_out is not None:
         _write_history(history_out, result)
-    _write_json(json_out, result.to_dict())
+    _write_json(json_out, {**result.to_dict(), **extras})
+
+
+def _save_plots(directory: Path, figures: dict[str, Any]) -> None:
+    from rotalign.plots import save_figures
+
+    directory.mkdir(exist_ok=True)  # its parent was checked while parsing
+    save_figures(figures, directory)
 
 
 def _write_history(path: Path, result: Any) -> None:
@@ -685,15 +743,14 @@ def _write_history(path: Path, result: Any) -> None:
 
     table = result.history.table()
     cols = result.history.COLUMNS
-    if path.suffix == ".npz":
+    if path.suffix == ".npz" and str(path) != "-":
         buf = io.BytesIO()
         np.savez(buf, **{c: table[:, i] for i, c in enumerate(cols)})
         data = buf.getvalue()
     else:
         lines = [",".join(cols)] + [",".join(repr(float(x)) for x in row) for row in table]
         data = ("\n".join(lines) + "\n").encode()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    atomic_write(path, lambda fh: fh.write(data))
+    write_output(path, data, "--history")
 
 
 @cli.command()
@@ -732,6 +789,7 @@ def _write_history(path: Path, result: Any) -> None:
 )
 @filter_options
 @json_option
+@plot_option
 def montecarlo(
     scheme: str,
     duration_s: float,
@@ -748,6 +806,7 @@ def montecarlo(
     turn_on_gyro_dph: float,
     turn_on_accel_ug: float,
     json_out: Path | None,
+    plot_dir: Path | None,
     **opts: Any,
 ) -> None:
     """Run N seeded simulate + align runs in parallel and compare the RMS with the filter's sigma.
@@ -796,7 +855,11 @@ def montecarlo(
             turn_on_accel_ug=turn_on_accel_ug,
             progress=lambda done, total: bar.update(task, completed=done),
         )
-    print_montecarlo(result, _console())
+    print_montecarlo(result, _console(stderr=table_to_stderr(json_out)))
+    if plot_dir is not None:
+        from rotalign.plots import montecarlo_figures
+
+        _save_plots(plot_dir, montecarlo_figures(result))
     _write_json(json_out, result.to_dict())
 
 
@@ -985,7 +1048,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         error(_click_message(e))
         return 2
     except (InputError, RotalignError) as e:
-        error(str(e))
+        error(as_typed(str(e)))
         return 2
     except OSError as e:
         error(f"{e.filename + ': ' if e.filename else ''}{e.strerror or e}")
