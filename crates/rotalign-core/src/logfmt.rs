@@ -1,7 +1,8 @@
-//! The IMU log CSV text format: parse and write bytes (no file I/O here).
+//! IMU log text formats: a streaming parser for delimited text and the CSV writer (bytes in and
+//! out; no file I/O here).
 //!
-//! A log is optional leading comment lines (`#`, kept as metadata), one header row, then one row
-//! per sample. Columns (any order, names case-insensitive):
+//! rotalign's own CSV is optional leading comment lines (`#`, kept as metadata), one header row,
+//! then one row per sample. Columns (any order, names case-insensitive):
 //!
 //! | column | meaning | unit |
 //! |---|---|---|
@@ -11,14 +12,26 @@
 //! | `theta` (optional) | encoder angle at t | rad |
 //!
 //! The header `t,wx,wy,wz,vx,vy,vz` written by PSINS-made tools is accepted as an alias
-//! (w = angle increments, v = velocity increments, same units). Every value must be a finite
-//! number; errors name the source, the line, the column and what was expected, in one line.
+//! (w = angle increments, v = velocity increments, same units). Columns with other names (a
+//! temperature, an unnamed pandas index) are skipped without being read and listed in
+//! [`ParsedLog::ignored`].
+//!
+//! Other text logs are read by the same parser through a [`TextFormat`]: the user's own column
+//! names ([`HeaderSpec::Named`]), or no header row at all with a slot per column position
+//! ([`HeaderSpec::Positional`]: KF-GINS, PSINS `.imu`), other comment characters, a number of
+//! preamble rows returned as text (the PSINS header rows), and the delimiter (comma, semicolon,
+//! tab or runs of blanks), detected from the header (or first) row unless given. The parser is
+//! fed the file in chunks ([`TextParser::feed`]), so a log is never held as text and as arrays
+//! at once; each chunk's complete rows are split across the rayon pool.
+//!
+//! Every value read must be a finite number; errors name the source, the line, the column and
+//! what was expected, in one line.
 //!
 //! Writing uses the shortest round-trip representation of each float (`ryu`), so identical logs
 //! give identical bytes and `parse_csv(write_csv(log))` restores every value bit for bit.
-//! Both directions split large inputs across the rayon pool.
 //!
-//! API: [`parse_csv`] → [`ParsedLog`], [`write_csv`], [`CANONICAL_HEADER`].
+//! API: [`TextParser`] (with [`TextFormat`]) → [`ParsedLog`], [`parse_csv`], [`write_csv`],
+//! [`CANONICAL_HEADER`], [`SLOTS`].
 
 use crate::error::{CoreError, CoreResult};
 use crate::truth::ImuLog;
@@ -29,7 +42,7 @@ pub const CANONICAL_HEADER: &str = "t,dthx,dthy,dthz,dvx,dvy,dvz[,theta]";
 /// The PSINS-made alias header.
 const ALIAS_HEADER: &str = "t,wx,wy,wz,vx,vy,vz";
 /// Canonical names of the value slots, in slot order.
-const SLOTS: [&str; 8] = ["t", "dthx", "dthy", "dthz", "dvx", "dvy", "dvz", "theta"];
+pub const SLOTS: [&str; 8] = ["t", "dthx", "dthy", "dthz", "dvx", "dvy", "dvz", "theta"];
 /// PSINS alias names of slots 1..=6.
 const ALIASES: [&str; 6] = ["wx", "wy", "wz", "vx", "vy", "vz"];
 const THETA: usize = 7;
@@ -38,16 +51,94 @@ const PARALLEL_MIN_BYTES: usize = 1 << 18;
 /// Rows per chunk when writing in parallel.
 const WRITE_CHUNK_ROWS: usize = 1 << 14;
 
+/// What separates the fields of a row.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Delimiter {
+    /// One byte: `,`, `;` or a tab (blanks around a field are trimmed).
+    Byte(u8),
+    /// One or more blanks (spaces or tabs); leading blanks are skipped.
+    Blanks,
+}
+
+impl Delimiter {
+    /// The delimiter a header (or first) row uses: comma, else semicolon, else tab, else blanks.
+    pub fn detect(line: &str) -> Self {
+        [b',', b';', b'\t'].into_iter().find(|&d| line.as_bytes().contains(&d)).map_or(Self::Blanks, Self::Byte)
+    }
+    /// Its name in messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Byte(b',') => "comma",
+            Self::Byte(b';') => "semicolon",
+            Self::Byte(b'\t') => "tab",
+            Self::Byte(_) => "delimiter",
+            Self::Blanks => "blank",
+        }
+    }
+    fn split(self, line: &str) -> Vec<&str> {
+        match self {
+            Self::Byte(d) => line.split(char::from(d)).map(str::trim).collect(),
+            Self::Blanks => line.split_ascii_whitespace().collect(),
+        }
+    }
+}
+
+/// How the columns of a text log are named.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub enum HeaderSpec {
+    /// A header row with rotalign's names or the PSINS alias; other names are ignored.
+    #[default]
+    Default,
+    /// A header row; the user's names (case-insensitive) for slots ([`SLOTS`] indices); every
+    /// other column is ignored.
+    Named(Vec<(String, usize)>),
+    /// No header row: column i fills slot `slots[i]` (`None`: ignored).
+    Positional(Vec<Option<usize>>),
+}
+
+/// The shape of a text log.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TextFormat {
+    /// How columns are named.
+    pub header: HeaderSpec,
+    /// The field delimiter; `None` detects it from the header (or first) row.
+    pub delimiter: Option<Delimiter>,
+    /// Bytes that start a comment line before the header (or first sample).
+    pub comment_chars: Vec<u8>,
+    /// Non-comment rows before the header (or first sample), returned as text.
+    pub preamble_rows: usize,
+    /// Whether the log must have a `t` column (a PSINS `.imu` has none: t follows from its
+    /// header).
+    pub need_t: bool,
+}
+
+impl Default for TextFormat {
+    fn default() -> Self {
+        Self { header: HeaderSpec::Default, delimiter: None, comment_chars: vec![b'#'], preamble_rows: 0, need_t: true }
+    }
+}
+
 /// A parsed log with its metadata.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ParsedLog {
-    /// The samples; `t_start` is t[0] − (t[1] − t[0]) (a regular log's first interval).
+    /// The samples; `t_start` is t[0] − (t[1] − t[0]) (a regular log's first interval). `t` is
+    /// empty when the format has no time column.
     pub log: ImuLog,
-    /// Text of the leading comment lines, without the `#` and one following space.
+    /// Number of sample rows.
+    pub rows: usize,
+    /// Text of the leading comment lines, without the comment character and one following
+    /// space.
     pub comments: Vec<String>,
-    /// Header names as written in the file.
+    /// The preamble rows ([`TextFormat::preamble_rows`]), as written.
+    pub preamble: Vec<String>,
+    /// Header names as written in the file (empty without a header row).
     pub columns: Vec<String>,
-    /// 1-based line number of the header row; sample i is on line `header_line + 1 + i`.
+    /// Names of the columns that were skipped (`""` for an unnamed column).
+    pub ignored: Vec<String>,
+    /// The delimiter used.
+    pub delimiter: Delimiter,
+    /// 1-based line number of the line before the first sample (the header row when there is
+    /// one); sample i is on line `header_line + 1 + i`.
     pub header_line: usize,
 }
 
@@ -58,55 +149,93 @@ impl ParsedLog {
     }
 }
 
-/// What the header says: for each file column, the slot it fills.
+/// What the header says: for each file column, the slot it fills (None: skipped).
+#[derive(Clone, Debug)]
 struct Header {
-    slots: Vec<usize>,
+    slots: Vec<Option<usize>>,
     names: Vec<String>,
-    has_theta: bool,
+    has: [bool; 8],
+    delimiter: Delimiter,
 }
 
-fn parse_header(line: &str, source: &str, line_no: usize) -> CoreResult<Header> {
-    let at = || format!("{source} line {line_no}");
-    let names: Vec<String> = line.split(',').map(|s| s.trim().to_string()).collect();
-    if names.first().is_some_and(|n| n.parse::<f64>().is_ok()) {
+fn slot_names(slots: &[Option<usize>]) -> Vec<String> {
+    slots.iter().map(|s| s.map_or_else(|| "(ignored)".to_string(), |s| SLOTS[s].to_string())).collect()
+}
+
+fn parse_header(line: &str, format: &TextFormat, delimiter: Delimiter, at: &str) -> CoreResult<Header> {
+    let names: Vec<String> = delimiter.split(line).into_iter().map(str::to_string).collect();
+    if names.iter().any(|n| !n.is_empty()) && names.iter().all(|n| n.is_empty() || n.parse::<f64>().is_ok()) {
         return Err(CoreError::data(
-            at(),
+            at,
             format!("expected a header row {CANONICAL_HEADER}, got numbers (add the header)"),
         ));
     }
     let mut slots = Vec::with_capacity(names.len());
-    let mut seen = [false; 8];
+    let mut has = [false; 8];
     let mut uses_alias = false;
     for name in &names {
         let lower = name.to_ascii_lowercase();
-        let slot = SLOTS.iter().position(|s| *s == lower).or_else(|| {
-            let a = ALIASES.iter().position(|s| *s == lower)?;
-            uses_alias = true;
-            Some(a + 1)
-        });
-        let Some(slot) = slot else {
-            return Err(CoreError::data(at(), format!("unknown column '{name}' (expected header {CANONICAL_HEADER})")));
+        let slot = match &format.header {
+            HeaderSpec::Named(map) => map.iter().find(|(n, _)| n.to_ascii_lowercase() == lower).map(|&(_, s)| s),
+            _ => SLOTS.iter().position(|s| *s == lower).or_else(|| {
+                let a = ALIASES.iter().position(|s| *s == lower)?;
+                uses_alias = true;
+                Some(a + 1)
+            }),
         };
-        if seen[slot] {
-            return Err(CoreError::data(at(), format!("duplicate column '{name}'")));
+        if let Some(s) = slot {
+            if has[s] {
+                return Err(CoreError::data(at, format!("duplicate column '{name}'")));
+            }
+            has[s] = true;
         }
-        seen[slot] = true;
         slots.push(slot);
     }
-    if let Some(missing) = (0..THETA).find(|&s| !seen[s]) {
-        let (name, expected) = if uses_alias && missing > 0 {
-            (ALIASES[missing - 1], ALIAS_HEADER)
-        } else {
-            (SLOTS[missing], CANONICAL_HEADER)
+    let first = usize::from(!format.need_t);
+    if let Some(missing) = (first..THETA).find(|&s| !has[s]) {
+        let found = names.join(",");
+        let msg = match &format.header {
+            HeaderSpec::Named(map) => {
+                let want = map.iter().find(|&&(_, s)| s == missing).map_or("", |(n, _)| n.as_str());
+                if want.is_empty() {
+                    format!("the column map names no column for {} (found columns {found})", SLOTS[missing])
+                } else {
+                    format!("missing column '{want}' for {} (found columns {found})", SLOTS[missing])
+                }
+            }
+            _ => {
+                let (name, expected) = if uses_alias && missing > 0 {
+                    (ALIASES[missing - 1], ALIAS_HEADER)
+                } else {
+                    (SLOTS[missing], CANONICAL_HEADER)
+                };
+                format!("missing column {name} (expected header {expected}; found columns {found})")
+            }
         };
-        return Err(CoreError::data(at(), format!("missing column {name} (expected header {expected})")));
+        return Err(CoreError::data(at, msg));
     }
-    Ok(Header { slots, names, has_theta: seen[THETA] })
+    Ok(Header { slots, names, has, delimiter })
+}
+
+fn positional_header(slots: &[Option<usize>], format: &TextFormat, delimiter: Delimiter) -> CoreResult<Header> {
+    let mut has = [false; 8];
+    for s in slots.iter().flatten() {
+        if *s >= SLOTS.len() || has[*s] {
+            return Err(CoreError::invalid("text format", "each slot at most once, below 8"));
+        }
+        has[*s] = true;
+    }
+    let first = usize::from(!format.need_t);
+    if (first..THETA).any(|s| !has[s]) {
+        return Err(CoreError::invalid("text format", "a column for each of t (when needed), dthx..dvz"));
+    }
+    Ok(Header { slots: slots.to_vec(), names: slot_names(slots), has, delimiter })
 }
 
 /// Columns of one chunk of rows.
 #[derive(Default)]
 struct Columns {
+    rows: usize,
     t: Vec<f64>,
     dtheta: Vec<[f64; 3]>,
     dv: Vec<[f64; 3]>,
@@ -114,15 +243,18 @@ struct Columns {
 }
 
 impl Columns {
-    fn with_capacity(n: usize, theta: bool) -> Self {
+    fn with_capacity(n: usize, header: &Header) -> Self {
+        let cap = |on: bool| if on { Vec::with_capacity(n) } else { Vec::new() };
         Self {
-            t: Vec::with_capacity(n),
+            rows: 0,
+            t: cap(header.has[0]),
             dtheta: Vec::with_capacity(n),
             dv: Vec::with_capacity(n),
-            theta: if theta { Vec::with_capacity(n) } else { Vec::new() },
+            theta: cap(header.has[THETA]),
         }
     }
     fn append(&mut self, mut other: Columns) {
+        self.rows += other.rows;
         self.t.append(&mut other.t);
         self.dtheta.append(&mut other.dtheta);
         self.dv.append(&mut other.dv);
@@ -146,6 +278,7 @@ fn parse_field(field: &[u8]) -> Result<f64, String> {
     match s.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
         Ok(_) => Err(format!("expected a finite number, got '{s}'")),
+        Err(_) if s.is_empty() => Err("expected a number, got an empty field".to_string()),
         Err(_) => Err(format!("expected a number, got '{s}'")),
     }
 }
@@ -154,11 +287,34 @@ fn is_blank(b: u8) -> bool {
     b == b' ' || b == b'\t' || b == b'\r'
 }
 
+/// Where a field ends: `(end of the field text, start of the next field, row ended)`.
+fn field_end(chunk: &[u8], mut i: usize, d: Delimiter) -> (usize, usize, bool) {
+    let len = chunk.len();
+    match d {
+        Delimiter::Byte(b) => {
+            while i < len && chunk[i] != b && chunk[i] != b'\n' {
+                i += 1;
+            }
+            (i, i + 1, i >= len || chunk[i] == b'\n')
+        }
+        Delimiter::Blanks => {
+            while i < len && !is_blank(chunk[i]) && chunk[i] != b'\n' {
+                i += 1;
+            }
+            let end = i;
+            while i < len && is_blank(chunk[i]) {
+                i += 1;
+            }
+            (end, i + usize::from(i < len && chunk[i] == b'\n'), i >= len || chunk[i] == b'\n')
+        }
+    }
+}
+
 /// Fast path for one field at `chunk[i..]`: a finite number, optionally between blanks, that
-/// ends at ',' or '\n' or the end of the chunk. Returns the value and the delimiter's index.
-/// `lexical-core` reads the digits once and reports where it stopped, so the field is not
-/// scanned first; it rounds correctly, like `str::parse` (twice as fast on 17-digit values).
-fn fast_field(chunk: &[u8], mut i: usize) -> Option<(f64, usize)> {
+/// ends at the delimiter, a newline or the end of the chunk. Returns the value and
+/// `(next field start, row ended)`. `lexical-core` reads the digits once and reports where it
+/// stopped, so the field is not scanned first; it rounds correctly, like `str::parse`.
+fn fast_field(chunk: &[u8], mut i: usize, d: Delimiter) -> Option<(f64, usize, bool)> {
     while i < chunk.len() && is_blank(chunk[i]) {
         i += 1;
     }
@@ -166,50 +322,65 @@ fn fast_field(chunk: &[u8], mut i: usize) -> Option<(f64, usize)> {
     if used == 0 || !v.is_finite() {
         return None;
     }
-    let mut k = i + used;
+    let end = i + used;
+    let mut k = end;
     while k < chunk.len() && is_blank(chunk[k]) {
         k += 1;
     }
-    (k >= chunk.len() || chunk[k] == b',' || chunk[k] == b'\n').then_some((v, k))
+    if k >= chunk.len() {
+        return Some((v, k, true));
+    }
+    match (chunk[k], d) {
+        (b'\n', _) => Some((v, k + 1, true)),
+        (c, Delimiter::Byte(b)) if c == b => Some((v, k + 1, false)),
+        (_, Delimiter::Blanks) if k > end => Some((v, k, false)),
+        _ => None,
+    }
 }
 
 fn parse_rows(chunk: &[u8], header: &Header) -> Result<Columns, RowError> {
     let ncols = header.slots.len();
+    let d = header.delimiter;
     // Capacity from the first row's length; a wrong guess only costs a reallocation.
     let first = chunk.iter().position(|&b| b == b'\n').unwrap_or(chunk.len()) + 1;
-    let mut out = Columns::with_capacity(chunk.len() / first + 16, header.has_theta);
+    let mut out = Columns::with_capacity(chunk.len() / first + 16, header);
     let mut row = [0.0f64; 8];
     let len = chunk.len();
     let mut i = 0;
     let mut line = 0;
-    // One pass over the bytes: each field ends at ',' or '\n' (a '\r' is trimmed with the
-    // field's whitespace). Numbers take the fast path; anything it does not accept is parsed
-    // again by the checked path, which decides the value or the message.
+    // One pass over the bytes. Numbers take the fast path; anything it does not accept is
+    // parsed again by the checked path, which decides the value or the message. Skipped
+    // columns are only tokenised.
     while i < len || line == 0 {
+        if d == Delimiter::Blanks {
+            while i < len && is_blank(chunk[i]) {
+                i += 1;
+            }
+        }
+        let line_start = i;
         let mut n = 0;
-        let mut blank = true;
         loop {
             let start = i;
-            let fast = if n < ncols { fast_field(chunk, i) } else { None };
-            let value = match fast {
-                Some((v, end)) => {
-                    i = end;
-                    Some(v)
-                }
+            let slot = header.slots.get(n).copied().flatten();
+            let fast = if slot.is_some() { fast_field(chunk, i, d) } else { None };
+            let (value, end, next, at_end) = match fast {
+                Some((v, next, at_end)) => (Some(v), next, next, at_end),
                 None => {
-                    while i < len && chunk[i] != b',' && chunk[i] != b'\n' {
-                        i += 1;
-                    }
-                    None
+                    let (end, next, at_end) = field_end(chunk, i, d);
+                    (None, end, next, at_end)
                 }
             };
-            let field = &chunk[start..i];
-            let at_end = i >= len || chunk[i] == b'\n';
-            blank &= at_end && n == 0 && value.is_none() && field.trim_ascii().is_empty();
-            if n < ncols && !blank {
-                row[header.slots[n]] = match value {
+            if at_end && n == 0 && value.is_none() && chunk[line_start..end].trim_ascii().is_empty() {
+                return Err(RowError {
+                    line_in_chunk: line,
+                    column: None,
+                    message: format!("empty line (expected {ncols} {}-separated fields)", d.name()),
+                });
+            }
+            if let Some(s) = slot {
+                row[s] = match value {
                     Some(v) => v,
-                    None => parse_field(field).map_err(|message| RowError {
+                    None => parse_field(&chunk[start..end]).map_err(|message| RowError {
                         line_in_chunk: line,
                         column: Some(n),
                         message,
@@ -217,17 +388,10 @@ fn parse_rows(chunk: &[u8], header: &Header) -> Result<Columns, RowError> {
                 };
             }
             n += 1;
-            i += 1;
+            i = next;
             if at_end {
                 break;
             }
-        }
-        if blank {
-            return Err(RowError {
-                line_in_chunk: line,
-                column: None,
-                message: format!("empty line (expected {ncols} comma-separated fields)"),
-            });
         }
         if n != ncols {
             return Err(RowError {
@@ -236,10 +400,13 @@ fn parse_rows(chunk: &[u8], header: &Header) -> Result<Columns, RowError> {
                 message: format!("expected {ncols} fields, got {n}"),
             });
         }
-        out.t.push(row[0]);
+        out.rows += 1;
+        if header.has[0] {
+            out.t.push(row[0]);
+        }
         out.dtheta.push([row[1], row[2], row[3]]);
         out.dv.push([row[4], row[5], row[6]]);
-        if header.has_theta {
+        if header.has[THETA] {
             out.theta.push(row[THETA]);
         }
         line += 1;
@@ -266,68 +433,215 @@ fn split_at_newlines(data: &[u8], parts: usize) -> Vec<(usize, usize)> {
     ranges
 }
 
-/// Parse a CSV log. `source` names the input in error messages (usually the file name).
-pub fn parse_csv(bytes: &[u8], source: &str) -> CoreResult<ParsedLog> {
-    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
-    let mut comments = Vec::new();
-    let mut pos = 0;
-    let mut line_no = 0;
-    // Leading comment and blank lines, then the header.
-    let header = loop {
-        if pos >= bytes.len() {
-            return Err(CoreError::data(source, format!("no header row (expected header {CANONICAL_HEADER})")));
+/// A streaming text-log parser: [`feed`](Self::feed) it the bytes in chunks of any size, then
+/// [`finish`](Self::finish). Only the unfinished last line of a chunk is kept between calls.
+pub struct TextParser {
+    format: TextFormat,
+    source: String,
+    pending: Vec<u8>,
+    /// Whether a leading byte-order mark has been looked for.
+    fed: bool,
+    lines: usize,
+    comments: Vec<String>,
+    preamble: Vec<String>,
+    header: Option<Header>,
+    header_line: usize,
+    cols: Columns,
+}
+
+impl TextParser {
+    /// A parser for `format`; `source` names the input in errors (usually the file name).
+    pub fn new(format: TextFormat, source: &str) -> Self {
+        Self {
+            format,
+            source: source.to_string(),
+            pending: Vec::new(),
+            fed: false,
+            lines: 0,
+            comments: Vec::new(),
+            preamble: Vec::new(),
+            header: None,
+            header_line: 0,
+            cols: Columns::default(),
         }
-        let end = bytes[pos..].iter().position(|&b| b == b'\n').map_or(bytes.len(), |i| pos + i);
-        let raw = &bytes[pos..end];
-        line_no += 1;
-        pos = (end + 1).min(bytes.len());
-        let text = std::str::from_utf8(raw)
-            .map_err(|_| CoreError::data(format!("{source} line {line_no}"), "expected UTF-8 text"))?;
-        let text = text.strip_suffix('\r').unwrap_or(text);
-        let trimmed = text.trim_start();
-        if let Some(c) = trimmed.strip_prefix('#') {
-            comments.push(c.strip_prefix(' ').unwrap_or(c).to_string());
-        } else if !trimmed.is_empty() {
-            break parse_header(text, source, line_no)?;
-        }
-    };
-    let header_line = line_no;
-    let data = bytes[pos.min(bytes.len())..].trim_ascii_end();
-    if data.is_empty() {
-        return Err(CoreError::data(
-            format!("{source} line {}", header_line + 1),
-            "expected at least one sample row after the header",
-        ));
     }
-    let parts = if data.len() >= PARALLEL_MIN_BYTES { rayon::current_num_threads().max(1) } else { 1 };
-    let ranges = split_at_newlines(data, parts);
-    let results: Vec<Result<Columns, RowError>> =
-        ranges.par_iter().map(|&(a, b)| parse_rows(&data[a..b], &header)).collect();
-    let mut cols = Columns::default();
-    for (&(a, _), r) in ranges.iter().zip(results) {
-        match r {
-            Ok(c) => cols.append(c),
-            Err(e) => {
-                // Lines are counted only on failure: the chunk start's line is the header's
-                // plus one plus the newlines before the chunk.
-                let before = data[..a].iter().filter(|&&b| b == b'\n').count();
-                let line = header_line + 1 + before + e.line_in_chunk;
-                let location = match e.column {
-                    Some(c) => format!("{source} line {line}, column {}", header.names[c]),
-                    None => format!("{source} line {line}"),
-                };
-                return Err(CoreError::data(location, e.message));
+
+    fn at(&self, line: usize) -> String {
+        format!("{} line {line}", self.source)
+    }
+
+    /// Parse the next bytes of the input.
+    pub fn feed(&mut self, chunk: &[u8]) -> CoreResult<()> {
+        self.pending.extend_from_slice(chunk);
+        if self.header.is_none() {
+            self.read_prelude(false)?;
+        }
+        if self.header.is_some() {
+            self.parse_pending(false)?;
+        }
+        Ok(())
+    }
+
+    /// Comment, blank and preamble lines, then the header (or the first row, which tells the
+    /// delimiter of a header-less log). `last`: the pending bytes are the end of the input.
+    fn read_prelude(&mut self, last: bool) -> CoreResult<()> {
+        const BOM: &[u8] = b"\xEF\xBB\xBF";
+        if !self.fed {
+            // A UTF-8 byte-order mark may arrive split across chunks.
+            if !last && self.pending.len() < BOM.len() && BOM.starts_with(&self.pending) {
+                return Ok(());
+            }
+            if self.pending.starts_with(BOM) {
+                self.pending.drain(..BOM.len());
+            }
+            self.fed = true;
+        }
+        let mut pos = 0;
+        while self.header.is_none() {
+            let Some(end) = self.pending[pos..]
+                .iter()
+                .position(|&b| b == b'\n')
+                .map(|i| pos + i)
+                .or_else(|| (last && pos < self.pending.len()).then_some(self.pending.len()))
+            else {
+                break;
+            };
+            let line_no = self.lines + 1;
+            let text = std::str::from_utf8(&self.pending[pos..end])
+                .map_err(|_| CoreError::data(self.at(line_no), "expected UTF-8 text"))?;
+            let text = text.strip_suffix('\r').unwrap_or(text);
+            let trimmed = text.trim_start();
+            if let HeaderSpec::Positional(slots) = &self.format.header {
+                if self.preamble.len() == self.format.preamble_rows
+                    && !trimmed.is_empty()
+                    && !trimmed.starts_with(|c: char| self.format.comment_chars.contains(&(c as u8)))
+                {
+                    // The first sample row: left in `pending` to be parsed as data.
+                    let d = self.format.delimiter.unwrap_or_else(|| Delimiter::detect(text));
+                    self.header = Some(positional_header(slots, &self.format, d)?);
+                    self.header_line = self.lines;
+                    break;
+                }
+            }
+            self.lines += 1;
+            pos = (end + 1).min(self.pending.len());
+            if trimmed.is_empty() {
+                continue;
+            }
+            if let Some(c) = trimmed.strip_prefix(|c: char| self.format.comment_chars.contains(&(c as u8))) {
+                if self.preamble.is_empty() {
+                    self.comments.push(c.strip_prefix(' ').unwrap_or(c).to_string());
+                    continue;
+                }
+            }
+            if self.preamble.len() < self.format.preamble_rows {
+                self.preamble.push(text.to_string());
+                continue;
+            }
+            let d = self.format.delimiter.unwrap_or_else(|| Delimiter::detect(text));
+            self.header = Some(parse_header(text, &self.format, d, &self.at(line_no))?);
+            self.header_line = line_no;
+        }
+        self.pending.drain(..pos);
+        Ok(())
+    }
+
+    /// Parse the complete rows in `pending` (all of it when `last`), keeping trailing blank
+    /// lines (they may be the end of the file) and the unfinished line.
+    fn parse_pending(&mut self, last: bool) -> CoreResult<()> {
+        let Some(header) = self.header.as_ref() else {
+            return Ok(());
+        };
+        let data = &self.pending;
+        let cut = if last { data.len() } else { data.iter().rposition(|&b| b == b'\n').unwrap_or(0) };
+        let body = data[..cut].trim_ascii_end();
+        if body.is_empty() {
+            return Ok(());
+        }
+        let next = data[body.len()..].iter().position(|&b| b == b'\n').map_or(data.len(), |p| body.len() + p + 1);
+        let parts = if body.len() >= PARALLEL_MIN_BYTES { rayon::current_num_threads().max(1) } else { 1 };
+        let ranges = split_at_newlines(body, parts);
+        let results: Vec<Result<Columns, RowError>> =
+            ranges.par_iter().map(|&(a, b)| parse_rows(&body[a..b], header)).collect();
+        let first_line = self.header_line + 1 + self.cols.rows;
+        let mut done = 0;
+        for r in results {
+            match r {
+                Ok(c) => {
+                    done += c.rows;
+                    self.cols.append(c);
+                }
+                Err(e) => {
+                    let line = first_line + done + e.line_in_chunk;
+                    let location = match e.column {
+                        Some(c) => format!("{} line {line}, column {}", self.source, header.names[c]),
+                        None => self.at(line),
+                    };
+                    return Err(CoreError::data(location, e.message));
+                }
             }
         }
+        self.pending.drain(..next);
+        Ok(())
     }
-    let t_start = match cols.t.as_slice() {
-        [t0, t1, ..] => t0 - (t1 - t0),
-        [t0] => *t0,
-        [] => 0.0,
-    };
-    let log =
-        ImuLog { t: cols.t, dtheta: cols.dtheta, dv: cols.dv, theta: header.has_theta.then_some(cols.theta), t_start };
-    Ok(ParsedLog { log, comments, columns: header.names, header_line })
+
+    /// The log: everything fed, checked to the end.
+    pub fn finish(mut self) -> CoreResult<ParsedLog> {
+        if self.header.is_none() {
+            self.read_prelude(true)?;
+        }
+        let Some(header) = self.header.clone() else {
+            let what = match self.format.header {
+                HeaderSpec::Positional(_) => "no sample rows".to_string(),
+                _ if self.preamble.len() < self.format.preamble_rows => {
+                    format!("{} header rows expected, got {}", self.format.preamble_rows, self.preamble.len())
+                }
+                _ => format!("no header row (expected header {CANONICAL_HEADER})"),
+            };
+            return Err(CoreError::data(self.source, what));
+        };
+        self.parse_pending(true)?;
+        if self.cols.rows == 0 {
+            return Err(CoreError::data(
+                self.at(self.header_line + 1),
+                "expected at least one sample row after the header",
+            ));
+        }
+        let cols = std::mem::take(&mut self.cols);
+        let t_start = match cols.t.as_slice() {
+            [t0, t1, ..] => t0 - (t1 - t0),
+            [t0] => *t0,
+            [] => 0.0,
+        };
+        let ignored =
+            header.slots.iter().zip(&header.names).filter(|(s, _)| s.is_none()).map(|(_, n)| n.clone()).collect();
+        let columns = if matches!(self.format.header, HeaderSpec::Positional(_)) { Vec::new() } else { header.names };
+        let log = ImuLog {
+            t: cols.t,
+            dtheta: cols.dtheta,
+            dv: cols.dv,
+            theta: header.has[THETA].then_some(cols.theta),
+            t_start,
+        };
+        Ok(ParsedLog {
+            log,
+            rows: cols.rows,
+            comments: self.comments,
+            preamble: self.preamble,
+            columns,
+            ignored,
+            delimiter: header.delimiter,
+            header_line: self.header_line,
+        })
+    }
+}
+
+/// Parse a whole CSV log in rotalign's format (delimiter detected). `source` names the input
+/// in error messages (usually the file name).
+pub fn parse_csv(bytes: &[u8], source: &str) -> CoreResult<ParsedLog> {
+    let mut p = TextParser::new(TextFormat::default(), source);
+    p.feed(bytes)?;
+    p.finish()
 }
 
 fn check_finite(log: &ImuLog) -> CoreResult<()> {
@@ -503,11 +817,11 @@ mod tests {
         );
         assert_eq!(
             err("t,dthx,dthy,dthz,dvx,dvy\n0.1,0,0,0,0,0\n"),
-            "LOG.csv line 1: missing column dvz (expected header t,dthx,dthy,dthz,dvx,dvy,dvz[,theta])"
+            "LOG.csv line 1: missing column dvz (expected header t,dthx,dthy,dthz,dvx,dvy,dvz[,theta]; found columns t,dthx,dthy,dthz,dvx,dvy)"
         );
         assert_eq!(
             err("t,wx,wy,wz,vx,vy\n0.1,0,0,0,0,0\n"),
-            "LOG.csv line 1: missing column vz (expected header t,wx,wy,wz,vx,vy,vz)"
+            "LOG.csv line 1: missing column vz (expected header t,wx,wy,wz,vx,vy,vz; found columns t,wx,wy,wz,vx,vy)"
         );
         assert_eq!(err(&format!("{head}0.1,0,0,0,0,0,0\n0.2,0,0,0,0,0\n")), "LOG.csv line 4: expected 7 fields, got 6");
         assert_eq!(err(&format!("{head}0.1,0,0,0,0,0,0,0\n")), "LOG.csv line 3: expected 7 fields, got 8");
@@ -520,8 +834,8 @@ mod tests {
             "LOG.csv line 4: empty line (expected 7 comma-separated fields)"
         );
         assert_eq!(
-            err("t,dthx,dthy,dthz,dvx,dvy,dvz,bias_radps\n"),
-            "LOG.csv line 1: unknown column 'bias_radps' (expected header t,dthx,dthy,dthz,dvx,dvy,dvz[,theta])"
+            err("time,gyro_x,dthy,dthz,dvx,dvy,dvz\n1,2,3,4,5,6,7\n"),
+            "LOG.csv line 1: missing column t (expected header t,dthx,dthy,dthz,dvx,dvy,dvz[,theta]; found columns time,gyro_x,dthy,dthz,dvx,dvy,dvz)"
         );
         assert_eq!(err("t,dthx,dthx,dthz,dvx,dvy,dvz\n"), "LOG.csv line 1: duplicate column 'dthx'");
         assert_eq!(
@@ -614,6 +928,102 @@ mod tests {
             err("t,dthx,dthy,dthz,dvx,dvy,dvz\n0,1.5e,0,0,0,0,0\n"),
             "LOG.csv line 2, column dthx: expected a number, got '1.5e'"
         );
+    }
+
+    // Extra columns (a pandas index with an empty name, a temperature) are skipped unread, even
+    // when they hold text; the semicolon, the tab and runs of blanks are detected.
+    #[test]
+    fn skips_unknown_columns_and_detects_delimiters() {
+        for (d, head) in [(",", ",t,dthx,dthy,dthz,dvx,dvy,dvz,temp_c"), (";", " ;t;dthx;dthy;dthz;dvx;dvy;dvz;temp_c")]
+        {
+            let text =
+                format!("{head}\n0{d}0.01{d}1{d}2{d}3{d}4{d}5{d}6{d}NA\n1{d}0.02{d}7{d}8{d}9{d}10{d}11{d}12{d}21.5\n");
+            let p = parse_csv(text.as_bytes(), "u.csv").unwrap();
+            assert_eq!(p.log.t, [0.01, 0.02]);
+            assert_eq!(p.log.dv[1], [10.0, 11.0, 12.0]);
+            assert_eq!(p.ignored, ["", "temp_c"]);
+        }
+        let tab = parse_csv(b"t\tdthx\tdthy\tdthz\tdvx\tdvy\tdvz\n1\t2\t3\t4\t5\t6\t7\n", "t.tsv").unwrap();
+        assert_eq!((tab.delimiter, tab.log.dv[0]), (Delimiter::Byte(b'\t'), [5.0, 6.0, 7.0]));
+        let sp =
+            parse_csv(b"  t  dthx dthy dthz dvx dvy   dvz\n  1 2  3 4 5 6 7  \r\n1.5 2 3 4 5 6 7\n", "s.txt").unwrap();
+        assert_eq!(
+            (sp.delimiter, sp.log.t.clone(), sp.log.dtheta[0]),
+            (Delimiter::Blanks, vec![1.0, 1.5], [2.0, 3.0, 4.0])
+        );
+        assert_eq!(
+            parse_csv(b"t dthx dthy dthz dvx dvy dvz\n1 2 3 4 5 6\n", "s.txt").unwrap_err().to_string(),
+            "s.txt line 2: expected 7 fields, got 6"
+        );
+        assert_eq!(
+            parse_csv(b"t;dthx;dthy;dthz;dvx;dvy;dvz\n1;2;3;4;;6;7\n", "s.csv").unwrap_err().to_string(),
+            "s.csv line 2, column dvx: expected a number, got an empty field"
+        );
+    }
+
+    fn feed_in_pieces(text: &[u8], format: &TextFormat, piece: usize) -> CoreResult<ParsedLog> {
+        let mut p = TextParser::new(format.clone(), "x");
+        for c in text.chunks(piece.max(1)) {
+            p.feed(c)?;
+        }
+        p.finish()
+    }
+
+    // Streaming must not depend on where the chunks end: every cut (inside a number, a CRLF, the
+    // BOM's line, a run of trailing blank lines) gives the whole-input result, errors included.
+    #[test]
+    fn any_chunking_gives_the_same_result() {
+        let text = "\u{feff}# c\r\nt,dthx,dthy,dthz,dvx,dvy,dvz\r\n0.01,1,2,3,4,5,6\r\n0.02,7,8,9,10,11,12\r\n\r\n\n";
+        let whole = parse_csv(text.as_bytes(), "x").unwrap();
+        for piece in 1..text.len() {
+            assert_eq!(feed_in_pieces(text.as_bytes(), &TextFormat::default(), piece).unwrap(), whole, "piece {piece}");
+        }
+        let bad = "t,dthx,dthy,dthz,dvx,dvy,dvz\n0.01,1,2,3,4,5,6\n\n0.03,1,2,3,4,5,6\n";
+        for piece in 1..bad.len() {
+            let e = feed_in_pieces(bad.as_bytes(), &TextFormat::default(), piece).unwrap_err().to_string();
+            assert_eq!(e, "x line 3: empty line (expected 7 comma-separated fields)", "piece {piece}");
+        }
+    }
+
+    // A PSINS-like log: `%` comments, preamble rows returned as text, no header, no t column;
+    // and a user's own names mapped to slots.
+    #[test]
+    fn positional_and_named_formats() {
+        let format = TextFormat {
+            header: HeaderSpec::Positional(vec![Some(1), Some(2), Some(3), Some(4), Some(5), Some(6)]),
+            comment_chars: b"%".to_vec(),
+            preamble_rows: 2,
+            need_t: false,
+            ..TextFormat::default()
+        };
+        let text = "% made by PSINS\n\n1 2 3\n4 5 6\n 0 0 2 0 0 80\n-1 0 7 0 2 80\n";
+        let p = feed_in_pieces(text.as_bytes(), &format, 5).unwrap();
+        assert_eq!(
+            (p.preamble.clone(), p.comments.clone(), p.rows),
+            (vec!["1 2 3".to_string(), "4 5 6".into()], vec!["made by PSINS".to_string()], 2)
+        );
+        assert!(p.log.t.is_empty());
+        assert_eq!((p.log.dtheta[1], p.log.dv[1]), ([-1.0, 0.0, 7.0], [0.0, 2.0, 80.0]));
+        assert_eq!(p.line_of_row(1), 6);
+        let e = feed_in_pieces(b"%\n1\n2\n0 0 2 0 x 80\n", &format, 3).unwrap_err().to_string();
+        assert_eq!(e, "x line 4, column dvy: expected a number, got 'x'");
+        let named = TextFormat {
+            header: HeaderSpec::Named(vec![
+                ("Time".into(), 0),
+                ("gx".into(), 1),
+                ("gy".into(), 2),
+                ("gz".into(), 3),
+                ("ax".into(), 4),
+                ("ay".into(), 5),
+                ("az".into(), 6),
+            ]),
+            ..TextFormat::default()
+        };
+        let p = feed_in_pieces(b"time,az,ay,ax,gz,gy,gx,t\n1,2,3,4,5,6,7,8\n", &named, 4).unwrap();
+        assert_eq!((p.log.t[0], p.log.dtheta[0], p.log.dv[0]), (1.0, [7.0, 6.0, 5.0], [4.0, 3.0, 2.0]));
+        assert_eq!(p.ignored, ["t"]);
+        let e = feed_in_pieces(b"time,az,ay,ax,gz,gy\n1,2,3,4,5,6\n", &named, 4).unwrap_err().to_string();
+        assert_eq!(e, "x line 1: missing column 'gx' for dthx (found columns time,az,ay,ax,gz,gy)");
     }
 
     #[test]

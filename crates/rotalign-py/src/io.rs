@@ -1,12 +1,13 @@
-//! The IMU log CSV format: `parse_csv(bytes, source)` and `write_csv(...)` over the core's
-//! `logfmt` (the file itself is read and written by Python).
+//! The IMU log text formats over the core's `logfmt`: `parse_csv(bytes, source)`,
+//! `write_csv(...)` and the streaming `TextParser(source, ...)` with `feed(bytes)` and
+//! `finish()` (the file itself is read and written by Python, chunk by chunk).
 
 use crate::errors::{input_error, to_py};
 use crate::sim::log_to_dict;
 use numpy::{PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
-use rotalign_core::logfmt;
+use rotalign_core::logfmt::{self, Delimiter, HeaderSpec, ParsedLog, TextFormat};
 use rotalign_core::truth::ImuLog;
 
 /// Parse CSV bytes; `source` names the input in errors. Returns a dict with the arrays t,
@@ -16,11 +17,78 @@ use rotalign_core::truth::ImuLog;
 fn parse_csv<'py>(py: Python<'py>, data: &Bound<'py, PyBytes>, source: &str) -> PyResult<Bound<'py, PyDict>> {
     let bytes = data.as_bytes();
     let parsed = py.detach(|| logfmt::parse_csv(bytes, source)).map_err(to_py)?;
+    parsed_to_dict(py, parsed)
+}
+
+fn parsed_to_dict<'py>(py: Python<'py>, parsed: ParsedLog) -> PyResult<Bound<'py, PyDict>> {
     let out = log_to_dict(py, parsed.log)?;
+    out.set_item("rows", parsed.rows)?;
     out.set_item("comments", parsed.comments)?;
+    out.set_item("preamble", parsed.preamble)?;
     out.set_item("columns", parsed.columns)?;
+    out.set_item("ignored", parsed.ignored)?;
+    let d = match parsed.delimiter {
+        Delimiter::Byte(b) => char::from(b).to_string(),
+        Delimiter::Blanks => " ".to_string(),
+    };
+    out.set_item("delimiter", d)?;
     out.set_item("header_line", parsed.header_line)?;
     Ok(out)
+}
+
+/// A streaming text-log parser. `names`: the user's column names for slots (0 t, 1-3 dthx..z,
+/// 4-6 dvx..z, 7 theta), or `positions`: a header-less log's slot per column (None skipped);
+/// neither: rotalign's header. `delimiter`: ",", ";", "\t", " " (runs of blanks) or None
+/// (detected). `comment_chars`: characters that start comment lines; `preamble_rows`: rows
+/// returned as text before the header or data; `need_t`: whether a t column is required.
+#[pyclass(module = "rotalign._core")]
+struct TextParser {
+    inner: Option<logfmt::TextParser>,
+}
+
+#[pymethods]
+impl TextParser {
+    #[new]
+    #[pyo3(signature = (source, names=None, positions=None, delimiter=None, comment_chars="#", preamble_rows=0, need_t=true))]
+    fn new(
+        source: &str,
+        names: Option<Vec<(String, usize)>>,
+        positions: Option<Vec<Option<usize>>>,
+        delimiter: Option<&str>,
+        comment_chars: &str,
+        preamble_rows: usize,
+        need_t: bool,
+    ) -> PyResult<Self> {
+        let header = match (names, positions) {
+            (Some(_), Some(_)) => return Err(input_error("text format: names or positions, not both")),
+            (Some(n), None) => HeaderSpec::Named(n),
+            (None, Some(p)) => HeaderSpec::Positional(p),
+            (None, None) => HeaderSpec::Default,
+        };
+        let delimiter = match delimiter {
+            None => None,
+            Some(" ") => Some(Delimiter::Blanks),
+            Some(d) if matches!(d, "," | ";" | "\t") => Some(Delimiter::Byte(d.as_bytes()[0])),
+            Some(d) => return Err(input_error(format!("delimiter: expected ',', ';', tab or ' ', got {d:?}"))),
+        };
+        let format =
+            TextFormat { header, delimiter, comment_chars: comment_chars.as_bytes().to_vec(), preamble_rows, need_t };
+        Ok(Self { inner: Some(logfmt::TextParser::new(format, source)) })
+    }
+
+    /// Parse the next bytes of the input.
+    fn feed(&mut self, py: Python<'_>, data: &Bound<'_, PyBytes>) -> PyResult<()> {
+        let bytes = data.as_bytes();
+        let p = self.inner.as_mut().ok_or_else(|| input_error("text parser: already finished"))?;
+        py.detach(|| p.feed(bytes)).map_err(to_py)
+    }
+
+    /// The parsed log as a dict (as `parse_csv`, plus rows, preamble, ignored, delimiter).
+    fn finish<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let p = self.inner.take().ok_or_else(|| input_error("text parser: already finished"))?;
+        let parsed = py.detach(|| p.finish()).map_err(to_py)?;
+        parsed_to_dict(py, parsed)
+    }
 }
 
 fn rows3(name: &str, a: &PyReadonlyArray2<'_, f64>, n: usize) -> PyResult<Vec<[f64; 3]>> {
@@ -59,5 +127,6 @@ fn write_csv<'py>(
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(parse_csv, m)?)?;
     m.add_function(wrap_pyfunction!(write_csv, m)?)?;
+    m.add_class::<TextParser>()?;
     Ok(())
 }
