@@ -91,7 +91,23 @@ def write_csv(
     dv: NDArray[np.float64],
     theta: NDArray[np.float64] | None,
     comments: list[str],
+    delimiter: str = ",",
+    header: bool = True,
 ) -> bytes: ...
+
+class TextParser:
+    def __init__(
+        self,
+        source: str,
+        names: list[tuple[str, int]] | None = None,
+        positions: list[int | None] | None = None,
+        delimiter: str | None = None,
+        comment_chars: str = "#",
+        preamble_rows: int = 0,
+        need_t: bool = True,
+    ) -> None: ...
+    def feed(self, data: bytes) -> None: ...
+    def finish(self) -> dict[str, Any]: ...
 def analyze(
     scheme: Scheme,
     lat: float,

@@ -131,6 +131,8 @@ pub struct ParsedLog {
     pub comments: Vec<String>,
     /// The preamble rows ([`TextFormat::preamble_rows`]), as written.
     pub preamble: Vec<String>,
+    /// 1-based line number of each preamble row.
+    pub preamble_lines: Vec<usize>,
     /// Header names as written in the file (empty without a header row).
     pub columns: Vec<String>,
     /// Names of the columns that were skipped (`""` for an unnamed column).
@@ -444,6 +446,7 @@ pub struct TextParser {
     lines: usize,
     comments: Vec<String>,
     preamble: Vec<String>,
+    preamble_lines: Vec<usize>,
     header: Option<Header>,
     header_line: usize,
     cols: Columns,
@@ -460,6 +463,7 @@ impl TextParser {
             lines: 0,
             comments: Vec::new(),
             preamble: Vec::new(),
+            preamble_lines: Vec::new(),
             header: None,
             header_line: 0,
             cols: Columns::default(),
@@ -536,6 +540,7 @@ impl TextParser {
             }
             if self.preamble.len() < self.format.preamble_rows {
                 self.preamble.push(text.to_string());
+                self.preamble_lines.push(line_no);
                 continue;
             }
             let d = self.format.delimiter.unwrap_or_else(|| Delimiter::detect(text));
@@ -628,6 +633,7 @@ impl TextParser {
             rows: cols.rows,
             comments: self.comments,
             preamble: self.preamble,
+            preamble_lines: self.preamble_lines,
             columns,
             ignored,
             delimiter: header.delimiter,
@@ -661,16 +667,16 @@ fn check_finite(log: &ImuLog) -> CoreResult<()> {
     Ok(())
 }
 
-fn write_rows(log: &ImuLog, rows: std::ops::Range<usize>, out: &mut Vec<u8>) {
+fn write_rows(log: &ImuLog, rows: std::ops::Range<usize>, delimiter: u8, out: &mut Vec<u8>) {
     let mut buf = ryu::Buffer::new();
     for k in rows {
         out.extend_from_slice(buf.format_finite(log.t[k]).as_bytes());
         for v in log.dtheta[k].iter().chain(log.dv[k].iter()) {
-            out.push(b',');
+            out.push(delimiter);
             out.extend_from_slice(buf.format_finite(*v).as_bytes());
         }
         if let Some(th) = &log.theta {
-            out.push(b',');
+            out.push(delimiter);
             out.extend_from_slice(buf.format_finite(th[k]).as_bytes());
         }
         out.push(b'\n');
@@ -682,6 +688,12 @@ fn write_rows(log: &ImuLog, rows: std::ops::Range<usize>, out: &mut Vec<u8>) {
 ///
 /// Fails, naming the sample and column, on a non-finite value or on columns of unequal length.
 pub fn write_csv(log: &ImuLog, comments: &[String]) -> CoreResult<Vec<u8>> {
+    write_text(log, comments, b',', true)
+}
+
+/// Write a log as delimited text: as [`write_csv`] with the field delimiter `delimiter` and,
+/// when `header` is false, no header row (a header-less KF-GINS file: t, Δθ, Δv by position).
+pub fn write_text(log: &ImuLog, comments: &[String], delimiter: u8, header: bool) -> CoreResult<Vec<u8>> {
     let n = log.len();
     if log.dtheta.len() != n || log.dv.len() != n || log.theta.as_ref().is_some_and(|th| th.len() != n) {
         return Err(CoreError::invalid("log", "t, dtheta, dv (and theta) of equal length"));
@@ -698,17 +710,20 @@ pub fn write_csv(log: &ImuLog, comments: &[String]) -> CoreResult<Vec<u8>> {
             head.extend_from_slice(b"#\n");
         }
     }
-    head.extend_from_slice(SLOTS[..THETA].join(",").as_bytes());
-    if log.theta.is_some() {
-        head.extend_from_slice(b",theta");
+    if header {
+        let mut names = SLOTS[..THETA].to_vec();
+        if log.theta.is_some() {
+            names.push(SLOTS[THETA]);
+        }
+        head.extend_from_slice(names.join(char::from(delimiter).to_string().as_str()).as_bytes());
+        head.push(b'\n');
     }
-    head.push(b'\n');
     let chunks: Vec<Vec<u8>> = (0..n.div_ceil(WRITE_CHUNK_ROWS))
         .into_par_iter()
         .map(|c| {
             let rows = c * WRITE_CHUNK_ROWS..((c + 1) * WRITE_CHUNK_ROWS).min(n);
             let mut out = Vec::with_capacity(rows.len() * 180);
-            write_rows(log, rows, &mut out);
+            write_rows(log, rows, delimiter, &mut out);
             out
         })
         .collect();

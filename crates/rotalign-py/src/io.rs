@@ -3,8 +3,8 @@
 //! `finish()` (the file itself is read and written by Python, chunk by chunk).
 
 use crate::errors::{input_error, to_py};
-use crate::sim::log_to_dict;
-use numpy::{PyReadonlyArray1, PyReadonlyArray2};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 use rotalign_core::logfmt::{self, Delimiter, HeaderSpec, ParsedLog, TextFormat};
@@ -21,10 +21,24 @@ fn parse_csv<'py>(py: Python<'py>, data: &Bound<'py, PyBytes>, source: &str) -> 
 }
 
 fn parsed_to_dict<'py>(py: Python<'py>, parsed: ParsedLog) -> PyResult<Bound<'py, PyDict>> {
-    let out = log_to_dict(py, parsed.log)?;
+    // Vec -> numpy without copies; `t` may be empty (a format without a time column).
+    let n = parsed.rows;
+    let to2 =
+        |v: Vec<[f64; 3]>| Array2::from_shape_vec((n, 3), v.into_flattened()).map_err(|e| input_error(e.to_string()));
+    let log = parsed.log;
+    let out = PyDict::new(py);
+    out.set_item("t", log.t.into_pyarray(py))?;
+    out.set_item("dtheta", to2(log.dtheta)?.into_pyarray(py))?;
+    out.set_item("dv", to2(log.dv)?.into_pyarray(py))?;
+    match log.theta {
+        Some(th) => out.set_item("theta", th.into_pyarray(py))?,
+        None => out.set_item("theta", py.None())?,
+    }
+    out.set_item("t_start", log.t_start)?;
     out.set_item("rows", parsed.rows)?;
     out.set_item("comments", parsed.comments)?;
     out.set_item("preamble", parsed.preamble)?;
+    out.set_item("preamble_lines", parsed.preamble_lines)?;
     out.set_item("columns", parsed.columns)?;
     out.set_item("ignored", parsed.ignored)?;
     let d = match parsed.delimiter {
@@ -99,9 +113,11 @@ fn rows3(name: &str, a: &PyReadonlyArray2<'_, f64>, n: usize) -> PyResult<Vec<[f
     Ok(v.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect())
 }
 
-/// CSV bytes of a log (SI arrays as in `parse_csv`) with `comments` as leading `# ` lines.
+/// CSV bytes of a log (SI arrays as in `parse_csv`) with `comments` as leading `# ` lines;
+/// `delimiter` one of ",", ";", "\t", " " and `header` whether to write the header row.
 #[pyfunction]
-#[pyo3(signature = (t, dtheta, dv, theta, comments))]
+#[pyo3(signature = (t, dtheta, dv, theta, comments, delimiter=",", header=true))]
+#[allow(clippy::too_many_arguments)]
 fn write_csv<'py>(
     py: Python<'py>,
     t: PyReadonlyArray1<'py, f64>,
@@ -109,7 +125,13 @@ fn write_csv<'py>(
     dv: PyReadonlyArray2<'py, f64>,
     theta: Option<PyReadonlyArray1<'py, f64>>,
     comments: Vec<String>,
+    delimiter: &str,
+    header: bool,
 ) -> PyResult<Bound<'py, PyBytes>> {
+    let delimiter = match delimiter {
+        "," | ";" | "\t" | " " => delimiter.as_bytes()[0],
+        d => return Err(input_error(format!("delimiter: expected ',', ';', tab or ' ', got {d:?}"))),
+    };
     let t = t.as_array().to_vec();
     let n = t.len();
     let theta = match theta {
@@ -120,7 +142,7 @@ fn write_csv<'py>(
         None => None,
     };
     let log = ImuLog { t, dtheta: rows3("dtheta", &dtheta, n)?, dv: rows3("dv", &dv, n)?, theta, t_start: 0.0 };
-    let bytes = py.detach(|| logfmt::write_csv(&log, &comments)).map_err(to_py)?;
+    let bytes = py.detach(|| logfmt::write_text(&log, &comments, delimiter, header)).map_err(to_py)?;
     Ok(PyBytes::new(py, &bytes))
 }
 
