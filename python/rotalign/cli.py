@@ -10,6 +10,8 @@ simulate
     Write a simulated IMU log (CSV with the encoder column, or NPZ).
 align
     Align a log: coarse, then the fine Kalman filter; IMU (and carrier) attitude with 1-sigma.
+convert
+    Convert a log between any two formats (CSV, NPZ, HDF5, KF-GINS, PSINS .imu/.mat).
 montecarlo
     N seeded simulate + align runs with a progress bar; RMS against the filter's sigma.
 paper
@@ -36,7 +38,8 @@ from rich.console import Console
 from rotalign import __version__
 from rotalign._errors import ConfigError, InputError, RotalignError
 from rotalign.align import OPTIONAL_STATES, AlignOptions, Tuning
-from rotalign.io import atomic_write, read_log, write_log
+from rotalign.cli_input import input_options
+from rotalign.io import atomic_write, write_log
 
 if TYPE_CHECKING:
     from rotalign.config import SchemeSpec
@@ -512,37 +515,17 @@ def _align_options(opts: dict[str, Any]) -> AlignOptions:
 
 @cli.command()
 @click.argument("log", type=click.Path(dir_okay=False, path_type=Path))
-@click.option("--lat-deg", type=FINITE, required=True, help="Geodetic latitude, deg (north +).")
 @click.option(
-    "--height-m", type=FINITE, default=0.0, show_default=True, help="Height above WGS-84, m."
+    "--lat-deg", type=FINITE, help="Geodetic latitude, deg (north +) [the log's header, if any]."
 )
+@click.option("--height-m", type=FINITE, help="Height above WGS-84, m [the log's header, or 0].")
 @click.option(
     "--sensor",
     default=None,
     help="Tune the filter from 'ideal', 'paper' or a sensor file [default: navigation-grade "
     "FOG: ARW 0.001 deg/sqrt(h), VRW 10 ug/sqrt(Hz), 0.02 deg/h, 50 ug].",
 )
-@click.option(
-    "--imu-frame",
-    type=click.Choice(["rfu", "frd", "flu"]),
-    default="rfu",
-    show_default=True,
-    help="Axes of the log: right-front-up (rotalign, PSINS), forward-right-down, forward-left-up.",
-)
-@click.option(
-    "--gyro-units",
-    type=click.Choice(["rad", "deg", "rad/s", "deg/s", "deg/h"]),
-    default="rad",
-    show_default=True,
-    help="Gyro columns: increments (rad, deg) or interval-mean rates (rad/s, deg/s, deg/h).",
-)
-@click.option(
-    "--accel-units",
-    type=click.Choice(["m/s", "g*s", "m/s2", "g"]),
-    default="m/s",
-    show_default=True,
-    help="Accelerometer columns: increments (m/s, g*s) or interval-mean rates (m/s2, g).",
-)
+@input_options
 @filter_options
 @json_option
 @click.option(
@@ -553,20 +536,18 @@ def _align_options(opts: dict[str, Any]) -> AlignOptions:
 )
 def align(
     log: Path,
-    lat_deg: float,
-    height_m: float,
+    lat_deg: float | None,
+    height_m: float | None,
     sensor: str | None,
-    imu_frame: str,
-    gyro_units: str,
-    accel_units: str,
     json_out: Path | None,
     history_out: Path | None,
     **opts: Any,
 ) -> None:
-    """Align LOG (CSV or NPZ; IMU increments, theta optional): IMU and carrier attitude.
+    """Align LOG (any format, see --format; theta optional): IMU and carrier attitude.
 
-    Logs in another frame or as rates are converted first (--imu-frame, --gyro-units,
-    --accel-units); the answer is always in rotalign's frames.
+    Logs in other axes, units or columns are converted first (--imu-axes, --gyro-units,
+    --accel-units, --columns, --time-units); the answer is in rotalign's frames and, for other
+    axes, also in the sensor's own. A PSINS header's latitude and height are the defaults.
 
     Coarse alignment on the first seconds (inertial frame, works while the IMU turns), then the
     fine Kalman filter over the whole log: zero velocity at the rotation axis and, when the log
@@ -574,19 +555,50 @@ def align(
     in arcsec; a heading error is +phi_U. The JSON is written only when everything succeeded.
     """
     from rotalign.align import align as run_align
-    from rotalign.convert import convert_log
+    from rotalign.cli_input import print_sensor_axes, read_from_options
+    from rotalign.readers import io_warnings
+    from rotalign.readers.defaults import site_defaults
     from rotalign.render import print_alignment
 
     tuning = _tuning(sensor, opts)
     options = _align_options(opts)
-    data = convert_log(
-        read_log(log), imu_frame=imu_frame, gyro_units=gyro_units, accel_units=accel_units
-    )
+    read = read_from_options(log, opts)
+    data = read.log
+    lat_deg, height_m, site_warn = site_defaults(data, lat_deg, height_m)
     result = run_align(data, lat_deg=lat_deg, height_m=height_m, tuning=tuning, options=options)
+    result.warnings.extend(io_warnings(read.warnings + site_warn))
     print_alignment(result, _console())
+    print_sensor_axes(result, read.axes, _console())
     if history_out is not None:
         _write_history(history_out, result)
     _write_json(json_out, result.to_dict())
+
+
+@cli.command()
+@click.argument("src", metavar="IN", type=click.Path(dir_okay=False, path_type=Path))
+@click.argument("dst", metavar="OUT", type=click.Path(dir_okay=False, path_type=Path))
+@click.option(
+    "--to",
+    "out_format",
+    type=click.Choice(["csv", "npz", "hdf5", "kf-gins", "psins-imu", "psins-mat"]),
+    help="Output format [from OUT's name: .csv .csv.gz .npz .h5 .imu .mat; .txt = kf-gins].",
+)
+@input_options
+def convert(src: Path, dst: Path, out_format: str | None, **opts: Any) -> None:
+    """Convert IN to OUT between any two log formats (via rotalign's layout).
+
+    The input options read IN as `align` does (columns, units, axes, gaps, window); OUT is
+    written atomically in rotalign's frame (or the format's own: front-right-down for
+    KF-GINS, counts for PSINS .imu).
+    """
+    from rotalign.cli_input import read_from_options, report_warnings
+    from rotalign.readers import write_output
+
+    read = read_from_options(src, opts, segments=False)
+    dst.parent.mkdir(parents=True, exist_ok=True)
+    dropped = write_output(dst, read.log, out_format)
+    report_warnings(read.warnings + dropped)
+    click.echo(f"wrote {dst}: {len(read.log)} samples ({read.fmt} to {out_format or 'by name'})")
 
 
 def _write_history(path: Path, result: Any) -> None:

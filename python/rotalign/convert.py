@@ -3,12 +3,14 @@
 rotalign's layout is increments over (t[k-1], t[k]] in the IMU frame right-front-up (RFU), rad
 and m/s, with the encoder angle counter-clockwise about up. Other tools log forward-right-down
 (FRD: pyins, KF-GINS, NaveGo, navtk) or rates instead of increments, in deg, deg/s, deg/h or g.
-``convert_log`` maps such a log once, so nothing inside has to know.
+``convert_log`` maps such a log once, so nothing inside has to know. Any right-handed
+mapping of the sensor axes is accepted (``x=F,y=U,z=R``: an IMU that turns about its y axis),
+with ``rfu``, ``frd`` and ``flu`` as shorthands.
 
 API
 ---
 IMU_FRAMES
-    The accepted IMU frames: ``rfu`` (rotalign, PSINS), ``frd``, ``flu`` (forward-left-up).
+    The shorthand IMU frames: ``rfu`` (rotalign, PSINS), ``frd``, ``flu`` (forward-left-up).
 GYRO_UNITS, ACCEL_UNITS
     The accepted sample units (increments or rates).
 convert_log(log, *, imu_frame="rfu", gyro_units="rad", accel_units="m/s")
@@ -28,20 +30,11 @@ import numpy as np
 from rotalign import units as u
 from rotalign._errors import ConfigError
 from rotalign.io import ImuLog
+from rotalign.readers.axes import SHORTHANDS, AxisMap, parse_axes
 
 __all__ = ["ACCEL_UNITS", "GYRO_UNITS", "IMU_FRAMES", "convert_log"]
 
-#: Rotation from each IMU frame to right-front-up, applied to vectors (rows: RFU axes).
-_TO_RFU: dict[str, np.ndarray] = {
-    "rfu": np.eye(3),
-    # FRD x forward, y right, z down: right = y, front = x, up = -z (a proper rotation).
-    "frd": np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]]),
-    # FLU x forward, y left, z up: right = -y, front = x, up = z.
-    "flu": np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]),
-}
-#: The sign of the encoder angle relative to counter-clockwise about up.
-_THETA_SIGN = {"rfu": 1.0, "frd": -1.0, "flu": 1.0}
-IMU_FRAMES: tuple[str, ...] = tuple(_TO_RFU)
+IMU_FRAMES: tuple[str, ...] = tuple(SHORTHANDS)
 
 #: Gyro sample units: (is a rate, SI value of one unit).
 GYRO_UNITS: dict[str, tuple[bool, float]] = {
@@ -68,7 +61,11 @@ def _increments(samples: np.ndarray, t: np.ndarray, is_rate: bool) -> np.ndarray
 
 
 def convert_log(
-    log: ImuLog, *, imu_frame: str = "rfu", gyro_units: str = "rad", accel_units: str = "m/s"
+    log: ImuLog,
+    *,
+    imu_frame: str | AxisMap = "rfu",
+    gyro_units: str = "rad",
+    accel_units: str = "m/s",
 ) -> ImuLog:
     """Return ``log`` in rotalign's layout (RFU increments, rad and m/s, theta CCW about up).
 
@@ -76,8 +73,9 @@ def convert_log(
     ----------
     log : ImuLog
         Samples as read (columns in the log's own frame and units).
-    imu_frame : str
-        Frame of the log's axes: ``rfu``, ``frd`` or ``flu``.
+    imu_frame : str or AxisMap
+        The log's axes: ``rfu``, ``frd``, ``flu`` or any right-handed mapping such as
+        ``x=F,y=U,z=R`` (``rotalign.readers.axes``).
     gyro_units : str
         Unit of the gyro columns: increments ``rad``, ``deg`` or rates ``rad/s``, ``deg/s``,
         ``deg/h``.
@@ -89,8 +87,7 @@ def convert_log(
     ImuLog
         The converted log; ``meta["converted_from"]`` records what was done.
     """
-    if imu_frame not in _TO_RFU:
-        raise ConfigError(f"imu frame: expected one of {', '.join(IMU_FRAMES)}, got {imu_frame!r}")
+    axes = imu_frame if isinstance(imu_frame, AxisMap) else parse_axes(imu_frame, "imu frame")
     if gyro_units not in GYRO_UNITS:
         raise ConfigError(
             f"gyro units: expected one of {', '.join(GYRO_UNITS)}, got {gyro_units!r}"
@@ -99,18 +96,18 @@ def convert_log(
         raise ConfigError(
             f"accel units: expected one of {', '.join(ACCEL_UNITS)}, got {accel_units!r}"
         )
-    if (imu_frame, gyro_units, accel_units) == ("rfu", "rad", "m/s"):
+    if axes.is_identity and (gyro_units, accel_units) == ("rad", "m/s"):
         return log
-    rot = _TO_RFU[imu_frame]
+    rot = axes.to_imu
     g_rate, g_scale = GYRO_UNITS[gyro_units]
     a_rate, a_scale = ACCEL_UNITS[accel_units]
     dtheta = _increments(log.dtheta * g_scale, log.t, g_rate) @ rot.T
     dv = _increments(log.dv * a_scale, log.t, a_rate) @ rot.T
-    theta = None if log.theta is None else _THETA_SIGN[imu_frame] * log.theta
+    theta = None if log.theta is None else axes.theta_sign * log.theta
     meta = {
         **log.meta,
         "converted_from": {
-            "imu_frame": imu_frame,
+            "imu_frame": axes.spec,
             "gyro_units": gyro_units,
             "accel_units": accel_units,
         },

@@ -16,8 +16,10 @@ API
 ---
 ImuLog
     Frozen dataclass of the arrays plus ``meta`` (dict), ``source`` and ``first_line``.
-read_log(path)
-    Read ``.csv`` (the core parser) or ``.npz`` (arrays named as the CSV columns).
+read_log(path, **options)
+    Read any supported format (``rotalign.readers``); CSV text is streamed into the core.
+read_native(path, source)
+    Read rotalign's ``.npz`` layout.
 atomic_write(path, writer)
     The atomic file write used for every output.
 write_log(path, log, meta=None)
@@ -50,7 +52,9 @@ __all__ = [
     "UNITS",
     "ImuLog",
     "atomic_write",
+    "meta_from_comments",
     "read_log",
+    "read_native",
     "validate_log",
     "write_log",
 ]
@@ -141,7 +145,8 @@ class ImuLog:
         return f"{src} row {row}"
 
 
-def _meta_from_comments(comments: list[str]) -> dict[str, Any]:
+def meta_from_comments(comments: list[str]) -> dict[str, Any]:
+    """``key = <json>`` comments to ``meta[key]``; the others to ``meta["comments"]``."""
     meta: dict[str, Any] = {}
     free: list[str] = []
     for c in comments:
@@ -168,26 +173,8 @@ def _comments_from_meta(meta: dict[str, Any]) -> list[str]:
     return lines
 
 
-def _read_csv(path: Path, source: str) -> ImuLog:
-    data = path.read_bytes()
-    if path.suffix.lower() == ".gz":
-        try:
-            data = gzip.decompress(data)
-        except (OSError, EOFError) as e:
-            raise LogError(f"{source}: not a readable gzip file ({e})") from None
-    d = _core.parse_csv(data, source)
-    return ImuLog(
-        t=d["t"],
-        dtheta=d["dtheta"],
-        dv=d["dv"],
-        theta=d["theta"],
-        meta=_meta_from_comments(d["comments"]),
-        source=source,
-        first_line=d["header_line"] + 1,
-    )
-
-
-def _read_npz(path: Path, source: str) -> ImuLog:
+def read_native(path: Path, source: str) -> ImuLog:
+    """Read rotalign's ``.npz`` layout (arrays named as the CSV columns, JSON ``meta``)."""
     try:
         z = np.load(path, allow_pickle=False)
     except (ValueError, OSError, zipfile.BadZipFile) as e:
@@ -224,29 +211,29 @@ def _read_npz(path: Path, source: str) -> ImuLog:
     )
 
 
-def read_log(path: str | os.PathLike[str]) -> ImuLog:
-    """Read an IMU log.
+def read_log(path: str | os.PathLike[str], **options: Any) -> ImuLog:
+    """Read an IMU log of any supported format into rotalign's layout.
 
     Parameters
     ----------
     path : str or path-like
         ``.csv`` (header ``t,dthx,dthy,dthz,dvx,dvy,dvz[,theta]`` or the PSINS alias
-        ``t,wx,wy,wz,vx,vy,vz``), the same gzip-compressed as ``.csv.gz``, or ``.npz`` (arrays
-        named as the CSV columns, plus an optional JSON ``meta``).
+        ``t,wx,wy,wz,vx,vy,vz``; other columns skipped), the same gzip-compressed as
+        ``.csv.gz``, ``.npz`` (arrays named as the CSV columns, plus an optional JSON
+        ``meta``), HDF5, KF-GINS text, PSINS ``.imu`` or ``.mat`` (``docs/formats.md``).
+    **options
+        Keyword arguments of ``rotalign.readers.read_input`` (``fmt``, ``columns``,
+        ``time_units``, ``axes``, ``gyro_units``, ``accel_units``, ``max_gap_samples``,
+        ``start_s``, ``end_s``).
 
     Returns
     -------
     ImuLog
         The samples, with ``meta`` from the file's metadata.
     """
-    p = Path(path)
-    source = str(path)
-    suffix = p.suffix.lower()
-    if suffix == ".npz":
-        return _read_npz(p, source)
-    if suffix in (".csv", ".txt") or p.name.lower().endswith((".csv.gz", ".txt.gz")):
-        return _read_csv(p, source)
-    raise LogError(f"{source}: unknown log format '{p.suffix}' (expected .csv, .csv.gz or .npz)")
+    from rotalign.readers import read_input
+
+    return read_input(path, segments=False, **options).log
 
 
 def _npz_bytes_to(fh: Any, log: ImuLog, meta: dict[str, Any]) -> None:
@@ -314,7 +301,8 @@ def write_log(
     Parameters
     ----------
     path : str or path-like
-        Destination; ``.npz`` writes arrays, anything else the CSV text format.
+        Destination; ``.npz`` writes arrays, anything else the CSV text format (gzip-compressed
+        when the name ends in ``.gz``).
     log : ImuLog
         The samples.
     meta : dict, optional
@@ -333,6 +321,9 @@ def write_log(
             _npz_bytes_to(fh, log, merged)
     else:
         data = _core.write_csv(log.t, log.dtheta, log.dv, log.theta, _comments_from_meta(merged))
+        if p.name.lower().endswith(".gz"):
+            # mtime 0 and no file name: same log, same bytes.
+            data = gzip.compress(data, mtime=0)
 
         def writer(fh: Any) -> None:
             fh.write(data)

@@ -134,7 +134,9 @@ def read_psins_imu(path: Path, source: str) -> tuple[ImuLog, list[IoWarning]]:
     }
     if d["comments"]:
         meta["comments"] = d["comments"]
-    log = ImuLog(t=t, dtheta=dtheta, dv=dv, meta=meta, source=source, first_line=d["header_line"] + 1)
+    log = ImuLog(
+        t=t, dtheta=dtheta, dv=dv, meta=meta, source=source, first_line=d["header_line"] + 1
+    )
     warn = IoWarning(
         "header_defaults",
         f"{source}: PSINS header: latitude {lat:g} deg, height {height:g} m, heading "
@@ -218,7 +220,7 @@ def write_psins_imu(
 
 def _scipy_io() -> Any:
     try:
-        import scipy.io
+        import scipy.io  # type: ignore[import-untyped]
     except ImportError:
         raise ConfigError(
             "PSINS .mat needs scipy: pip install 'rotalign[mat]' (or scipy)"
