@@ -48,7 +48,8 @@ def test_missing_column(tmp_path: Path) -> None:
     p = tmp_path / "LOG.csv"
     p.write_text("t,dthx,dthy,dthz,dvx,dvy\n0.01,0,0,0,0,0\n")
     assert _read_error(p) == (
-        f"{p} line 1: missing column dvz (expected header t,dthx,dthy,dthz,dvx,dvy,dvz[,theta])"
+        f"{p} line 1: missing column dvz (expected header t,dthx,dthy,dthz,dvx,dvy,dvz[,theta]; "
+        "found columns t,dthx,dthy,dthz,dvx,dvy)"
     )
 
 

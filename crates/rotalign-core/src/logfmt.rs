@@ -597,10 +597,10 @@ impl TextParser {
         }
         let Some(header) = self.header.clone() else {
             let what = match self.format.header {
-                HeaderSpec::Positional(_) => "no sample rows".to_string(),
                 _ if self.preamble.len() < self.format.preamble_rows => {
-                    format!("{} header rows expected, got {}", self.format.preamble_rows, self.preamble.len())
+                    format!("expected {} header rows, got {}", self.format.preamble_rows, self.preamble.len())
                 }
+                HeaderSpec::Positional(_) => "expected at least one sample row".to_string(),
                 _ => format!("no header row (expected header {CANONICAL_HEADER})"),
             };
             return Err(CoreError::data(self.source, what));

@@ -40,7 +40,7 @@ def fill_gaps(log: ImuLog, max_gap_samples: int) -> tuple[ImuLog, list[IoWarning
     if max_gap_samples < 0:
         raise ConfigError(f"--max-gap-samples: expected an integer >= 0, got {max_gap_samples}")
     n = len(log)
-    if max_gap_samples == 0 or n < 3:
+    if max_gap_samples == 0 or n < 3 or not bool(np.isfinite(log.t).all()):
         return log, []
     dt = np.diff(log.t)
     med = float(np.median(dt))

@@ -53,8 +53,9 @@ def find_segments(log: ImuLog, block_s: float = 1.0) -> list[IoWarning]:
         were found); times in s from the log's start.
     """
     n = len(log)
-    if n < 4:
-        return []
+    arrays = (log.t, log.dtheta, log.dv)
+    if n < 4 or not all(bool(np.isfinite(a).all()) for a in arrays):
+        return []  # validate_log refuses such a log, naming the sample
     dt = np.diff(log.t, prepend=log.t[0] - (log.t[1] - log.t[0]))
     t0 = float(log.t[0] - dt[0])
     med = float(np.median(dt))
