@@ -303,7 +303,8 @@ def test_pyins_header_needs_a_column_map(cli, tmp_path: Path) -> None:
             "line 3: sampling interval: expected a number > 0 ms, got 0",
         ),
         (
-            "% c\n0 0 0 0 0 0\n34 108 380 0 10 9.78\n0.1 0.1 0.1 125 125 125\n1 2 3 4 5 80\n1 2 3\n",
+            "% c\n0 0 0 0 0 0\n34 108 380 0 10 9.78\n0.1 0.1 0.1 125 125 125\n"
+            "1 2 3 4 5 80\n1 2 3\n",
             "line 6: expected 6 fields, got 3",
         ),
         ("% c\n0 0 0 0 0 0\n34 108 380 0 10 9.78\n", "expected 3 header rows, got 2"),
