@@ -290,25 +290,24 @@ fn is_blank(b: u8) -> bool {
 }
 
 /// Where a field ends: `(end of the field text, start of the next field, row ended)`.
-fn field_end(chunk: &[u8], mut i: usize, d: Delimiter) -> (usize, usize, bool) {
+#[inline(always)]
+/// `BLANKS`: fields are separated by runs of blanks; else by the byte `b`.
+fn field_end<const BLANKS: bool>(chunk: &[u8], mut i: usize, b: u8) -> (usize, usize, bool) {
     let len = chunk.len();
-    match d {
-        Delimiter::Byte(b) => {
-            while i < len && chunk[i] != b && chunk[i] != b'\n' {
-                i += 1;
-            }
-            (i, i + 1, i >= len || chunk[i] == b'\n')
+    if BLANKS {
+        while i < len && !is_blank(chunk[i]) && chunk[i] != b'\n' {
+            i += 1;
         }
-        Delimiter::Blanks => {
-            while i < len && !is_blank(chunk[i]) && chunk[i] != b'\n' {
-                i += 1;
-            }
-            let end = i;
-            while i < len && is_blank(chunk[i]) {
-                i += 1;
-            }
-            (end, i + usize::from(i < len && chunk[i] == b'\n'), i >= len || chunk[i] == b'\n')
+        let end = i;
+        while i < len && is_blank(chunk[i]) {
+            i += 1;
         }
+        (end, i + usize::from(i < len && chunk[i] == b'\n'), i >= len || chunk[i] == b'\n')
+    } else {
+        while i < len && chunk[i] != b && chunk[i] != b'\n' {
+            i += 1;
+        }
+        (i, i + 1, i >= len || chunk[i] == b'\n')
     }
 }
 
@@ -316,7 +315,8 @@ fn field_end(chunk: &[u8], mut i: usize, d: Delimiter) -> (usize, usize, bool) {
 /// ends at the delimiter, a newline or the end of the chunk. Returns the value and
 /// `(next field start, row ended)`. `lexical-core` reads the digits once and reports where it
 /// stopped, so the field is not scanned first; it rounds correctly, like `str::parse`.
-fn fast_field(chunk: &[u8], mut i: usize, d: Delimiter) -> Option<(f64, usize, bool)> {
+#[inline(always)]
+fn fast_field<const BLANKS: bool>(chunk: &[u8], mut i: usize, b: u8) -> Option<(f64, usize, bool)> {
     while i < chunk.len() && is_blank(chunk[i]) {
         i += 1;
     }
@@ -332,15 +332,27 @@ fn fast_field(chunk: &[u8], mut i: usize, d: Delimiter) -> Option<(f64, usize, b
     if k >= chunk.len() {
         return Some((v, k, true));
     }
-    match (chunk[k], d) {
-        (b'\n', _) => Some((v, k + 1, true)),
-        (c, Delimiter::Byte(b)) if c == b => Some((v, k + 1, false)),
-        (_, Delimiter::Blanks) if k > end => Some((v, k, false)),
-        _ => None,
+    let c = chunk[k];
+    if c == b'\n' {
+        Some((v, k + 1, true))
+    } else if !BLANKS && c == b {
+        Some((v, k + 1, false))
+    } else if BLANKS && k > end {
+        Some((v, k, false))
+    } else {
+        None
     }
 }
 
 fn parse_rows(chunk: &[u8], header: &Header) -> Result<Columns, RowError> {
+    // One copy of the loop per delimiter kind, so the comma case carries no blank-run tests.
+    match header.delimiter {
+        Delimiter::Byte(b) => parse_rows_with::<false>(chunk, header, b),
+        Delimiter::Blanks => parse_rows_with::<true>(chunk, header, b' '),
+    }
+}
+
+fn parse_rows_with<const BLANKS: bool>(chunk: &[u8], header: &Header, b: u8) -> Result<Columns, RowError> {
     let ncols = header.slots.len();
     let d = header.delimiter;
     // Capacity from the first row's length; a wrong guess only costs a reallocation.
@@ -354,7 +366,7 @@ fn parse_rows(chunk: &[u8], header: &Header) -> Result<Columns, RowError> {
     // parsed again by the checked path, which decides the value or the message. Skipped
     // columns are only tokenised.
     while i < len || line == 0 {
-        if d == Delimiter::Blanks {
+        if BLANKS {
             while i < len && is_blank(chunk[i]) {
                 i += 1;
             }
@@ -364,11 +376,11 @@ fn parse_rows(chunk: &[u8], header: &Header) -> Result<Columns, RowError> {
         loop {
             let start = i;
             let slot = header.slots.get(n).copied().flatten();
-            let fast = if slot.is_some() { fast_field(chunk, i, d) } else { None };
+            let fast = if slot.is_some() { fast_field::<BLANKS>(chunk, i, b) } else { None };
             let (value, end, next, at_end) = match fast {
                 Some((v, next, at_end)) => (Some(v), next, next, at_end),
                 None => {
-                    let (end, next, at_end) = field_end(chunk, i, d);
+                    let (end, next, at_end) = field_end::<BLANKS>(chunk, i, b);
                     (None, end, next, at_end)
                 }
             };
@@ -475,14 +487,36 @@ impl TextParser {
     }
 
     /// Parse the next bytes of the input.
-    pub fn feed(&mut self, chunk: &[u8]) -> CoreResult<()> {
-        self.pending.extend_from_slice(chunk);
-        if self.header.is_none() {
-            self.read_prelude(false)?;
+    pub fn feed(&mut self, mut chunk: &[u8]) -> CoreResult<()> {
+        if self.header.is_none() || !self.pending.is_empty() {
+            // Complete the prelude or the unfinished line with as little of the chunk as
+            // needed; the rest is parsed in place, without a copy.
+            let take = if self.header.is_none() {
+                chunk.len()
+            } else {
+                chunk.iter().position(|&b| b == b'\n').map_or(chunk.len(), |p| p + 1)
+            };
+            self.pending.extend_from_slice(&chunk[..take]);
+            chunk = &chunk[take..];
+            if self.header.is_none() {
+                self.read_prelude(false)?;
+                if self.header.is_none() {
+                    return Ok(());
+                }
+            }
+            let pending = std::mem::take(&mut self.pending);
+            let used = self.parse_block(&pending, false)?;
+            if used < pending.len() {
+                // Blank or unfinished lines are left: they go with the rest of the chunk.
+                let mut joined = pending[used..].to_vec();
+                joined.extend_from_slice(chunk);
+                let used = self.parse_block(&joined, false)?;
+                self.pending = joined[used..].to_vec();
+                return Ok(());
+            }
         }
-        if self.header.is_some() {
-            self.parse_pending(false)?;
-        }
+        let used = self.parse_block(chunk, false)?;
+        self.pending.extend_from_slice(&chunk[used..]);
         Ok(())
     }
 
@@ -551,17 +585,16 @@ impl TextParser {
         Ok(())
     }
 
-    /// Parse the complete rows in `pending` (all of it when `last`), keeping trailing blank
-    /// lines (they may be the end of the file) and the unfinished line.
-    fn parse_pending(&mut self, last: bool) -> CoreResult<()> {
+    /// Parse the complete rows of `data` (all of it when `last`), leaving trailing blank lines
+    /// (they may be the end of the file) and the unfinished line; returns the bytes consumed.
+    fn parse_block(&mut self, data: &[u8], last: bool) -> CoreResult<usize> {
         let Some(header) = self.header.as_ref() else {
-            return Ok(());
+            return Ok(0);
         };
-        let data = &self.pending;
         let cut = if last { data.len() } else { data.iter().rposition(|&b| b == b'\n').unwrap_or(0) };
         let body = data[..cut].trim_ascii_end();
         if body.is_empty() {
-            return Ok(());
+            return Ok(0);
         }
         let next = data[body.len()..].iter().position(|&b| b == b'\n').map_or(data.len(), |p| body.len() + p + 1);
         let parts = if body.len() >= PARALLEL_MIN_BYTES { rayon::current_num_threads().max(1) } else { 1 };
@@ -586,8 +619,7 @@ impl TextParser {
                 }
             }
         }
-        self.pending.drain(..next);
-        Ok(())
+        Ok(next)
     }
 
     /// The log: everything fed, checked to the end.
@@ -605,7 +637,8 @@ impl TextParser {
             };
             return Err(CoreError::data(self.source, what));
         };
-        self.parse_pending(true)?;
+        let pending = std::mem::take(&mut self.pending);
+        self.parse_block(&pending, true)?;
         if self.cols.rows == 0 {
             return Err(CoreError::data(
                 self.at(self.header_line + 1),
