@@ -185,6 +185,14 @@ def test_imu_turning_about_its_y_axis(cli, tmp_path: Path) -> None:
     for k in ("heading_deg", "pitch_deg", "roll_deg"):
         # Exact axis swaps: the same floats in another order.
         assert db["imu"][k] == pytest.approx(da["imu"][k], abs=1e-9)
+    # In the sensor's own axes: the front-up-right triad of a level IMU has its y axis up,
+    # so its PSINS pitch (the y axis' elevation) is 90 deg less the IMU's tiny level error.
+    sa = db["sensor_axes"]
+    assert sa["axes"] == "x=F,y=U,z=R"
+    assert abs(abs(sa["pitch_deg"]) - 90.0) < 0.1
+    # The estimated gyro bias in sensor axes: sensor x = IMU y, y = IMU z, z = IMU x.
+    gb = db["estimates"]["gyro_bias_dph"]["value"]
+    assert sa["estimates"]["gyro_bias_dph"]["value"] == pytest.approx([gb[1], gb[2], gb[0]])
     # Without the mapping the up axis is the sensor's y = front: pitch near 90 deg.
     assert cli("align", b, "--lat-deg", "39.9", "--encoder", "off", "--json", jc).rc == 0
     assert abs(json.loads(jc.read_text())["imu"]["pitch_deg"]) > 80.0
@@ -336,3 +344,30 @@ def test_site_comes_from_the_command_line_or_a_header(cli, tmp_path: Path) -> No
         cli("align", p, "--lat-deg", "39.9", "--columns", rates, "--gyro-units", "deg"),
         "--gyro-units: the columns wx..wz are rates",
     )
+
+
+def test_seconds_of_week_and_window_errors(cli, tmp_path: Path) -> None:
+    log = simulate("improved", duration_s=60.0, rate_hz=100.0, sensor="paper", seed=8)
+    log = replace(log, theta=None)
+    kf = tmp_path / "sow.txt"
+    write_output(kf, replace(log, t=log.t + 356_000.0), "kf-gins")
+    a = align(read_input(kf).log, lat_deg=39.9)
+    b = align(log, lat_deg=39.9)
+    # t of about 3.6e5 s keeps 6e-11 s resolution: the intervals, and so the heading, are
+    # those of the original to 1e-8 relative, far below 3" + 0.05 sigma.
+    tol = 3.0 + 0.05 * b.imu.heading_sigma_arcsec
+    assert abs(a.imu.heading_deg - b.imu.heading_deg) * 3600.0 <= tol
+    p = tmp_path / "w.csv"
+    write_log(p, log)
+    assert_user_error(
+        cli("align", p, "--lat-deg", "39.9", "--start-s", "30", "--end-s", "20"),
+        "--end-s: expected a time after --start-s",
+    )
+    assert_user_error(cli("align", p, "--lat-deg", "39.9", "--start-s", "100"), "holds 0 sample(s)")
+    irregular = tmp_path / "irr.csv"
+    t = log.t.copy()
+    t[100:] += 0.004
+    write_log(irregular, replace(log, t=t))
+    out = tmp_path / "irr.imu"
+    assert_user_error(cli("convert", irregular, out), "t must be regular")
+    assert not out.exists()

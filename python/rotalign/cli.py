@@ -555,7 +555,7 @@ def align(
     in arcsec; a heading error is +phi_U. The JSON is written only when everything succeeded.
     """
     from rotalign.align import align as run_align
-    from rotalign.cli_input import print_sensor_axes, read_from_options
+    from rotalign.cli_input import print_sensor_axes, read_from_options, sensor_axes_dict
     from rotalign.readers import io_warnings
     from rotalign.readers.defaults import site_defaults
     from rotalign.render import print_alignment
@@ -571,7 +571,11 @@ def align(
     print_sensor_axes(result, read.axes, _console())
     if history_out is not None:
         _write_history(history_out, result)
-    _write_json(json_out, result.to_dict())
+    out = result.to_dict()
+    sensor_axes = sensor_axes_dict(result, read.axes)
+    if sensor_axes is not None:
+        out["sensor_axes"] = sensor_axes
+    _write_json(json_out, out)
 
 
 @cli.command()

@@ -22,7 +22,14 @@ from rotalign._errors import ConfigError
 from rotalign.readers import FORMATS, AxisMap, IoWarning, ReadResult, io_warnings, read_input
 from rotalign.readers.text import TIME_UNITS
 
-__all__ = ["input_options", "print_sensor_axes", "read_from_options", "report_warnings"]
+__all__ = [
+    "input_options",
+    "print_sensor_axes",
+    "read_from_options",
+    "report_warnings",
+    "sensor_attitude",
+    "sensor_axes_dict",
+]
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -172,23 +179,41 @@ def sensor_attitude(
     return _euler(_dcm(heading_deg, pitch_deg, roll_deg) @ axes.to_imu)
 
 
-def print_sensor_axes(result: Any, axes: AxisMap, console: Console) -> None:
-    """Print the IMU attitude and the triad estimates in the user's sensor axes."""
+def sensor_axes_dict(result: Any, axes: AxisMap) -> dict[str, Any] | None:
+    """Return the attitude and triad estimates in the user's sensor axes (None for RFU).
+
+    Keys: ``axes`` (the mapping), ``heading_deg``, ``pitch_deg``, ``roll_deg`` (PSINS Euler
+    angles of the sensor triad) and ``estimates`` (``{name: {"value", "sigma"}}`` on sensor
+    x, y, z; a sigma moves with its axis, as the mapping only permutes and negates).
+    """
     if axes.is_identity:
-        return
+        return None
     a = result.imu
     h, p, r = sensor_attitude(a.heading_deg, a.pitch_deg, a.roll_deg, axes)
+    est: dict[str, dict[str, list[float]]] = {}
+    for name, e in result.estimates.items():
+        v = np.asarray(e["value"], dtype=float)
+        s = np.asarray(e["sigma"], dtype=float)
+        if v.shape == (3,) and s.shape == (3,):
+            est[name] = {
+                "value": axes.to_sensor(v).tolist(),
+                "sigma": (np.abs(axes.to_imu.T) @ s).tolist(),
+            }
+    return {"axes": axes.spec, "heading_deg": h, "pitch_deg": p, "roll_deg": r, "estimates": est}
+
+
+def print_sensor_axes(result: Any, axes: AxisMap, console: Console) -> None:
+    """Print the IMU attitude and the triad estimates in the user's sensor axes."""
+    d = sensor_axes_dict(result, axes)
+    if d is None:
+        return
     console.print(
-        f"In the sensor's own axes ({axes.spec}): triad heading {h:.6f} deg, pitch {p:.6f} "
-        f"deg, roll {r:.6f} deg (PSINS Euler of the sensor axes)"
+        f"In the sensor's own axes ({d['axes']}): triad heading {d['heading_deg']:.6f} deg, "
+        f"pitch {d['pitch_deg']:.6f} deg, roll {d['roll_deg']:.6f} deg (PSINS Euler of the "
+        f"sensor axes)"
     )
-    for name, est in result.estimates.items():
-        v = np.asarray(est["value"], dtype=float)
-        s = np.asarray(est["sigma"], dtype=float)
-        if v.shape != (3,):
-            continue
-        vs, ss = axes.to_sensor(v), np.abs(axes.to_imu.T) @ s
+    for name, e in d["estimates"].items():
+        pairs = zip(e["value"], e["sigma"], strict=True)
         console.print(
-            f"  {name} (sensor x, y, z): "
-            + ", ".join(f"{x:.4g} ± {e:.2g}" for x, e in zip(vs, ss, strict=True))
+            f"  {name} (sensor x, y, z): " + ", ".join(f"{x:.4g} ± {s:.2g}" for x, s in pairs)
         )
