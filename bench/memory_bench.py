@@ -1,7 +1,8 @@
-"""Peak memory of `rotalign align` on a 4-hour 100 Hz CSV log (1.44 M rows), whole process.
+"""Peak memory of `rotalign align` on long CSV logs, whole process: 4 h at 100 Hz, 2 h at 200 Hz.
 
-Writes the log (ideal sensor, scheme improved) to a temporary directory, runs the command in
-a child process and prints the child's maximum resident set size against the 300 MB target.
+Writes each log (ideal sensor, scheme improved; 1.44 M rows) to a temporary directory, runs
+the command in a child process and prints the child's maximum resident set size against the
+300 MB target.
 The CSV is streamed into the core in 16 MB chunks, so the figure is the arrays plus the
 interpreter, not the text.
 """
@@ -16,18 +17,28 @@ import time
 from pathlib import Path
 
 TARGET_MB = 300.0
-HOURS, RATE_HZ = 4.0, 100.0
+CASES = ((4.0, 100.0), (2.0, 200.0))
 
 
-def main() -> None:
+def measure(hours: float, rate_hz: float) -> None:
+    """Simulate, write and align one log; print the align process's peak memory."""
     exe = Path(sys.executable).with_name("rotalign")
     with tempfile.TemporaryDirectory() as d:
-        csv = Path(d) / "bench_4h.csv"
+        csv = Path(d) / "bench.csv"
         # The log is made by its own process (rotalign simulate), and this one imports
         # nothing large: a forked child starts as a copy of its parent, and that copy would
         # count in the child's peak before exec.
         subprocess.run(
-            [str(exe), "simulate", "--duration-s", str(HOURS * 3600.0), "--out", str(csv)],
+            [
+                str(exe),
+                "simulate",
+                "--duration-s",
+                str(hours * 3600.0),
+                "--imu-rate-hz",
+                str(rate_hz),
+                "--out",
+                str(csv),
+            ],
             check=True,
             stdout=subprocess.DEVNULL,
         )
@@ -43,12 +54,16 @@ def main() -> None:
             raise SystemExit(f"memory_bench: rotalign align failed ({child.returncode})")
     # ru_maxrss is in KiB on Linux.
     peak_mb = usage.ru_maxrss * 1024 / 1e6
-    hours, rate_hz = HOURS, RATE_HZ
     print(
         f"memory_bench: rotalign align, {hours:g} h at {rate_hz:g} Hz CSV ({mb_file:.0f} MB): "
         f"peak RSS {peak_mb:.0f} MB (target < {TARGET_MB:g} MB: "
         f"{'met' if peak_mb < TARGET_MB else 'NOT met'}), wall {wall:.1f} s"
     )
+
+
+def main() -> None:
+    for hours, rate_hz in CASES:
+        measure(hours, rate_hz)
 
 
 if __name__ == "__main__":

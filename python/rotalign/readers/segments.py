@@ -56,6 +56,8 @@ def find_segments(log: ImuLog, block_s: float = 1.0) -> list[IoWarning]:
     arrays = (log.t, log.dtheta, log.dv)
     if n < 4 or not all(bool(np.isfinite(a).all()) for a in arrays):
         return []  # validate_log refuses such a log, naming the sample
+    if not bool((np.diff(log.t) > 0.0).all()):
+        return []  # and one whose t does not increase
     dt = np.diff(log.t, prepend=log.t[0] - (log.t[1] - log.t[0]))
     t0 = float(log.t[0] - dt[0])
     med = float(np.median(dt))
