@@ -487,65 +487,68 @@ impl TextParser {
     }
 
     /// Parse the next bytes of the input.
-    pub fn feed(&mut self, mut chunk: &[u8]) -> CoreResult<()> {
-        if self.header.is_none() || !self.pending.is_empty() {
-            // Complete the prelude or the unfinished line with as little of the chunk as
-            // needed; the rest is parsed in place, without a copy.
-            let take = if self.header.is_none() {
-                chunk.len()
-            } else {
-                chunk.iter().position(|&b| b == b'\n').map_or(chunk.len(), |p| p + 1)
-            };
-            self.pending.extend_from_slice(&chunk[..take]);
-            chunk = &chunk[take..];
-            if self.header.is_none() {
-                self.read_prelude(false)?;
-                if self.header.is_none() {
-                    return Ok(());
+    pub fn feed(&mut self, chunk: &[u8]) -> CoreResult<()> {
+        let joined: Vec<u8>;
+        let mut data = chunk;
+        if !self.pending.is_empty() {
+            if self.header.is_some() {
+                // Complete the unfinished line with as little of the chunk as needed; the
+                // rest is parsed in place, without a copy.
+                let take = chunk.iter().position(|&b| b == b'\n').map_or(chunk.len(), |p| p + 1);
+                self.pending.extend_from_slice(&chunk[..take]);
+                let pending = std::mem::take(&mut self.pending);
+                let used = self.parse_block(&pending, false)?;
+                if used < pending.len() {
+                    // Blank or unfinished lines are left: they go with the rest of the chunk.
+                    joined = [&pending[used..], &chunk[take..]].concat();
+                    data = &joined;
+                } else {
+                    data = &chunk[take..];
                 }
+            } else {
+                // A prelude that spans chunks (rare: chunks are megabytes).
+                joined = [std::mem::take(&mut self.pending).as_slice(), chunk].concat();
+                data = &joined;
             }
-            let pending = std::mem::take(&mut self.pending);
-            let used = self.parse_block(&pending, false)?;
-            if used < pending.len() {
-                // Blank or unfinished lines are left: they go with the rest of the chunk.
-                let mut joined = pending[used..].to_vec();
-                joined.extend_from_slice(chunk);
-                let used = self.parse_block(&joined, false)?;
-                self.pending = joined[used..].to_vec();
+        }
+        if self.header.is_none() {
+            let used = self.read_prelude(data, false)?;
+            data = &data[used..];
+            if self.header.is_none() {
+                self.pending.extend_from_slice(data);
                 return Ok(());
             }
         }
-        let used = self.parse_block(chunk, false)?;
-        self.pending.extend_from_slice(&chunk[used..]);
+        let used = self.parse_block(data, false)?;
+        self.pending.extend_from_slice(&data[used..]);
         Ok(())
     }
 
     /// Comment, blank and preamble lines, then the header (or the first row, which tells the
-    /// delimiter of a header-less log). `last`: the pending bytes are the end of the input.
-    fn read_prelude(&mut self, last: bool) -> CoreResult<()> {
+    fn read_prelude(&mut self, data: &[u8], last: bool) -> CoreResult<usize> {
         const BOM: &[u8] = b"\xEF\xBB\xBF";
+        let mut pos = 0;
         if !self.fed {
             // A UTF-8 byte-order mark may arrive split across chunks.
-            if !last && self.pending.len() < BOM.len() && BOM.starts_with(&self.pending) {
-                return Ok(());
+            if !last && data.len() < BOM.len() && BOM.starts_with(data) {
+                return Ok(0);
             }
-            if self.pending.starts_with(BOM) {
-                self.pending.drain(..BOM.len());
+            if data.starts_with(BOM) {
+                pos = BOM.len();
             }
             self.fed = true;
         }
-        let mut pos = 0;
         while self.header.is_none() {
-            let Some(end) = self.pending[pos..]
+            let Some(end) = data[pos..]
                 .iter()
                 .position(|&b| b == b'\n')
                 .map(|i| pos + i)
-                .or_else(|| (last && pos < self.pending.len()).then_some(self.pending.len()))
+                .or_else(|| (last && pos < data.len()).then_some(data.len()))
             else {
                 break;
             };
             let line_no = self.lines + 1;
-            let text = std::str::from_utf8(&self.pending[pos..end])
+            let text = std::str::from_utf8(&data[pos..end])
                 .map_err(|_| CoreError::data(self.at(line_no), "expected UTF-8 text"))?;
             let text = text.strip_suffix('\r').unwrap_or(text);
             let trimmed = text.trim_start();
@@ -554,7 +557,7 @@ impl TextParser {
                     && !trimmed.is_empty()
                     && !trimmed.starts_with(|c: char| self.format.comment_chars.contains(&(c as u8)))
                 {
-                    // The first sample row: left in `pending` to be parsed as data.
+                    // The first sample row: not consumed, it is parsed as data.
                     let d = self.format.delimiter.unwrap_or_else(|| Delimiter::detect(text));
                     self.header = Some(positional_header(slots, &self.format, d)?);
                     self.header_line = self.lines;
@@ -562,7 +565,7 @@ impl TextParser {
                 }
             }
             self.lines += 1;
-            pos = (end + 1).min(self.pending.len());
+            pos = (end + 1).min(data.len());
             if trimmed.is_empty() {
                 continue;
             }
@@ -581,8 +584,7 @@ impl TextParser {
             self.header = Some(parse_header(text, &self.format, d, &self.at(line_no))?);
             self.header_line = line_no;
         }
-        self.pending.drain(..pos);
-        Ok(())
+        Ok(pos)
     }
 
     /// Parse the complete rows of `data` (all of it when `last`), leaving trailing blank lines
@@ -624,8 +626,10 @@ impl TextParser {
 
     /// The log: everything fed, checked to the end.
     pub fn finish(mut self) -> CoreResult<ParsedLog> {
+        let mut pending = std::mem::take(&mut self.pending);
         if self.header.is_none() {
-            self.read_prelude(true)?;
+            let used = self.read_prelude(&pending, true)?;
+            pending.drain(..used);
         }
         let Some(header) = self.header.clone() else {
             let what = match self.format.header {
@@ -637,7 +641,6 @@ impl TextParser {
             };
             return Err(CoreError::data(self.source, what));
         };
-        let pending = std::mem::take(&mut self.pending);
         self.parse_block(&pending, true)?;
         if self.cols.rows == 0 {
             return Err(CoreError::data(
