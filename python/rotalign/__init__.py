@@ -7,6 +7,8 @@ A Rust core (``rotalign._core``) with a Python face. Modules, one job each:
 * ``rotalign.schemes`` - rotation schemes and their kinematics
 * ``rotalign.sim`` - simulate a still carrier with a turning IMU
 * ``rotalign.io`` - the ImuLog layout, CSV/NPZ reading and writing, validation
+* ``rotalign.readers`` - every log format in and out (KF-GINS, PSINS, HDF5, user CSVs), axes,
+  gaps, windows, segments
 * ``rotalign.analysis`` - modulation analysis of a scheme (tables, JSON)
 * ``rotalign.align`` - coarse and fine alignment of a log (Tuning, AlignOptions, AlignResult)
 * ``rotalign.montecarlo`` - seeded simulate + align studies with chi-square statistics
@@ -36,6 +38,8 @@ _LAZY = {
     "read_log": "rotalign.io",
     "validate_log": "rotalign.io",
     "write_log": "rotalign.io",
+    "read_input": "rotalign.readers",
+    "write_output": "rotalign.readers",
     "Scheme": "rotalign.schemes",
     "build_scheme": "rotalign.schemes",
     "builtin_schemes": "rotalign.schemes",
@@ -66,8 +70,10 @@ __all__ = [
     "build_scheme",
     "builtin_schemes",
     "load_sensor",
+    "read_input",
     "read_log",
     "simulate",
     "validate_log",
     "write_log",
+    "write_output",
 ]

@@ -1077,6 +1077,19 @@ mod tests {
         assert_eq!(e, "x line 1: missing column 'gx' for dthx (found columns time,az,ay,ax,gz,gy)");
     }
 
+    // KF-GINS text as `write_text` makes it (blanks, no header) reads back bit for bit through
+    // the header-less blank-separated parser.
+    #[test]
+    fn headerless_blank_text_round_trips() {
+        let log = awkward_log(300, false);
+        let bytes = write_text(&log, &[], b' ', false).unwrap();
+        let format = TextFormat { header: HeaderSpec::Positional((0..7).map(Some).collect()), ..TextFormat::default() };
+        let p = feed_in_pieces(&bytes, &format, 777).unwrap();
+        assert_eq!(p.delimiter, Delimiter::Blanks);
+        assert!(same_bits(&p.log, &log));
+        assert_eq!(p.header_line, 0);
+    }
+
     #[test]
     fn splitting_covers_every_byte_once() {
         let data = b"aa\nbbb\nc\ndddd\ne";
