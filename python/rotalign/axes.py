@@ -31,16 +31,14 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from rotalign._errors import ConfigError
-from rotalign.convert import _THETA_SIGN, _TO_RFU, IMU_FRAMES
 
 if TYPE_CHECKING:
     from rotalign.align import AlignResult
     from rotalign.io import ImuLog
+    from rotalign.readers.axes import AxisMap
 
 __all__ = ["UserAxes", "estimates_in_user_axes", "input_record", "result_extras", "user_axes"]
 
-_AXIS_NAMES = {"rfu": ("right", "front", "up"), "frd": ("front", "right", "down")}
-_AXIS_NAMES["flu"] = ("front", "left", "up")
 
 # Estimates that are vectors in the IMU axes (x, y, z). The others are scalars of the rotation
 # axis or per-axis couplings that only mean something in rotalign's axes; they are not mapped.
@@ -92,25 +90,52 @@ class UserAxes:
 
 
 def user_axes(imu_frame: str = "rfu") -> UserAxes:
-    """Return the axis mapping of a log read with ``--imu-frame imu_frame``.
+    """Return the axis mapping of a log read with ``--imu-frame``/``--imu-axes imu_frame``.
 
     Parameters
     ----------
     imu_frame : str
-        ``rfu`` (rotalign, PSINS), ``frd`` or ``flu``.
+        ``rfu`` (rotalign, PSINS), ``frd``, ``flu`` or any right-handed ``x=F,y=U,z=R``.
 
     Returns
     -------
     UserAxes
-        The mapping (the same one ``convert_log`` applies).
+        The mapping (the same one the readers apply).
     """
-    if imu_frame not in _TO_RFU:
-        raise ConfigError(f"imu_frame: expected one of {', '.join(IMU_FRAMES)}, got {imu_frame!r}")
+    from rotalign.readers.axes import parse_axes
+
+    return from_axis_map(parse_axes(imu_frame, "--imu-frame"), name=imu_frame)
+
+
+_AXIS_WORDS = {"R": "right", "L": "left", "F": "front", "B": "back", "U": "up", "D": "down"}
+
+
+def from_axis_map(axis_map: AxisMap, name: str | None = None) -> UserAxes:
+    """Return the ``UserAxes`` of a reader's axis mapping (``--imu-axes``/``--imu-frame``).
+
+    Parameters
+    ----------
+    axis_map : rotalign.readers.axes.AxisMap
+        The sensor-to-IMU rotation the reader applied (``x=F,y=R,z=D`` and its matrix).
+    name : str, optional
+        The name to record (default ``rfu`` for the identity, else the mapping's spec).
+
+    Returns
+    -------
+    UserAxes
+        The same mapping, named by its spec (``rfu`` for the identity).
+    """
+    names = tuple(
+        _AXIS_WORDS.get(part.split("=")[1].strip().upper()[-1:], part)
+        for part in axis_map.spec.split(",")
+    )
+    if len(names) != 3:
+        names = ("x", "y", "z")
     return UserAxes(
-        name=imu_frame,
-        matrix=_TO_RFU[imu_frame].copy(),
-        theta_sign=_THETA_SIGN[imu_frame],
-        axis_names=_AXIS_NAMES[imu_frame],
+        name=name or ("rfu" if axis_map.is_identity else axis_map.spec),
+        matrix=np.asarray(axis_map.to_imu, dtype=float).copy(),
+        theta_sign=float(axis_map.theta_sign),
+        axis_names=(names[0], names[1], names[2]),
     )
 
 
@@ -123,7 +148,12 @@ def _log_format(path: Path) -> str:
 
 
 def input_record(
-    path: str | Path, axes: UserAxes, *, gyro_units: str = "rad", accel_units: str = "m/s"
+    path: str | Path,
+    axes: UserAxes,
+    *,
+    gyro_units: str = "rad",
+    accel_units: str = "m/s",
+    fmt: str | None = None,
 ) -> dict[str, Any]:
     """Return how the log was read: the ``input`` object of the result JSON.
 
@@ -135,6 +165,8 @@ def input_record(
         Its axis mapping.
     gyro_units, accel_units : str
         Units of its gyro and accelerometer columns (increments or rates).
+    fmt : str, optional
+        The format the reader used (default: from the file name).
 
     Returns
     -------
@@ -145,7 +177,7 @@ def input_record(
     p = Path(path)
     return {
         "file": str(p),
-        "format": _log_format(p),
+        "format": fmt or _log_format(p),
         "frame": axes.to_dict(),
         "units": {"time": "s", "gyro": gyro_units, "accel": accel_units, "theta": "rad"},
     }
@@ -188,6 +220,7 @@ def result_extras(
     *,
     gyro_units: str = "rad",
     accel_units: str = "m/s",
+    fmt: str | None = None,
 ) -> dict[str, Any]:
     """Return what the result JSON records beyond ``AlignResult.to_dict()``.
 
@@ -213,7 +246,7 @@ def result_extras(
     from rotalign.truth import truth_errors
 
     extras: dict[str, Any] = {
-        "input": input_record(path, axes, gyro_units=gyro_units, accel_units=accel_units),
+        "input": input_record(path, axes, gyro_units=gyro_units, accel_units=accel_units, fmt=fmt),
         "estimates_user_axes": estimates_in_user_axes(result.estimates, axes),
     }
     theta_end = None if log.theta is None else float(log.theta[-1])
