@@ -30,8 +30,6 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from rotalign._errors import ConfigError
-
 if TYPE_CHECKING:
     from rotalign.align import AlignResult
     from rotalign.io import ImuLog

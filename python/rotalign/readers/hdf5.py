@@ -22,7 +22,7 @@ __all__ = ["read_hdf5", "write_hdf5"]
 
 def _h5py() -> Any:
     try:
-        import h5py  # type: ignore[import-untyped]
+        import h5py  # type: ignore[import-untyped,import-not-found,unused-ignore]
     except ImportError:
         raise ConfigError("HDF5 logs need h5py: pip install 'rotalign[hdf5]' (or h5py)") from None
     return h5py

@@ -220,7 +220,7 @@ def write_psins_imu(
 
 def _scipy_io() -> Any:
     try:
-        import scipy.io  # type: ignore[import-untyped]
+        import scipy.io  # type: ignore[import-untyped,import-not-found,unused-ignore]
     except ImportError:
         raise ConfigError(
             "PSINS .mat needs scipy: pip install 'rotalign[mat]' (or scipy)"
