@@ -316,7 +316,7 @@ def test_bad_input_is_one_line(cli, tmp_path: Path) -> None:
     bad = tmp_path / "bad.imu"
     bad.write_text("% c\n0 0 0 0 0 0\n34 108 380 0 10 9.78\n0.1 0.1 0.1 125 125 125\n1 2 3 4 5\n")
     out = tmp_path / "out"
-    assert_user_error(cli("allan", bad, "--out", out), "bad.imu", "line 5", "expected 6 numbers")
+    assert_user_error(cli("allan", bad, "--out", out), "bad.imu", "line 5", "expected 6 fields")
     assert_user_error(cli("allan", tmp_path / "none.imu", "--out", out), "no such file")
     short = tmp_path / "short.imu"
     short.write_text("0 0 0 0 0 0\n34 108 380 0 10 9.78\n0.1 0.1 0.1 125 125 125\n1 2 3 4 5 6\n")

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import rotalign
-from rotalign.convert import _TO_RFU
+from rotalign.readers.axes import parse_axes
 from rotalign.truth import imu_attitude_deg
 
 
@@ -51,7 +51,7 @@ def test_estimates_in_the_users_axes_of_an_frd_log(cli, sim, tmp_path: Path) -> 
     path, log = sim
     # The same samples written in forward-right-down axes (x front, y right, z down; the
     # encoder clockwise): v_frd = M^T v_rfu with M the FRD -> RFU rotation.
-    m = _TO_RFU["frd"]
+    m = parse_axes("frd").to_imu
     frd = rotalign.ImuLog(
         t=log.t, dtheta=log.dtheta @ m, dv=log.dv @ m, theta=-log.theta, meta=log.meta
     )

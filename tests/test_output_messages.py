@@ -57,16 +57,23 @@ def test_latitude_89_9_is_accepted_and_its_heading_is_weakly_observable(cli, tmp
     # Any latitude short of a pole is physical: 89.9 deg must run. The heading information
     # comes from the horizontal Earth rate Omega cos L, 440 times weaker at 89.9 than at 39.9
     # deg (the Fisher information 440^2 times smaller): at 89.9 deg the heading sigma must stay
-    # at its 0.5 deg (1800") prior, while at 39.9 deg 60 s already halve it.
+    # at a given 0.5 deg (1800") prior, while at 39.9 deg 60 s already halve it. Left to the
+    # coarse stage, whose own heading sigma at 89.9 deg is far beyond what a linearised fine
+    # filter can start from, the alignment is refused with that reason, not with a range error.
+    from rotalign.align import AlignOptions
+
     sig = {}
     for lat in (39.9, 89.9):
         out = tmp_path / f"l{lat}.csv"
         r = cli("simulate", "--lat-deg", lat, "--duration-s", "60", "--imu-rate-hz", "20",
                 "--out", out)  # fmt: skip
         assert r.rc == 0, r.err
-        sig[lat] = rotalign.align(out, lat_deg=lat).imu.heading_sigma_arcsec
+        opts = AlignOptions(heading_prior_deg=0.5)
+        sig[lat] = rotalign.align(out, lat_deg=lat, options=opts).imu.heading_sigma_arcsec
     assert sig[89.9] > 0.95 * 1800.0
     assert sig[39.9] < 0.5 * 1800.0
+    line = assert_user_error(cli("align", tmp_path / "l89.9.csv", "--lat-deg", "89.9"))
+    assert "latitude 89.90 deg" in line and "longer log" in line
     line = assert_user_error(cli("simulate", "--lat-deg", "90", "--out", tmp_path / "p.csv"))
     assert "--lat-deg: expected a latitude strictly between -90 and 90" in line
 

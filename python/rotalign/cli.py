@@ -691,11 +691,14 @@ def align(
         raise ConfigError("--history: only one of --json and --history can be '-' (stdout)")
     tuning = _tuning(sensor, opts)
     options = _align_options(opts)
-    units = {
-        "gyro_units": opts.get("gyro_units") or "format's own",
-        "accel_units": opts.get("accel_units") or "format's own",
-    }
+    given = (opts.get("gyro_units"), opts.get("accel_units"))
     read = read_from_options(log, opts)
+    # Unset units are rotalign's increments for its own layouts, else the format's own.
+    native = read.fmt in ("csv", "npz", "hdf5")
+    units = {
+        "gyro_units": given[0] or ("rad" if native else f"{read.fmt} native"),
+        "accel_units": given[1] or ("m/s" if native else f"{read.fmt} native"),
+    }
     data = read.log
     lat_deg, height_m, site_warn = site_defaults(data, lat_deg, height_m)
     result = run_align(data, lat_deg=lat_deg, height_m=height_m, tuning=tuning, options=options)
