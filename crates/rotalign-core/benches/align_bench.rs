@@ -84,6 +84,23 @@ fn main() {
         log.len(),
         Duration::from_millis(20),
     );
+    // The paper's sensor file as tuning: its scale factors, asymmetries, misalignments and ramp
+    // are considered states (honest σ), the encoder brings the rotation-axis states.
+    let mut paper = cfg.clone();
+    let mut spec = SensorModel::ideal();
+    spec.gyro.scale_factor = [20e-6, 10e-6, 15e-6];
+    spec.gyro.asymmetry = [10e-6, 5e-6, 7e-6];
+    let m = 10.0 * ARCSEC;
+    spec.gyro.misalignment = rotalign_core::sensor::Misalignment { xy: m, xz: m, yx: m, yz: m, zx: m, zy: m };
+    spec.gyro.ramp = Some(rotalign_core::sensor::Ramp { delta: [0.005 * DEG_PER_HOUR; 3], duration: 200.0 });
+    paper.fine.spec = rotalign_core::align::SpecPriors::from_sensor(&spec.gyro, &spec.accel);
+    paper.fine.encoder = EncoderAid::Heading { sigma: 2.0 * ARCSEC };
+    report(
+        "align 480 s @100 Hz, paper spec considered + encoder (28 states)",
+        time_align(&log, &paper, 11),
+        log.len(),
+        Duration::from_millis(40),
+    );
     let mut three = cfg.clone();
     three.fine.passes = 3;
     report(
