@@ -112,6 +112,13 @@ def align_arrays(
     t_start: float,
     config: dict[str, Any],
 ) -> dict[str, Any]: ...
+def encoder_fit(
+    t: NDArray[np.float64],
+    dtheta: NDArray[np.float64],
+    theta: NDArray[np.float64],
+    t_start: float,
+    config: dict[str, Any],
+) -> dict[str, float] | None: ...
 def montecarlo(
     scheme: Scheme,
     lat: float,

@@ -36,6 +36,8 @@ import numpy as np
 from rotalign import __version__, _core
 from rotalign import units as u
 from rotalign._errors import ConfigError
+from rotalign.encoder import EncoderCorrection, correct_encoder
+from rotalign.integrity import IntegrityWarning, check_time_base, from_finding, warning
 from rotalign.io import ImuLog, read_log, validate_log
 
 if TYPE_CHECKING:
@@ -430,8 +432,11 @@ class AlignResult:
         Time of the answer, s.
     theta_end_deg : float or None
         Encoder angle at the end, deg.
-    warnings : list of str
-        Things the user should know (each one line).
+    warnings : list of IntegrityWarning
+        Integrity warnings (code, one-line message naming cause and fix, values); none on a
+        clean log.
+    diagnostics : dict of str to float
+        The statistics behind the integrity checks (SI, units in the names), always reported.
     """
 
     imu: AttitudeResult
@@ -442,13 +447,15 @@ class AlignResult:
     config: dict[str, Any]
     t_end_s: float
     theta_end_deg: float | None
-    warnings: list[str] = field(default_factory=list)
+    warnings: list[IntegrityWarning] = field(default_factory=list)
+    diagnostics: dict[str, float] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         """Return the result JSON (design.md).
 
         Keys: ``imu``, ``carrier`` (when known), ``t_end_s``, ``theta_end_deg``, ``estimates``,
-        ``coarse``, ``config``, ``warnings``, ``conventions``.
+        ``coarse``, ``config``, ``warnings`` (``[{code, message, ...values}]``),
+        ``diagnostics``, ``conventions``.
         """
         d: dict[str, Any] = {
             "imu": self.imu.to_dict(),
@@ -457,7 +464,8 @@ class AlignResult:
             "estimates": self.estimates,
             "coarse": self.coarse,
             "config": self.config,
-            "warnings": list(self.warnings),
+            "warnings": [w.to_dict() for w in self.warnings],
+            "diagnostics": dict(self.diagnostics),
             "conventions": (
                 "heading clockwise from true north, deg; pitch/roll PSINS Euler "
                 "(C_b^n = Rz(yaw) Rx(pitch) Ry(roll), heading = -yaw); sigmas 1-sigma in arcsec; "
@@ -561,6 +569,7 @@ def align(
     tuning: Tuning | SensorSpec | str | Path | None = None,
     options: AlignOptions | None = None,
     check: bool = True,
+    encoder_correction: EncoderCorrection | None = None,
 ) -> AlignResult:
     """Align a still carrier's IMU log: coarse, then fine; IMU and carrier attitude with 1-sigma.
 
@@ -578,7 +587,9 @@ def align(
     options : AlignOptions, optional
         Aligner settings (default ``AlignOptions()``).
     check : bool
-        Validate the log first (``rotalign.io.validate_log``).
+        Validate the log first (``rotalign.io.validate_log``; refuses an implausible time base).
+    encoder_correction : EncoderCorrection, optional
+        Sense, units, scale and latency of the encoder column (``rotalign.encoder``).
 
     Returns
     -------
@@ -588,6 +599,7 @@ def align(
     if not isinstance(log, ImuLog):
         log = read_log(log)
     if check:
+        check_time_base(log)
         validate_log(log)
     opts = options or AlignOptions()
     if tuning is None:
@@ -599,13 +611,14 @@ def align(
     for name, v in (("lat_deg", lat_deg), ("height_m", height_m)):
         if not math.isfinite(v):
             raise ConfigError(f"{name}: expected a finite number, got {v!r}")
-    warnings: list[str] = []
+    warnings: list[IntegrityWarning] = []
     opts_used, shortened = opts.fitted_to(log.duration_s)
     if shortened:
-        warnings.append(shortened)
+        warnings.append(
+            warning("short_window", coarse_s=opts_used.coarse_s, duration_s=log.duration_s)
+        )
     cfg, mode = _core_config(lat_deg, height_m, tun, opts_used, log.theta is not None)
-    if log.theta is None:
-        warnings.append("the log has no encoder column theta: only the IMU attitude is reported")
+    log, applied = correct_encoder(log, encoder_correction or EncoderCorrection(), cfg)
     t_start = float(log.t[0] - (log.t[1] - log.t[0])) if len(log) > 1 else 0.0
     raw = _core.align_arrays(log.t, log.dtheta, log.dv, log.theta, t_start, cfg)
     carrier = AttitudeResult._from_core(raw["carrier"]) if raw["carrier"] is not None else None
@@ -620,7 +633,11 @@ def align(
     meta = log.meta or {}
     config = {
         "tuning": asdict(tun),
-        "options": {**asdict(opts_used), "encoder_used": mode},
+        "options": {
+            **asdict(opts_used),
+            "encoder_used": mode,
+            "encoder_correction": asdict(encoder_correction or EncoderCorrection()),
+        },
         "site": {"lat_deg": lat_deg, "height_m": height_m},
         "log": {
             "source": log.source,
@@ -635,6 +652,7 @@ def align(
         "versions": {"rotalign": __version__},
     }
     theta_end = raw["theta_end"]
+    warnings.extend(from_finding(f) for f in raw["findings"])
     return AlignResult(
         imu=AttitudeResult._from_core(raw["imu"]),
         carrier=carrier,
@@ -645,4 +663,5 @@ def align(
         t_end_s=float(raw["t_end"]),
         theta_end_deg=math.degrees(theta_end) if theta_end is not None else None,
         warnings=warnings,
+        diagnostics={**raw["diagnostics"], **applied},
     )

@@ -551,6 +551,39 @@ def _align_options(opts: dict[str, Any]) -> AlignOptions:
     type=click.Path(dir_okay=False, path_type=Path),
     help="Write the filter history (time, attitude, 1-sigma, innovations) as CSV or NPZ.",
 )
+@click.option(
+    "--theta-sign",
+    type=click.Choice(["1", "-1"]),
+    default="1",
+    show_default=True,
+    help="Sense of the encoder column: 1 counter-clockwise about up, -1 reversed.",
+)
+@click.option(
+    "--theta-units",
+    type=click.Choice(["rad", "deg"]),
+    default="rad",
+    show_default=True,
+    help="Unit of the encoder column.",
+)
+@click.option(
+    "--theta-scale",
+    type=FINITE,
+    default=1.0,
+    show_default=True,
+    help="Factor on the encoder angle (after its unit).",
+)
+@click.option(
+    "--encoder-latency-s",
+    default="0",
+    show_default=True,
+    help="Encoder latency against the gyros, s (theta is read at t + latency), or 'auto' "
+    "to estimate it from the log (estimate and 1-sigma reported).",
+)
+@click.option(
+    "--strict",
+    is_flag=True,
+    help="Exit with status 3 when there is any integrity warning (the JSON is still written).",
+)
 def align(
     log: Path,
     lat_deg: float,
@@ -561,8 +594,13 @@ def align(
     accel_units: str,
     json_out: Path | None,
     history_out: Path | None,
+    theta_sign: str,
+    theta_units: str,
+    theta_scale: float,
+    encoder_latency_s: str,
+    strict: bool,
     **opts: Any,
-) -> None:
+) -> int:
     """Align LOG (CSV or NPZ; IMU increments, theta optional): IMU and carrier attitude.
 
     Logs in another frame or as rates are converted first (--imu-frame, --gyro-units,
@@ -572,21 +610,54 @@ def align(
     fine Kalman filter over the whole log: zero velocity at the rotation axis and, when the log
     has theta, the encoder heading-constancy measurement. Headings clockwise from north; 1-sigma
     in arcsec; a heading error is +phi_U. The JSON is written only when everything succeeded.
+
+    Integrity checks (time base, gravity, up axis, encoder sense/units/scale/latency, latitude,
+    biases) print one line per warning on stderr, naming the likely cause and the option that
+    fixes it; --strict then exits with status 3.
     """
     from rotalign.align import align as run_align
     from rotalign.convert import convert_log
+    from rotalign.encoder import EncoderCorrection
     from rotalign.render import print_alignment
 
     tuning = _tuning(sensor, opts)
     options = _align_options(opts)
+    correction = EncoderCorrection(
+        sign=float(theta_sign),
+        units=theta_units,
+        scale=theta_scale,
+        latency_s=_latency(encoder_latency_s),
+    )
     data = convert_log(
         read_log(log), imu_frame=imu_frame, gyro_units=gyro_units, accel_units=accel_units
     )
-    result = run_align(data, lat_deg=lat_deg, height_m=height_m, tuning=tuning, options=options)
+    result = run_align(
+        data,
+        lat_deg=lat_deg,
+        height_m=height_m,
+        tuning=tuning,
+        options=options,
+        encoder_correction=correction,
+    )
     print_alignment(result, _console())
+    for w in result.warnings:
+        click.echo(f"rotalign: warning: {w.code}: {_one_line(w.message)}", err=True)
     if history_out is not None:
         _write_history(history_out, result)
     _write_json(json_out, result.to_dict())
+    return 3 if strict and result.warnings else 0
+
+
+def _latency(text: str) -> float | str:
+    if text.strip() == "auto":
+        return "auto"
+    try:
+        value = float(text)
+    except ValueError:
+        raise ConfigError(f"--encoder-latency-s: expected seconds or auto, got {text!r}") from None
+    if not math.isfinite(value):
+        raise ConfigError(f"--encoder-latency-s: expected a finite number, got {text!r}")
+    return value
 
 
 def _write_history(path: Path, result: Any) -> None:

@@ -76,8 +76,9 @@ def print_alignment(result: AlignResult, console: Console) -> None:
         f"encoder aid: {result.config['options']['encoder_used']}; "
         f"tuning: {result.config['tuning']['name']}"
     )
-    for w in result.warnings:
-        console.print(f"warning: {w}")
+    if result.warnings:
+        # Each warning is one stderr line (rotalign align prints them); the table counts them.
+        console.print(f"warnings: {len(result.warnings)} (see stderr)")
 
 
 def print_montecarlo(result: McResult, console: Console) -> None:

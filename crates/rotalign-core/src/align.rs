@@ -264,6 +264,7 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     if log.len() < 10 {
         return Err(CoreError::data("log", "too short: at least 10 samples are needed"));
     }
+    let (mut findings, diagnostics) = crate::checks::before_alignment(log, cfg);
     let coarse = coarse_align(log, &cfg.site, &cfg.coarse, &cfg.fine.lever_arm)?;
     let with_theta = log.theta.is_some();
     // Initial velocity of the accelerometer point: C (ω × r) with the first sample's rate.
@@ -288,6 +289,10 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     };
     let carrier = end.theta_end.map(|th| estimate_of(&(end.c_pn * rz(th).transpose()), &p_phi, enc_var));
     let estimates = collect_estimates(&end.kf, &end.corrections);
+    // A data finding already names the cause; odd biases would only be its symptom.
+    if findings.is_empty() {
+        findings = crate::checks::after_fine(log, &estimates, cfg);
+    }
     Ok(AlignResult {
         imu,
         carrier,
@@ -298,8 +303,8 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
         t_end: *log.t.last().unwrap_or(&log.t_start),
         theta_end: end.theta_end,
         steps: end.steps,
-        findings: Vec::new(),
-        diagnostics: Diagnostics::new(),
+        findings,
+        diagnostics,
     })
 }
 

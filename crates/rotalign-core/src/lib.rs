@@ -14,6 +14,7 @@
 //! * [`strapdown`] — attitude and velocity update with coning/sculling
 //! * [`kalman`] — the error-state filter with named state blocks
 //! * [`align`] — coarse (analytic, inertial-frame) and fine alignment, multi-pass
+//! * [`checks`] — data-integrity checks of a log (time base, gravity, axes, encoder, latitude)
 //! * [`findings`] — integrity findings (checks, innovation monitors) as numbers
 //! * [`montecarlo`] — parallel seeded simulate+align runs
 //! * [`allan`] — overlapping Allan deviation (noise identification and tests)
@@ -22,6 +23,7 @@
 pub mod align;
 pub mod allan;
 pub mod attitude;
+pub mod checks;
 pub mod earth;
 pub mod error;
 pub mod findings;

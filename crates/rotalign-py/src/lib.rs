@@ -3,11 +3,12 @@
 //! One file per area, each with a `register` function:
 //! `errors` (CoreError → `rotalign._core.InputError`), `schemes` (`Scheme`, `list_schemes`),
 //! `sim` (`simulate`, the sensor-model dict), `io` (`parse_csv`, `write_csv`), `units` (the
-//! core's unit constants), `modulation`, `align`.
+//! core's unit constants), `modulation`, `align`, `checks` (`encoder_fit`).
 
 use pyo3::prelude::*;
 
 mod align;
+mod checks;
 mod dictargs;
 mod errors;
 mod io;
@@ -60,5 +61,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     io::register(m)?;
     modulation::register(m)?;
     align::register(m)?;
+    checks::register(m)?;
     Ok(())
 }

@@ -1,0 +1,459 @@
+//! Data-integrity checks of a log against the site and the tuning: findings and diagnostics.
+//!
+//! One pass over the samples measures what a still carrier with an IMU turning about its z axis
+//! must show, whatever the scheme or the carrier's tilt:
+//!
+//! * **Time base** — the median sample interval as an IMU rate (plausible: 5 Hz to 100 kHz).
+//! * **Gravity** — the mean |f| against normal gravity at the site. |f| is blind to the turning
+//!   and to a lever arm (its centripetal and tangential terms are horizontal and enter |f| only
+//!   to second order), so the band is the vertical accelerometer prior plus a 200 µg floor for
+//!   gravity anomalies and scale factors.
+//! * **Up axis** — the mean specific force must point along +z (within 30°), and the turning
+//!   (principal axis of Σ Δθ Δθᵀ) must be about ±z.
+//! * **Encoder** — the z-gyro angle ψ(t) = ∫ω_z is θ(t) plus a constant Earth-rate share c·t,
+//!   whatever the tilt (the carrier's z axis is fixed in n). Over epochs ~0.5 s apart, the
+//!   increments are fitted as Δψ = s·Δθ_enc + s·τ·Δθ̇ + c·Δt (least squares; θ̇ from the gyro at
+//!   the epoch instant; plus a·Σ|Δψ| for the z-gyro asymmetry, which a back-and-forth scheme
+//!   rectifies into a false vertical rate): the encoder/gyro ratio 1/s (sense, units, scale) and the latency τ, each
+//!   with σ from the residual scatter plus the model floors (z-gyro scale and asymmetry priors
+//!   for the ratio; an encoder error of its own σ correlated with the rate, σ_enc/θ̇_rms, for τ).
+//! * **Latitude** — the horizontal gyros, turned back by ψ − c·t into the carrier, average the
+//!   horizontal Earth rate w; the accelerometers give the up direction u. With the vertical
+//!   share c (from the encoder fit, or the mean z rate of a still IMU), the Earth rate
+//!   ω = (w, c) gives L̂ = atan2(ω·u, |ω×u|), with σ from ARW/√T, the gyro bias prior (times the
+//!   modulation residual for the horizontal axes) and the x/y-gyro misalignment to the z rate
+//!   (≤ 2·M/T after turning back). A turning log without θ has no vertical share: only
+//!   |ω×u| = Ω cos L is checked (the latitude's magnitude, not its sign).
+//! * **Turning** — the IMU never turns although the encoder column moves (`not_turning`). A
+//!   still log without an encoder motion is a legitimate static alignment: no finding (its
+//!   bias-limited heading σ says what it is worth).
+//!
+//! After the fine filter, [`after_fine`] flags estimated biases beyond 5σ of their prior.
+//! Every band is 5σ (a false alarm in 1.7 million per check on clean data).
+
+use crate::align::{AlignConfig, EncoderAid, Estimate};
+use crate::earth::{Site, OMEGA_IE};
+use crate::findings::{Diagnostics, Finding};
+use crate::truth::ImuLog;
+use crate::units::{ARCSEC, DEG, MICRO_G};
+use nalgebra::{DMatrix, DVector, Matrix3, SymmetricEigen, Vector3};
+
+/// Width of every band, in σ.
+pub const BAND: f64 = 5.0;
+/// Plausible IMU output rates, Hz.
+pub const IMU_RATE_HZ: (f64, f64) = (5.0, 1e5);
+/// Turning below this angle range counts as still, rad.
+pub const MIN_TURN: f64 = 10.0 * DEG;
+/// Largest accepted angle of the mean specific force (and the turning axis) from +z, rad.
+pub const MAX_AXIS_TILT: f64 = 30.0 * DEG;
+/// Floor of the latitude σ for unmodelled effects (deflection of the vertical, tilt terms), rad.
+pub const LAT_FLOOR: f64 = 0.1 * DEG;
+/// Floor of the gravity band: anomalies and accelerometer scale factors, m/s².
+pub const GRAVITY_FLOOR: f64 = 200.0 * MICRO_G;
+/// Relative tolerance for a ratio of 180/π (encoder in degrees).
+pub const UNITS_TOL: f64 = 0.02;
+/// Encoder σ assumed when the encoder aid is off, rad.
+pub const DEFAULT_ENCODER_SIGMA: f64 = 2.0 * ARCSEC;
+/// Spacing of the encoder-fit epochs, s.
+const EPOCH_S: f64 = 0.5;
+
+/// The encoder against the z gyro: Δψ = s·Δθ_enc + s·τ·Δθ̇ + c·Δt.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EncoderFit {
+    /// Encoder angle over gyro angle, 1/s (1 when right; −1 reversed; 180/π in degrees).
+    pub ratio: f64,
+    /// Its 1σ (fit and the z-gyro scale/asymmetry priors).
+    pub ratio_sigma: f64,
+    /// Encoder latency τ, s (positive: θ_enc(t) = θ(t − τ)).
+    pub latency: f64,
+    /// Its 1σ, s (infinite when the rate never changes).
+    pub latency_sigma: f64,
+    /// Earth-rate share (plus bias) of the z gyro, rad/s.
+    pub earth_z: f64,
+    /// Its 1σ from the fit, rad/s.
+    pub earth_z_sigma: f64,
+    /// Range of the z-gyro angle over the log, rad.
+    pub gyro_range: f64,
+    /// Range of the (unwrapped) encoder angle, rad.
+    pub encoder_range: f64,
+}
+
+/// Median sample interval, s.
+fn median_dt(log: &ImuLog) -> f64 {
+    let mut dt: Vec<f64> = (0..log.len()).map(|k| log.dt(k)).collect();
+    let mid = dt.len() / 2;
+    let (_, m, _) = dt.select_nth_unstable_by(mid, f64::total_cmp);
+    *m
+}
+
+/// The encoder column made continuous: a step of about a full turn (2π rad, or 360 for an
+/// encoder logged in degrees) between two samples is a wrap, not a motion.
+pub fn unwrap_theta(theta: &[f64]) -> Vec<f64> {
+    let mut out = Vec::with_capacity(theta.len());
+    let mut offset = 0.0;
+    for (k, &th) in theta.iter().enumerate() {
+        if k > 0 {
+            let d = th - theta[k - 1];
+            if d.abs() > 3.0 {
+                let wrap = |period: f64| period * (d / period).round();
+                let (a, b) = (wrap(std::f64::consts::TAU), wrap(360.0));
+                offset -= if (d - a).abs() <= (d - b).abs() { a } else { b };
+            }
+        }
+        out.push(th + offset);
+    }
+    out
+}
+
+/// Columns of an encoder-fit row: Δθ_enc, Δθ̇, Δt, Σ|Δψ|; then the target Δψ − c_site·Δt.
+const ROW: usize = 5;
+
+/// Least squares of the target on the columns of `rows` that are not (nearly) linear
+/// combinations of the earlier ones (a scheme that never changes its rate cannot tell a latency
+/// from an angle offset; one that turns one way only cannot tell the asymmetry from the scale).
+/// Returns, per column, the estimate and its σ from the residual scatter (None: not fitted).
+fn least_squares(rows: &[[f64; ROW]]) -> Option<Vec<Option<(f64, f64)>>> {
+    let p_all = ROW - 1;
+    let gram = |i: usize, j: usize| rows.iter().map(|r| r[i] * r[j]).sum::<f64>();
+    let mut cols: Vec<usize> = Vec::new();
+    for c in 0..p_all {
+        let trial: Vec<usize> = cols.iter().copied().chain([c]).collect();
+        let diag: Vec<f64> = trial.iter().map(|&i| gram(i, i).sqrt()).collect();
+        if diag.iter().any(|&d| d == 0.0) {
+            continue;
+        }
+        // Smallest eigenvalue of the correlation matrix: 0 for collinear columns.
+        let corr = DMatrix::from_fn(trial.len(), trial.len(), |a, b| gram(trial[a], trial[b]) / (diag[a] * diag[b]));
+        if corr.symmetric_eigenvalues().min() > 1e-9 {
+            cols = trial;
+        }
+    }
+    let p = cols.len();
+    if p == 0 || rows.len() <= p + 2 {
+        return None;
+    }
+    let x = DMatrix::from_fn(rows.len(), p, |i, j| rows[i][cols[j]]);
+    let y = DVector::from_fn(rows.len(), |i, _| rows[i][p_all]);
+    let inv = (x.transpose() * &x).cholesky()?.inverse();
+    let b = &inv * (x.transpose() * &y);
+    let s2 = (&y - &x * &b).norm_squared() / (rows.len() - p) as f64;
+    let mut out = vec![None; p_all];
+    for (j, &c) in cols.iter().enumerate() {
+        out[c] = Some((b[j], (inv[(j, j)] * s2).sqrt()));
+    }
+    Some(out)
+}
+
+/// Fit the encoder against the z gyro (module docs). None without θ or with too few epochs.
+pub fn encoder_fit(log: &ImuLog, cfg: &AlignConfig) -> Option<EncoderFit> {
+    let theta = unwrap_theta(log.theta.as_deref()?);
+    let n = log.len();
+    if n < 10 {
+        return None;
+    }
+    let h_med = median_dt(log);
+    let step = ((EPOCH_S / h_med).round() as usize).clamp(1, n / 8);
+    let rate = |k: usize| log.dtheta[k][2] / log.dt(k);
+    // θ̇ at t_k: the mean of the two interval means around it (exact for a linear rate).
+    let rate_at = |k: usize| if k + 1 < n { 0.5 * (rate(k) + rate(k + 1)) } else { rate(k) };
+    let earth_z_site = OMEGA_IE * cfg.site.lat.sin();
+    let (mut psi, mut psi_min, mut psi_max, mut abs_psi) = (0.0, 0.0f64, 0.0f64, 0.0);
+    let (mut rate_sq, mut prev) = (0.0, None::<[f64; 5]>);
+    let mut rows = Vec::with_capacity(n / step + 1);
+    for k in 0..n {
+        psi += log.dtheta[k][2];
+        abs_psi += log.dtheta[k][2].abs();
+        psi_min = psi_min.min(psi);
+        psi_max = psi_max.max(psi);
+        rate_sq += rate(k).powi(2) * log.dt(k);
+        if k % step == 0 || k + 1 == n {
+            let now = [theta[k], rate_at(k), log.t[k], abs_psi, psi];
+            if let Some(p) = prev {
+                let dt = now[2] - p[2];
+                rows.push([now[0] - p[0], now[1] - p[1], dt, now[3] - p[3], now[4] - p[4] - earth_z_site * dt]);
+            }
+            prev = Some(now);
+        }
+    }
+    let (th_min, th_max) = theta.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    let duration = log.t[n - 1] - log.t_start;
+    let fit = least_squares(&rows)?;
+    let (s, s_sigma) = fit[0]?;
+    let prior = cfg.fine.sigma_gyro_scale_z.hypot(cfg.fine.sigma_gyro_asymmetry_z);
+    let rate_rms = (rate_sq / duration.max(f64::MIN_POSITIVE)).sqrt().max(f64::MIN_POSITIVE);
+    let ratio = 1.0 / s;
+    // Without its own column the vertical share is the site's: its error (the z-gyro bias prior)
+    // then reads as a scale error of (that)/θ̇_rms.
+    let (earth_z, earth_z_sigma, ratio_extra) = match fit[2] {
+        Some((dc, sig)) => (earth_z_site + dc, sig, 0.0),
+        None => (earth_z_site, f64::INFINITY, cfg.fine.sigma_gyro_bias[2] / rate_rms),
+    };
+    let ratio_sigma = (s_sigma / (s * s)).hypot(prior * ratio.abs()).hypot(ratio_extra * ratio.abs());
+    let sigma_enc = match cfg.fine.encoder {
+        EncoderAid::Heading { sigma } | EncoderAid::Attitude { sigma } => sigma,
+        EncoderAid::Off => DEFAULT_ENCODER_SIGMA,
+    };
+    let (latency, latency_sigma) = match fit[1] {
+        Some((b, sig)) => (b / s, (sig / s.abs()).hypot(sigma_enc * ratio.abs() / rate_rms)),
+        None => (0.0, f64::INFINITY),
+    };
+    Some(EncoderFit {
+        ratio,
+        ratio_sigma,
+        latency,
+        latency_sigma,
+        earth_z,
+        earth_z_sigma,
+        gyro_range: psi_max - psi_min,
+        encoder_range: th_max - th_min,
+    })
+}
+
+/// Sums of one pass over the samples.
+struct Sums {
+    f_norm: f64,
+    f_p: Vector3<f64>,
+    /// Horizontal gyro and accelerometer increments turned back into the carrier (x, y).
+    w_back: [f64; 2],
+    f_back: [f64; 2],
+    /// ∫(cos ψ, sin ψ) dt: the modulation residual of the horizontal axes.
+    modulation: [f64; 2],
+    omega_p: Vector3<f64>,
+    outer: Matrix3<f64>,
+    psi_range: f64,
+    /// Largest range of the cumulative angle of any one gyro axis, rad.
+    axis_range: f64,
+    time: f64,
+}
+
+fn sums(log: &ImuLog, earth_z: f64) -> Sums {
+    let mut s = Sums {
+        f_norm: 0.0,
+        f_p: Vector3::zeros(),
+        w_back: [0.0; 2],
+        f_back: [0.0; 2],
+        modulation: [0.0; 2],
+        omega_p: Vector3::zeros(),
+        outer: Matrix3::zeros(),
+        psi_range: 0.0,
+        axis_range: 0.0,
+        time: 0.0,
+    };
+    let (mut psi, mut lo, mut hi) = (0.0, 0.0f64, 0.0f64);
+    let (mut cum, mut cmin, mut cmax) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
+    for k in 0..log.len() {
+        let h = log.dt(k);
+        let dth = Vector3::from(log.dtheta[k]);
+        let dv = Vector3::from(log.dv[k]);
+        // The carrier-fixed angle at mid-interval: the z-gyro angle less its Earth share.
+        let angle = psi + 0.5 * dth.z - earth_z * (s.time + 0.5 * h);
+        psi += dth.z;
+        lo = lo.min(psi);
+        hi = hi.max(psi);
+        let (sn, cs) = angle.sin_cos();
+        s.w_back[0] += cs * dth.x - sn * dth.y;
+        s.w_back[1] += sn * dth.x + cs * dth.y;
+        s.f_back[0] += cs * dv.x - sn * dv.y;
+        s.f_back[1] += sn * dv.x + cs * dv.y;
+        s.modulation[0] += cs * h;
+        s.modulation[1] += sn * h;
+        s.f_norm += dv.norm();
+        s.f_p += dv;
+        s.omega_p += dth;
+        cum += dth;
+        cmin = cmin.inf(&cum);
+        cmax = cmax.sup(&cum);
+        s.outer += dth * dth.transpose();
+        s.time += h;
+    }
+    s.psi_range = hi - lo;
+    s.axis_range = (cmax - cmin).max();
+    s
+}
+
+/// The latitude self-check's numbers: estimate and σ (rad), z-score against the site.
+struct Latitude {
+    estimate: f64,
+    sigma: f64,
+    z: f64,
+}
+
+fn latitude(cfg: &AlignConfig, s: &Sums, vertical: Option<(f64, f64)>, still: bool) -> Option<Latitude> {
+    let t = s.time;
+    let site: &Site = &cfg.site;
+    let lat = site.lat;
+    let (w, f): (Vector3<f64>, Vector3<f64>) = if still {
+        (s.omega_p / t, s.f_p / t)
+    } else {
+        (
+            Vector3::new(s.w_back[0] / t, s.w_back[1] / t, 0.0),
+            Vector3::new(s.f_back[0] / t, s.f_back[1] / t, s.f_p.z / t),
+        )
+    };
+    let u = f.try_normalize(1e-9)?;
+    let fine = &cfg.fine;
+    let arw = fine.noise.gyro_white;
+    let bias = fine.sigma_gyro_bias;
+    let residual = if still { 1.0 } else { s.modulation[0].hypot(s.modulation[1]) / t };
+    let horizontal_bias = bias[0].max(bias[1]) * residual;
+    let misalignment = if still { 0.0 } else { 2.0 * fine.sigma_axis_misalignment / t };
+    let sigma_h = (arw[0].max(arw[1]).powi(2) / t + horizontal_bias.powi(2) + misalignment.powi(2)).sqrt();
+    let vertical = if still { Some((w.z, (arw[2].powi(2) / t).sqrt())) } else { vertical };
+    // A vertical share known no better than 5 % of Ω says nothing about the latitude.
+    let vertical = vertical.filter(|&(_, sig)| sig < 0.05 * OMEGA_IE);
+    match vertical {
+        Some((c, c_sigma)) => {
+            let omega = Vector3::new(w.x, w.y, c);
+            let (v, h) = (omega.dot(&u), omega.cross(&u).norm());
+            let sigma_v = c_sigma.hypot(bias[2]);
+            let estimate = v.atan2(h);
+            let sigma = (h * sigma_v).hypot(v * sigma_h) / (h * h + v * v).max(f64::MIN_POSITIVE);
+            let z = (estimate - lat) / sigma.hypot(LAT_FLOOR);
+            Some(Latitude { estimate, sigma, z })
+        }
+        None => {
+            // No vertical share: give ω the one the site predicts and test |ω×u| = Ω cos L.
+            let c = if u.z.abs() > 1e-3 { (OMEGA_IE * lat.sin() - (w.x * u.x + w.y * u.y)) / u.z } else { 0.0 };
+            let h = Vector3::new(w.x, w.y, c).cross(&u).norm();
+            let expected = OMEGA_IE * lat.cos();
+            let estimate = (h / OMEGA_IE).min(1.0).acos().copysign(lat);
+            let slope = OMEGA_IE * lat.sin().abs();
+            let sigma = sigma_h / slope.max(f64::MIN_POSITIVE);
+            let z = (h - expected) / sigma_h.hypot(slope * LAT_FLOOR);
+            Some(Latitude { estimate, sigma, z })
+        }
+    }
+}
+
+/// The checks before alignment: findings (empty on a clean log) and their statistics.
+pub fn before_alignment(log: &ImuLog, cfg: &AlignConfig) -> (Vec<Finding>, Diagnostics) {
+    let mut findings = Vec::new();
+    let mut diag = Diagnostics::new();
+    if log.len() < 10 {
+        return (findings, diag);
+    }
+    let rate_hz = 1.0 / median_dt(log);
+    diag.push(("imu_rate_hz", rate_hz));
+    if !(IMU_RATE_HZ.0..=IMU_RATE_HZ.1).contains(&rate_hz) {
+        findings.push(Finding::new("time_base", vec![("imu_rate_hz", rate_hz)]));
+    }
+    let fit = encoder_fit(log, cfg);
+    // Turning the horizontal axes back needs the vertical share; the site's value serves
+    // before the encoder's is known (its error turns w by less than a degree over the log).
+    let earth_z_site = OMEGA_IE * cfg.site.lat.sin();
+    let s = sums(log, fit.map_or(earth_z_site, |f| if f.gyro_range >= MIN_TURN { f.earth_z } else { earth_z_site }));
+    let t = s.time;
+    let still = s.psi_range < MIN_TURN;
+    diag.push(("turned_rad", s.psi_range));
+
+    // Gravity: mean |f| against normal gravity.
+    let g_mean = s.f_norm / t;
+    let g_site = cfg.site.gravity();
+    let g_sigma = cfg.fine.sigma_accel_bias[2].hypot(GRAVITY_FLOOR);
+    diag.push(("gravity_mps2", g_mean));
+    diag.push(("gravity_expected_mps2", g_site));
+    if (g_mean - g_site).abs() > BAND * g_sigma {
+        findings.push(Finding::new(
+            "gravity_magnitude",
+            vec![("gravity_mps2", g_mean), ("expected_mps2", g_site), ("sigma_mps2", g_sigma)],
+        ));
+    }
+
+    // Up axis: mean f along +z; the turning about ±z.
+    let f_mean = s.f_p / t;
+    let up_tilt = (f_mean.z / f_mean.norm().max(f64::MIN_POSITIVE)).clamp(-1.0, 1.0).acos();
+    diag.push(("up_tilt_rad", up_tilt));
+    let eig = SymmetricEigen::new(s.outer);
+    let imax = eig.eigenvalues.imax();
+    let axis = eig.eigenvectors.column(imax);
+    // The principal axis means something only when some axis turned.
+    let turn_tilt = if s.axis_range >= MIN_TURN { axis[2].abs().clamp(0.0, 1.0).acos() } else { 0.0 };
+    diag.push(("turn_axis_tilt_rad", turn_tilt));
+    let axis_bad = up_tilt > MAX_AXIS_TILT || turn_tilt > MAX_AXIS_TILT;
+    if axis_bad {
+        findings.push(Finding::new("axis_not_up", vec![("up_tilt_rad", up_tilt), ("turn_axis_tilt_rad", turn_tilt)]));
+    }
+
+    // Encoder: sense, units, scale, latency.
+    let mut vertical = None;
+    if let Some(e) = fit {
+        diag.push(("encoder_range_rad", e.encoder_range));
+        if e.gyro_range < MIN_TURN && e.encoder_range >= MIN_TURN && !axis_bad {
+            findings.push(Finding::new(
+                "not_turning",
+                vec![("gyro_range_rad", e.gyro_range), ("encoder_range_rad", e.encoder_range)],
+            ));
+        } else if e.gyro_range >= MIN_TURN && !axis_bad {
+            encoder_findings(&e, &mut findings, &mut diag);
+            vertical = Some((e.earth_z, e.earth_z_sigma));
+        }
+    }
+
+    // Latitude (meaningless when the axes are wrong: the axis finding names the cause).
+    if !axis_bad {
+        if let Some(l) = latitude(cfg, &s, vertical, still) {
+            diag.push(("lat_estimate_rad", l.estimate));
+            diag.push(("lat_sigma_rad", l.sigma));
+            if l.z.abs() > BAND {
+                findings.push(Finding::new(
+                    "latitude_mismatch",
+                    vec![("lat_estimate_rad", l.estimate), ("lat_sigma_rad", l.sigma), ("lat_given_rad", cfg.site.lat)],
+                ));
+            }
+        }
+    }
+    (findings, diag)
+}
+
+fn encoder_findings(e: &EncoderFit, findings: &mut Vec<Finding>, diag: &mut Diagnostics) {
+    diag.push(("encoder_ratio", e.ratio));
+    diag.push(("encoder_ratio_sigma", e.ratio_sigma));
+    diag.push(("encoder_latency_s", e.latency));
+    diag.push(("encoder_latency_sigma_s", e.latency_sigma));
+    let ratio = ("ratio", e.ratio);
+    let ratio_sigma = ("ratio_sigma", e.ratio_sigma);
+    let mag = e.ratio.abs();
+    let units = [1.0 / DEG, DEG].iter().any(|u| (mag / u - 1.0).abs() < UNITS_TOL);
+    if e.ratio < 0.0 {
+        findings.push(Finding::new("encoder_sense", vec![ratio, ratio_sigma]));
+    }
+    if units {
+        findings.push(Finding::new("encoder_units", vec![ratio, ratio_sigma]));
+    } else if (mag - 1.0).abs() > BAND * e.ratio_sigma {
+        findings.push(Finding::new("encoder_scale", vec![ratio, ratio_sigma]));
+    }
+    if e.latency_sigma.is_finite() && e.latency.abs() > BAND * e.latency_sigma {
+        findings.push(Finding::new(
+            "encoder_latency",
+            vec![("latency_s", e.latency), ("latency_sigma_s", e.latency_sigma)],
+        ));
+    }
+}
+
+/// After the fine filter: gyro and accelerometer biases beyond 5σ of their prior. Without its
+/// own state, the z-gyro scale error reads as a vertical bias δK_z·⟨ω_z⟩ and the asymmetry as
+/// δK_a·⟨|ω_z|⟩; their priors widen the vertical gyro's band accordingly.
+pub fn after_fine(log: &ImuLog, estimates: &[Estimate], cfg: &AlignConfig) -> Vec<Finding> {
+    use crate::kalman::Block;
+    let duration = (log.t.last().copied().unwrap_or(log.t_start) - log.t_start).max(f64::MIN_POSITIVE);
+    let (net, abs) = log.dtheta.iter().fold((0.0, 0.0), |(a, b), d| (a + d[2], b + d[2].abs()));
+    let has = |b: Block| cfg.fine.optional.contains(&b);
+    let scale = if has(Block::GyroScaleZ) { 0.0 } else { cfg.fine.sigma_gyro_scale_z * net.abs() / duration };
+    let asym = if has(Block::GyroAsymmetryZ) { 0.0 } else { cfg.fine.sigma_gyro_asymmetry_z * abs / duration };
+    let mut gyro = cfg.fine.sigma_gyro_bias;
+    gyro[2] = gyro[2].hypot(scale).hypot(asym);
+    let mut out = Vec::new();
+    for e in estimates {
+        let (prior, value, sigma) = match e.name {
+            "gyro_bias" => (gyro, "gyro_bias_radps", "prior_sigma_radps"),
+            "accel_bias" => (cfg.fine.sigma_accel_bias, "accel_bias_mps2", "prior_sigma_mps2"),
+            _ => continue,
+        };
+        for (axis, (&v, &p)) in e.value.iter().zip(prior.iter()).enumerate() {
+            if p > 0.0 && v.abs() > BAND * p {
+                out.push(Finding::new("bias_outside_prior", vec![("axis", axis as f64), (value, v), (sigma, p)]));
+            }
+        }
+    }
+    out
+}

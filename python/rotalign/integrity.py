@@ -1,0 +1,288 @@
+"""Integrity warnings: the core's findings worded as the likely cause and the option that fixes it.
+
+The core measures (``rotalign-core`` ``checks``, the innovation monitors); this module words
+each finding once. A warning is one line, printed on stderr by ``rotalign align`` and stored in
+the result JSON as ``{"code", "message", ...values}``; ``--strict`` exits with status 3 when
+there is any. Clean logs raise none.
+
+API
+---
+CODES
+    Every stable code, mapped to its message template.
+IntegrityWarning
+    One warning: ``code``, ``message``, ``values`` (SI, names carry units), ``intervals`` (s).
+from_finding(finding)
+    Word one core finding (``{"code", "values", "intervals"}``).
+warning(code, **values)
+    A warning raised on the Python side (``short_window``).
+check_time_base(log)
+    Refuse a log whose sample interval no IMU has (time in ms or us): ``LogError``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from rotalign._errors import LogError
+
+if TYPE_CHECKING:
+    from rotalign.io import ImuLog
+
+__all__ = ["CODES", "IMU_RATE_HZ", "IntegrityWarning", "check_time_base", "from_finding", "warning"]
+
+#: Plausible IMU output rates, Hz (the core's ``checks::IMU_RATE_HZ``).
+IMU_RATE_HZ = (5.0, 1e5)
+
+_DEG = math.pi / 180.0
+_ARCSEC = _DEG / 3600.0
+_DPH = _DEG / 3600.0
+_UG = 9.80665e-6
+
+
+def _deg(v: dict[str, float], k: str) -> str:
+    return f"{v.get(k, math.nan) / _DEG:.3f} deg"
+
+
+def _encoder_sense(v: dict[str, float]) -> str:
+    return (
+        f"the encoder angle runs opposite to the z gyro (ratio {v.get('ratio', math.nan):.6g}): "
+        "reversed encoder sense (or a z gyro sign flipped)? use --theta-sign -1"
+    )
+
+
+def _encoder_units(v: dict[str, float]) -> str:
+    r = abs(v.get("ratio", math.nan))
+    unit = "degrees" if r > 1.0 else "radians where degrees were declared"
+    return (
+        f"the encoder angle is {r:.6g} times the z-gyro angle: encoder in {unit}? "
+        "use --theta-units deg (or rad)"
+    )
+
+
+def _encoder_scale(v: dict[str, float]) -> str:
+    r, s = v.get("ratio", math.nan), v.get("ratio_sigma", math.nan)
+    return (
+        f"the encoder angle is {r:.8g} (1-sigma {s:.2g}) times the z-gyro angle: encoder scale "
+        f"error? use --theta-scale {1.0 / r:.8g}"
+    )
+
+
+def _encoder_latency(v: dict[str, float]) -> str:
+    t, s = v.get("latency_s", math.nan), v.get("latency_sigma_s", math.nan)
+    return (
+        f"the encoder lags the gyros by {t * 1e3:.4g} ms (1-sigma {s * 1e3:.2g} ms): encoder "
+        f"latency? use --encoder-latency-s auto (or {t:.6g})"
+    )
+
+
+def _latitude(v: dict[str, float]) -> str:
+    return (
+        f"the Earth rate says latitude {_deg(v, 'lat_estimate_rad')} (1-sigma "
+        f"{_deg(v, 'lat_sigma_rad')}), not the given {_deg(v, 'lat_given_rad')}: wrong "
+        "latitude or its sign, or a flipped gyro axis? fix --lat-deg, or the axes "
+        "(--imu-frame/--imu-axes)"
+    )
+
+
+def _gravity(v: dict[str, float]) -> str:
+    g, e = v.get("gravity_mps2", math.nan), v.get("expected_mps2", math.nan)
+    return (
+        f"mean |f| = {g:.6g} m/s^2, normal gravity at the site is {e:.6g} m/s^2: accelerometer "
+        "units or scale, or the height? check --accel-units and --height-m"
+    )
+
+
+def _axis(v: dict[str, float]) -> str:
+    return (
+        f"gravity is {_deg(v, 'up_tilt_rad')} from the IMU's +z axis and the turning "
+        f"{_deg(v, 'turn_axis_tilt_rad')} from z: wrong IMU frame or axes (FRD read as RFU, "
+        "turning axis not z)? use --imu-frame/--imu-axes"
+    )
+
+
+def _time_base(v: dict[str, float]) -> str:
+    return (
+        f"the sample rate is {v.get('imu_rate_hz', math.nan):.6g} Hz, implausible for an IMU: "
+        "time in ms or us? use --time-units"
+    )
+
+
+def _not_turning(v: dict[str, float]) -> str:
+    return (
+        f"the IMU never turns (z gyro {_deg(v, 'gyro_range_rad')}) though the encoder moves "
+        f"{_deg(v, 'encoder_range_rad')}: the heading is bias-limited; check the turntable and "
+        "the encoder column"
+    )
+
+
+def _bias(v: dict[str, float]) -> str:
+    axis = "xyz"[int(v.get("axis", 0)) % 3]
+    if "gyro_bias_radps" in v:
+        size = f"gyro {axis} bias {v['gyro_bias_radps'] / _DPH:.4g} deg/h"
+        prior = f"{v.get('prior_sigma_radps', math.nan) / _DPH:.3g} deg/h"
+        opt = "--gyro-bias-dph"
+    else:
+        size = f"accelerometer {axis} bias {v.get('accel_bias_mps2', math.nan) / _UG:.4g} ug"
+        prior = f"{v.get('prior_sigma_mps2', math.nan) / _UG:.3g} ug"
+        opt = "--accel-bias-ug"
+    return (
+        f"estimated {size} is beyond 5 sigma of its prior {prior}: wrong tuning or units "
+        f"(or the height)? use --sensor or {opt}"
+    )
+
+
+def _coarse(v: dict[str, float]) -> str:
+    s = v.get("sigma_heading_rad", math.nan)
+    return (
+        f"the coarse heading 1-sigma ({s / _DEG:.3g} deg) is too large for the linearised fine "
+        "filter: log too short or latitude too high? use a longer log or --coarse-s"
+    )
+
+
+def _coning(v: dict[str, float]) -> str:
+    return (
+        "the rotation per sample is too large even for the best coning correction (residual "
+        "above 0.1 sigma): raise the IMU rate"
+    )
+
+
+def _innovation_velocity(v: dict[str, float]) -> str:
+    return (
+        "zero-velocity innovations are outside their chi-square band: the base is not still, "
+        "or sigma_v is too small? use --sigma-v-mps"
+    )
+
+
+def _innovation_encoder(v: dict[str, float]) -> str:
+    return (
+        "encoder innovations are outside their chi-square band: encoder fault or axis tilt? "
+        "check the encoder options, or --encoder off"
+    )
+
+
+def _disturbance(v: dict[str, float]) -> str:
+    return "the vehicle was disturbed: bursts were gated or down-weighted (intervals listed)"
+
+
+def _short_window(v: dict[str, float]) -> str:
+    return (
+        f"coarse window shortened to {v.get('coarse_s', math.nan):g} s (half of the "
+        f"{v.get('duration_s', math.nan):g} s log)"
+    )
+
+
+#: Every stable code and its wording (the contract of issue #7).
+CODES: dict[str, Any] = {
+    "encoder_sense": _encoder_sense,
+    "encoder_units": _encoder_units,
+    "encoder_scale": _encoder_scale,
+    "encoder_latency": _encoder_latency,
+    "latitude_mismatch": _latitude,
+    "gravity_magnitude": _gravity,
+    "axis_not_up": _axis,
+    "time_base": _time_base,
+    "not_turning": _not_turning,
+    "bias_outside_prior": _bias,
+    "coarse_sigma_large": _coarse,
+    "coning": _coning,
+    "innovation_velocity": _innovation_velocity,
+    "innovation_encoder": _innovation_encoder,
+    "disturbance": _disturbance,
+    "short_window": _short_window,
+}
+
+
+@dataclass(frozen=True)
+class IntegrityWarning:
+    """One integrity warning.
+
+    Attributes
+    ----------
+    code : str
+        Stable code (a key of ``CODES``).
+    message : str
+        One line: what was seen, the likely cause and the option that fixes it.
+    values : dict of str to float
+        The statistics behind it (SI; each name carries its unit).
+    intervals : list of tuple of float
+        Time intervals it refers to, s.
+    """
+
+    code: str
+    message: str
+    values: dict[str, float] = field(default_factory=dict)
+    intervals: list[tuple[float, float]] = field(default_factory=list)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Return the JSON object ``{"code", "message", ...values, "intervals"?}``."""
+        d: dict[str, Any] = {"code": self.code, "message": self.message, **self.values}
+        if self.intervals:
+            d["intervals"] = [list(iv) for iv in self.intervals]
+        return d
+
+
+def warning(
+    code: str, intervals: list[tuple[float, float]] | None = None, **values: float
+) -> IntegrityWarning:
+    """Return the warning of ``code`` with ``values`` (SI), worded.
+
+    Parameters
+    ----------
+    code : str
+        A key of ``CODES``.
+    intervals : list of tuple of float, optional
+        Time intervals, s.
+    **values : float
+        The statistics behind it.
+
+    Returns
+    -------
+    IntegrityWarning
+        The warning.
+    """
+    words = CODES.get(code)
+    message = words(values) if words is not None else f"integrity finding {code}"
+    return IntegrityWarning(code, message, dict(values), list(intervals or []))
+
+
+def from_finding(finding: dict[str, Any]) -> IntegrityWarning:
+    """Word one core finding ``{"code", "values", "intervals"}``."""
+    ivs = [(float(a), float(b)) for a, b in finding.get("intervals", [])]
+    values = {str(k): float(v) for k, v in finding.get("values", {}).items()}
+    return warning(str(finding["code"]), ivs, **values)
+
+
+def check_time_base(log: ImuLog) -> None:
+    """Refuse a log whose median sample interval is implausible for an IMU.
+
+    Time in ms or us makes every interval 1000 or 10^6 times too long: the Earth rate, gravity
+    and every rate would then be read wrong by that factor, so the log is refused before any
+    other check (whose messages would name the wrong cause).
+
+    Parameters
+    ----------
+    log : ImuLog
+        The samples.
+
+    Raises
+    ------
+    LogError
+        One line naming the file, column t, the rate found and the plausible range.
+    """
+    if len(log) < 2:
+        return
+    dt = float(np.median(np.diff(log.t)))
+    if dt <= 0.0:
+        return  # validate_log names the non-increasing time stamps
+    rate = 1.0 / dt
+    lo, hi = IMU_RATE_HZ
+    if not lo <= rate <= hi:
+        raise LogError(
+            f"{log.source or 'log'}: column t: median sample interval {dt:.6g} s = {rate:.6g} Hz "
+            f"(expected an IMU rate of {lo:g} Hz to {hi:g} Hz; time_base: time in ms or us? "
+            "use --time-units)"
+        )
