@@ -64,7 +64,8 @@ def test_psins_made_log_aligns_within_three_sigma(tuning: Tuning) -> None:
     ):
         assert abs((est - true) * 3600.0) < 3.0 * sig + 0.3
     assert r.carrier is None
-    assert any("no encoder column" in w for w in r.warnings)
+    # A log without theta is legitimate (issue #7): clean data raise no warning at all.
+    assert r.warnings == []
 
 
 def test_tuning_in_datasheet_units_reproduces_theory_table() -> None:
@@ -172,7 +173,7 @@ def test_no_theta_no_carrier(cli, tmp_path: Path) -> None:
     assert r.rc == 0, r.err
     d = json.loads(out.read_text())
     assert "carrier" not in d and d["config"]["options"]["encoder_used"] == "off"
-    assert any("no encoder column" in w for w in d["warnings"])
+    assert d["warnings"] == []  # no theta is legitimate: no warning
 
 
 def test_multipass_and_optional_states_run_from_the_cli(cli, tmp_path: Path) -> None:
