@@ -4,6 +4,8 @@
 //! * align 480 s at 100 Hz, 12-state filter at 10 Hz, one core — budget 20 ms (> 2.4 M samples/s),
 //!   simulation excluded;
 //! * the same with the encoder measurement and the rotation-axis states (15 + clone);
+//! * the integrity checks alone (`checks::before_alignment`), 480 s — budget 7 ms (every check
+//!   on may cost at most half the 15 ms alignment: the 1.5x);
 //! * align a 2-hour 100 Hz log (720,000 samples) in the core (the CLI adds reading; see
 //!   bench/align_cli.py);
 //! * 1,000-run Monte Carlo of the improved scheme (simulate + align, 480 s, 100 Hz) on all
@@ -16,6 +18,7 @@ mod common;
 use nalgebra::Vector3;
 use rotalign_core::align::{align, AlignConfig, EncoderAid};
 use rotalign_core::attitude::dcm_from_heading_pitch_roll;
+use rotalign_core::checks::before_alignment;
 use rotalign_core::earth::Site;
 use rotalign_core::kalman::Block;
 use rotalign_core::montecarlo::{run, Scenario};
@@ -75,6 +78,16 @@ fn main() {
     let cfg = common::theory_align(39.9);
     println!("rotalign-core alignment benchmarks (single thread unless noted)");
     report("align 480 s @100 Hz, 12 states @10 Hz", time_align(&log, &cfg, 21), log.len(), Duration::from_millis(20));
+    let checks = median(
+        (0..21)
+            .map(|_| {
+                let t = Instant::now();
+                std::hint::black_box(before_alignment(&log, &cfg));
+                t.elapsed()
+            })
+            .collect(),
+    );
+    report("integrity checks alone, 480 s @100 Hz", checks, log.len(), Duration::from_millis(7));
     let mut rich = cfg.clone();
     rich.fine.encoder = EncoderAid::Heading { sigma: 2.0 * ARCSEC };
     rich.fine.optional = vec![Block::GyroScaleZ, Block::GyroAsymmetryZ, Block::GyroAxisMisalignment];

@@ -119,7 +119,7 @@ fn least_squares(rows: &[[f64; ROW]]) -> Option<Vec<Option<(f64, f64)>>> {
     for c in 0..p_all {
         let trial: Vec<usize> = cols.iter().copied().chain([c]).collect();
         let diag: Vec<f64> = trial.iter().map(|&i| gram(i, i).sqrt()).collect();
-        if diag.iter().any(|&d| d == 0.0) {
+        if diag.contains(&0.0) {
             continue;
         }
         // Smallest eigenvalue of the correlation matrix: 0 for collinear columns.
@@ -146,12 +146,18 @@ fn least_squares(rows: &[[f64; ROW]]) -> Option<Vec<Option<(f64, f64)>>> {
 
 /// Fit the encoder against the z gyro (module docs). None without θ or with too few epochs.
 pub fn encoder_fit(log: &ImuLog, cfg: &AlignConfig) -> Option<EncoderFit> {
-    let theta = unwrap_theta(log.theta.as_deref()?);
-    let n = log.len();
-    if n < 10 {
+    if log.len() < 10 {
         return None;
     }
-    let h_med = median_dt(log);
+    fit_encoder(log, cfg, median_dt(log))
+}
+
+fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit> {
+    let theta = unwrap_theta(log.theta.as_deref()?);
+    let n = log.len();
+    if theta.len() != n {
+        return None;
+    }
     let step = ((EPOCH_S / h_med).round() as usize).clamp(1, n / 8);
     let rate = |k: usize| log.dtheta[k][2] / log.dt(k);
     // θ̇ at t_k: the mean of the two interval means around it (exact for a linear rate).
@@ -160,14 +166,14 @@ pub fn encoder_fit(log: &ImuLog, cfg: &AlignConfig) -> Option<EncoderFit> {
     let (mut psi, mut psi_min, mut psi_max, mut abs_psi) = (0.0, 0.0f64, 0.0f64, 0.0);
     let (mut rate_sq, mut prev) = (0.0, None::<[f64; 5]>);
     let mut rows = Vec::with_capacity(n / step + 1);
-    for k in 0..n {
+    for (k, &th) in theta.iter().enumerate() {
         psi += log.dtheta[k][2];
         abs_psi += log.dtheta[k][2].abs();
         psi_min = psi_min.min(psi);
         psi_max = psi_max.max(psi);
         rate_sq += rate(k).powi(2) * log.dt(k);
         if k % step == 0 || k + 1 == n {
-            let now = [theta[k], rate_at(k), log.t[k], abs_psi, psi];
+            let now = [th, rate_at(k), log.t[k], abs_psi, psi];
             if let Some(p) = prev {
                 let dt = now[2] - p[2];
                 rows.push([now[0] - p[0], now[1] - p[1], dt, now[3] - p[3], now[4] - p[4] - earth_z_site * dt]);
@@ -329,15 +335,17 @@ fn latitude(cfg: &AlignConfig, s: &Sums, vertical: Option<(f64, f64)>, still: bo
 pub fn before_alignment(log: &ImuLog, cfg: &AlignConfig) -> (Vec<Finding>, Diagnostics) {
     let mut findings = Vec::new();
     let mut diag = Diagnostics::new();
-    if log.len() < 10 {
+    let n = log.len();
+    if n < 10 || log.dtheta.len() != n || log.dv.len() != n {
         return (findings, diag);
     }
-    let rate_hz = 1.0 / median_dt(log);
+    let h_med = median_dt(log);
+    let rate_hz = 1.0 / h_med;
     diag.push(("imu_rate_hz", rate_hz));
     if !(IMU_RATE_HZ.0..=IMU_RATE_HZ.1).contains(&rate_hz) {
         findings.push(Finding::new("time_base", vec![("imu_rate_hz", rate_hz)]));
     }
-    let fit = encoder_fit(log, cfg);
+    let fit = fit_encoder(log, cfg, h_med);
     // Turning the horizontal axes back needs the vertical share; the site's value serves
     // before the encoder's is known (its error turns w by less than a degree over the log).
     let earth_z_site = OMEGA_IE * cfg.site.lat.sin();
@@ -435,6 +443,9 @@ fn encoder_findings(e: &EncoderFit, findings: &mut Vec<Finding>, diag: &mut Diag
 /// δK_a·⟨|ω_z|⟩; their priors widen the vertical gyro's band accordingly.
 pub fn after_fine(log: &ImuLog, estimates: &[Estimate], cfg: &AlignConfig) -> Vec<Finding> {
     use crate::kalman::Block;
+    if log.is_empty() {
+        return Vec::new();
+    }
     let duration = (log.t.last().copied().unwrap_or(log.t_start) - log.t_start).max(f64::MIN_POSITIVE);
     let (net, abs) = log.dtheta.iter().fold((0.0, 0.0), |(a, b), d| (a + d[2], b + d[2].abs()));
     let has = |b: Block| cfg.fine.optional.contains(&b);
