@@ -111,8 +111,10 @@ const ROW: usize = 5;
 /// Least squares of the target on the columns of `rows` that are not (nearly) linear
 /// combinations of the earlier ones (a scheme that never changes its rate cannot tell a latency
 /// from an angle offset; one that turns one way only cannot tell the asymmetry from the scale).
-/// Returns, per column, the estimate and its σ from the residual scatter (None: not fitted).
-fn least_squares(rows: &[[f64; ROW]]) -> Option<Vec<Option<(f64, f64)>>> {
+/// Returns, per column, the estimate and its σ from the residual scatter, but never less than
+/// `floor` per row (None: not fitted): noise-free data would otherwise turn tiny model errors
+/// of nearly collinear columns into confident biases.
+fn least_squares(rows: &[[f64; ROW]], floor: f64) -> Option<Vec<Option<(f64, f64)>>> {
     let p_all = ROW - 1;
     let gram = |i: usize, j: usize| rows.iter().map(|r| r[i] * r[j]).sum::<f64>();
     let mut cols: Vec<usize> = Vec::new();
@@ -136,7 +138,7 @@ fn least_squares(rows: &[[f64; ROW]]) -> Option<Vec<Option<(f64, f64)>>> {
     let y = DVector::from_fn(rows.len(), |i, _| rows[i][p_all]);
     let inv = (x.transpose() * &x).cholesky()?.inverse();
     let b = &inv * (x.transpose() * &y);
-    let s2 = (&y - &x * &b).norm_squared() / (rows.len() - p) as f64;
+    let s2 = ((&y - &x * &b).norm_squared() / (rows.len() - p) as f64).max(floor * floor);
     let mut out = vec![None; p_all];
     for (j, &c) in cols.iter().enumerate() {
         out[c] = Some((b[j], (inv[(j, j)] * s2).sqrt()));
@@ -183,22 +185,27 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
     }
     let (th_min, th_max) = theta.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
     let duration = log.t[n - 1] - log.t_start;
-    let fit = least_squares(&rows)?;
-    let (s, s_sigma) = fit[0]?;
-    let prior = cfg.fine.sigma_gyro_scale_z.hypot(cfg.fine.sigma_gyro_asymmetry_z);
-    let rate_rms = (rate_sq / duration.max(f64::MIN_POSITIVE)).sqrt().max(f64::MIN_POSITIVE);
-    let ratio = 1.0 / s;
-    // Without its own column the vertical share is the site's: its error (the z-gyro bias prior)
-    // then reads as a scale error of (that)/θ̇_rms.
-    let (earth_z, earth_z_sigma, ratio_extra) = match fit[2] {
-        Some((dc, sig)) => (earth_z_site + dc, sig, 0.0),
-        None => (earth_z_site, f64::INFINITY, cfg.fine.sigma_gyro_bias[2] / rate_rms),
-    };
-    let ratio_sigma = (s_sigma / (s * s)).hypot(prior * ratio.abs()).hypot(ratio_extra * ratio.abs());
+    // Each increment carries two encoder readings of σ_enc each and the z gyro's ARW over it.
     let sigma_enc = match cfg.fine.encoder {
         EncoderAid::Heading { sigma } | EncoderAid::Attitude { sigma } => sigma,
         EncoderAid::Off => DEFAULT_ENCODER_SIGMA,
     };
+    let floor = (2.0 * sigma_enc.powi(2) + cfg.fine.noise.gyro_white[2].powi(2) * step as f64 * h_med).sqrt();
+    let fit = least_squares(&rows, floor)?;
+    let (s, s_sigma) = fit[0]?;
+    let prior = cfg.fine.sigma_gyro_scale_z.hypot(cfg.fine.sigma_gyro_asymmetry_z);
+    let rate_rms = (rate_sq / duration.max(f64::MIN_POSITIVE)).sqrt().max(f64::MIN_POSITIVE);
+    let ratio = 1.0 / s;
+    // Without its own column the vertical share is the site's Ω sin L: its error (the z-gyro
+    // bias prior, and up to Ω sin(tilt) on a tilted carrier) then reads as a scale error of
+    // (that)/θ̇_rms.
+    let f: Vector3<f64> = log.dv.iter().map(|d| Vector3::from(*d)).sum();
+    let tilt = (f.z / f.norm().max(f64::MIN_POSITIVE)).clamp(-1.0, 1.0).acos();
+    let (earth_z, earth_z_sigma, ratio_extra) = match fit[2] {
+        Some((dc, sig)) => (earth_z_site + dc, sig, 0.0),
+        None => (earth_z_site, f64::INFINITY, cfg.fine.sigma_gyro_bias[2].hypot(OMEGA_IE * tilt.sin()) / rate_rms),
+    };
+    let ratio_sigma = (s_sigma / (s * s)).hypot(prior * ratio.abs()).hypot(ratio_extra * ratio.abs());
     let (latency, latency_sigma) = match fit[1] {
         Some((b, sig)) => (b / s, (sig / s.abs()).hypot(sigma_enc * ratio.abs() / rate_rms)),
         None => (0.0, f64::INFINITY),
@@ -307,28 +314,33 @@ fn latitude(cfg: &AlignConfig, s: &Sums, vertical: Option<(f64, f64)>, still: bo
     let vertical = if still { Some((w.z, (arw[2].powi(2) / t).sqrt())) } else { vertical };
     // A vertical share known no better than 5 % of Ω says nothing about the latitude.
     let vertical = vertical.filter(|&(_, sig)| sig < 0.05 * OMEGA_IE);
-    match vertical {
-        Some((c, c_sigma)) => {
-            let omega = Vector3::new(w.x, w.y, c);
-            let (v, h) = (omega.dot(&u), omega.cross(&u).norm());
-            let sigma_v = c_sigma.hypot(bias[2]);
-            let estimate = v.atan2(h);
-            let sigma = (h * sigma_v).hypot(v * sigma_h) / (h * h + v * v).max(f64::MIN_POSITIVE);
-            let z = (estimate - lat) / sigma.hypot(LAT_FLOOR);
-            Some(Latitude { estimate, sigma, z })
-        }
-        None => {
-            // No vertical share: give ω the one the site predicts and test |ω×u| = Ω cos L.
-            let c = if u.z.abs() > 1e-3 { (OMEGA_IE * lat.sin() - (w.x * u.x + w.y * u.y)) / u.z } else { 0.0 };
-            let h = Vector3::new(w.x, w.y, c).cross(&u).norm();
-            let expected = OMEGA_IE * lat.cos();
-            let estimate = (h / OMEGA_IE).min(1.0).acos().copysign(lat);
-            let slope = OMEGA_IE * lat.sin().abs();
-            let sigma = sigma_h / slope.max(f64::MIN_POSITIVE);
-            let z = (h - expected) / sigma_h.hypot(slope * LAT_FLOOR);
-            Some(Latitude { estimate, sigma, z })
-        }
-    }
+    // The magnitude test |ω×u| = Ω cos L. Without a measured vertical share, ω takes the one
+    // the site predicts (from ω·u = Ω sin L); on a level carrier |ω×u| does not depend on it.
+    let c = match vertical {
+        Some((c, _)) => c,
+        None if u.z.abs() > 1e-3 => (OMEGA_IE * lat.sin() - (w.x * u.x + w.y * u.y)) / u.z,
+        None => 0.0,
+    };
+    let omega = Vector3::new(w.x, w.y, c);
+    let h = omega.cross(&u).norm();
+    let magnitude = (h / OMEGA_IE).min(1.0).acos();
+    let slope = OMEGA_IE * magnitude.sin().max(lat.sin().abs());
+    let sigma_mag = sigma_h / slope.max(f64::MIN_POSITIVE);
+    let z_mag = (h - OMEGA_IE * lat.cos()) / sigma_h.hypot(OMEGA_IE * lat.sin().abs() * LAT_FLOOR);
+    let Some((_, c_sigma)) = vertical else {
+        return Some(Latitude { estimate: magnitude.copysign(lat), sigma: sigma_mag, z: z_mag });
+    };
+    // With the vertical share: L̂ = atan2(ω·u, |ω×u|) tests the sign as well.
+    let v = omega.dot(&u);
+    let sigma_v = c_sigma.hypot(bias[2]);
+    let full = v.atan2(h);
+    let sigma_full = (h * sigma_v).hypot(v * sigma_h) / (h * h + v * v).max(f64::MIN_POSITIVE);
+    let z_full = (full - lat) / sigma_full.hypot(LAT_FLOOR);
+    // Report the sharper of the two estimates (the magnitude one carries the sign of ω·u).
+    let (estimate, sigma) =
+        if sigma_mag < sigma_full { (magnitude.copysign(v), sigma_mag) } else { (full, sigma_full) };
+    let z = if z_full.abs() > z_mag.abs() { z_full } else { z_mag };
+    Some(Latitude { estimate, sigma, z })
 }
 
 /// The checks before alignment: findings (empty on a clean log) and their statistics.
