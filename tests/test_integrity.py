@@ -201,6 +201,8 @@ def test_time_in_ms_is_refused_naming_the_code(
         ("improved", "paper", LAT, 5.0, -8.0),
         ("typical", "paper", -35.0, 0.0, 0.0),
         ("improved", "ideal", -35.0, 3.0, 2.0),
+        # Noise-free and one way: scale, asymmetry and vertical rate nearly collinear.
+        ("continuous", "ideal", -35.0, 2.0, 3.0),
     ],
 )
 def test_clean_logs_raise_no_warning(
@@ -221,6 +223,7 @@ def test_clean_logs_raise_no_warning(
         assert r.to_dict()["warnings"] == []
         # The statistics are reported whether or not they raised anything.
         assert {"imu_rate_hz", "gravity_mps2", "up_tilt_rad"} <= set(r.diagnostics)
+        assert all(math.isfinite(v) for v in r.diagnostics.values())  # valid JSON
 
 
 # ---- the encoder options undo the faults ---------------------------------------------------

@@ -422,6 +422,12 @@ pub fn before_alignment(log: &ImuLog, cfg: &AlignConfig) -> (Vec<Finding>, Diagn
             }
         }
     }
+    // JSON has no infinities: a statistic that could not be formed (a latency the scheme cannot
+    // show) is left out rather than reported as ∞.
+    diag.retain(|(_, v)| v.is_finite());
+    for f in &mut findings {
+        f.values.retain(|(_, v)| v.is_finite());
+    }
     (findings, diag)
 }
 
