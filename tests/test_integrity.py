@@ -20,9 +20,9 @@ import pytest
 
 from conftest import Run, assert_user_error, no_files_left
 from rotalign import _core
-from rotalign._errors import LogError
+from rotalign._errors import ConfigError, LogError
 from rotalign.align import AlignResult, align
-from rotalign.encoder import EncoderCorrection
+from rotalign.encoder import EncoderCorrection, correct_encoder
 from rotalign.integrity import CODES, IntegrityWarning, from_finding, warning
 from rotalign.io import ImuLog, write_log
 from rotalign.sim import simulate
@@ -184,6 +184,15 @@ def test_time_in_ms_is_refused_naming_the_code(
     assert no_files_left(out)
 
 
+def test_a_short_log_says_its_coarse_window_was_shortened() -> None:
+    # 30 s: the 60 s coarse window is cut to half the log (informational, the only warning).
+    log = simulate("improved", lat_deg=LAT, duration_s=30.0, sensor="paper", seed=2)
+    r = run(log)
+    assert codes(r) == ["short_window"]
+    assert r.warnings[0].values == {"coarse_s": 15.0, "duration_s": 30.0}
+    assert "15 s" in r.warnings[0].message
+
+
 # ---- clean controls ------------------------------------------------------------------------
 
 
@@ -319,3 +328,34 @@ def test_encoder_options_need_theta(base: ImuLog, cli: Callable[..., Run], tmp_p
     write_log(p, replace(base, theta=None))
     r = cli("align", p, "--lat-deg", LAT, "--theta-sign", "-1")
     assert_user_error(r, "bare.npz", "theta", "encoder column")
+
+
+def test_latency_resampling_is_exact_for_a_linear_angle_to_the_ends() -> None:
+    # theta = w t read tau late: theta_used(t) = w (t + tau) exactly, the last sample included
+    # (extrapolated), which is the one the carrier heading uses.
+    t = np.arange(1, 1001) * 0.01
+    w, tau = 0.3, 0.013
+    log = ImuLog(t=t, dtheta=np.zeros((t.size, 3)), dv=np.zeros((t.size, 3)), theta=w * t)
+    out, info = correct_encoder(log, EncoderCorrection(latency_s=tau), {})
+    assert out.theta is not None
+    assert np.allclose(out.theta, w * (t + tau), rtol=0, atol=1e-12)
+    assert info == {"encoder_latency_applied_s": tau}
+    # Sign, units and scale multiply: -1 x 0.5 x deg.
+    out, _ = correct_encoder(log, EncoderCorrection(sign=-1, units="deg", scale=0.5), {})
+    assert out.theta is not None
+    assert np.allclose(out.theta, -0.5 * math.radians(1.0) * w * t, rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "needle"),
+    [
+        ({"sign": 2}, "theta sign"),
+        ({"units": "grad"}, "theta units"),
+        ({"scale": -1.0}, "theta scale"),
+        ({"latency_s": "later"}, "seconds or auto"),
+        ({"latency_s": 5.0}, r"within \+-1 s"),
+    ],
+)
+def test_encoder_correction_refuses_bad_fields(kwargs: dict[str, object], needle: str) -> None:
+    with pytest.raises(ConfigError, match=needle):
+        EncoderCorrection(**kwargs)  # type: ignore[arg-type]

@@ -9,6 +9,8 @@ A Rust core (``rotalign._core``) with a Python face. Modules, one job each:
 * ``rotalign.io`` - the ImuLog layout, CSV/NPZ reading and writing, validation
 * ``rotalign.analysis`` - modulation analysis of a scheme (tables, JSON)
 * ``rotalign.align`` - coarse and fine alignment of a log (Tuning, AlignOptions, AlignResult)
+* ``rotalign.integrity`` - integrity warnings: each finding's cause and fix, in words
+* ``rotalign.encoder`` - encoder corrections at the edge (sense, units, scale, latency)
 * ``rotalign.montecarlo`` - seeded simulate + align studies with chi-square statistics
 * ``rotalign.render`` - terminal tables of results
 * ``rotalign.cli`` - the ``rotalign`` command
