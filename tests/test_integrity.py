@@ -141,6 +141,12 @@ def test_gyro_axis_and_latitude_faults(base: ImuLog) -> None:
     r = run(frd)
     assert codes(r) == ["axis_not_up"]
     assert abs(r.diagnostics["up_tilt_rad"] - math.pi) < math.radians(1.0)
+    # Axes cycled (x, y, z) <- (z, x, y): the log turns about its x axis, gravity along x.
+    cyc = replace(base, dtheta=base.dtheta[:, [2, 0, 1]], dv=base.dv[:, [2, 0, 1]])
+    r = run(cyc)
+    assert codes(r) == ["axis_not_up"]
+    for name in ("up_tilt_rad", "turn_axis_tilt_rad"):
+        assert abs(r.diagnostics[name] - math.pi / 2) < math.radians(1.0), name
     # Latitude sign wrong, and 10 deg off: the Earth rate gives back the true one.
     for given in (-LAT, LAT + 10.0):
         r = run(base, lat=given)
