@@ -125,6 +125,10 @@ def test_encoder_faults_raise_exactly_their_code_and_size(base: ImuLog) -> None:
     # The ratio is encoder over gyro: 1.001 over the z gyro's own 15 ppm scale (paper set),
     # which the ratio's sigma carries through the 20 ppm scale prior.
     within(r, "encoder_ratio", "encoder_ratio_sigma", 1.001)
+    # A stuck encoder (constant theta) under a turning IMU: the ratio is ~0.
+    r = run(replace(base, theta=np.full_like(th, 0.3)))
+    assert codes(r) == ["encoder_scale"] and "stuck" in r.warnings[0].message
+    assert r.diagnostics["encoder_ratio"] == 0.0
     r = run(replace(base, theta=late(th)))
     assert codes(r) == ["encoder_latency"]
     within(r, "encoder_latency_s", "encoder_latency_sigma_s", 0.01)

@@ -65,6 +65,12 @@ def _encoder_units(v: dict[str, float]) -> str:
 
 def _encoder_scale(v: dict[str, float]) -> str:
     r, s = v.get("ratio", math.nan), v.get("ratio_sigma", math.nan)
+    if abs(r) < 0.01:
+        return (
+            f"the encoder angle barely moves ({r:.3g} times the z-gyro angle) while the IMU "
+            "turns: a stuck or wrong theta column? --theta-scale cannot fix that; check the "
+            "column, or drop it (without theta only the IMU attitude is reported)"
+        )
     return (
         f"the encoder angle is {r:.8g} (1-sigma {s:.2g}) times the z-gyro angle: encoder scale "
         f"error? use --theta-scale {1.0 / r:.8g}"

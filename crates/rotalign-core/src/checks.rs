@@ -192,8 +192,22 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
     };
     let floor = (2.0 * sigma_enc.powi(2) + cfg.fine.noise.gyro_white[2].powi(2) * step as f64 * h_med).sqrt();
     let fit = least_squares(&rows, floor)?;
-    let (s, s_sigma) = fit[0]?;
     let prior = cfg.fine.sigma_gyro_scale_z.hypot(cfg.fine.sigma_gyro_asymmetry_z);
+    let (gyro_range, encoder_range) = (psi_max - psi_min, th_max - th_min);
+    let Some((s, s_sigma)) = fit[0] else {
+        // A constant encoder column under a turning IMU: the ratio is its range over the gyro's
+        // (≈ 0), not a fit. A still IMU with a still encoder is simply static: nothing to fit.
+        return (gyro_range >= MIN_TURN).then_some(EncoderFit {
+            ratio: encoder_range / gyro_range,
+            ratio_sigma: prior,
+            latency: 0.0,
+            latency_sigma: f64::INFINITY,
+            earth_z: earth_z_site,
+            earth_z_sigma: f64::INFINITY,
+            gyro_range,
+            encoder_range,
+        });
+    };
     let rate_rms = (rate_sq / duration.max(f64::MIN_POSITIVE)).sqrt().max(f64::MIN_POSITIVE);
     let ratio = 1.0 / s;
     // Without its own column the vertical share is the site's Ω sin L: its error (the z-gyro
@@ -210,16 +224,7 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
         Some((b, sig)) => (b / s, (sig / s.abs()).hypot(sigma_enc * ratio.abs() / rate_rms)),
         None => (0.0, f64::INFINITY),
     };
-    Some(EncoderFit {
-        ratio,
-        ratio_sigma,
-        latency,
-        latency_sigma,
-        earth_z,
-        earth_z_sigma,
-        gyro_range: psi_max - psi_min,
-        encoder_range: th_max - th_min,
-    })
+    Some(EncoderFit { ratio, ratio_sigma, latency, latency_sigma, earth_z, earth_z_sigma, gyro_range, encoder_range })
 }
 
 /// Sums of one pass over the samples.
