@@ -27,6 +27,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from rotalign import units as u
 from rotalign._errors import LogError
 
 if TYPE_CHECKING:
@@ -37,10 +38,7 @@ __all__ = ["CODES", "IMU_RATE_HZ", "IntegrityWarning", "check_time_base", "from_
 #: Plausible IMU output rates, Hz (the core's ``checks::IMU_RATE_HZ``).
 IMU_RATE_HZ = (5.0, 1e5)
 
-_DEG = math.pi / 180.0
-_ARCSEC = _DEG / 3600.0
-_DPH = _DEG / 3600.0
-_UG = 9.80665e-6
+_DEG, _DPH, _UG = u.DEG, u.DEG_PER_HOUR, u.MICRO_G
 
 
 def _deg(v: dict[str, float], k: str) -> str:

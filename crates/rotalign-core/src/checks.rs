@@ -12,18 +12,20 @@
 //!   (principal axis of Σ Δθ Δθᵀ) must be about ±z.
 //! * **Encoder** — the z-gyro angle ψ(t) = ∫ω_z is θ(t) plus a constant Earth-rate share c·t,
 //!   whatever the tilt (the carrier's z axis is fixed in n). Over epochs ~0.5 s apart, the
-//!   increments are fitted as Δψ = s·Δθ_enc + s·τ·Δθ̇ + c·Δt (least squares; θ̇ from the gyro at
-//!   the epoch instant; plus a·Σ|Δψ| for the z-gyro asymmetry, which a back-and-forth scheme
-//!   rectifies into a false vertical rate): the encoder/gyro ratio 1/s (sense, units, scale) and the latency τ, each
-//!   with σ from the residual scatter plus the model floors (z-gyro scale and asymmetry priors
-//!   for the ratio; an encoder error of its own σ correlated with the rate, σ_enc/θ̇_rms, for τ).
+//!   increments are fitted by least squares as Δψ − c_site·Δt = s·Δθ_enc + s·τ·Δθ̇ + δc·Δt +
+//!   a·Σ|Δψ| (θ̇ from the gyro at the epoch instant; a takes the z-gyro asymmetry, which a
+//!   back-and-forth scheme rectifies into a false vertical rate; nearly collinear columns are
+//!   left out). The encoder/gyro ratio 1/s gives sense, units and scale, τ the latency; each σ
+//!   is the fit's (residual scatter, floored at the tuning's noise per increment) plus a model
+//!   floor: the z-gyro scale and asymmetry priors for the ratio, and for τ an encoder error of
+//!   its own σ correlated with the rate (σ_enc/θ̇_rms).
 //! * **Latitude** — the horizontal gyros, turned back by ψ − c·t into the carrier, average the
-//!   horizontal Earth rate w; the accelerometers give the up direction u. With the vertical
-//!   share c (from the encoder fit, or the mean z rate of a still IMU), the Earth rate
-//!   ω = (w, c) gives L̂ = atan2(ω·u, |ω×u|), with σ from ARW/√T, the gyro bias prior (times the
-//!   modulation residual for the horizontal axes) and the x/y-gyro misalignment to the z rate
-//!   (≤ 2·M/T after turning back). A turning log without θ has no vertical share: only
-//!   |ω×u| = Ω cos L is checked (the latitude's magnitude, not its sign).
+//!   horizontal Earth rate w; the accelerometers give the up direction u. With ω = (w, c), c
+//!   from the encoder fit (or ω the mean rate of a still IMU): |ω×u| against Ω cos L, and
+//!   L̂ = atan2(ω·u, |ω×u|) against L; σ from ARW/√T, the gyro bias prior (times the modulation
+//!   residual for the horizontal axes) and the x/y-gyro misalignment to the z rate (≤ 2·M/T
+//!   after turning back). A turning log without θ has no vertical share: only |ω×u| is tested
+//!   (the latitude's magnitude, not its sign).
 //! * **Turning** — the IMU never turns although the encoder column moves (`not_turning`). A
 //!   still log without an encoder motion is a legitimate static alignment: no finding (its
 //!   bias-limited heading σ says what it is worth).
