@@ -1,6 +1,6 @@
 """The paper report: the physics of its summary, reproducibility, its files, its failure modes.
 
-Every expected value below is a closed form of theory.md (sections 1.2, 1.3, 3, 4, 7) or a
+Every expected value below is a closed form of docs/theory.md (§1.2, §1.3, §3, §4, §7) or a
 number it quotes, with the tolerance argued where it is used; the report's own flags and bands
 are never the reference. One quick report (the full physics, a 3 x 2 sweep grid, 20 runs per
 scheme) is built once for the module through the command line.
@@ -14,6 +14,7 @@ import re
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 
 from conftest import assert_user_error
@@ -28,7 +29,7 @@ SEED = 11
 LAT = 39.9
 T = 480.0
 OM_CL = u.OMEGA_IE * math.cos(math.radians(LAT))
-# theory.md 1.3: N / (Omega cos L sqrt(T)) for ARW 0.001 deg/sqrt(h) = 49.0".
+# docs/theory.md §1.3: N / (Omega cos L sqrt(T)) for ARW 0.001 deg/sqrt(h) = 49.0".
 BOUND = 0.001 * u.DEG_PER_SQRT_HOUR / (OM_CL * math.sqrt(T)) / u.ARCSEC
 # Two-sided 99.9 % normal quantile, for means of the Monte Carlo runs.
 Z999 = 3.29
@@ -50,7 +51,7 @@ def res(summary: dict[str, Any], key: str) -> dict[str, Any]:
 
 
 def test_noise_bound_is_the_closed_form(built: tuple[Path, dict[str, Any], str]) -> None:
-    # The report's bound for the paper's ARW 0.001 deg/sqrt(h) must be theory's 49.0".
+    # The report's bound for the paper's ARW 0.001 deg/sqrt(h) must be docs/theory.md's 49.0".
     assert BOUND == pytest.approx(49.0, abs=0.05)
     c = res(built[1], "c")["schemes"]["improved"]["heading"]
     assert c["noise_bound_arcsec"] == pytest.approx(BOUND, rel=1e-6)
@@ -58,13 +59,13 @@ def test_noise_bound_is_the_closed_form(built: tuple[Path, dict[str, Any], str])
 
 def test_improved_rms_inside_chi2_band_of_sigma(built: tuple[Path, dict[str, Any], str]) -> None:
     # With the encoder aid the deterministic part of the paper's set is a few arcsec against
-    # sigma ~53" (theory section 4: +6.1" for (c)); it raises the expected RMS by
+    # sigma ~53" (docs/theory.md §4: +6.1" for (c)); it raises the expected RMS by
     # sqrt(1 + (6/53)^2) - 1 < 0.7 %, far inside the 99 % chi-square band of 20 runs.
     c = res(built[1], "c")["schemes"]["improved"]["heading"]
     assert c["runs"] == RUNS
     lo, hi = chi_ratio_band(RUNS, 0.99)
     assert lo < c["rms_arcsec"] / c["sigma_arcsec"] < hi, c
-    # The filter's sigma: theory section 7, rotating scheme plus encoder measurement 53.3"
+    # The filter's sigma: docs/theory.md §7, rotating scheme plus encoder measurement 53.3"
     # (3 %: discretisation and the coarse start); never below the white-noise bound.
     assert c["sigma_arcsec"] == pytest.approx(53.3, rel=0.03)
     assert c["sigma_arcsec"] > BOUND
@@ -73,7 +74,7 @@ def test_improved_rms_inside_chi2_band_of_sigma(built: tuple[Path, dict[str, Any
 def test_improved_without_aid_carries_the_asymmetry(
     built: tuple[Path, dict[str, Any], str],
 ) -> None:
-    # The paper's filter: the deterministic part is theory section 4's -97" for (c) with
+    # The paper's filter: the deterministic part is docs/theory.md §4's -97" for (c) with
     # k_a|w| (10 %, the quoted KF tolerance of section 7); the runs scatter about it with the
     # filter's sigma: the mean within 3.29 standard errors (99.9 %), std/sigma in the
     # chi-square band of n - 1 degrees of freedom.
@@ -88,9 +89,9 @@ def test_improved_without_aid_carries_the_asymmetry(
 
 
 def test_static_is_bias_limited(built: tuple[Path, dict[str, Any], str]) -> None:
-    # theory.md 1.2 at heading 0: delta psi = -eps_E/(Omega cos L) + tan L grad_E/g with the
+    # docs/theory.md §1.2 at heading 0: delta psi = -eps_E/(Omega cos L) + tan L grad_E/g with the
     # constant 0.02 deg/h, the ramp's held 0.005 deg/h and 50 ug: -357.5 - 89.4 + 8.6 = -438".
-    # The filter reports a share 0.96 of it, weights the ramp by its history (theory: -73"
+    # The filter reports a share 0.96 of it, weights the ramp by its history (docs/theory.md: -73"
     # instead of -89") and adds the vertical lag -5": 10 % covers these.
     eps = -0.02 * u.DEG_PER_HOUR / OM_CL / u.ARCSEC
     assert eps == pytest.approx(-357.5, abs=0.1)
@@ -101,7 +102,7 @@ def test_static_is_bias_limited(built: tuple[Path, dict[str, Any], str]) -> None
     assert st["deterministic_arcsec"] == pytest.approx(closed, rel=0.10)
     # The turn-on spread equals the prior, so the filter's sigma is the Bayesian posterior of
     # a 1800" heading prior against the unobservable sqrt(357.5^2 + 8.6^2)" (3 %: the noise
-    # and the ramp's share; theory section 7 quotes 354").
+    # and the ramp's share; docs/theory.md §7 quotes 354").
     b = math.hypot(eps, accel)
     posterior = 1.0 / math.sqrt(1.0 / 1800.0**2 + 1.0 / b**2)
     assert st["sigma_arcsec"] == pytest.approx(posterior, rel=0.03)
@@ -117,7 +118,7 @@ def test_static_is_bias_limited(built: tuple[Path, dict[str, Any], str]) -> None
 def test_rotating_schemes_share_one_white_noise_sigma(
     built: tuple[Path, dict[str, Any], str],
 ) -> None:
-    # theory section 7: continuous, (b), (c) 53.5" without the aid; two-position 59.1".
+    # docs/theory.md §7: continuous, (b), (c) 53.5" without the aid; two-position 59.1".
     s = res(built[1], "c")["schemes"]
     for name in ("continuous", "typical", "improved"):
         assert s[name]["off"]["sigma_arcsec"] == pytest.approx(53.5, rel=0.03), name
@@ -152,24 +153,24 @@ def test_turntable_heading_scatter_matches_the_noise_bound(
 
 def test_single_factors_reproduce_theory(built: tuple[Path, dict[str, Any], str]) -> None:
     cases = res(built[1], "b")["cases"]
-    # theory section 4: the y-gyro asymmetry 7 ppm gives -96" for (c), -0.1" with the aid.
+    # docs/theory.md §4: the y-gyro asymmetry 7 ppm gives -96" for (c), -0.1" with the aid.
     assert cases["asymmetry"]["off"]["final_error_arcsec"] == pytest.approx(-96.0, rel=0.10)
     assert abs(cases["asymmetry"]["heading"]["final_error_arcsec"]) < 1.0
-    # The vertical 0.05 deg/h is not modulated: a lag of about eps_U T/2 (theory 2.2), 12".
+    # The vertical 0.05 deg/h is not modulated: a lag of about eps_U T/2 (docs/theory.md §2.2), 12".
     lag = 0.05 * u.DEG_PER_HOUR * T / 2.0 / u.ARCSEC
     assert cases["constant"]["off"]["final_error_arcsec"] == pytest.approx(-lag, rel=0.15)
-    # Symmetric SF under reversal is bounded by 180 deg x k_z = 9.7" (theory section 4); the
+    # Symmetric SF under reversal is bounded by 180 deg x k_z = 9.7" (docs/theory.md §4); the
     # filter's response may overshoot the open-loop peak slightly (20 %).
     peak = math.pi * 15e-6 / u.ARCSEC
     assert cases["scale"]["off"]["max_abs_error_second_half_arcsec"] < 1.2 * peak
-    # Misalignment 10": heading < 1.5", level about m (theory 3.6: 8.7-11.2").
+    # Misalignment 10": heading < 1.5", level about m (docs/theory.md §3.6: 8.7-11.2").
     mis = cases["misalignment"]["off"]
     assert abs(mis["final_error_arcsec"]) < 1.5
     for k in ("carrier_pitch_error_arcsec", "carrier_roll_error_arcsec"):
         assert 7.0 < abs(mis[k]) < 13.0
     # The ideal IMU aligns to round-off.
     assert abs(cases["ideal"]["off"]["final_error_arcsec"]) < 0.05
-    # The random walk 0.0005: RMS inside the chi-square band of its sigma (theory 7: 29.6"),
+    # Random walk 0.0005: RMS inside the chi-square band of its sigma (docs/theory.md §7: 29.6"),
     # whose bound is half of 49".
     mc = res(built[1], "b")["arw_monte_carlo"]["off"]
     lo, hi = chi_ratio_band(RUNS, 0.99)
@@ -184,7 +185,7 @@ def test_equations_against_closed_forms(built: tuple[Path, dict[str, Any], str])
     assert all(abs(x) < 1e-12 for x in eq["eq2"]["period_mean_b_dph"][:2])
     assert all(abs(x) < 1e-12 for x in eq["eq2"]["boundary_window_mean_b_dph"][:2])
     assert abs(eq["eq2"]["window_mean_b_dph"][1]) > 1e-4  # 480 s is not whole periods
-    # eq. 5: the schedule's exact moments against theory 3.3's corrected closed form, derived
+    # eq. 5: the schedule's exact moments against docs/theory.md §3.3's corrected form, derived
     # here in the code's counter-clockwise sense: <E^b_x + i E^b_y> = exp(i theta0)
     # [-i e'(t_m)/w + e''/w^2], theta0 the angle at the period start (whole turns after the
     # spin-up, which sweeps w^2/(2 alpha)). 7 printed digits: rel 1e-5.
@@ -225,7 +226,7 @@ def test_tradeoff_asymmetry_grows_with_rate(built: tuple[Path, dict[str, Any], s
     assert det == sorted(det)
     c = res(built[1], "c")["schemes"]["improved"]["off"]["deterministic_arcsec"]
     assert e["grid"]["off"]["paper_point"]["deterministic_arcsec"] == pytest.approx(c, abs=1e-6)
-    # sigma does not depend on the rate for white noise (theory 1.3): within 3 % over the grid.
+    # sigma does not depend on the rate for white noise (docs/theory.md §1.3): 3 % over the grid.
     sig = [e["grid"]["heading"]["sigma_arcsec"][i][j] for i in range(len(rates))]
     assert max(sig) / min(sig) < 1.03
 
@@ -245,7 +246,8 @@ def test_report_has_all_sections_and_figures(built: tuple[Path, dict[str, Any], 
         assert "<svg" in svg
         assert f'id="fig-{stem}"' in page
     # Self-contained: every figure embedded, no scripts, no external references.
-    assert page.count('src="data:image/png;base64,') == len(stems)
+    # (plus the front matter's schemes figure)
+    assert page.count('src="data:image/png;base64,') == len(stems) + 1
     assert "<script" not in page and "<link" not in page
     assert not re.search(r"(src|href)=\"(?!data:|#)", page)
     assert "http://" not in page and "https://" not in page
@@ -335,3 +337,144 @@ def test_cli_final_line_names_the_report(tmp_path: Path, cli: Any) -> None:
     run = cli("paper", "--out", tmp_path / "r", "--runs", "2", "--quick")
     assert run.rc == 0, run.err
     assert run.out.strip().splitlines()[-1] == f"report: {tmp_path / 'r' / 'index.html'}"
+
+
+def _cos2_closed_form(rate_dps: float, dwell_s: float) -> tuple[float, float]:
+    """<cos 2 theta> over a period of (b)/(c) and the period, s (docs/theory.md §3.6).
+
+    Per 180 deg move: cruise -sin(2 theta_a)/w, the two acceleration phases
+    2 int_0^{t_a} cos(alpha tau^2) d tau (Simpson on 2001 points: error ~1e-14 s).
+    """
+    w = rate_dps * u.DEG_PER_S
+    alpha = 1.4 / 1.4043
+    ta = w / alpha
+    theta_a = w**2 / (2.0 * alpha)
+    tau = np.linspace(0.0, ta, 2001)
+    f = np.cos(alpha * tau**2)
+    h = tau[1] - tau[0]
+    simpson = h / 3.0 * (f[0] + f[-1] + 4.0 * f[1:-1:2].sum() + 2.0 * f[2:-1:2].sum())
+    per_move = 2.0 * simpson - math.sin(2.0 * theta_a) / w
+    period = 4.0 * (math.pi / w + w / alpha + dwell_s)
+    return 4.0 * (dwell_s + per_move) / period, period
+
+
+def test_eq15_average_against_a_numerical_period_average(
+    built: tuple[Path, dict[str, Any], str],
+) -> None:
+    from rotalign.paper.common import PaperConfig
+    from rotalign.paper.modulation import scheme_spec
+    from rotalign.schemes import build_scheme
+
+    b = res(built[1], "a")["equations"]["eq15"]["earth_rate_block"]
+    # <cos 2 theta> from the closed form of the schedule (independent of the core): 7 digits.
+    c2, period = _cos2_closed_form(18.0, 1.0)
+    # summary.json keeps 7 significant digits: 5e-7 relative at most.
+    assert b["period_s"] == pytest.approx(period, rel=1e-6)
+    assert b["mean_cos2"] == pytest.approx(c2, rel=1e-5)
+    assert c2 == pytest.approx(0.1162, abs=5e-5)
+    # The average of Rz(theta) M Rz(theta)^T over one period of (c), by the trapezoid rule on
+    # theta(t) at 1 ms (the integrand is smooth between the schedule's corners: error ~dt^2,
+    # below 1e-5" here), for M = [[0, 10"], [5", 0]].
+    sch = build_scheme(scheme_spec("improved", PaperConfig()), duration_s=480.0)
+    t = np.linspace(0.0, sch.period, int(round(sch.period / 1e-3)) + 1)
+    th = sch.theta(t)
+    d1, d2 = b["delta_1_arcsec"], b["delta_2_arcsec"]
+    m = np.array([[0.0, d1], [d2, 0.0]])
+    c, s = np.cos(th), np.sin(th)
+    r = np.array([[c, -s], [s, c]])  # (2, 2, m)
+    rmr = np.einsum("ijk,jl,mlk->imk", r, m, r)
+    avg = np.trapezoid(rmr, t, axis=2) / (t[-1] - t[0])
+    assert avg[0, 1] == pytest.approx(b["upper_arcsec"], abs=1e-4)
+    assert avg[1, 0] == pytest.approx(b["lower_arcsec"], abs=1e-4)
+    assert abs(avg[0, 0]) < 1e-6 and abs(avg[1, 1]) < 1e-6
+    # docs/theory.md §3.6 check values: +3.37" and -1.63", against the paper's 7.72" on both.
+    assert avg[0, 1] == pytest.approx(3.37, abs=0.005)
+    assert avg[1, 0] == pytest.approx(-1.63, abs=0.005)
+    assert b["paper_arcsec"] == pytest.approx(7.5 + 2.0 * 5.0 / period, rel=1e-6)
+    # The symmetric coefficient is about 2 (d1 + d2) T_s / T: 4 T_s / T is the dwells' share.
+    assert b["four_ts_over_t"] == pytest.approx(4.0 / period, rel=1e-6)
+
+
+def test_paper_literal_monte_carlo_readings(built: tuple[Path, dict[str, Any], str]) -> None:
+    from rotalign.paper import stats
+
+    lit = res(built[1], "c")["paper_literal"]
+    assert lit["runs"] == 10 and lit["turn_on_spread"] == 0.0 and lit["encoder"] == "off"
+    n = lit["runs"]
+    lo, hi = chi_ratio_band(n - 1, 0.99)
+    for name in ("two-position", "improved"):
+        s = lit["schemes"][name]
+        # Fixed biases: the runs scatter only by the white noise the filter's sigma describes
+        # (docs/theory.md §1.3): std/sigma in the 99 % chi-square band of n - 1 = 9 dof, the
+        # mean within 3.29 standard errors (99.9 %) of the noise-free run's mu.
+        assert lo < s["std_arcsec"] / s["filter_sigma_arcsec"] < hi, s
+        assert abs(s["mean_arcsec"] - s["mu_arcsec"]) < Z999 * s["sigma_arcsec"] / math.sqrt(n)
+        # The readings are the closed-form probabilities of the stated model.
+        assert s["p_std_below"] == pytest.approx(
+            stats.chi2_cdf((n - 1) * (s["paper_arcsec"] / s["sigma_arcsec"]) ** 2, n - 1)
+        )
+    imp, tp = lit["schemes"]["improved"], lit["schemes"]["two-position"]
+    # sigma is the filter's 53.5" / 59.1" (3 %, docs/theory.md §7), so P(s <= 45") is
+    # P(χ²₉ <= 9 (45/53.5)²) = 0.30 (0.27-0.33 over the 3 %) and P(s <= 30") = 0.015
+    # (0.012-0.018): 45" as a std is consistent with the asymmetry, 30" is improbable.
+    assert 0.26 < imp["p_std_below"] < 0.34 and imp["as_std"] == "consistent"
+    assert 0.011 < tp["p_std_below"] < 0.019 and tp["as_std"] == "improbable"
+    # As an RMS: with the asymmetry mu ~ -97" (docs/theory.md §4), so RMS ~ 111" and 45" is
+    # improbable; without it (mu within a few arcsec) it is consistent.
+    assert imp["mu_arcsec"] == pytest.approx(-97.0, rel=0.10)
+    assert abs(imp["mu_without_axis_asymmetry_arcsec"]) < 5.0
+    assert imp["as_rms"] == "improbable" and imp["p_rms_below"] < 1e-4
+    assert imp["as_rms_without_axis_asymmetry"] == "consistent"
+    # Static: bias-limited mu (docs/theory.md §1.2, -444" with every term), 120" far off both ways.
+    st = lit["schemes"]["static"]
+    assert st["mu_arcsec"] == pytest.approx(-444.0, rel=0.10)
+    assert st["as_std"] == st["as_rms"] == "improbable"
+
+
+def test_report_front_matter(built: tuple[Path, dict[str, Any], str]) -> None:
+    out, summary, page = built
+    # The verdicts first, then the contents (no doubled "a. a."), the schemes figure and the
+    # appendix; long tables folded into <details>.
+    assert page.index('id="summary"') < page.index("<h3>Contents</h3>") < page.index("<main>")
+    assert "a. a." not in page and 'type="a"' not in page
+    assert 'id="fig-schemes"' in page and (out / "figures" / "schemes.png").exists()
+    assert 'id="appendix"' in page and "docs/theory.md §3.6" in page
+    assert page.count("<details>") >= 2
+    verdicts = {v["claim"]: v for v in summary["verdicts"]}
+    assert any("45" in k for k in verdicts) and any("eq. 15" in k for k in verdicts)
+    assert {a["topic"] for a in summary["assumptions"]} >= {
+        "latitude",
+        "asymmetry convention",
+        "time-varying drift",
+        "accelerometers",
+    }
+    # The two-position timing of the schemes figure: the move centred in the window.
+    tim = summary["schemes_timing"]
+    assert (tim["move_start_s"] + tim["move_end_s"]) / 2.0 == pytest.approx(T / 2.0, abs=0.2)
+    # Section f's static decomposition adds up to section a's static total.
+    f = res(summary, "f")["static_decomposition_arcsec"]
+    total = res(summary, "a")["schemes"]["static"]["heading_arcsec"]
+    assert sum(f.values()) == pytest.approx(total, abs=1e-3)
+    assert f["gyro ramp"] == pytest.approx(-72.0, abs=2.0)  # not the held value's -89"
+    assert f["misalignment x Earth rate"] == pytest.approx(-18.5, abs=1.0)
+
+
+def test_repository_cites_only_itself() -> None:
+    # The physics notes outside the repository must not be cited: every "theory.md" is the
+    # project's docs/theory.md, and nothing names design.md or the shared directory.
+    root = Path(__file__).resolve().parent.parent
+    bad = []
+    for path in [*root.glob("*.md"), *root.glob("docs/*.md")] + [
+        p
+        for d in ("python", "tests", "crates", "bench")
+        for p in (root / d).rglob("*")
+        if p.suffix in (".py", ".rs", ".md", ".toml")
+        and "target" not in p.parts
+        and p != Path(__file__).resolve()  # this test spells the patterns out
+    ]:
+        for i, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+            if (re.search(r"(?<!docs/)theory\.md", line) and path.name != "theory.md") or re.search(
+                r"design\.md|/work/shared|\.\./shared|theory §", line
+            ):
+                bad.append(f"{path.relative_to(root)}:{i}: {line.strip()}")
+    assert bad == []

@@ -83,6 +83,8 @@ def simulate(
     lever_arm: list[float] | tuple[float, float, float],
     sensor: dict[str, Any],
     seed: int,
+    encoder: dict[str, float] | None = None,
+    axis_tilt: list[float] | tuple[float, float] = (0.0, 0.0),
 ) -> dict[str, Any]: ...
 def parse_csv(data: bytes, source: str) -> dict[str, Any]: ...
 def write_csv(
@@ -136,3 +138,7 @@ def montecarlo(
     first: int,
     count: int,
 ) -> dict[str, Any]: ...
+def allan_deviation(
+    increments: NDArray[np.float64], dt: float, m_list: list[int]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.uint64]]: ...
+def log_spaced_clusters(n: int, per_decade: int) -> list[int]: ...

@@ -11,6 +11,8 @@ McResult
     the noise bound) and ``.to_dict()``.
 chi_ratio_band(n, confidence)
     The chi-square band of RMS/sigma for n independent normal errors.
+widened_by_turn_on(tuning, gyro_dph, accel_ug)
+    A sensor-derived tuning with its bias priors widened by the turn-on spread (RSS).
 
 Errors are estimate minus truth; heading clockwise positive (= +phi_U).
 """
@@ -19,7 +21,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from statistics import NormalDist
 from typing import Any
@@ -33,7 +35,7 @@ from rotalign.align import AlignOptions, Tuning, _core_config
 from rotalign.config import SchemeSpec, SensorSpec, load_sensor
 from rotalign.schemes import build_scheme
 
-__all__ = ["McResult", "chi_ratio_band", "monte_carlo"]
+__all__ = ["McResult", "chi_ratio_band", "monte_carlo", "widened_by_turn_on"]
 
 
 def chi_ratio_band(n: int, confidence: float = 0.99) -> tuple[float, float]:
@@ -101,6 +103,18 @@ class McResult:
     config: dict[str, Any]
     noise_bound_arcsec: float
 
+    def __repr__(self) -> str:
+        """Return a few lines: runs, seed, final RMS against sigma; data are the attributes."""
+        from rotalign.views import montecarlo_repr
+
+        return montecarlo_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """Return one row per run (seed, final errors and 1-sigma, arcsec) as a DataFrame."""
+        from rotalign.views import montecarlo_dataframe
+
+        return montecarlo_dataframe(self)
+
     @property
     def runs(self) -> int:
         """Number of runs."""
@@ -165,6 +179,48 @@ class McResult:
         }
 
 
+def _rss(a: tuple[float, float, float], b: float) -> tuple[float, float, float]:
+    x, y, z = (math.hypot(v, b) for v in a)
+    return (x, y, z)
+
+
+def widened_by_turn_on(tuning: Tuning, gyro_dph: float, accel_ug: float) -> Tuning:
+    """Return the tuning derived from the simulated sensor with its bias priors widened.
+
+    Parameters
+    ----------
+    tuning : Tuning
+        Tuned from the simulated sensor.
+    gyro_dph, accel_ug : float
+        The turn-on spread (1-sigma per axis), deg/h and ug.
+
+    Returns
+    -------
+    Tuning
+        With gyro and accelerometer bias priors sqrt(b^2 + s^2) per axis.
+
+    Notes
+    -----
+    The filter's bias prior must describe the biases the runs actually have. Run i's bias on
+    an axis is b0 + s*n_i (b0 the sensor's constant bias, the same in every run; s the turn-on
+    spread; n_i ~ N(0, 1)), so over the runs its mean square is b0^2 + s^2. The tuning derived
+    from the sensor reads b0 as the 1-sigma prior, so the prior that matches the runs is the
+    root-sum-square sqrt(b0^2 + s^2): with it the filter's sigma is the RMS error the study
+    should see (it is what a linear filter's covariance predicts when P0 is the second moment
+    of the initial state). A tuning the caller gives explicitly is the filter under study and
+    is left alone (a mismatched tuning is a legitimate study).
+    """
+    if gyro_dph == 0.0 and accel_ug == 0.0:
+        return tuning
+    return replace(
+        tuning,
+        name=f"{tuning.name}; bias priors RSS-widened by the turn-on spread "
+        f"({gyro_dph:g} deg/h, {accel_ug:g} ug)",
+        gyro_bias_dph=_rss(tuning.gyro_bias_dph, gyro_dph),
+        accel_bias_ug=_rss(tuning.accel_bias_ug, accel_ug),
+    )
+
+
 def monte_carlo(
     scheme: SchemeSpec | str,
     *,
@@ -204,7 +260,8 @@ def monte_carlo(
     sensor : SensorSpec or str or pathlib.Path
         The simulated IMU's errors.
     tuning : Tuning or SensorSpec or str or pathlib.Path, optional
-        The filter's sensor model (default: tuned from ``sensor``).
+        The filter's sensor model (default: tuned from ``sensor``, with the bias priors
+        widened to the root-sum-square of the sensor's bias and the turn-on spread).
     options : AlignOptions, optional
         Aligner settings.
     turn_on_gyro_dph, turn_on_accel_ug : float
@@ -231,7 +288,9 @@ def monte_carlo(
     sch = build_scheme(spec, duration_s=duration_s)
     sens = load_sensor(sensor)
     tun = (
-        Tuning.from_sensor(sens, name=str(sensor))
+        widened_by_turn_on(
+            Tuning.from_sensor(sens, name=str(sensor)), turn_on_gyro_dph, turn_on_accel_ug
+        )
         if tuning is None
         else (tuning if isinstance(tuning, Tuning) else Tuning.from_sensor(tuning))
     )

@@ -4,15 +4,19 @@ API
 ---
 print_alignment(result, console)
     The IMU and carrier attitude with 1-sigma, the sensor-error estimates, the coarse stage.
+print_user_axes(estimates, console)
+    The vector estimates again in the log's own axes (logs not in right-front-up).
 print_montecarlo(result, console)
     Final RMS, sigma, RMS/sigma against its chi-square band, and the noise bound.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from rich.table import Table
+
+from rotalign import fmt
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -20,10 +24,12 @@ if TYPE_CHECKING:
     from rotalign.align import AlignResult
     from rotalign.montecarlo import McResult
 
-__all__ = ["print_alignment", "print_montecarlo"]
+__all__ = ["print_alignment", "print_montecarlo", "print_user_axes"]
 
 
-def print_alignment(result: AlignResult, console: Console) -> None:
+def print_alignment(
+    result: AlignResult, console: Console, truth: dict[str, Any] | None = None
+) -> None:
     """Print an alignment result.
 
     Parameters
@@ -32,8 +38,10 @@ def print_alignment(result: AlignResult, console: Console) -> None:
         The result.
     console : rich.console.Console
         Where to print.
+    truth : dict, optional
+        ``rotalign.truth.truth_errors`` of a simulated log: adds the error against the truth.
     """
-    t = Table(title=f"Attitude at t = {result.t_end_s:g} s (1-sigma in arcsec)")
+    t = Table(title=f"Attitude at t = {fmt.seconds(result.t_end_s)} s (1-sigma in arcsec)")
     for col in (
         "frame",
         "heading (deg)",
@@ -50,12 +58,12 @@ def print_alignment(result: AlignResult, console: Console) -> None:
     for name, a in rows:
         t.add_row(
             name,
-            f"{a.heading_deg:.6f}",
-            f"{a.heading_sigma_arcsec:.1f}",
-            f"{a.pitch_deg:.6f}",
-            f"{a.pitch_sigma_arcsec:.2f}",
-            f"{a.roll_deg:.6f}",
-            f"{a.roll_sigma_arcsec:.2f}",
+            fmt.angle_deg(a.heading_deg),
+            fmt.arcsec(a.heading_sigma_arcsec),
+            fmt.angle_deg(a.pitch_deg),
+            fmt.fixed(a.pitch_sigma_arcsec, 2),
+            fmt.angle_deg(a.roll_deg),
+            fmt.fixed(a.roll_sigma_arcsec, 2),
         )
     console.print(t)
     e = Table(title="Estimated sensor errors (IMU frame x right, y front, z up)")
@@ -65,20 +73,48 @@ def print_alignment(result: AlignResult, console: Console) -> None:
     for name, v in result.estimates.items():
         e.add_row(
             name,
-            ", ".join(f"{x:+.4g}" for x in v["value"]),
-            ", ".join(f"{x:.3g}" for x in v["sigma"]),
+            ", ".join(fmt.sig(x, 4, signed=True) for x in v["value"]),
+            ", ".join(fmt.sig(x, 3) for x in v["sigma"]),
         )
     console.print(e)
     c = result.coarse
     console.print(
-        f"coarse ({c['method']}, {c['duration_s']:g} s): estimated 1-sigma heading "
-        f'{c["heading_sigma_arcsec"]:.0f}", level {c["level_sigma_arcsec"]:.1f}"; '
+        f"coarse ({c['method']}, {fmt.seconds(c['duration_s'])} s): estimated 1-sigma heading "
+        f'{fmt.fixed(c["heading_sigma_arcsec"], 0)}", level '
+        f'{fmt.fixed(c["level_sigma_arcsec"], 1)}"; '
         f"encoder aid: {result.config['options']['encoder_used']}; "
         f"tuning: {result.config['tuning']['name']}"
     )
+    if truth is not None:
+        for frame in ("imu", "carrier"):
+            if frame in truth:
+                parts = [
+                    f'{name} {fmt.arcsec(e["error_arcsec"], signed=True)}" '
+                    f"({fmt.fixed(e['error_over_sigma'] or 0.0, 1, signed=True)} sigma)"
+                    for name, e in truth[frame].items()
+                ]
+                console.print(f"error against the simulation truth ({frame}): {', '.join(parts)}")
     if result.warnings:
         # Each warning is one stderr line (rotalign align prints them); the table counts them.
         console.print(f"warnings: {len(result.warnings)} (see stderr)")
+
+
+def print_user_axes(estimates: dict[str, Any], console: Console) -> None:
+    """Print the vector estimates in the log's own axes (``estimates_in_user_axes``).
+
+    Parameters
+    ----------
+    estimates : dict
+        ``rotalign.axes.estimates_in_user_axes`` of the result.
+    console : rich.console.Console
+        Where to print.
+    """
+    axes = ", ".join(f"{c} {n}" for c, n in zip("xyz", estimates["axes"], strict=True))
+    for name, v in estimates.items():
+        if isinstance(v, dict):
+            value = ", ".join(fmt.sig(x, 4, signed=True) for x in v["value"])
+            sigma = ", ".join(fmt.sig(x, 3) for x in v["sigma"])
+            console.print(f"in the log's axes ({axes}): {name} {value} (1-sigma {sigma})")
 
 
 def print_montecarlo(result: McResult, console: Console) -> None:
@@ -103,15 +139,15 @@ def print_montecarlo(result: McResult, console: Console) -> None:
         r = s[name]
         t.add_row(
             name,
-            f"{r['rms_arcsec']:.2f}",
-            f"{r['mean_arcsec']:+.2f}",
-            f"{r['std_arcsec']:.2f}",
-            f"{r['sigma_arcsec']:.2f}",
-            f"{r['rms_over_sigma']:.3f}",
+            fmt.fixed(r["rms_arcsec"], 2),
+            fmt.fixed(r["mean_arcsec"], 2, signed=True),
+            fmt.fixed(r["std_arcsec"], 2),
+            fmt.fixed(r["sigma_arcsec"], 2),
+            fmt.fixed(r["rms_over_sigma"], 3),
             "yes" if r["consistent"] else "NO",
         )
     console.print(t)
     console.print(
         f"white-noise heading bound N/(Omega cos L sqrt(T)) of the simulated gyro: "
-        f'{s["noise_bound_arcsec"]:.1f}"'
+        f'{fmt.arcsec(s["noise_bound_arcsec"])}"'
     )

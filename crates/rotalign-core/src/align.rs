@@ -8,7 +8,7 @@
 //! lot on an [`ImuLog`] and returns an [`AlignResult`] (final attitude of the IMU and, when the
 //! log has θ, of the carrier, each with 1σ; estimated sensor errors with 1σ; the history).
 //!
-//! Multi-pass (theory.md §2.6): passes = 1, 3, 5 … run forward, backward, forward … over the
+//! Multi-pass (docs/theory.md §2.6): passes = 1, 3, 5 … run forward, backward, forward … over the
 //! stored data; each pass starts from the previous one's attitude and sensor-error estimates
 //! with the prior covariance P0 again, so the reported covariance is that of a single pass over
 //! the window — honest, never the over-optimistic P of re-used data.
@@ -16,6 +16,7 @@
 pub mod coarse;
 pub mod fine;
 pub mod model;
+pub mod monitor;
 
 use crate::attitude::{heading_pitch_roll_from_dcm, quat_from_rotvec, rz};
 use crate::earth::Site;
@@ -26,10 +27,10 @@ use crate::strapdown::Compensation;
 use crate::truth::ImuLog;
 use coarse::{coarse_align, CoarseConfig, CoarseResult};
 use fine::{new_filter, run_pass, Corrections, PassStart};
-pub use model::ProcessNoise;
+pub use model::{DriftProfile, ProcessNoise, SpecPriors};
 use nalgebra::{Matrix3, Vector3};
 
-/// Encoder aiding of the fine filter (theory.md §2.4).
+/// Encoder aiding of the fine filter (docs/theory.md §2.4).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum EncoderAid {
     /// No encoder measurement.
@@ -87,6 +88,26 @@ pub struct FineConfig {
     pub passes: usize,
     /// Interval between history records, s (0 = every filter step).
     pub history_every: f64,
+    /// The sensor specification's further terms (scale factors, asymmetries, misalignments,
+    /// drift profiles): estimated when in `optional`, otherwise considered so that σ covers them.
+    pub spec: SpecPriors,
+    /// Innovation monitoring.
+    pub monitor: MonitorConfig,
+}
+
+/// Innovation-monitor settings of the fine filter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MonitorConfig {
+    /// Window of the NIS test, s.
+    pub window_s: f64,
+    /// Per-update NIS above which an update is down-weighted (25: a 5σ innovation).
+    pub gate: f64,
+}
+
+impl Default for MonitorConfig {
+    fn default() -> Self {
+        Self { window_s: 10.0, gate: 25.0 }
+    }
 }
 
 /// Everything alignment needs besides the data.
@@ -100,7 +121,38 @@ pub struct AlignConfig {
     pub fine: FineConfig,
     /// A known C_p^n at the start of the log; when given, the coarse stage only reports.
     pub initial_c_pn: Option<Matrix3<f64>>,
+    /// Where the fine filter's initial heading σ comes from.
+    pub heading_prior: HeadingPrior,
 }
+
+/// Source of the fine filter's initial heading 1σ.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HeadingPrior {
+    /// `FineConfig::sigma_heading` as given (an explicit prior).
+    Given,
+    /// From the coarse stage's own σ_heading, times [`COARSE_PRIOR_SCALE`] (the default of the
+    /// CLI and Python API); ignored when `initial_c_pn` is given.
+    FromCoarse,
+}
+
+/// The fine filter's heading prior is this many coarse σ. The coarse window is part of the log
+/// the fine filter reads again, so the coarse σ is not independent information: as a prior at
+/// 1σ it would count the coarse window twice (−10% on the final σ of a 480 s log with a 60 s
+/// window, below the white-noise bound). At 3σ the prior still covers the coarse error, and the
+/// twice-counted share is 1/9 of the coarse information (≤ 1.5% on σ).
+pub const COARSE_PRIOR_SCALE: f64 = 3.0;
+
+/// Largest coarse heading σ a single linearised fine pass is started from, rad. A 3σ start
+/// error ψ makes the neglected second-order terms of the small-angle φ model (1 − cos ψ against
+/// sin ψ) ψ/2 of the first-order ones; 5% allows 3σ = 0.1 rad, i.e. σ ≈ 1.9°. Above it the fine
+/// pass is iterated (forward, backward, forward: each pass relinearised at the previous answer)
+/// and `coarse_sigma_large` is raised.
+pub const COARSE_SIGMA_LINEAR: f64 = 0.1 / 3.0;
+
+/// Largest coarse heading σ the alignment starts from at all, rad (30°): beyond it the coarse
+/// heading is not even small-angle at 1σ, iterating the linear filter has no basin to converge
+/// in, and the alignment is refused (a longer window is the fix).
+pub const COARSE_SIGMA_REFUSE: f64 = std::f64::consts::PI / 6.0;
 
 /// An attitude with 1σ.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -264,19 +316,31 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     if log.len() < 10 {
         return Err(CoreError::data("log", "too short: at least 10 samples are needed"));
     }
-    let (mut findings, diagnostics) = crate::checks::before_alignment(log, cfg);
+    let (mut findings, mut diagnostics) = crate::checks::before_alignment(log, cfg);
+    // A data finding already names the cause; the filter's monitors and odd biases would only be
+    // its symptoms (and would name the wrong fix).
+    let data_fault = !findings.is_empty();
     let coarse = coarse_align(log, &cfg.site, &cfg.coarse, &cfg.fine.lever_arm)?;
+    let (fine_cfg, handover_findings) = handover(cfg, &coarse)?;
+    findings.extend(handover_findings);
+    let cfg = &AlignConfig { fine: fine_cfg, ..cfg.clone() };
     let with_theta = log.theta.is_some();
     // Initial velocity of the accelerometer point: C (ω × r) with the first sample's rate.
     let omega0 = Vector3::new(0.0, 0.0, log.dtheta[0][2] / log.dt(0));
     let corrections = Corrections { lever_arm: cfg.fine.lever_arm, ..Corrections::default() };
     let c0 = cfg.initial_c_pn.unwrap_or(coarse.c_pn_start);
+    let max_step_z = log.dtheta.iter().fold(0.0_f64, |m, d| m.max(d[2].abs()));
+    let mut fine_cfg = cfg.fine.clone();
+    fine_cfg.compensation = cfg.fine.compensation.for_log(max_step_z);
+    if max_step_z > crate::strapdown::TURNTABLE_MAX_STEP {
+        findings.push(Finding::new("coning", vec![("max_rotation_per_sample_rad", max_step_z)]));
+    }
     let mut start = PassStart { c_pn: c0, v_n: c0 * omega0.cross(&cfg.fine.lever_arm), corrections };
     let mut last = None;
     for pass in 0..cfg.fine.passes {
         let backward = pass % 2 == 1;
-        let kf = new_filter(&cfg.fine, with_theta)?;
-        let end = run_pass(log, &cfg.site, &cfg.fine, &start, backward, kf)?;
+        let kf = new_filter(&fine_cfg, with_theta)?;
+        let end = run_pass(log, &cfg.site, &fine_cfg, &start, backward, kf)?;
         start = PassStart { c_pn: end.c_pn, v_n: end.v_n, corrections: end.corrections };
         last = Some(end);
     }
@@ -289,10 +353,15 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     };
     let carrier = end.theta_end.map(|th| estimate_of(&(end.c_pn * rz(th).transpose()), &p_phi, enc_var));
     let estimates = collect_estimates(&end.kf, &end.corrections);
-    // A data finding already names the cause; odd biases would only be its symptom.
-    if findings.is_empty() {
-        findings = crate::checks::after_fine(log, &estimates, cfg);
+    if !data_fault {
+        findings.extend(end.findings.iter().cloned());
+        findings.extend(crate::checks::after_fine(log, &estimates, cfg));
     }
+    diagnostics.push(("zero_velocity_mean_nis", end.mean_nis.0));
+    if !end.mean_nis.1.is_nan() {
+        diagnostics.push(("encoder_mean_nis", end.mean_nis.1));
+    }
+    diagnostics.push(("max_rotation_per_sample_rad", max_step_z));
     Ok(AlignResult {
         imu,
         carrier,
@@ -308,15 +377,61 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     })
 }
 
+/// The fine configuration actually run: its heading prior from the coarse σ (unless given) and,
+/// when that σ is beyond the linear limit, at least three passes; plus the coarse findings.
+fn handover(cfg: &AlignConfig, coarse: &CoarseResult) -> CoreResult<(FineConfig, Vec<Finding>)> {
+    let mut fine = cfg.fine.clone();
+    let mut findings = coarse.findings();
+    if cfg.heading_prior == HeadingPrior::FromCoarse && cfg.initial_c_pn.is_none() {
+        if coarse.sigma_heading.is_nan() || coarse.sigma_heading > COARSE_SIGMA_REFUSE {
+            return Err(CoreError::data(
+                "coarse alignment",
+                format!(
+                    "heading 1-sigma {:.0} deg after a {:.0} s window at latitude {:.2} deg is beyond the \
+                     {:.0} deg the fine filter can start from; use a longer log or coarse window",
+                    coarse.sigma_heading.to_degrees(),
+                    coarse.duration,
+                    cfg.site.lat.to_degrees(),
+                    COARSE_SIGMA_REFUSE.to_degrees()
+                ),
+            ));
+        }
+        fine.sigma_heading = COARSE_PRIOR_SCALE * coarse.sigma_heading;
+        if coarse.sigma_heading > COARSE_SIGMA_LINEAR {
+            fine.passes = fine.passes.max(3);
+            findings.push(Finding::new(
+                "coarse_sigma_large",
+                vec![
+                    ("sigma_heading_rad", coarse.sigma_heading),
+                    ("limit_rad", COARSE_SIGMA_LINEAR),
+                    ("coarse_window_s", coarse.duration),
+                    ("passes", fine.passes as f64),
+                ],
+            ));
+        }
+    }
+    Ok((fine, findings))
+}
+
 fn collect_estimates(kf: &Kalman, c: &Corrections) -> Vec<Estimate> {
     let mut out = Vec::new();
     for &(b, i) in kf.layout.blocks() {
+        // Considered blocks are not estimated: their σ is in every other σ, not a result.
+        if kf.layout.is_considered(b) {
+            continue;
+        }
+        let m = &c.gyro_misalignment;
         let value: Vec<f64> = match b {
             Block::GyroBias => c.gyro_bias.iter().copied().collect(),
             Block::AccelBias => c.accel_bias.iter().copied().collect(),
-            Block::GyroScaleZ => vec![c.gyro_scale_z],
-            Block::GyroAsymmetryZ => vec![c.gyro_asymmetry_z],
-            Block::GyroAxisMisalignment => c.gyro_axis_misalignment.to_vec(),
+            Block::GyroScaleZ => vec![c.gyro_scale[2]],
+            Block::GyroAsymmetryZ => vec![c.gyro_asymmetry[2]],
+            Block::GyroAxisMisalignment => vec![m[1], m[3]],
+            Block::GyroScaleXY => c.gyro_scale[..2].to_vec(),
+            Block::GyroAsymmetryXY => c.gyro_asymmetry[..2].to_vec(),
+            Block::GyroCrossMisalignment => vec![m[0], m[2], m[4], m[5]],
+            Block::GyroDrift => c.drift_amplitude.0.to_vec(),
+            Block::AccelDrift => c.drift_amplitude.1.to_vec(),
             Block::GyroMarkov => c.gyro_markov.iter().copied().collect(),
             Block::LeverArm => c.lever_arm.iter().copied().collect(),
             Block::Attitude | Block::Velocity | Block::HeadingClone | Block::AttitudeClone => continue,

@@ -238,12 +238,18 @@ struct Sums {
     f_back: [f64; 2],
     /// ∫(cos ψ, sin ψ) dt: the modulation residual of the horizontal axes.
     modulation: [f64; 2],
+    /// Σ(cos, sin)(angle)·Δψ: the turned-back z increments, for the x/y gyros' share of the
+    /// turning (misalignment to the z rate, a tilted table axis).
+    z_back: [f64; 2],
+    /// Σ Δθ_x Δψ, Σ Δθ_y Δψ, Σ Δψ²: that share's regression.
+    xz_yz_zz: [f64; 3],
     omega_p: Vector3<f64>,
     outer: Matrix3<f64>,
     psi_range: f64,
     /// Largest range of the cumulative angle of any one gyro axis, rad.
     axis_range: f64,
     time: f64,
+    samples: f64,
 }
 
 fn sums(log: &ImuLog, earth_z: f64) -> Sums {
@@ -253,11 +259,14 @@ fn sums(log: &ImuLog, earth_z: f64) -> Sums {
         w_back: [0.0; 2],
         f_back: [0.0; 2],
         modulation: [0.0; 2],
+        z_back: [0.0; 2],
+        xz_yz_zz: [0.0; 3],
         omega_p: Vector3::zeros(),
         outer: Matrix3::zeros(),
         psi_range: 0.0,
         axis_range: 0.0,
         time: 0.0,
+        samples: log.len().max(1) as f64,
     };
     let (mut psi, mut lo, mut hi) = (0.0, 0.0f64, 0.0f64);
     let (mut cum, mut cmin, mut cmax) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
@@ -273,6 +282,11 @@ fn sums(log: &ImuLog, earth_z: f64) -> Sums {
         let (sn, cs) = angle.sin_cos();
         s.w_back[0] += cs * dth.x - sn * dth.y;
         s.w_back[1] += sn * dth.x + cs * dth.y;
+        s.z_back[0] += cs * dth.z;
+        s.z_back[1] += sn * dth.z;
+        s.xz_yz_zz[0] += dth.x * dth.z;
+        s.xz_yz_zz[1] += dth.y * dth.z;
+        s.xz_yz_zz[2] += dth.z * dth.z;
         s.f_back[0] += cs * dv.x - sn * dv.y;
         s.f_back[1] += sn * dv.x + cs * dv.y;
         s.modulation[0] += cs * h;
@@ -302,13 +316,23 @@ fn latitude(cfg: &AlignConfig, s: &Sums, vertical: Option<(f64, f64)>, still: bo
     let t = s.time;
     let site: &Site = &cfg.site;
     let lat = site.lat;
+    // Turning: the x/y gyros read M·Δψ besides the Earth rate (M: their misalignment to the z
+    // rate, or a table axis tilted in the IMU). M comes from the regression of x/y on z and its
+    // turned-back sum is removed from w. The Earth share rotates, so it correlates with Δψ by
+    // at most 2|w|h (|Σ e^{iθ} Δθ| ≤ 2 over any path): M is known to 2|w|h/ΣΔψ², and w to that
+    // times |Σ e^{i·angle} Δψ|/T.
+    let mut correction_sigma = 0.0;
     let (w, f): (Vector3<f64>, Vector3<f64>) = if still {
         (s.omega_p / t, s.f_p / t)
     } else {
-        (
-            Vector3::new(s.w_back[0] / t, s.w_back[1] / t, 0.0),
-            Vector3::new(s.f_back[0] / t, s.f_back[1] / t, s.f_p.z / t),
-        )
+        let zz = s.xz_yz_zz[2].max(f64::MIN_POSITIVE);
+        let (mx, my) = (s.xz_yz_zz[0] / zz, s.xz_yz_zz[1] / zz);
+        let (c, sn) = (s.z_back[0], s.z_back[1]);
+        let w_raw = s.w_back[0].hypot(s.w_back[1]) / t;
+        correction_sigma = c.hypot(sn) * 2.0 * w_raw * (t / s.samples) / zz / t;
+        let wx = s.w_back[0] - (c * mx - sn * my);
+        let wy = s.w_back[1] - (sn * mx + c * my);
+        (Vector3::new(wx / t, wy / t, 0.0), Vector3::new(s.f_back[0] / t, s.f_back[1] / t, s.f_p.z / t))
     };
     let u = f.try_normalize(1e-9)?;
     let fine = &cfg.fine;
@@ -317,10 +341,11 @@ fn latitude(cfg: &AlignConfig, s: &Sums, vertical: Option<(f64, f64)>, still: bo
     let residual = if still { 1.0 } else { s.modulation[0].hypot(s.modulation[1]) / t };
     let horizontal_bias = bias[0].max(bias[1]) * residual;
     let misalignment = if still { 0.0 } else { 2.0 * fine.sigma_axis_misalignment / t };
-    let sigma_h = (arw[0].max(arw[1]).powi(2) / t + horizontal_bias.powi(2) + misalignment.powi(2)).sqrt();
+    let sigma_h =
+        (arw[0].max(arw[1]).powi(2) / t + horizontal_bias.powi(2) + misalignment.powi(2) + correction_sigma.powi(2))
+            .sqrt();
     let vertical = if still { Some((w.z, (arw[2].powi(2) / t).sqrt())) } else { vertical };
-    // A vertical share known no better than 5 % of Ω says nothing about the latitude.
-    let vertical = vertical.filter(|&(_, sig)| sig < 0.05 * OMEGA_IE);
+    let vertical = vertical.filter(|&(_, sig)| sig.is_finite());
     // The magnitude test |ω×u| = Ω cos L. Without a measured vertical share, ω takes the one
     // the site predicts (from ω·u = Ω sin L); on a level carrier |ω×u| does not depend on it.
     let c = match vertical {
@@ -343,9 +368,11 @@ fn latitude(cfg: &AlignConfig, s: &Sums, vertical: Option<(f64, f64)>, still: bo
     let full = v.atan2(h);
     let sigma_full = (h * sigma_v).hypot(v * sigma_h) / (h * h + v * v).max(f64::MIN_POSITIVE);
     let z_full = (full - lat) / sigma_full.hypot(LAT_FLOOR);
-    // Report the sharper of the two estimates (the magnitude one carries the sign of ω·u).
+    // Report the sharper of the two estimates (the magnitude one carries the sign of ω·u when
+    // that sign is clear, else the site's).
+    let sign = if v.abs() > 3.0 * sigma_v { v } else { lat };
     let (estimate, sigma) =
-        if sigma_mag < sigma_full { (magnitude.copysign(v), sigma_mag) } else { (full, sigma_full) };
+        if sigma_mag < sigma_full { (magnitude.copysign(sign), sigma_mag) } else { (full, sigma_full) };
     let z = if z_full.abs() > z_mag.abs() { z_full } else { z_mag };
     Some(Latitude { estimate, sigma, z })
 }
@@ -372,6 +399,13 @@ pub fn before_alignment(log: &ImuLog, cfg: &AlignConfig) -> (Vec<Finding>, Diagn
     let t = s.time;
     let still = s.psi_range < MIN_TURN;
     diag.push(("turned_rad", s.psi_range));
+    if !still {
+        // The x/y gyros' share of the turning rate (misalignment to z, or a table axis tilted in
+        // the IMU), rad: reported, not tested (the encoder monitor sees what it does).
+        let zz = s.xz_yz_zz[2].max(f64::MIN_POSITIVE);
+        diag.push(("xy_gyro_turn_share_x_rad", s.xz_yz_zz[0] / zz));
+        diag.push(("xy_gyro_turn_share_y_rad", s.xz_yz_zz[1] / zz));
+    }
 
     // Gravity: mean |f| against normal gravity.
     let g_mean = s.f_norm / t;

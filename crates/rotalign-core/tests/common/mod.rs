@@ -1,9 +1,9 @@
-//! Shared scenario builders for the integration tests: theory.md §7 tuning and truth logs.
+//! Shared scenario builders for the integration tests: docs/theory.md §7 tuning and truth logs.
 #![allow(dead_code)]
 
 use nalgebra::Vector3;
 use rotalign_core::align::coarse::{CoarseConfig, CoarseMethod};
-use rotalign_core::align::{AlignConfig, EncoderAid, FineConfig, ProcessNoise};
+use rotalign_core::align::{AlignConfig, EncoderAid, FineConfig, MonitorConfig, ProcessNoise, SpecPriors};
 use rotalign_core::attitude::dcm_from_heading_pitch_roll;
 use rotalign_core::earth::Site;
 use rotalign_core::scheme::{Scheme, SchemeKind, SchemeParams};
@@ -11,7 +11,7 @@ use rotalign_core::strapdown::Compensation;
 use rotalign_core::truth::{generate, Carrier, ImuLog, TruthConfig};
 use rotalign_core::units::*;
 
-/// theory.md §7: 12-state KF, heading prior 0.5°, level 60", ε 0.02 °/h, ∇ 50 µg, ARW 0.001,
+/// docs/theory.md §7: 12-state KF, heading prior 0.5°, level 60", ε 0.02 °/h, ∇ 50 µg, ARW 0.001,
 /// VRW 10 µg/√Hz, σ_v = 1 mm/s, KF step 0.1 s.
 pub fn theory_fine() -> FineConfig {
     FineConfig {
@@ -40,6 +40,8 @@ pub fn theory_fine() -> FineConfig {
         encoder: EncoderAid::Off,
         passes: 1,
         history_every: 1.0,
+        spec: SpecPriors::default(),
+        monitor: MonitorConfig::default(),
     }
 }
 
@@ -56,13 +58,15 @@ pub fn theory_align(lat_deg: f64) -> AlignConfig {
         },
         fine: theory_fine(),
         initial_c_pn: None,
+        // The docs/theory.md test vectors are stated for the fixed 0.5° prior.
+        heading_prior: rotalign_core::align::HeadingPrior::Given,
     }
 }
 
 pub fn scheme(kind: SchemeKind) -> Scheme {
     let mut p = SchemeParams::paper();
     if kind == SchemeKind::TwoPosition {
-        // "move in the middle" of 480 s (theory.md §7).
+        // "move in the middle" of 480 s (docs/theory.md §7).
         p.dwell = 240.0 - 0.5 * 10.3151;
     }
     Scheme::builtin(kind, &p).unwrap()
