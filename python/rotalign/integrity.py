@@ -33,7 +33,15 @@ from rotalign._errors import LogError
 if TYPE_CHECKING:
     from rotalign.io import ImuLog
 
-__all__ = ["CODES", "IMU_RATE_HZ", "IntegrityWarning", "check_time_base", "from_finding", "warning"]
+__all__ = [
+    "CODES",
+    "IMU_RATE_HZ",
+    "IntegrityWarning",
+    "check_time_base",
+    "from_finding",
+    "from_reader",
+    "warning",
+]
 
 #: Plausible IMU output rates, Hz (the core's ``checks::IMU_RATE_HZ``).
 IMU_RATE_HZ = (5.0, 1e5)
@@ -211,14 +219,15 @@ class IntegrityWarning:
     message : str
         One line: what was seen, the likely cause and the option that fixes it.
     values : dict of str to float
-        The statistics behind it (SI; each name carries its unit).
+        The statistics behind it (SI; each name carries its unit; a reader's note may carry
+        lists, e.g. time spans).
     intervals : list of tuple of float
         Time intervals it refers to, s.
     """
 
     code: str
     message: str
-    values: dict[str, float] = field(default_factory=dict)
+    values: dict[str, Any] = field(default_factory=dict)
     intervals: list[tuple[float, float]] = field(default_factory=list)
 
     def to_dict(self) -> dict[str, Any]:
@@ -251,6 +260,15 @@ def warning(
     words = CODES.get(code)
     message = words(values) if words is not None else f"integrity finding {code}"
     return IntegrityWarning(code, message, dict(values), list(intervals or []))
+
+
+def from_reader(code: str, message: str, values: dict[str, Any]) -> IntegrityWarning:
+    """Carry a reader's note as a warning, worded by the reader.
+
+    The notes of ``rotalign.readers`` (``IoWarning``): gaps filled, header defaults, columns
+    ignored, disturbance bursts.
+    """
+    return IntegrityWarning(code, message, dict(values))
 
 
 def from_finding(finding: dict[str, Any]) -> IntegrityWarning:
