@@ -144,9 +144,10 @@ def test_lasergyro_aligns_to_the_header_heading(cli, tmp_path: Path) -> None:
     # The header heading has one decimal (±0.05° = 180"); a still, non-turning RLG is bounded
     # by its east gyro bias, which the filter's sigma carries: |error| <= 3 sigma + 180".
     assert abs(h - 90.6) * 3600.0 <= 3.0 * s + 180.0
-    warnings = " | ".join(d["warnings"])
+    warnings = " | ".join(w["message"] for w in d["warnings"])
     assert "disturbance burst" in warnings and "latitude 34.246" in warnings
-    assert "0 turning span" in warnings
+    # The still/turning spans describe the log (JSON "segments"), they are not a warning.
+    assert d["segments"]["turning_s"] == [] and d["segments"]["still_s"]
 
 
 def test_lasergyro_header_and_scales() -> None:
@@ -249,7 +250,7 @@ def test_one_dropped_sample_is_filled(cli, tmp_path: Path) -> None:
     assert g.theta is not None and log.theta is not None
     assert g.theta[2500] == pytest.approx((log.theta[2499] + log.theta[2501]) / 2, abs=1e-15)
     out = cli("align", p, "--lat-deg", "39.9", "--max-gap-samples", "1")
-    assert out.rc == 0 and "filled 1 gap(s)" in out.out
+    assert out.rc == 0 and "filled 1 gap(s)" in out.err  # warnings are stderr lines
 
 
 def test_window_selects_the_samples(tmp_path: Path) -> None:
