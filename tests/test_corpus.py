@@ -133,7 +133,7 @@ def test_strict_exits_3_on_a_warning(cli: Any, tmp_path: Path, name: str) -> Non
     if case.kind == "clean":
         assert run.rc == 0, run.err
         return
-    if _refused(run, out):
+    if run.rc != 3 and _refused(run, out):
         assert "--strict" not in run.err, run.err  # refused for the log, not for the option
         return
     assert run.rc == 3, (run.rc, run.err)

@@ -12,6 +12,8 @@ A Rust core (``rotalign._core``) with a Python face. Modules, one job each:
 * ``rotalign.analysis`` - modulation analysis of a scheme (tables, JSON)
 * ``rotalign.align`` - coarse and fine alignment of a log (Tuning, AlignOptions, AlignResult);
   the module is callable: ``rotalign.align(log, lat_deg=...)``
+* ``rotalign.integrity`` - integrity warnings: each finding's cause and fix, in words
+* ``rotalign.encoder`` - encoder corrections at the edge (sense, units, scale, latency)
 * ``rotalign.montecarlo`` - seeded simulate + align studies with chi-square statistics
 * ``rotalign.render`` - terminal tables of results (numbers through ``rotalign.fmt``)
 * ``rotalign.plots`` - figures of an alignment and of a Monte Carlo study (PNG and SVG)

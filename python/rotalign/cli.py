@@ -658,6 +658,39 @@ def _align_options(opts: dict[str, Any]) -> AlignOptions:
     help="Write the filter history (time, attitude, 1-sigma, innovations) as CSV or NPZ "
     "('-': CSV to stdout).",
 )
+@click.option(
+    "--theta-sign",
+    type=click.Choice(["1", "-1"]),
+    default="1",
+    show_default=True,
+    help="Sense of the encoder column: 1 counter-clockwise about up, -1 reversed.",
+)
+@click.option(
+    "--theta-units",
+    type=click.Choice(["rad", "deg"]),
+    default="rad",
+    show_default=True,
+    help="Unit of the encoder column.",
+)
+@click.option(
+    "--theta-scale",
+    type=FINITE,
+    default=1.0,
+    show_default=True,
+    help="Factor on the encoder angle (after its unit).",
+)
+@click.option(
+    "--encoder-latency-s",
+    default="0",
+    show_default=True,
+    help="Encoder latency against the gyros, s (theta is read at t + latency), or 'auto' "
+    "to estimate it from the log (estimate and 1-sigma reported).",
+)
+@click.option(
+    "--strict",
+    is_flag=True,
+    help="Exit with status 3 when there is any integrity warning (the JSON is still written).",
+)
 @plot_option
 def align(
     log: Path,
@@ -666,9 +699,14 @@ def align(
     sensor: str | None,
     json_out: Path | None,
     history_out: Path | None,
+    theta_sign: str,
+    theta_units: str,
+    theta_scale: float,
+    encoder_latency_s: str,
+    strict: bool,
     plot_dir: Path | None,
     **opts: Any,
-) -> None:
+) -> int:
     """Align LOG (any format, see --format; theta optional): IMU and carrier attitude.
 
     Logs in other axes, units or columns are converted first (--imu-axes, --gyro-units,
@@ -679,11 +717,16 @@ def align(
     fine Kalman filter over the whole log: zero velocity at the rotation axis and, when the log
     has theta, the encoder heading-constancy measurement. Headings clockwise from north; 1-sigma
     in arcsec; a heading error is +phi_U. The JSON is written only when everything succeeded.
+
+    Integrity checks (time base, gravity, up axis, encoder sense/units/scale/latency, latitude,
+    biases) print one line per warning on stderr, naming the likely cause and the option that
+    fixes it; --strict then exits with status 3.
     """
     from rotalign.align import align as run_align
     from rotalign.axes import from_axis_map, result_extras
     from rotalign.cli_input import print_sensor_axes, read_from_options, sensor_axes_dict
-    from rotalign.readers import io_warnings
+    from rotalign.encoder import EncoderCorrection
+    from rotalign.integrity import from_reader
     from rotalign.readers.defaults import site_defaults
     from rotalign.render import print_alignment
 
@@ -691,6 +734,12 @@ def align(
         raise ConfigError("--history: only one of --json and --history can be '-' (stdout)")
     tuning = _tuning(sensor, opts)
     options = _align_options(opts)
+    correction = EncoderCorrection(
+        sign=float(theta_sign),
+        units=theta_units,
+        scale=theta_scale,
+        latency_s=_latency(encoder_latency_s),
+    )
     given = (opts.get("gyro_units"), opts.get("accel_units"))
     read = read_from_options(log, opts)
     # Unset units are rotalign's increments for its own layouts, else the format's own.
@@ -701,13 +750,29 @@ def align(
     }
     data = read.log
     lat_deg, height_m, site_warn = site_defaults(data, lat_deg, height_m)
-    result = run_align(data, lat_deg=lat_deg, height_m=height_m, tuning=tuning, options=options)
-    result.warnings.extend(io_warnings(read.warnings + site_warn))
+    result = run_align(
+        data,
+        lat_deg=lat_deg,
+        height_m=height_m,
+        tuning=tuning,
+        options=options,
+        encoder_correction=correction,
+    )
+    # The reader's notes join the integrity warnings, except the still/turning spans: a
+    # description of every log, not a warning (they go into the JSON as "segments").
+    segments = [w.values for w in read.warnings if w.code == "segments"]
+    result.warnings.extend(
+        from_reader(w.code, w.message, w.values)
+        for w in read.warnings + site_warn
+        if w.code != "segments"
+    )
     axes = from_axis_map(read.axes)
     extras = result_extras(result, data, log, axes, fmt=read.fmt, **units)
     console = _console(stderr=table_to_stderr(json_out, history_out))
     print_alignment(result, console, extras.get("truth"))
     print_sensor_axes(result, read.axes, console)
+    for w in result.warnings:
+        click.echo(f"rotalign: warning: {w.code}: {_one_line(w.message)}", err=True)
     if plot_dir is not None:
         from rotalign.plots import alignment_figures
         from rotalign.truth import simulation_truth
@@ -720,7 +785,22 @@ def align(
     sensor_axes = sensor_axes_dict(result, read.axes)
     if sensor_axes is not None:
         out["sensor_axes"] = sensor_axes
+    if segments:
+        out["segments"] = segments[0]
     _write_json(json_out, out)
+    return 3 if strict and result.warnings else 0
+
+
+def _latency(text: str) -> float | str:
+    if text.strip() == "auto":
+        return "auto"
+    try:
+        value = float(text)
+    except ValueError:
+        raise ConfigError(f"--encoder-latency-s: expected seconds or auto, got {text!r}") from None
+    if not math.isfinite(value):
+        raise ConfigError(f"--encoder-latency-s: expected a finite number, got {text!r}")
+    return value
 
 
 def _save_plots(directory: Path, figures: dict[str, Any]) -> None:

@@ -316,8 +316,13 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     if log.len() < 10 {
         return Err(CoreError::data("log", "too short: at least 10 samples are needed"));
     }
+    let (mut findings, mut diagnostics) = crate::checks::before_alignment(log, cfg);
+    // A data finding already names the cause; the filter's monitors and odd biases would only be
+    // its symptoms (and would name the wrong fix).
+    let data_fault = !findings.is_empty();
     let coarse = coarse_align(log, &cfg.site, &cfg.coarse, &cfg.fine.lever_arm)?;
-    let (fine_cfg, mut findings) = handover(cfg, &coarse)?;
+    let (fine_cfg, handover_findings) = handover(cfg, &coarse)?;
+    findings.extend(handover_findings);
     let cfg = &AlignConfig { fine: fine_cfg, ..cfg.clone() };
     let with_theta = log.theta.is_some();
     // Initial velocity of the accelerometer point: C (ω × r) with the first sample's rate.
@@ -348,8 +353,10 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     };
     let carrier = end.theta_end.map(|th| estimate_of(&(end.c_pn * rz(th).transpose()), &p_phi, enc_var));
     let estimates = collect_estimates(&end.kf, &end.corrections);
-    findings.extend(end.findings.iter().cloned());
-    let mut diagnostics = Diagnostics::new();
+    if !data_fault {
+        findings.extend(end.findings.iter().cloned());
+        findings.extend(crate::checks::after_fine(log, &estimates, cfg));
+    }
     diagnostics.push(("zero_velocity_mean_nis", end.mean_nis.0));
     if !end.mean_nis.1.is_nan() {
         diagnostics.push(("encoder_mean_nis", end.mean_nis.1));

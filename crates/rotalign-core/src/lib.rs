@@ -15,6 +15,7 @@
 //! * [`strapdown`] — attitude and velocity update with coning/sculling
 //! * [`kalman`] — the error-state filter with named state blocks
 //! * [`align`] — coarse (analytic, inertial-frame) and fine alignment, multi-pass
+//! * [`checks`] — data-integrity checks of a log (time base, gravity, axes, encoder, latitude)
 //! * [`findings`] — integrity findings (checks, innovation monitors) as numbers
 //! * [`montecarlo`] — parallel seeded simulate+align runs
 //! * [`allan`] — overlapping Allan deviation (noise identification and tests)
@@ -23,6 +24,7 @@
 pub mod align;
 pub mod allan;
 pub mod attitude;
+pub mod checks;
 pub mod earth;
 pub mod encoder;
 pub mod error;

@@ -3,12 +3,14 @@
 //! One file per area, each with a `register` function:
 //! `errors` (CoreError → `rotalign._core.InputError`), `schemes` (`Scheme`, `list_schemes`),
 //! `sim` (`simulate`, the sensor-model dict), `io` (`parse_csv`, `write_csv`), `units` (the
-//! core's unit constants), `modulation`, `align`, `allan` (overlapping Allan deviation).
+//! core's unit constants), `modulation`, `align`, `allan` (overlapping Allan deviation),
+//! `checks` (`encoder_fit`).
 
 use pyo3::prelude::*;
 
 mod align;
 mod allan;
+mod checks;
 mod dictargs;
 mod errors;
 mod io;
@@ -62,5 +64,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     modulation::register(m)?;
     align::register(m)?;
     allan::register(m)?;
+    checks::register(m)?;
     Ok(())
 }
