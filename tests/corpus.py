@@ -281,9 +281,9 @@ CASES: tuple[Case, ...] = (
         'IMU tilted 60" / -40" on its rotation axis',
         simulate=("--axis-tilt-x-arcsec", "60", "--axis-tilt-y-arcsec", "-40"),
         # Theory: the IMU solution stays right; the carrier attitude through Rz(theta) is
-        # biased by the tilt and the encoder measurement is corrupted, which the encoder
-        # innovation monitor names (contract: "encoder fault / axis tilt").
-        codes=_codes("innovation_encoder"),
+        # biased by the tilt (72"), which the heading-constancy measurement cannot see (second
+        # order in the tilt): the x/y gyros' share of the turning rate names it.
+        codes=_codes("axis_tilt", "innovation_encoder"),
         seed=206,
     ),
     Case(

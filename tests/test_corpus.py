@@ -192,4 +192,5 @@ _CONTRACT = {
     "innovation_encoder",
     "disturbance",
     "short_window",
+    "axis_tilt",
 }

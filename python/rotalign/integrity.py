@@ -176,6 +176,16 @@ def _innovation_encoder(v: dict[str, float]) -> str:
     )
 
 
+def _axis_tilt(v: dict[str, float]) -> str:
+    t = v.get("tilt_rad", math.nan) / _DEG * 3600.0
+    return (
+        f"the x/y gyros see {t:.3g} arcsec of the turning rate: the IMU is tilted on its axis "
+        "(or its gyros misaligned to it); the IMU attitude holds, the carrier attitude through "
+        "the encoder is off by up to that much: calibrate the installation, or use the IMU "
+        "attitude"
+    )
+
+
 def _disturbance(v: dict[str, float]) -> str:
     return "the vehicle was disturbed: bursts were gated or down-weighted (intervals listed)"
 
@@ -205,6 +215,7 @@ CODES: dict[str, Any] = {
     "innovation_encoder": _innovation_encoder,
     "disturbance": _disturbance,
     "short_window": _short_window,
+    "axis_tilt": _axis_tilt,
 }
 
 

@@ -140,7 +140,14 @@ def truth_errors(
     if carrier_truth is None:
         return None
     out: dict[str, Any] = {"source": "simulation metadata (carrier attitude, encoder angle)"}
-    if theta_end_rad is not None:
+    imu_end = ((meta or {}).get("truth") or {}).get("imu_end")
+    if isinstance(imu_end, dict):
+        # The simulator's own IMU attitude at the last sample: the installation tilt and the
+        # true table angle included (the logged angle may carry encoder errors).
+        out["source"] = "simulation metadata (carrier and IMU attitude at the last sample)"
+        true_imu = tuple(float(imu_end[k]) for k in ("heading_deg", "pitch_deg", "roll_deg"))
+        out["imu"] = _errors(result.imu, true_imu)  # type: ignore[arg-type]
+    elif theta_end_rad is not None:
         out["imu"] = _errors(result.imu, imu_attitude_deg(carrier_truth, theta_end_rad))
     if result.carrier is not None:
         out["carrier"] = _errors(result.carrier, carrier_truth)

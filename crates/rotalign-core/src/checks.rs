@@ -42,6 +42,9 @@ use nalgebra::{DMatrix, DVector, Matrix3, SymmetricEigen, Vector3};
 
 /// Width of every band, in σ.
 pub const BAND: f64 = 5.0;
+/// Floor of the x/y gyros' share of the turning rate reported as an IMU tilt on its axis, rad
+/// (5"; the noise and the Earth-rate leak of the estimate are below 1").
+pub const AXIS_TILT_FLOOR: f64 = 5.0 * crate::units::ARCSEC;
 /// Plausible IMU output rates, Hz.
 pub const IMU_RATE_HZ: (f64, f64) = (5.0, 1e5);
 /// Turning below this angle range counts as still, rad.
@@ -400,11 +403,31 @@ pub fn before_alignment(log: &ImuLog, cfg: &AlignConfig) -> (Vec<Finding>, Diagn
     let still = s.psi_range < MIN_TURN;
     diag.push(("turned_rad", s.psi_range));
     if !still {
-        // The x/y gyros' share of the turning rate (misalignment to z, or a table axis tilted in
-        // the IMU), rad: reported, not tested (the encoder monitor sees what it does).
+        // The x/y gyros' share of the turning rate: a misalignment of the gyros to z, or the
+        // IMU tilted on its table (its z axis off the rotation axis). A tilt leaves the IMU
+        // attitude right but the carrier attitude through Rz(θ) off by up to the tilt, which
+        // neither the heading-constancy measurement (second order in the tilt) nor the
+        // accelerometers (the tilt is real) can see. Beyond three times the specification's
+        // misalignment plus a floor (noise and the Earth rate's leak into the regression, well
+        // under 1" for a turning log), the share is reported as a tilt.
         let zz = s.xz_yz_zz[2].max(f64::MIN_POSITIVE);
-        diag.push(("xy_gyro_turn_share_x_rad", s.xz_yz_zz[0] / zz));
-        diag.push(("xy_gyro_turn_share_y_rad", s.xz_yz_zz[1] / zz));
+        let share = (s.xz_yz_zz[0] / zz, s.xz_yz_zz[1] / zz);
+        diag.push(("xy_gyro_turn_share_x_rad", share.0));
+        diag.push(("xy_gyro_turn_share_y_rad", share.1));
+        let m = &cfg.fine.spec.gyro_misalignment;
+        let expected = m[1].hypot(m[3]);
+        let size = share.0.hypot(share.1);
+        // The horizontal Earth rate the x/y gyros see turns with the table, so it leaks into
+        // the regression as Ω_h·h·Σ(cos, sin)(ψ+ψ0)Δψ/ΣΔψ²; with the unknown heading ψ0 its size
+        // is at most Ω·h·|Σ(cos, sin)ψ Δψ|/ΣΔψ² (24" for one 180° move, near 0 for whole periods).
+        let leak = OMEGA_IE * h_med * s.z_back[0].hypot(s.z_back[1]) / zz;
+        diag.push(("xy_gyro_turn_share_leak_rad", leak));
+        if size > 3.0 * expected + leak + AXIS_TILT_FLOOR {
+            findings.push(Finding::new(
+                "axis_tilt",
+                vec![("tilt_rad", size), ("spec_misalignment_rad", expected), ("earth_leak_rad", leak)],
+            ));
+        }
     }
 
     // Gravity: mean |f| against normal gravity.

@@ -246,13 +246,15 @@ fn clean_logs_raise_no_finding_and_faults_do() {
     assert!(z.abs() < 4.0, "heading z {z:.2}");
 
     // An encoder whose scale is 1.001: θ grows 0.1 % too fast, 648" per 180° move, far beyond
-    // the 2" encoder σ: the encoder monitor must flag it.
+    // the 2" encoder σ: it must be flagged, by the encoder monitor or, first, by the data
+    // check that names the cause (`checks.rs`; the monitor's finding is then left out, so the
+    // user gets one cause).
     let mut scaled = base.clone();
     if let Some(th) = scaled.theta.as_mut() {
         th.iter_mut().for_each(|x| *x *= 1.001);
     }
     let res = align(&scaled, &cfg).unwrap();
-    assert!(codes(&res).contains(&"innovation_encoder"), "{:?}", res.findings);
+    assert!(codes(&res).iter().any(|c| ["innovation_encoder", "encoder_scale"].contains(c)), "{:?}", res.findings);
     // The same for an encoder one sample late (θ(t − 10 ms): 648" while turning).
     let mut late = base.clone();
     if let Some(th) = late.theta.as_mut() {
@@ -261,5 +263,5 @@ fn clean_logs_raise_no_finding_and_faults_do() {
         th[0] = first;
     }
     let res = align(&late, &cfg).unwrap();
-    assert!(codes(&res).contains(&"innovation_encoder"), "{:?}", res.findings);
+    assert!(codes(&res).iter().any(|c| ["innovation_encoder", "encoder_latency"].contains(c)), "{:?}", res.findings);
 }
