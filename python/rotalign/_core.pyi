@@ -128,4 +128,6 @@ def montecarlo(
     seed: int,
     first: int,
     count: int,
+    threads: int | None = None,
 ) -> dict[str, Any]: ...
+def run_seed(base: int, index: int) -> int: ...

@@ -184,6 +184,8 @@ def monte_carlo(
     turn_on_accel_ug: float = 0.0,
     batch: int = 16,
     progress: Callable[[int, int], None] | None = None,
+    jobs: int | None = None,
+    first: int = 0,
 ) -> McResult:
     """Run N seeded simulate + align runs.
 
@@ -214,6 +216,11 @@ def monte_carlo(
         Runs per call into the core (the progress callback fires between batches).
     progress : callable, optional
         ``progress(done, total)``.
+    jobs : int, optional
+        Threads of the core (default: all cores); a sweep worker passes its share.
+    first : int
+        Index of the first run (runs ``first .. first + runs - 1``; the seeds do not depend on
+        how a study is split, so a sweep can run any range).
 
     Returns
     -------
@@ -222,6 +229,10 @@ def monte_carlo(
     """
     if not (isinstance(runs, int) and runs >= 1):
         raise ConfigError(f"runs: expected an integer >= 1, got {runs!r}")
+    if not (jobs is None or (isinstance(jobs, int) and jobs >= 1)):
+        raise ConfigError(f"jobs: expected an integer >= 1, got {jobs!r}")
+    if not (isinstance(first, int) and first >= 0):
+        raise ConfigError(f"first: expected an integer >= 0, got {first!r}")
     if not (isinstance(seed, int) and 0 <= seed < 2**64):
         raise ConfigError(f"seed: expected an integer in [0, 2^64), got {seed!r}")
     for name, v in (("turn_on_gyro_dph", turn_on_gyro_dph), ("turn_on_accel_ug", turn_on_accel_ug)):
@@ -261,8 +272,9 @@ def monte_carlo(
                 turn_on,
                 cfg,
                 seed,
-                done,
+                first + done,
                 n,
+                jobs,
             )
         )
         done += n

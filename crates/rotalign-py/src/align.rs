@@ -287,8 +287,10 @@ fn align_arrays<'py>(
 
 /// Runs `first .. first + count` of a Monte Carlo study (SI arguments as `simulate`; `turn_on`
 /// = {"gyro_bias": [3], "accel_bias": [3]} run-to-run 1σ). Returns arrays over the runs.
+/// `threads` runs the batch on its own pool of that many threads (a Dask worker's share of the
+/// cores); None uses the global pool (all cores).
 #[pyfunction]
-#[pyo3(signature = (scheme, lat, height, heading, pitch, roll, rate_hz, duration, lever_arm, sensor, turn_on, config, seed, first, count))]
+#[pyo3(signature = (scheme, lat, height, heading, pitch, roll, rate_hz, duration, lever_arm, sensor, turn_on, config, seed, first, count, threads=None))]
 #[allow(clippy::too_many_arguments)]
 fn montecarlo<'py>(
     py: Python<'py>,
@@ -307,6 +309,7 @@ fn montecarlo<'py>(
     seed: u64,
     first: usize,
     count: usize,
+    threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let model = sensor_model_from_dict(sensor)?;
     check_keys(turn_on, "turn_on", &["gyro_bias", "accel_bias"])?;
@@ -328,7 +331,18 @@ fn montecarlo<'py>(
         seed,
     };
     let done = AtomicUsize::new(0);
-    let r = py.detach(|| run(&sc, first, count, &done)).map_err(to_py)?;
+    let r = match threads {
+        None => py.detach(|| run(&sc, first, count, &done)),
+        Some(0) => return Err(invalid("threads", "an integer >= 1")),
+        Some(n) => {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| input_error(format!("threads: cannot start {n} threads: {e}")))?;
+            py.detach(|| pool.install(|| run(&sc, first, count, &done)))
+        }
+    }
+    .map_err(to_py)?;
     let d = PyDict::new(py);
     let m = r.history_t.len();
     let per_run = |f: &dyn Fn(&rotalign_core::montecarlo::RunOutcome) -> [f64; 3]| -> PyResult<Array2<f64>> {
@@ -364,8 +378,16 @@ fn montecarlo<'py>(
     Ok(d)
 }
 
+/// The seed of Monte Carlo run `index` of a study with base seed `base` (what `montecarlo`
+/// reports per run; a sweep records it for a run that failed before reporting).
+#[pyfunction]
+fn run_seed(base: u64, index: u64) -> u64 {
+    rotalign_core::montecarlo::run_seed(base, index)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(align_arrays, m)?)?;
     m.add_function(wrap_pyfunction!(montecarlo, m)?)?;
+    m.add_function(wrap_pyfunction!(run_seed, m)?)?;
     Ok(())
 }
