@@ -27,11 +27,10 @@ from rotalign.paper.common import (
     noise_free,
     paper_sensor,
     save_figure,
-    simulate_align,
     style,
 )
-from rotalign.paper.modulation import scheme_spec
 from rotalign.paper.single_factor import ENCODER_MODES
+from rotalign.sweep import SweepSpec, run_sweep
 
 __all__ = ["run"]
 
@@ -109,30 +108,59 @@ def _fig_lines(grid: dict[str, Any], rates: list[float], dwells: list[float], ct
         save_figure(fig, "e_rate", ctx.figures_dir)
 
 
+def _compute_grid(ctx: Context, rates: list[float], dwells: list[float]) -> dict[str, Any]:
+    """The deterministic final heading error and the filter's 1-sigma over the grid, per mode.
+
+    One run per (rate, dwell, encoder mode) on the sweep engine (in-process threads): the
+    sensor is noise-free, so the seed does not matter and one run is the deterministic part.
+    """
+    cfg = ctx.config
+    modes = [mode for mode, _ in ENCODER_MODES]
+    spec = SweepSpec(
+        base={
+            "scheme": "improved",
+            "sensor": noise_free(paper_sensor(cfg)),
+            "tune": Tuning.navigation_grade(),
+            "duration_s": cfg.duration_s,
+            "imu_rate_hz": cfg.imu_rate_hz,
+            "lat_deg": cfg.lat_deg,
+            "height_m": cfg.height_m,
+        },
+        axes={"rate_dps": list(rates), "dwell_s": list(dwells), "align.encoder": modes},
+        seeds=1,
+        seed=cfg.seed,
+        batch=1,
+        source="paper section e",
+    )
+    result = run_sweep(
+        spec,
+        executor="threads",
+        progress=lambda c: ctx.progress("e: rate/dwell sweep", c.done, c.total),
+    )
+    shape = (len(rates), len(dwells))
+    grid: dict[str, Any] = {
+        mode: {"deterministic_arcsec": np.zeros(shape), "sigma_arcsec": np.zeros(shape)}
+        for mode in modes
+    }
+    for e in result.summary["points"]:
+        i, j, k = e["index"]
+        if e["ok"] != 1:
+            rows = result.rows.get(e["key"], {})
+            raise RuntimeError(
+                f"section e: the run at {rates[i]:g} deg/s, {dwells[j]:g} s, encoder "
+                f"{modes[k]} failed: {(rows.get('error') or ['no result'])[0]}"
+            )
+        grid[modes[k]]["deterministic_arcsec"][i, j] = e["heading_mean_arcsec"]
+        grid[modes[k]]["sigma_arcsec"][i, j] = e["heading_sigma_arcsec"]
+    return grid
+
+
 def run(ctx: Context) -> Section:
     """Build section e."""
     cfg = ctx.config
-    sens = noise_free(paper_sensor(cfg))
-    tuning = Tuning.navigation_grade()
     rates, dwells = list(cfg.sweep_rates_dps), list(cfg.sweep_dwells_s)
+    grid = _compute_grid(ctx, rates, dwells)
     shape = (len(rates), len(dwells))
-    grid: dict[str, Any] = {}
-    for mode, _ in ENCODER_MODES:
-        grid[mode] = {
-            "deterministic_arcsec": np.zeros(shape),
-            "sigma_arcsec": np.zeros(shape),
-        }
-    total = len(rates) * len(dwells)
-    n = 0
-    for i, rate in enumerate(rates):
-        for j, dwell in enumerate(dwells):
-            spec = scheme_spec("improved", cfg, rate_dps=rate, dwell_s=dwell)
-            for mode, _ in ENCODER_MODES:
-                r = simulate_align(cfg, spec, sens, encoder=mode, tuning=tuning)
-                grid[mode]["deterministic_arcsec"][i, j] = r.final_error_arcsec
-                grid[mode]["sigma_arcsec"][i, j] = r.final_sigma_arcsec
-            n += 1
-            ctx.progress("e: rate/dwell sweep", n, total)
     rows = []
     for mode, mode_label in ENCODER_MODES:
         g = grid[mode]

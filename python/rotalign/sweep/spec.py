@@ -112,6 +112,8 @@ class Point:
         Aligner settings.
     run : dict
         ``duration_s``, ``imu_rate_hz``, site, attitude, turn-on spreads (floats).
+    index : tuple of int
+        Position of each axis value in its axis.
     """
 
     key: str
@@ -121,6 +123,7 @@ class Point:
     tuning: Tuning
     options: AlignOptions
     run: dict[str, float]
+    index: tuple[int, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -213,9 +216,11 @@ class SweepSpec:
         """Return every design point, resolved and checked (axes vary last-fastest)."""
         names = list(self.axes)
         out = []
-        for values in itertools.product(*(self.axes[n] for n in names)):
+        ranges = [range(len(self.axes[n])) for n in names]
+        for index in itertools.product(*ranges):
+            values = [self.axes[n][i] for n, i in zip(names, index, strict=True)]
             params = {**self.base, **dict(zip(names, values, strict=True))}
-            out.append(self._resolve(params))
+            out.append(dataclasses.replace(self._resolve(params), index=index))
         return out
 
     def _resolve(self, params: dict[str, Any]) -> Point:

@@ -100,15 +100,6 @@ def point_stats(spec: SweepSpec, point: Point, rows: dict[str, list[Any]]) -> Po
     )
 
 
-def _index(spec: SweepSpec, point: Point) -> tuple[int, ...]:
-    from rotalign.sweep.spec import _canon
-
-    return tuple(
-        [_canon(v) for v in vals].index(_canon(point.params[name]))
-        for name, vals in spec.axes.items()
-    )
-
-
 def _finite(x: float) -> float | None:
     return x if math.isfinite(x) else None
 
@@ -136,7 +127,7 @@ def summarize(
     empty: dict[str, list[Any]] = {k: [] for k in ("status", "hist_t_s")}
     stats = [point_stats(spec, p, rows_by_point.get(p.key, empty)) for p in points]
     entries = [
-        {"params": p.params, "index": list(_index(spec, p)), **asdict(s)}
+        {"params": p.params, "index": list(p.index), **asdict(s)}
         for p, s in zip(points, stats, strict=True)
     ]
     usable = [i for i, s in enumerate(stats) if math.isfinite(s.criterion)]
