@@ -20,9 +20,7 @@ ARCSEC = math.pi / 180.0 / 3600.0
 
 def _by(result, **params):
     hits = [
-        e
-        for e in result.summary["points"]
-        if all(e["params"][k] == v for k, v in params.items())
+        e for e in result.summary["points"] if all(e["params"][k] == v for k, v in params.items())
     ]
     assert len(hits) == 1, params
     return hits[0]

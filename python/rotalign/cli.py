@@ -819,7 +819,11 @@ def sweep(
     spec = load_spec(spec_path)
     with sweep_progress(Console(stderr=True), f"sweep {spec_path.name}") as progress:
         result = run_sweep(
-            spec, out, scheduler=scheduler, workers=workers, progress=progress,
+            spec,
+            out,
+            scheduler=scheduler,
+            workers=workers,
+            progress=progress,
             retry_failed=retry_failed,
         )
     from rotalign.sweep.report import print_sweep

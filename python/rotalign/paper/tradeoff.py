@@ -109,7 +109,7 @@ def _fig_lines(grid: dict[str, Any], rates: list[float], dwells: list[float], ct
 
 
 def _compute_grid(ctx: Context, rates: list[float], dwells: list[float]) -> dict[str, Any]:
-    """The deterministic final heading error and the filter's 1-sigma over the grid, per mode.
+    """Compute the deterministic final heading error and the 1-sigma over the grid, per mode.
 
     One run per (rate, dwell, encoder mode) on the sweep engine (in-process threads): the
     sensor is noise-free, so the seed does not matter and one run is the deterministic part.

@@ -43,7 +43,7 @@ def _save(fig: Any, path: Path) -> None:
 
 
 def plot_axes(summary: dict[str, Any], path: Path) -> None:
-    """Heading RMS (with its 95 % interval), RMS of sigma and the noise bound along each axis."""
+    """Plot heading RMS (95 % interval), RMS of sigma and the noise bound along each axis."""
     names = list(summary["axes"])
     if summary["best"] is None or not names:
         return
@@ -82,7 +82,7 @@ def _label(v: Any) -> str:
 
 
 def plot_heatmap(summary: dict[str, Any], axes: tuple[str, str], path: Path) -> None:
-    """The criterion over two axes (others at the best design); the best point boxed."""
+    """Plot the criterion over two axes (others at the best design); box the best point."""
     if summary["best"] is None:
         return
     names = list(summary["axes"])

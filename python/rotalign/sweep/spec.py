@@ -260,7 +260,7 @@ def _show(v: Any) -> str:
 
 
 def _canon(v: Any) -> str:
-    """Canonical JSON of a value: numbers as floats, so 18 and 18.0 are one value."""
+    """Return the canonical JSON of a value: numbers as floats, so 18 and 18.0 are one."""
     return json.dumps(_normal(v), sort_keys=True, separators=(",", ":"))
 
 
@@ -292,7 +292,7 @@ def _set_path(d: dict[str, Any], path: list[str], value: Any, name: str) -> None
 
 
 def _file(value: Any, root: Path) -> Any:
-    """A file name relative to the spec's directory; preset names stay as they are."""
+    """Return a file name relative to the spec's directory; preset names stay as they are."""
     if isinstance(value, str) and Path(value).suffix.lower() in (".toml", ".json"):
         p = Path(value)
         return str(p if p.is_absolute() else root / p)
@@ -356,7 +356,7 @@ def _file_digest(name: str) -> str:
 
 
 def _column_value(v: Any) -> Any:
-    """A parameter as a table cell: numbers as floats, strings as they are, the rest as JSON."""
+    """Return a parameter as a table cell: floats, strings, the rest as JSON."""
     if isinstance(v, bool) or isinstance(v, str):
         return v
     if isinstance(v, (int, float)):

@@ -118,7 +118,7 @@ _FIXED = {
 
 
 def _type(name: str) -> pa.DataType | None:
-    """Fixed types for the result columns (a column of NaNs must still be float64)."""
+    """Return the fixed type of a result column (a column of NaNs must still be float64)."""
     if name in _FIXED:
         return _FIXED[name]
     if name.endswith("_arcsec") or name == "t_end_s":
@@ -127,7 +127,7 @@ def _type(name: str) -> pa.DataType | None:
 
 
 def _dedupe(t: pa.Table) -> pa.Table:
-    """One row per (point_hash, seed): an ok row first, else the earliest."""
+    """Keep one row per (point_hash, seed): an ok row first, else the earliest."""
     d = t.select(["point_hash", "seed", "status"]).to_pydict()
     best: dict[tuple[str, int], int] = {}
     for i, (h, s, st) in enumerate(zip(d["point_hash"], d["seed"], d["status"], strict=True)):

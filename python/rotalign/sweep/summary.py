@@ -1,5 +1,4 @@
-"""Per-point statistics of a sweep, the best design by the criterion, its neighbours and how flat
-the optimum is.
+"""Per-point statistics of a sweep, the best design, its neighbours and how flat the optimum is.
 
 For each design point over its successful runs: RMS, mean and RMS of the filter's 1-sigma of
 the final heading (pitch and roll RMS too), a 95 % chi-square interval of the true RMS
@@ -55,7 +54,7 @@ def _rms(x: np.ndarray) -> float:
 
 
 def _t_target(t: list[float], hist: list[list[float]], target: float) -> float:
-    """First history time after which the RMS over runs stays <= target (NaN: never)."""
+    """Return the first history time after which the RMS stays <= target (NaN: never)."""
     if not hist or not t:
         return math.nan
     m = min(len(h) for h in hist)
@@ -68,7 +67,7 @@ def _t_target(t: list[float], hist: list[list[float]], target: float) -> float:
 
 
 def point_stats(spec: SweepSpec, point: Point, rows: dict[str, list[Any]]) -> PointStats:
-    """Statistics of one point from its rows (columns as lists)."""
+    """Return the statistics of one point from its rows (columns as lists)."""
     ok = [i for i, s in enumerate(rows["status"]) if s == "ok"]
     failed = len(rows["status"]) - len(ok)
 

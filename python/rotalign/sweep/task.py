@@ -100,7 +100,7 @@ def _study(task: Task, first: int, count: int) -> Any:
 
 
 def _history_index(t: np.ndarray, step: float) -> np.ndarray:
-    """Indices of the first history sample at or after each multiple of ``step``, and the last."""
+    """Return the first history index at or after each multiple of ``step``, and the last."""
     if t.size == 0:
         return np.zeros(0, dtype=int)
     marks = np.arange(step, t[-1] + 1e-9, step)
@@ -136,7 +136,7 @@ def _ok_rows(task: Task, mc: Any) -> dict[str, list[Any]]:
 
 
 def failed_rows(point: Point, seed: int, runs: range, error: str) -> dict[str, list[Any]]:
-    """Rows recording that ``runs`` of ``point`` failed with ``error`` (results NaN)."""
+    """Return rows recording that ``runs`` of ``point`` failed with ``error`` (NaN results)."""
     from rotalign._core import run_seed
 
     nan = float("nan")
