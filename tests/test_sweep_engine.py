@@ -197,3 +197,14 @@ def test_time_to_target_criterion_picks_the_fastest_point() -> None:
     times = [e["t_target_s"] for e in r.summary["points"]]
     assert all(math.isfinite(t) and 0 < t <= 480.0 for t in times)
     assert r.summary["best"]["t_target_s"] == min(times)
+
+
+def test_fewer_seeds_on_the_same_out_reuse_runs_and_count_only_the_spec_s(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    run_sweep(_small(tmp_path, seeds=5, batch=5), out, executor="threads")
+    # The point hashes do not depend on the seed count, and run i's seed only on (seed, i):
+    # three seeds are already there, and the summary counts those three, not the five.
+    r = run_sweep(_small(tmp_path, seeds=3, batch=3), out, executor="threads")
+    assert r.added == 0
+    assert {e["ok"] for e in r.summary["points"]} == {3}
+    assert pq.read_table(out / "runs.parquet").num_rows == 4 * 5

@@ -34,7 +34,9 @@ def test_examples_load_and_have_the_documented_size() -> None:
     small = load_spec(EXAMPLES / "sweep-small.toml")
     assert (small.size, small.seeds) == (8, 4)
     big = load_spec(EXAMPLES / "sweep-paper-imu.toml")
-    assert (big.size, big.seeds) == (3 * 6 * 4 * 2, 50)
+    assert (big.size, big.seeds) == (2 * 6 * 4 * 2, 30)
+    cont = load_spec(EXAMPLES / "sweep-continuous.toml")
+    assert (cont.size, cont.seeds) == (6 * 2, 30)
 
 
 def test_grid_is_the_product_of_the_axes_and_keys_are_distinct(tmp_path: Path) -> None:

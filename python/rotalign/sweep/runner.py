@@ -22,6 +22,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from rotalign._core import run_seed
 from rotalign.sweep.engine import Counts, Progress, execute, plan
 from rotalign.sweep.plots import plot_axes, plot_heatmap
 from rotalign.sweep.spec import Point, SweepSpec, _normal
@@ -101,14 +102,14 @@ def _points_csv(summary: dict[str, Any]) -> str:
     return buf.getvalue()
 
 
-def _by_point(table: Any, keys: set[str]) -> dict[str, dict[str, list[Any]]]:
+def _by_point(table: Any, wanted: set[tuple[str, int]]) -> dict[str, dict[str, list[Any]]]:
     out: dict[str, dict[str, list[Any]]] = {}
     if table is None:
         return out
     d = table.select(list(ROW_FIELDS)).to_pydict()
     for i, h in enumerate(d["point_hash"]):
-        if h not in keys:
-            continue  # a row of a point no longer in the spec stays in runs.parquet only
+        if (h, int(d["seed"][i])) not in wanted:
+            continue  # a run of an earlier spec (another point or seed) stays on disk only
         rows = out.setdefault(h, {k: [] for k in ROW_FIELDS})
         for k in ROW_FIELDS:
             rows[k].append(d[k][i])
@@ -171,7 +172,8 @@ def run_sweep(
         Rows, statistics and the best design.
     """
     points = spec.points()
-    keys = {p.key for p in points}
+    seeds = [run_seed(spec.seed, i) for i in range(spec.seeds)]
+    wanted = {(p.key, s) for p in points for s in seeds}
     store = Store(out) if out is not None else None
     memory: dict[str, dict[str, list[Any]]] = {}
     done = store.done_keys(retry_failed) if store is not None else set()
@@ -202,7 +204,7 @@ def run_sweep(
         )
     finally:
         table = store.merge() if store is not None else None
-    rows = _by_point(table, keys) if store is not None else memory
+    rows = _by_point(table, wanted) if store is not None else memory
     for r in rows.values():
         order = sorted(range(len(r["run"])), key=lambda i: r["run"][i])
         for k in ROW_FIELDS:
