@@ -110,6 +110,9 @@ def plot_heatmap(summary: dict[str, Any], axes: tuple[str, str], path: Path) -> 
     ax.set_yticks(range(len(vb)), [_label(v) for v in vb], fontsize=7)
     ax.set_xlabel(axes[0])
     ax.set_ylabel(axes[1])
-    ax.set_title(f"{unit}; red: best", fontsize=8)
+    fixed = ", ".join(
+        f"{n} = {_label(summary['best']['params'][n])}" for n in names if n not in axes
+    )
+    ax.set_title(f"{unit}; red: best" + (f"\n({fixed})" if fixed else ""), fontsize=8)
     fig.colorbar(im, ax=ax, shrink=0.9)
     _save(fig, path)

@@ -166,7 +166,7 @@ def summarize(
         ]
         rule = f"reach the target within one history step ({spec.history_step_s:g} s) of the best"
     flat_axes = {
-        name: sorted({points[i].params[name] for i in flat}, key=str) for name in spec.axes
+        name: sorted({points[i].params[name] for i in flat}, key=_order) for name in spec.axes
     }
     out["best"] = {**entries[b], "relative_to_best": 1.0}
     out["neighbours"] = [
@@ -181,3 +181,10 @@ def summarize(
     out["flat"] = {"rule": rule, "count": len(flat), "points": [stats[i].key for i in flat]}
     out["flat"]["axes"] = flat_axes
     return out
+
+
+def _order(v: Any) -> tuple[int, float, str]:
+    """Sort numbers by value, before anything else (by its text)."""
+    if isinstance(v, float):
+        return (0, v, "")
+    return (1, 0.0, str(v))
