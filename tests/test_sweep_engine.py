@@ -208,3 +208,25 @@ def test_fewer_seeds_on_the_same_out_reuse_runs_and_count_only_the_spec_s(tmp_pa
     assert r.added == 0
     assert {e["ok"] for e in r.summary["points"]} == {3}
     assert pq.read_table(out / "runs.parquet").num_rows == 4 * 5
+
+
+def test_merging_while_running_keeps_every_row_once(tmp_path: Path, monkeypatch) -> None:
+    import rotalign.sweep.runner as runner
+
+    seen: list[int] = []
+    real_merge = Store.merge
+
+    def counting_merge(self):
+        t = real_merge(self)
+        seen.append(0 if t is None else t.num_rows)
+        return t
+
+    # Merge after every task: runs.parquet grows as tasks finish, and ends with each run once.
+    monkeypatch.setattr(runner, "_MERGE_EVERY_S", -1.0)
+    monkeypatch.setattr(Store, "merge", counting_merge)
+    out = tmp_path / "out"
+    r = run_sweep(_small(tmp_path, seeds=3, batch=3), out, executor="threads", workers=1)
+    assert r.added == 12
+    assert seen == sorted(seen) and seen[0] < 12 and seen[-1] == 12
+    assert not any((out / "parts").iterdir())
+    assert pq.read_table(out / "runs.parquet").num_rows == 12

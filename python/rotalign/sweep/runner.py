@@ -17,6 +17,7 @@ import io
 import json
 import math
 import os
+import time
 import uuid
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,6 +32,9 @@ from rotalign.sweep.summary import summarize
 from rotalign.sweep.task import ROW_FIELDS, Task
 
 __all__ = ["SweepResult", "run_sweep"]
+
+#: Seconds between merges of the finished parts into runs.parquet while a sweep runs.
+_MERGE_EVERY_S = 30.0
 
 
 @dataclass(frozen=True)
@@ -182,10 +186,15 @@ def run_sweep(
     counts = Counts(total=total, done=total - sum(t.count for t in tasks))
     added = 0
 
+    last_merge = time.monotonic()
+
     def on_rows(task: Task, cols: dict[str, list[Any]]) -> None:
-        nonlocal added
+        nonlocal added, last_merge
         if store is not None:
             added += store.write_part(task.point, cols)
+            if time.monotonic() - last_merge > _MERGE_EVERY_S:
+                store.merge()
+                last_merge = time.monotonic()
             return
         rows = memory.setdefault(task.point.key, {k: [] for k in ROW_FIELDS})
         for k in ROW_FIELDS:

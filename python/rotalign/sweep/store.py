@@ -1,7 +1,8 @@
 """The sweep's results on disk: ``OUT/runs.parquet``, fed by part files as tasks finish.
 
 Each finished task is written at once to ``OUT/parts/`` (temporary file, then rename), so a
-crash loses at most the tasks still running. ``merge`` folds the parts into ``runs.parquet``
+crash loses at most the tasks still running. ``merge`` (every 30 s while a sweep runs, and at
+its end) folds the parts into ``runs.parquet``
 (again through a temporary file and a rename) and removes them; a run is keyed by
 (``point_hash``, ``seed``) and kept once: an ``ok`` row wins over a ``failed`` one, otherwise
 the first written. A restarted sweep reads the keys already there and runs only the rest.
