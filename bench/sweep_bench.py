@@ -1,11 +1,12 @@
 """Sweep throughput: runs/s of the sweep engine on a Dask LocalCluster with 1 and 2 workers.
 
 A sweep of 12 design points x 40 seeds (480 runs of 480 s at 100 Hz, the paper's IMU) is run
-into a fresh directory with 1 worker, then 2; the time counts everything a user waits for
-(cluster start, scheduling, parquet parts, merge, summaries and plots), and the in-process
-threads executor with 2 threads is shown beside it. Prints runs/s and the 2-to-1 ratio (2.0
-is the ideal on 2 free cores) and the machine's load average, since other processes share
-the cores.
+into a fresh directory with 1 worker, then 2. The wall time counts what a user waits for
+(scheduling, parquet parts, merges, summaries and plots; the cluster is started before the
+clock). Beside it: the CPU seconds the workers and the driver used, i.e. the cost per run
+whatever else loads the machine, and the in-process threads executor with 2 threads. Prints
+runs/s, the 2-to-1 ratio (2.0 is the ideal on 2 free cores) and the machine's load average,
+since other processes share the cores.
 """
 
 from __future__ import annotations
@@ -33,26 +34,54 @@ SPEC = SweepSpec(
 RUNS = SPEC.size * SPEC.seeds
 
 
-def timed(executor: str, workers: int) -> float:
+def _cpu_s() -> float:
+    import psutil
+
+    t = psutil.Process().cpu_times()
+    return float(t.user + t.system)
+
+
+def timed_dask(workers: int) -> tuple[float, float, float]:
+    """Return the wall time on a fresh LocalCluster and the workers' and driver's CPU, s."""
+    from distributed import Client, LocalCluster
+
+    cluster = LocalCluster(
+        n_workers=workers, threads_per_worker=1, host="127.0.0.1", dashboard_address=None
+    )
+    try:
+        with Client(cluster) as client, tempfile.TemporaryDirectory() as d:
+            t0, c0 = time.perf_counter(), _cpu_s()
+            r = run_sweep(SPEC, Path(d) / "out", scheduler=cluster.scheduler_address)
+            dt, driver = time.perf_counter() - t0, _cpu_s() - c0
+            cpu = sum(client.run(_cpu_s).values())
+    finally:
+        cluster.close()
+    assert r.added == RUNS and r.summary["runs"]["failed"] == 0
+    return dt, cpu, driver
+
+
+def timed_threads(workers: int) -> float:
     with tempfile.TemporaryDirectory() as d:
         t0 = time.perf_counter()
-        r = run_sweep(SPEC, Path(d) / "out", executor=executor, workers=workers)
+        r = run_sweep(SPEC, Path(d) / "out", executor="threads", workers=workers)
         dt = time.perf_counter() - t0
     assert r.added == RUNS and r.summary["runs"]["failed"] == 0
     return dt
 
 
 def main() -> None:
-    results = {}
-    for executor, workers in (("dask", 1), ("dask", 2), ("threads", 2)):
-        dt = timed(executor, workers)
-        results[(executor, workers)] = RUNS / dt
+    head = f"rotalign sweep, {SPEC.size} points x {SPEC.seeds} seeds = {RUNS} runs (480 s @100 Hz)"
+    rates = {}
+    for workers in (1, 2):
+        dt, cpu, driver = timed_dask(workers)
+        rates[workers] = RUNS / dt
         print(
-            f"rotalign sweep, {SPEC.size} points x {SPEC.seeds} seeds = {RUNS} runs (480 s @100 Hz)"
-            f", {executor} x {workers}: {dt:6.2f} s  {RUNS / dt:6.1f} runs/s"
+            f"{head}, dask x {workers}: {dt:6.2f} s  {RUNS / dt:6.1f} runs/s  (CPU: workers "
+            f"{cpu:5.1f} s, driver {driver:4.1f} s; {RUNS / cpu:5.1f} runs per worker CPU-second)"
         )
-    ratio = results[("dask", 2)] / results[("dask", 1)]
-    print(f"dask 2 workers / 1 worker: {ratio:.2f} (ideal 2.0 on 2 free cores)")
+    dt = timed_threads(2)
+    print(f"{head}, in-process threads x 2: {dt:6.2f} s  {RUNS / dt:6.1f} runs/s")
+    print(f"dask 2 workers / 1 worker: {rates[2] / rates[1]:.2f} (ideal 2.0 on 2 free cores)")
     # Wall-clock rates mean little on a shared machine: show how busy it was.
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     print(f"load average (1, 5, 15 min) {load} on {os.cpu_count()} cores")
