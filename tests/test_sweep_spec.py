@@ -151,3 +151,17 @@ def test_montecarlo_jobs_does_not_change_results(cli, tmp_path: Path) -> None:
     a, b = json.loads(one.read_text()), json.loads(two.read_text())
     assert a["runs"] == b["runs"]  # each run's seed and errors, bit for bit
     assert_user_error(cli(*args, "--jobs", "0"), "--jobs")
+
+
+def test_a_parameter_that_changed_type_in_the_same_out_is_one_line(cli, tmp_path: Path) -> None:
+    # `sense` takes "ccw"/"cw" or +1/-1: a text column in one sweep and a number in the next
+    # cannot share runs.parquet. The second sweep stops with one line before running anything
+    # and leaves the first one's rows as they were.
+    out = tmp_path / "o"
+    a = _write(tmp_path, BASE + '[axes]\nsense = ["ccw"]', "a.toml")
+    b = _write(tmp_path, BASE + "[axes]\nsense = [-1]", "b.toml")
+    assert cli("sweep", a, "--out", out, "--workers", "1").rc == 0
+    before = (out / "runs.parquet").read_bytes()
+    r = cli("sweep", b, "--out", out, "--workers", "1")
+    assert_user_error(r, str(out), "parameter sense", "another --out")
+    assert (out / "runs.parquet").read_bytes() == before

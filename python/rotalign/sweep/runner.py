@@ -180,6 +180,8 @@ def run_sweep(
     wanted = {(p.key, s) for p in points for s in seeds}
     store = Store(out) if out is not None else None
     memory: dict[str, dict[str, list[Any]]] = {}
+    if store is not None:
+        store.check_columns(points)
     done = store.done_keys(retry_failed) if store is not None else set()
     tasks = plan(spec, points, done)
     total = len(points) * spec.seeds

@@ -66,7 +66,27 @@ class Store:
         tables = [self._read(p) for p in [self.runs_path, *self._parts()] if p.exists()]
         if not tables:
             return None
-        return _dedupe(pa.concat_tables(tables, promote_options="default"))
+        try:
+            merged = pa.concat_tables(tables, promote_options="default")
+        except (pa.ArrowInvalid, pa.ArrowTypeError) as e:
+            raise ConfigError(
+                f"{self.out}: the rows on disk do not fit together (an earlier sweep gave a "
+                f"parameter another type: {e}); use another --out"
+            ) from None
+        return _dedupe(merged)
+
+    def check_columns(self, points: list[Point]) -> None:
+        """Refuse points whose parameters would change the type of a column already on disk."""
+        t = self.table()
+        if t is None:
+            return
+        for p in points:
+            for k, v in p.params.items():
+                if k in t.schema.names and t.schema.field(k).type != pa.array([v]).type:
+                    raise ConfigError(
+                        f"{self.out}: parameter {k} = {v!r} is a {pa.array([v]).type} here but "
+                        f"a {t.schema.field(k).type} in the rows already on disk; use another --out"
+                    )
 
     def done_keys(self, retry_failed: bool = False) -> set[tuple[str, int]]:
         """Keys (point hash, seed) already on disk (failed ones too unless ``retry_failed``)."""
