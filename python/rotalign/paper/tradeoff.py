@@ -3,7 +3,8 @@
 For scheme (c), every (rate, dwell) of the grid: the deterministic final heading error of the
 paper's set (noise-free sensor, section 7 tuning), the filter's 1-sigma (the covariance does
 not depend on the data, so the same run gives it) and their combination sqrt(det^2 +
-sigma^2), with the encoder aid off and on.
+sigma^2), with the encoder aid off and on. The grid runs on the sweep engine
+(``rotalign.sweep``, in-process threads), the one engine of every design sweep.
 
 API
 ---
