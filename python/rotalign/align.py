@@ -18,7 +18,7 @@ AlignResult
     result JSON of ``rotalign align``.
 
 Conventions: headings clockwise from true north in [0, 360) deg; errors are estimate minus
-truth, and a heading error is +phi_U (theory.md section 0). The carrier attitude is
+truth, and a heading error is +phi_U (docs/theory.md §0). The carrier attitude is
 C_b^n = C_p^n Rz(theta)^T at the last sample and needs the encoder column; its heading sigma
 adds the encoder error.
 """
@@ -27,6 +27,8 @@ from __future__ import annotations
 
 import math
 import os
+import sys
+import types
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -52,13 +54,18 @@ __all__ = [
 
 Vec3 = tuple[float, float, float]
 
-#: Optional state blocks of the fine filter (theory.md section 2.3), by configuration name.
+#: Optional state blocks of the fine filter (docs/theory.md §2.3), by configuration name.
 OPTIONAL_STATES: tuple[str, ...] = (
     "gyro_scale_z",
     "gyro_asymmetry_z",
     "gyro_axis_misalignment",
     "gyro_markov",
     "lever_arm",
+    "gyro_scale_xy",
+    "gyro_asymmetry_xy",
+    "gyro_cross_misalignment",
+    "gyro_drift",
+    "accel_drift",
 )
 
 # Floors keep a filter tuned from an ideal sensor well posed (a zero process noise or prior
@@ -105,6 +112,10 @@ class Tuning:
         Known offset of the accelerometers from the rotation axis (IMU frame), m; compensated.
     lever_arm_sigma_m : float
         Prior of the lever-arm states, m.
+    spec : dict or None
+        The sensor file's scale factors, asymmetries, misalignments and drift terms (its
+        ``gyro`` and ``accel`` tables, datasheet units). Every non-zero term the filter does not
+        estimate is carried as a considered (Schmidt) state, so the reported 1-sigma covers it.
     """
 
     name: str
@@ -121,10 +132,11 @@ class Tuning:
     axis_misalignment_arcsec: float = 20.0
     lever_arm_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
     lever_arm_sigma_m: float = 0.01
+    spec: dict[str, Any] | None = None
 
     @classmethod
     def navigation_grade(cls) -> Tuning:
-        """Return the default: a navigation-grade FOG IMU (theory.md section 7 tuning).
+        """Return the default: a navigation-grade FOG IMU (docs/theory.md §7 tuning).
 
         ARW 0.001 deg/sqrt(h), VRW 10 ug/sqrt(Hz), gyro bias 0.02 deg/h, accel bias 50 ug.
         """
@@ -168,6 +180,37 @@ class Tuning:
             return (max(abs(v[0]), floor), max(abs(v[1]), floor), max(abs(v[2]), floor))
 
         m = g.misalignment_arcsec
+        # A constant accelerometer scale factor, asymmetry or misalignment times gravity is a
+        # constant bias in the IMU frame at rest (f^p ~ g z): it widens the bias prior.
+        am = a.misalignment_arcsec
+        mis_ug = (
+            am.xz * u.ARCSEC / u.MICRO_G * u.STANDARD_GRAVITY,
+            am.yz * u.ARCSEC / u.MICRO_G * u.STANDARD_GRAVITY,
+            (abs(a.scale_factor_ppm[2]) + abs(a.k_a_ppm[2]))
+            * u.PPM
+            / u.MICRO_G
+            * u.STANDARD_GRAVITY,
+        )
+        accel_bias = tuple(math.hypot(b, x) for b, x in zip(a.bias_ug, mis_ug, strict=True))
+        spec_terms = {
+            "gyro": g.model_dump(
+                include={
+                    "scale_factor_ppm",
+                    "asymmetry_ppm",
+                    "asymmetry_datasheet_ppm",
+                    "misalignment_arcsec",
+                    "drift_linear_dph_per_s",
+                    "drift_quadratic_dph_per_s2",
+                    "ramp",
+                    "warmup",
+                },
+                exclude_none=True,
+            ),
+            "accel": a.model_dump(
+                include={"drift_linear_ug_per_s", "drift_quadratic_ug_per_s2", "ramp", "warmup"},
+                exclude_none=True,
+            ),
+        }
         return cls(
             name=name
             if name is not None
@@ -175,7 +218,7 @@ class Tuning:
             arw_dpsh=floored(g.arw_dpsh, _FLOOR["arw"]),
             vrw_ug_per_sqrt_hz=floored(a.vrw_ug_per_sqrt_hz, _FLOOR["vrw"]),
             gyro_bias_dph=floored(g.bias_dph, _FLOOR["gyro_bias"]),
-            accel_bias_ug=floored(a.bias_ug, _FLOOR["accel_bias"]),
+            accel_bias_ug=floored(accel_bias, _FLOOR["accel_bias"]),
             gyro_rrw_dph_per_sqrt_h=tuple(g.rrw_dph_per_sqrt_h),  # type: ignore[arg-type]
             accel_rw_ug_per_sqrt_h=tuple(a.random_walk_ug_per_sqrt_h),  # type: ignore[arg-type]
             gyro_markov_dph=tuple(g.markov.sigma_dph) if g.markov else None,  # type: ignore[arg-type]
@@ -184,6 +227,7 @@ class Tuning:
             gyro_asymmetry_z_ppm=max(abs(g.k_a_ppm[2]), 1.0),
             axis_misalignment_arcsec=max(abs(m.xz), abs(m.yz), 1.0),
             lever_arm_m=tuple(spec.mounting.lever_arm_m),  # type: ignore[arg-type]
+            spec=spec_terms,
         )
 
     def with_overrides(
@@ -233,12 +277,18 @@ class AlignOptions:
         when the tuning has a Gauss-Markov term.
     passes : int
         1, 3, 5 ...: forward, backward, forward ... over the stored data.
-    level_prior_arcsec, heading_prior_deg, velocity_prior_mps : float
-        Initial 1-sigma of the level angles, the heading and the velocity.
+    level_prior_arcsec, velocity_prior_mps : float
+        Initial 1-sigma of the level angles (arcsec) and the velocity (m/s).
+    heading_prior_deg : float or None
+        Initial heading 1-sigma of the fine filter, deg; None (default) = three times the
+        coarse stage's own 1-sigma (the fine filter reads the coarse window again, so a 1-sigma
+        prior would count it twice), whatever the window and latitude.
     velocity_noise_mps : float
         Zero-velocity measurement 1-sigma per update, m/s (1 mm/s on a turntable).
     compensation : str
-        Coning/sculling: ``"one-plus-previous"``, ``"two-sample"`` or ``"none"``.
+        Attitude algorithm: ``"auto"`` (the turntable algorithm, exact for a steady rotation
+        about z, when the IMU turns more than 0.02 rad per sample, else one-plus-previous),
+        ``"one-plus-previous"``, ``"two-sample"``, ``"turntable"`` or ``"none"``.
     coriolis : bool
         Keep the Coriolis term of the velocity-error equation.
     history_every_s : float
@@ -253,10 +303,10 @@ class AlignOptions:
     states: tuple[str, ...] = ()
     passes: int = 1
     level_prior_arcsec: float = 60.0
-    heading_prior_deg: float = 0.5
+    heading_prior_deg: float | None = None
     velocity_prior_mps: float = 0.1
     velocity_noise_mps: float = 0.001
-    compensation: str = "one-plus-previous"
+    compensation: str = "auto"
     coriolis: bool = True
     history_every_s: float = 1.0
 
@@ -266,6 +316,7 @@ class AlignOptions:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise ConfigError(f"{name}: expected a finite number > 0, got {v!r}")
+        optional = ("heading_prior_deg",)
         for name in (
             "level_prior_arcsec",
             "heading_prior_deg",
@@ -273,6 +324,8 @@ class AlignOptions:
             "history_every_s",
         ):
             v = getattr(self, name)
+            if v is None and name in optional:
+                continue
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
                 raise ConfigError(f"{name}: expected a finite number >= 0, got {v!r}")
         if self.coarse_method not in ("inertial", "analytic"):
@@ -283,9 +336,15 @@ class AlignOptions:
             raise ConfigError(
                 f"encoder: expected auto, off, heading or attitude, got {self.encoder!r}"
             )
-        if self.compensation not in ("one-plus-previous", "two-sample", "none"):
+        if self.compensation not in (
+            "auto",
+            "one-plus-previous",
+            "two-sample",
+            "turntable",
+            "none",
+        ):
             raise ConfigError(
-                "compensation: expected one-plus-previous, two-sample or none, "
+                "compensation: expected auto, one-plus-previous, two-sample, turntable or none, "
                 f"got {self.compensation!r}"
             )
         unknown = [s for s in self.states if s not in OPTIONAL_STATES]
@@ -381,6 +440,18 @@ class AlignHistory:
         "innovation_encoder_arcsec",
     )
 
+    def __repr__(self) -> str:
+        """Return one line (record count, time span); the arrays are the attributes."""
+        from rotalign.views import history_repr
+
+        return history_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """Return the history as a pandas DataFrame, one row per record, ``COLUMNS`` named."""
+        from rotalign.views import history_dataframe
+
+        return history_dataframe(self)
+
     def table(self) -> np.ndarray:
         """Return the history as one (m, 14) array in the order of ``COLUMNS``."""
         return np.column_stack(
@@ -404,6 +475,11 @@ _ESTIMATE_UNITS: dict[str, tuple[str, float]] = {
     "gyro_axis_misalignment": ("gyro_axis_misalignment_arcsec", u.ARCSEC),
     "gyro_markov": ("gyro_markov_dph", u.DEG_PER_HOUR),
     "lever_arm": ("lever_arm_m", 1.0),
+    "gyro_scale_xy": ("gyro_scale_xy_ppm", u.PPM),
+    "gyro_asymmetry_xy": ("gyro_asymmetry_xy_ppm", u.PPM),
+    "gyro_cross_misalignment": ("gyro_cross_misalignment_arcsec", u.ARCSEC),
+    "gyro_drift": ("gyro_drift_amplitude", 1.0),
+    "accel_drift": ("accel_drift_amplitude", 1.0),
 }
 
 
@@ -444,8 +520,14 @@ class AlignResult:
     theta_end_deg: float | None
     warnings: list[str] = field(default_factory=list)
 
+    def __repr__(self) -> str:
+        """Return a few lines: the attitudes with 1-sigma; the data are the attributes."""
+        from rotalign.views import align_result_repr
+
+        return align_result_repr(self)
+
     def to_dict(self) -> dict[str, Any]:
-        """Return the result JSON (design.md).
+        """Return the result JSON (README, "The result JSON").
 
         Keys: ``imu``, ``carrier`` (when known), ``t_end_s``, ``theta_end_deg``, ``estimates``,
         ``coarse``, ``config``, ``warnings``, ``conventions``.
@@ -494,7 +576,10 @@ def _core_config(
         "compensation": options.compensation,
         "coriolis": options.coriolis,
         "sigma_level": options.level_prior_arcsec * u.ARCSEC,
-        "sigma_heading": options.heading_prior_deg * u.DEG,
+        # None: the core takes the coarse stage's own heading 1-sigma.
+        "sigma_heading": None
+        if options.heading_prior_deg is None
+        else options.heading_prior_deg * u.DEG,
         "sigma_velocity": options.velocity_prior_mps,
         "sigma_gyro_bias": [x * dph for x in tuning.gyro_bias_dph],
         "sigma_accel_bias": [x * ug for x in tuning.accel_bias_ug],
@@ -515,6 +600,13 @@ def _core_config(
         "passes": options.passes,
         "history_every": options.history_every_s,
     }
+    if tuning.spec is not None:
+        from rotalign.config import AccelSpec, GyroSpec
+
+        fine["spec"] = {
+            "gyro": GyroSpec(**tuning.spec.get("gyro", {})).to_core(),
+            "accel": AccelSpec(**tuning.spec.get("accel", {})).to_core(),
+        }
     if tuning.gyro_markov_dph is not None:
         fine["gyro_markov"] = {
             "sigma": [x * dph for x in tuning.gyro_markov_dph],
@@ -646,3 +738,15 @@ def align(
         theta_end_deg=math.degrees(theta_end) if theta_end is not None else None,
         warnings=warnings,
     )
+
+
+class _CallableModule(types.ModuleType):
+    """The module made callable: ``rotalign.align(log, ...)`` is ``rotalign.align.align``."""
+
+    def __call__(self, *args: Any, **kwargs: Any) -> AlignResult:
+        return align(*args, **kwargs)
+
+
+# ``rotalign.align`` is both this module (``from rotalign.align import Tuning``) and, like
+# ``rotalign.simulate``, the function users call; a module subclass serves both.
+sys.modules[__name__].__class__ = _CallableModule

@@ -14,6 +14,9 @@ montecarlo
     N seeded simulate + align runs with a progress bar; RMS against the filter's sigma.
 paper
     The source paper reproduced end to end: an offline HTML report with figures and JSON.
+allan
+    Noise identification of a still log by Allan deviation; writes the curves, plots and a
+    sensor file.
 
 Adding a command: write ``@cli.command()`` function using the option helpers below
 (``scheme_options``, ``site_options``, ``attitude_options``, ``sensor_option``, ``json_option``)
@@ -36,7 +39,9 @@ from rich.console import Console
 from rotalign import __version__
 from rotalign._errors import ConfigError, InputError, RotalignError
 from rotalign.align import OPTIONAL_STATES, AlignOptions, Tuning
-from rotalign.io import atomic_write, read_log, write_log
+from rotalign.io import read_log, write_log
+from rotalign.messages import as_typed
+from rotalign.output import check_directory, check_target, table_to_stderr, write_output
 
 if TYPE_CHECKING:
     from rotalign.config import SchemeSpec
@@ -181,11 +186,41 @@ sensor_option = click.option(
     help="Sensor errors: 'ideal', 'paper' (the paper's set) or a TOML/JSON sensor file.",
 )
 
+
+def _checked_output(ctx: click.Context, param: click.Parameter, value: Path | None) -> Any:
+    # Checked while parsing, so a bad path fails before any work and leaves nothing behind.
+    check_target(value, (param.opts or [f"--{param.name}"])[0])
+    return value
+
+
+def _checked_log_out(ctx: click.Context, param: click.Parameter, value: Path | None) -> Any:
+    # A log is a file (CSV or NPZ with metadata), never stdout.
+    if value is not None and str(value) == "-":
+        raise ConfigError("--out: expected a file name (a log is not written to stdout)")
+    return _checked_output(ctx, param, value)
+
+
+def _checked_plot_dir(ctx: click.Context, param: click.Parameter, value: Path | None) -> Any:
+    # The figure directory itself may be created (like `paper --out`), its parent may not.
+    if value is not None:
+        check_directory(value, "--plot")
+    return value
+
+
 json_option = click.option(
     "--json",
     "json_out",
     type=click.Path(dir_okay=False, path_type=Path),
-    help="Also write the result as JSON to this file.",
+    callback=_checked_output,
+    help="Also write the result as JSON to this file ('-': stdout, the table then to stderr).",
+)
+
+plot_option = click.option(
+    "--plot",
+    "plot_dir",
+    type=click.Path(file_okay=False, path_type=Path),
+    callback=_checked_plot_dir,
+    help="Write figures (PNG and SVG) into this directory (created if only it is missing).",
 )
 
 _SCHEME_KEYS = (
@@ -234,12 +269,13 @@ def _write_json(path: Path | None, data: dict[str, Any]) -> None:
     if path is None:
         return
     text = (json.dumps(data, indent=2, sort_keys=True) + "\n").encode()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    atomic_write(path, lambda fh: fh.write(text))
+    write_output(path, text, "--json")
 
 
-def _console() -> Console:
-    return Console(width=None if sys.stdout.isatty() else 130, highlight=False)
+def _console(stderr: bool = False) -> Console:
+    # stderr when the data go to stdout (`--json -`), so a pipe gets nothing but the data.
+    stream = sys.stderr if stderr else sys.stdout
+    return Console(width=None if stream.isatty() else 130, highlight=False, stderr=stderr)
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100})
@@ -314,8 +350,87 @@ def analyze(
         roll_deg=roll_deg,
         sensor=sensor,
     )
-    print_analysis(result, _console())
+    print_analysis(result, _console(stderr=table_to_stderr(json_out)))
     _write_json(json_out, result.to_dict())
+
+
+# simulate's fault options and their defaults (an exact encoder, an IMU square on its axis).
+_FAULT_DEFAULTS: dict[str, float] = {
+    "encoder_sign": 1,
+    "encoder_scale": 1.0,
+    "encoder_latency_s": 0.0,
+    "encoder_lsb_arcsec": 0.0,
+    "encoder_offset_arcsec": 0.0,
+    "axis_tilt_x_arcsec": 0.0,
+    "axis_tilt_y_arcsec": 0.0,
+}
+
+fault_options = _stack(
+    click.option(
+        "--encoder-sign",
+        type=click.Choice(["1", "-1"]),
+        default="1",
+        show_default=True,
+        callback=lambda _c, _p, v: int(v),
+        help="Encoder sense: -1 logs the angle counting the other way.",
+    ),
+    click.option(
+        "--encoder-scale",
+        type=FINITE,
+        default=1.0,
+        show_default=True,
+        help="Encoder scale factor (1 = exact; 57.29578 logs degrees).",
+    ),
+    click.option(
+        "--encoder-latency-s",
+        type=FINITE,
+        default=0.0,
+        show_default=True,
+        help="Encoder latency, s: the logged angle is the true angle this long before.",
+    ),
+    click.option(
+        "--encoder-lsb-arcsec",
+        type=FINITE,
+        default=0.0,
+        show_default=True,
+        help="Encoder quantisation step, arcsec (0 = off).",
+    ),
+    click.option(
+        "--encoder-offset-arcsec",
+        type=FINITE,
+        default=0.0,
+        show_default=True,
+        help="Encoder zero offset, arcsec.",
+    ),
+    click.option(
+        "--axis-tilt-x-arcsec",
+        type=FINITE,
+        default=0.0,
+        show_default=True,
+        help="IMU tilt on the table about x, arcsec: C_p^b = Rz(theta) Rx(tx) Ry(ty).",
+    ),
+    click.option(
+        "--axis-tilt-y-arcsec",
+        type=FINITE,
+        default=0.0,
+        show_default=True,
+        help="IMU tilt on the table about y, arcsec.",
+    ),
+)
+
+
+def _faults(values: dict[str, Any]) -> tuple[Any, tuple[float, float]]:
+    """Return simulate's ``EncoderErrors`` and axis tilt (arcsec) from the fault options."""
+    from rotalign.sim import EncoderErrors
+
+    encoder = EncoderErrors(
+        sign=values["encoder_sign"],
+        scale=values["encoder_scale"],
+        latency_s=values["encoder_latency_s"],
+        lsb_arcsec=values["encoder_lsb_arcsec"],
+        offset_arcsec=values["encoder_offset_arcsec"],
+    )
+    return encoder, (values["axis_tilt_x_arcsec"], values["axis_tilt_y_arcsec"])
 
 
 def _command_line(scheme: str, opts: dict[str, Any], fixed: dict[str, Any]) -> str:
@@ -347,8 +462,10 @@ def _command_line(scheme: str, opts: dict[str, Any], fixed: dict[str, Any]) -> s
     "out",
     required=True,
     type=click.Path(dir_okay=False, path_type=Path),
+    callback=_checked_log_out,
     help="Output log: .csv (t,dthx,dthy,dthz,dvx,dvy,dvz,theta) or .npz.",
 )
+@fault_options
 def simulate(
     scheme: str,
     duration_s: float,
@@ -366,10 +483,13 @@ def simulate(
     """Simulate a still carrier whose IMU turns by a scheme, and write the log.
 
     The log holds increments over each interval in the IMU frame (right-front-up, rad and m/s)
-    and the encoder angle theta (rad); the seed, command, versions, scheme and sensor are
-    recorded as metadata.
+    and the encoder angle theta (rad); the seed, command, versions, scheme, sensor, encoder
+    errors, axis tilt and the truth at the last sample are recorded as metadata.
     """
     from rotalign.sim import simulate as simulate_log
+
+    faults = {k: opts.pop(k) for k in _FAULT_DEFAULTS}
+    encoder, tilt = _faults(faults)
 
     _positive("--duration-s", duration_s)
     _positive("--imu-rate-hz", imu_rate_hz)
@@ -384,6 +504,7 @@ def simulate(
         "roll_deg": roll_deg,
         "sensor": sensor,
         "seed": seed,
+        **{k: v for k, v in faults.items() if v != _FAULT_DEFAULTS[k]},
     }
     log = simulate_log(
         spec,
@@ -396,8 +517,9 @@ def simulate(
         duration_s=duration_s,
         sensor=sensor,
         seed=seed,
+        encoder=encoder,
+        axis_tilt_arcsec=tilt,
     )
-    out.parent.mkdir(parents=True, exist_ok=True)
     write_log(out, log, {"command": _command_line(scheme, opts, fixed)})
     click.echo(
         f"wrote {out}: {len(log)} samples, {duration_s:g} s at {imu_rate_hz:g} Hz, "
@@ -463,9 +585,9 @@ filter_options = _stack(
     click.option(
         "--heading-prior-deg",
         type=FINITE,
-        default=0.5,
-        show_default=True,
-        help="Initial heading 1-sigma of the fine filter, deg.",
+        default=None,
+        help="Initial heading 1-sigma of the fine filter, deg [default: 3x the coarse "
+        "stage's own 1-sigma].",
     ),
     click.option(
         "--level-prior-arcsec",
@@ -549,8 +671,11 @@ def _align_options(opts: dict[str, Any]) -> AlignOptions:
     "--history",
     "history_out",
     type=click.Path(dir_okay=False, path_type=Path),
-    help="Write the filter history (time, attitude, 1-sigma, innovations) as CSV or NPZ.",
+    callback=_checked_output,
+    help="Write the filter history (time, attitude, 1-sigma, innovations) as CSV or NPZ "
+    "('-': CSV to stdout).",
 )
+@plot_option
 def align(
     log: Path,
     lat_deg: float,
@@ -561,6 +686,7 @@ def align(
     accel_units: str,
     json_out: Path | None,
     history_out: Path | None,
+    plot_dir: Path | None,
     **opts: Any,
 ) -> None:
     """Align LOG (CSV or NPZ; IMU increments, theta optional): IMU and carrier attitude.
@@ -574,19 +700,40 @@ def align(
     in arcsec; a heading error is +phi_U. The JSON is written only when everything succeeded.
     """
     from rotalign.align import align as run_align
+    from rotalign.axes import result_extras, user_axes
     from rotalign.convert import convert_log
-    from rotalign.render import print_alignment
+    from rotalign.render import print_alignment, print_user_axes
 
+    if table_to_stderr(json_out) and table_to_stderr(history_out):
+        raise ConfigError("--history: only one of --json and --history can be '-' (stdout)")
     tuning = _tuning(sensor, opts)
     options = _align_options(opts)
+    axes = user_axes(imu_frame)
     data = convert_log(
         read_log(log), imu_frame=imu_frame, gyro_units=gyro_units, accel_units=accel_units
     )
     result = run_align(data, lat_deg=lat_deg, height_m=height_m, tuning=tuning, options=options)
-    print_alignment(result, _console())
+    extras = result_extras(result, data, log, axes, gyro_units=gyro_units, accel_units=accel_units)
+    console = _console(stderr=table_to_stderr(json_out, history_out))
+    print_alignment(result, console, extras.get("truth"))
+    if axes.name != "rfu":
+        print_user_axes(extras["estimates_user_axes"], console)
+    if plot_dir is not None:
+        from rotalign.plots import alignment_figures
+        from rotalign.truth import simulation_truth
+
+        truth = simulation_truth(data.meta)
+        _save_plots(plot_dir, alignment_figures(result, data.theta, data.t, truth))
     if history_out is not None:
         _write_history(history_out, result)
-    _write_json(json_out, result.to_dict())
+    _write_json(json_out, {**result.to_dict(), **extras})
+
+
+def _save_plots(directory: Path, figures: dict[str, Any]) -> None:
+    from rotalign.plots import save_figures
+
+    directory.mkdir(exist_ok=True)  # its parent was checked while parsing
+    save_figures(figures, directory)
 
 
 def _write_history(path: Path, result: Any) -> None:
@@ -596,15 +743,14 @@ def _write_history(path: Path, result: Any) -> None:
 
     table = result.history.table()
     cols = result.history.COLUMNS
-    if path.suffix == ".npz":
+    if path.suffix == ".npz" and str(path) != "-":
         buf = io.BytesIO()
         np.savez(buf, **{c: table[:, i] for i, c in enumerate(cols)})
         data = buf.getvalue()
     else:
         lines = [",".join(cols)] + [",".join(repr(float(x)) for x in row) for row in table]
         data = ("\n".join(lines) + "\n").encode()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    atomic_write(path, lambda fh: fh.write(data))
+    write_output(path, data, "--history")
 
 
 @cli.command()
@@ -649,6 +795,7 @@ def _write_history(path: Path, result: Any) -> None:
 )
 @filter_options
 @json_option
+@plot_option
 def montecarlo(
     scheme: str,
     duration_s: float,
@@ -666,6 +813,7 @@ def montecarlo(
     turn_on_accel_ug: float,
     jobs: int | None,
     json_out: Path | None,
+    plot_dir: Path | None,
     **opts: Any,
 ) -> None:
     """Run N seeded simulate + align runs in parallel and compare the RMS with the filter's sigma.
@@ -675,13 +823,17 @@ def montecarlo(
     """
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
-    from rotalign.montecarlo import monte_carlo
+    from rotalign.montecarlo import monte_carlo, widened_by_turn_on
     from rotalign.render import print_montecarlo
 
     _positive("--duration-s", duration_s)
     _positive("--imu-rate-hz", imu_rate_hz)
     spec = scheme_spec(scheme, {k: opts.pop(k, None) for k in _SCHEME_KEYS})
+    stated = any(opts[k] is not None for k in ("gyro_bias_dph", "accel_bias_ug"))
     tuning = _tuning(tune if tune is not None else sensor, opts)
+    if tune is None and not stated:
+        # Tuned from the simulated sensor: its bias priors must cover the turn-on spread.
+        tuning = widened_by_turn_on(tuning, turn_on_gyro_dph, turn_on_accel_ug)
     options = _align_options(opts)
     with Progress(
         TextColumn("[progress.description]{task.description}"),
@@ -711,7 +863,11 @@ def montecarlo(
             progress=lambda done, total: bar.update(task, completed=done),
             jobs=jobs,
         )
-    print_montecarlo(result, _console())
+    print_montecarlo(result, _console(stderr=table_to_stderr(json_out)))
+    if plot_dir is not None:
+        from rotalign.plots import montecarlo_figures
+
+        _save_plots(plot_dir, montecarlo_figures(result))
     _write_json(json_out, result.to_dict())
 
 
@@ -747,7 +903,7 @@ def paper(out: Path, runs: int, seed: int, quick: bool) -> None:
     """Reproduce the source paper end to end as a report (He Changjiu et al. 2016).
 
     Uses the paper's parameters: 8 min, 18 deg/s, Ts = 1 s, its section 3.1.5 error set with
-    theory.md accelerometers, latitude 39.9 deg. Sections: a modulation of every error term,
+    docs/theory.md accelerometers, latitude 39.9 deg. Sections: a modulation of every error term,
     b single-factor studies (figs. 2-5), c Monte Carlo of five schemes (fig. 6), d the
     turntable test (table 1), e the rate/dwell trade-off, f the paper's numbers beside ours.
     Writes DIR/index.html (self-contained), DIR/summary.json and DIR/figures/*.png|svg.
@@ -778,6 +934,73 @@ def paper(out: Path, runs: int, seed: int, quick: bool) -> None:
 
         index = build_report(config, out, progress)
     click.echo(f"report: {index}")
+
+
+@cli.command()
+@click.argument("log", type=click.Path(dir_okay=False, path_type=Path))
+@click.option(
+    "--out",
+    "out_dir",
+    required=True,
+    type=click.Path(file_okay=False, path_type=Path),
+    help="Output directory: allan.json, allan.png, allan.svg, sensor.toml.",
+)
+@click.option(
+    "--still-only",
+    is_flag=True,
+    help="Use only the still segments of the log (pooled) instead of refusing a turning log.",
+)
+@click.option(
+    "--min-still-s", type=FINITE, default=60.0, show_default=True, help="Shortest still segment, s."
+)
+@click.option("--fit-tau-min-s", type=FINITE, default=0.0, help="Fit only tau >= this, s [0].")
+@click.option(
+    "--fit-tau-max-s", type=FINITE, default=None, help="Fit only tau <= this, s [no limit]."
+)
+def allan(
+    log: Path,
+    out_dir: Path,
+    still_only: bool,
+    min_still_s: float,
+    fit_tau_min_s: float,
+    fit_tau_max_s: float | None,
+) -> None:
+    """Noise identification of a still LOG by overlapping Allan deviation.
+
+    Per gyro and accelerometer axis: the Allan deviation with its 68 % chi-square band, and a
+    weighted fit of quantisation, white noise (ARW, VRW), bias instability and rate random
+    walk with 1-sigma and 95 % intervals. LOG is a rotalign .csv/.npz log or a PSINS .imu
+    file. A log that turns is refused unless --still-only. Writes DIR/allan.json,
+    DIR/allan.png, DIR/allan.svg and DIR/sensor.toml (for align/simulate --sensor).
+    """
+    from rotalign.allan_report import identify, print_allan, write_outputs
+    from rotalign.io import validate_log
+
+    _positive("--min-still-s", min_still_s)
+    if fit_tau_max_s is None:
+        fit_tau_max_s = math.inf
+    if not 0.0 <= fit_tau_min_s < fit_tau_max_s:
+        raise ConfigError(
+            f"--fit-tau-min-s/--fit-tau-max-s: expected 0 <= min < max, got {fit_tau_min_s:g}, "
+            f"{fit_tau_max_s:g}"
+        )
+    if log.suffix.lower() == ".imu":
+        from rotalign.psins_imu import read_psins_imu
+
+        data = read_psins_imu(log)
+    else:
+        data = read_log(log)
+    # NaN, too short, non-increasing t and gaps (which would break the cluster times).
+    data = validate_log(data, still=False)
+    result = identify(
+        data,
+        still_only=still_only,
+        min_still_s=min_still_s,
+        tau_range_s=(fit_tau_min_s, fit_tau_max_s),
+    )
+    print_allan(result, _console())
+    for path in write_outputs(result, out_dir):
+        click.echo(f"wrote {path}")
 
 
 @cli.command()
@@ -884,7 +1107,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         error(_click_message(e))
         return 2
     except (InputError, RotalignError) as e:
-        error(str(e))
+        error(as_typed(str(e)))
         return 2
     except OSError as e:
         error(f"{e.filename + ': ' if e.filename else ''}{e.strerror or e}")
