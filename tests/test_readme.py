@@ -3,9 +3,9 @@
 The commands are the code lines (indented code blocks and non-Python fences) that start with
 ``rotalign``, ``make``, ``pip`` or ``mkdir``, with backslash continuations joined, run in README
 order (later ones read what earlier ones wrote) in a temporary directory that links the
-repository's ``tests``, ``docs`` and ``examples`` so relative paths resolve. Skipped, each for a stated
-reason: ``make test`` and ``make demo`` (they run this suite, and the paper report, which take
-minutes), ``make wheel`` and the wheel's pip install (``test_wheel.py`` does exactly that), and
+repository's ``tests``, ``docs`` and ``examples`` so relative paths resolve. Skipped, each for
+a stated reason: ``make test`` and ``make demo`` (they run this suite, and the paper report,
+which take minutes), ``make wheel`` and the wheel's pip install (``test_wheel.py`` does exactly that), and
 synopsis lines with ``[optional]`` parts, which are not commands.
 """
 
