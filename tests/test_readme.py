@@ -5,8 +5,8 @@ The commands are the code lines (indented code blocks and non-Python fences) tha
 order (later ones read what earlier ones wrote) in a temporary directory that links the
 repository's ``tests``, ``docs`` and ``examples`` so relative paths resolve. Skipped, each for
 a stated reason: ``make test`` and ``make demo`` (they run this suite, and the paper report,
-which take minutes), ``make wheel`` and the wheel's pip install (``test_wheel.py`` does exactly that), and
-synopsis lines with ``[optional]`` parts, which are not commands.
+which take minutes), ``make wheel`` and the wheel's pip install (``test_wheel.py`` does
+exactly that), and synopsis lines with ``[optional]`` parts, which are not commands.
 """
 
 from __future__ import annotations
