@@ -94,8 +94,9 @@ def print_alignment(
                     for name, e in truth[frame].items()
                 ]
                 console.print(f"error against the simulation truth ({frame}): {', '.join(parts)}")
-    for w in result.warnings:
-        console.print(f"warning: {w}")
+    if result.warnings:
+        # Each warning is one stderr line (rotalign align prints them); the table counts them.
+        console.print(f"warnings: {len(result.warnings)} (see stderr)")
 
 
 def print_user_axes(estimates: dict[str, Any], console: Console) -> None:
