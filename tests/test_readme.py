@@ -3,10 +3,10 @@
 The commands are the code lines (indented code blocks and non-Python fences) that start with
 ``rotalign``, ``make``, ``pip`` or ``mkdir``, with backslash continuations joined, run in README
 order (later ones read what earlier ones wrote) in a temporary directory that links the
-repository's ``tests`` and ``docs`` so relative paths resolve. Skipped, each for a stated
-reason: ``make test`` and ``make demo`` (they run this suite, and the paper report, which take
-minutes), ``make wheel`` and the wheel's pip install (``test_wheel.py`` does exactly that), and
-synopsis lines with ``[optional]`` parts, which are not commands.
+repository's ``tests``, ``docs`` and ``examples`` so relative paths resolve. Skipped, each for
+a stated reason: ``make test`` and ``make demo`` (they run this suite, and the paper report,
+which take minutes), ``make wheel`` and the wheel's pip install (``test_wheel.py`` does
+exactly that), and synopsis lines with ``[optional]`` parts, which are not commands.
 """
 
 from __future__ import annotations
@@ -69,7 +69,7 @@ def test_the_readme_has_the_walkthrough_commands() -> None:
 
 
 def test_every_readme_command_runs(tmp_path: Path) -> None:
-    for name in ("tests", "docs"):
+    for name in ("tests", "docs", "examples"):
         (tmp_path / name).symlink_to(ROOT / name)
     env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}"}
     ran = 0

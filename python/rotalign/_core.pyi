@@ -154,7 +154,9 @@ def montecarlo(
     seed: int,
     first: int,
     count: int,
+    threads: int | None = None,
 ) -> dict[str, Any]: ...
+def run_seed(base: int, index: int) -> int: ...
 def allan_deviation(
     increments: NDArray[np.float64], dt: float, m_list: list[int]
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.uint64]]: ...
