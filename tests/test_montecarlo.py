@@ -91,3 +91,14 @@ def test_cli_montecarlo_bad_input(cli, tmp_path: Path, args: tuple[str, ...], ne
     r = cli("montecarlo", "--runs", "2", "--duration-s", "60", *args, "--json", out / "mc.json")
     assert_user_error(r, needle)
     assert no_files_left(out)
+
+
+def test_noise_bound_is_the_core_closed_form() -> None:
+    # N / (Omega cos L sqrt(T)): 0.001 deg/sqrt(h) at 39.9 deg over 480 s is 49.0" (CRB table);
+    # unequal ARWs take the arithmetic mean of the squares; an array of T gives the 1/sqrt(T) curve.
+    from rotalign.montecarlo import noise_bound_arcsec
+
+    assert noise_bound_arcsec(0.001, 0.001, 39.9, 480.0) == pytest.approx(49.0, abs=0.05)
+    assert noise_bound_arcsec(0.001, 0.0, 39.9, 480.0) == pytest.approx(49.0 / 2**0.5, abs=0.05)
+    curve = noise_bound_arcsec(0.001, 0.001, 39.9, np.array([120.0, 480.0]))
+    assert curve[0] == pytest.approx(2.0 * curve[1], rel=1e-12)

@@ -35,7 +35,38 @@ from rotalign.align import AlignOptions, Tuning, _core_config
 from rotalign.config import SchemeSpec, SensorSpec, load_sensor
 from rotalign.schemes import build_scheme
 
-__all__ = ["McResult", "chi_ratio_band", "monte_carlo", "widened_by_turn_on"]
+__all__ = ["McResult", "chi_ratio_band", "monte_carlo", "noise_bound_arcsec", "widened_by_turn_on"]
+
+
+def noise_bound_arcsec(
+    arw_x_dpsh: float, arw_y_dpsh: float, lat_deg: float, duration_s: float | np.ndarray
+) -> Any:
+    """Return the white-noise heading bound N_eff / (Omega cos L sqrt(T)), arcsec.
+
+    N_eff = sqrt((N_x^2 + N_y^2) / 2) (the arithmetic mean, for planning with unequal
+    horizontal ARW); computed by the core (``modulation::noise_bound``), the one place.
+
+    Parameters
+    ----------
+    arw_x_dpsh, arw_y_dpsh : float
+        Horizontal gyro ARW, deg/sqrt(h).
+    lat_deg : float
+        Latitude, deg.
+    duration_s : float or numpy.ndarray
+        Alignment time(s), s (an array gives the bound's curve).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The bound, arcsec.
+    """
+    at_1s = _core.noise_bound_arcsec(
+        arw_x_dpsh * u.DEG_PER_SQRT_HOUR,
+        arw_y_dpsh * u.DEG_PER_SQRT_HOUR,
+        math.radians(lat_deg),
+        1.0,
+    )
+    return at_1s / np.sqrt(duration_s)
 
 
 def chi_ratio_band(n: int, confidence: float = 0.99) -> tuple[float, float]:
@@ -350,8 +381,7 @@ def monte_carlo(
         else None
     )
     arw = sens.gyro.arw_dpsh
-    n_eff = math.sqrt((arw[0] ** 2 + arw[1] ** 2) / 2.0) * u.DEG_PER_SQRT_HOUR
-    bound = n_eff / (u.OMEGA_IE * math.cos(math.radians(lat_deg)) * math.sqrt(duration_s)) / arc
+    bound = noise_bound_arcsec(arw[0], arw[1], lat_deg, duration_s)
     config = {
         "scheme": {**spec.to_dict(), "name": sch.name, "period_s": sch.period},
         "site": {"lat_deg": lat_deg, "height_m": height_m},

@@ -119,7 +119,16 @@ fn window_stats<'py>(py: Python<'py>, scheme: &Bound<'py, PyScheme>, t0: f64, t1
     stats_dict(py, &s)
 }
 
+/// The white-noise heading bound N_eff/(Ω cos L √T), arcsec, for horizontal ARWs (rad/√s) at
+/// latitude `lat` (rad) over `duration` s: the one place it is computed.
+#[pyfunction]
+fn noise_bound_arcsec(arw_x: f64, arw_y: f64, lat: f64, duration: f64) -> PyResult<f64> {
+    let site = rotalign_core::earth::Site::new(lat, 0.0).map_err(to_py)?;
+    Ok(modulation::noise_bound(arw_x, arw_y, &site, duration).map_err(to_py)?.heading_arcsec)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(noise_bound_arcsec, m)?)?;
     m.add_function(wrap_pyfunction!(analyze, m)?)?;
     m.add_function(wrap_pyfunction!(window_stats, m)?)?;
     Ok(())

@@ -25,7 +25,7 @@ import numpy as np
 
 from rotalign import units as u
 from rotalign.align import AlignOptions, Tuning
-from rotalign.montecarlo import McResult, chi_ratio_band, monte_carlo
+from rotalign.montecarlo import McResult, chi_ratio_band, monte_carlo, noise_bound_arcsec
 from rotalign.paper import literal
 from rotalign.paper.common import (
     SCHEMES,
@@ -82,8 +82,7 @@ def _stats(m: McResult, deterministic: float) -> dict[str, Any]:
 
 def _bound_curve(t: np.ndarray, arw_dpsh: float, lat_deg: float) -> np.ndarray:
     """N / (Omega cos L sqrt(t)), arcsec (docs/theory.md §1.3)."""
-    n = arw_dpsh * u.DEG_PER_SQRT_HOUR
-    return n / (u.OMEGA_IE * math.cos(math.radians(lat_deg)) * np.sqrt(t)) / u.ARCSEC
+    return np.asarray(noise_bound_arcsec(arw_dpsh, arw_dpsh, lat_deg, t))
 
 
 def _fig_rms(mcs: dict[tuple[str, str], McResult], ctx: Context, arw: float) -> FigureSpec:

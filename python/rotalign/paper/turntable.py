@@ -32,9 +32,8 @@ from typing import Any
 
 import numpy as np
 
-from rotalign import units as u
 from rotalign.align import Tuning
-from rotalign.montecarlo import chi_ratio_band
+from rotalign.montecarlo import chi_ratio_band, noise_bound_arcsec
 from rotalign.paper.common import (
     Context,
     FigureSpec,
@@ -290,12 +289,7 @@ def run(ctx: Context) -> Section:
     ]  # recomputed from the printed rows
     arw = float(np.sqrt((base.gyro.arw_dpsh[0] ** 2 + base.gyro.arw_dpsh[1] ** 2) / 2.0))
     # The white-noise bound N / (Omega cos L sqrt(T)) of the simulated gyro (docs/theory.md §1.3).
-    bound = (
-        arw
-        * u.DEG_PER_SQRT_HOUR
-        / (u.OMEGA_IE * math.cos(math.radians(cfg.lat_deg)) * math.sqrt(cfg.duration_s))
-        / u.ARCSEC
-    )
+    bound = float(noise_bound_arcsec(arw, arw, cfg.lat_deg, cfg.duration_s))
     # The gyro ARW that would put the white-noise bound at the paper's 12.5".
     arw_for_paper = arw * PAPER_STD_ARCSEC[2] / bound
 
