@@ -205,6 +205,7 @@ class Tuning:
                     "drift_quadratic_dph_per_s2",
                     "ramp",
                     "warmup",
+                    "quantization_arcsec",
                 },
                 exclude_none=True,
             ),

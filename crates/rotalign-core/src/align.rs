@@ -346,12 +346,13 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     }
     let end = last.ok_or_else(|| CoreError::invalid("passes", "at least one pass"))?;
     let p_phi = phi_covariance(&end.kf);
-    let imu = estimate_of(&end.c_pn, &p_phi, 0.0);
+    let quant_var = quantization_heading_variance(cfg, log);
+    let imu = estimate_of(&end.c_pn, &p_phi, quant_var);
     let enc_var = match cfg.fine.encoder {
         EncoderAid::Heading { sigma } | EncoderAid::Attitude { sigma } => sigma * sigma,
         EncoderAid::Off => 0.0,
     };
-    let carrier = end.theta_end.map(|th| estimate_of(&(end.c_pn * rz(th).transpose()), &p_phi, enc_var));
+    let carrier = end.theta_end.map(|th| estimate_of(&(end.c_pn * rz(th).transpose()), &p_phi, enc_var + quant_var));
     let estimates = collect_estimates(&end.kf, &end.corrections);
     if !data_fault {
         findings.extend(end.findings.iter().cloned());
@@ -411,6 +412,20 @@ fn handover(cfg: &AlignConfig, coarse: &CoarseResult) -> CoreResult<(FineConfig,
         }
     }
     Ok((fine, findings))
+}
+
+/// Heading variance of the gyros' angle quantisation, rad² (docs/theory.md §6): round-off of the
+/// accumulated angle, uniform with step Q, enters the heading like an angle noise fitted over
+/// the log, (Q/√6)/(Ω cos L·T). Not a state: it is bounded and does not accumulate.
+fn quantization_heading_variance(cfg: &AlignConfig, log: &ImuLog) -> f64 {
+    let q = cfg.fine.spec.gyro_quantization;
+    let duration = log.t.last().map_or(0.0, |t| t - log.t_start);
+    let omega_h = crate::earth::OMEGA_IE * cfg.site.lat.cos();
+    if q <= 0.0 || duration <= 0.0 || omega_h <= 0.0 {
+        return 0.0;
+    }
+    let s = q / 6f64.sqrt() / (omega_h * duration);
+    s * s
 }
 
 fn collect_estimates(kf: &Kalman, c: &Corrections) -> Vec<Estimate> {

@@ -265,3 +265,21 @@ fn clean_logs_raise_no_finding_and_faults_do() {
     let res = align(&late, &cfg).unwrap();
     assert!(codes(&res).iter().any(|c| ["innovation_encoder", "encoder_latency"].contains(c)), "{:?}", res.findings);
 }
+
+#[test]
+fn quantisation_enters_the_heading_sigma() {
+    // docs/theory.md §6: an angle LSB Q gives a heading error (Q/√6)/(Ω cos L·T), 7.6" for
+    // Q = 0.5" at 39.9° over 480 s. Specified in the tuning, it must add exactly that variance.
+    let s = scheme(SchemeKind::Improved);
+    let car = carrier(39.9, 0.0);
+    let log = truth(&s, &car, 480.0, 100.0);
+    let cfg = theory_align(39.9);
+    let mut quant = cfg.clone();
+    quant.fine.spec.gyro_quantization = 0.5 * ARCSEC;
+    let plain = align(&log, &cfg).unwrap().imu.sigma[0] / ARCSEC;
+    let with_q = align(&log, &quant).unwrap().imu.sigma[0] / ARCSEC;
+    let expected = 0.5 / 6f64.sqrt() / (rotalign_core::earth::OMEGA_IE * (39.9 * DEG).cos() * 480.0);
+    assert!((expected - 7.6).abs() < 0.05, "closed form {expected:.3}\"");
+    let added = (with_q * with_q - plain * plain).sqrt();
+    assert!((added / expected - 1.0).abs() < 1e-6, "added {added:.4}\" against {expected:.4}\"");
+}

@@ -323,6 +323,8 @@ pub struct SpecPriors {
     pub gyro_drift: Option<DriftProfile>,
     /// Specified time-varying accelerometer bias.
     pub accel_drift: Option<DriftProfile>,
+    /// Gyro angle quantisation step Q, rad (enters the heading σ, not the state).
+    pub gyro_quantization: f64,
 }
 
 impl SpecPriors {
@@ -378,6 +380,7 @@ impl SpecPriors {
             gyro_misalignment: [m.xy, m.xz, m.yx, m.yz, m.zx, m.zy].map(f64::abs),
             gyro_drift: profile(gyro),
             accel_drift: profile(accel),
+            gyro_quantization: gyro.quantization.abs(),
         }
     }
 }
