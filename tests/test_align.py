@@ -176,7 +176,8 @@ def test_no_theta_no_carrier(cli, tmp_path: Path) -> None:
     p = tmp_path / "bare.npz"
     write_log(p, bare)
     out = tmp_path / "r.json"
-    r = cli("align", p, "--lat-deg", "35", "--json", out)
+    # Tuned by the sensor that made the log (its 10" gyro misalignments are then expected).
+    r = cli("align", p, "--lat-deg", "35", "--sensor", "paper", "--json", out)
     assert r.rc == 0, r.err
     d = json.loads(out.read_text())
     assert "carrier" not in d and d["config"]["options"]["encoder_used"] == "off"

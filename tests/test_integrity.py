@@ -88,7 +88,7 @@ FIXES = {
     "innovation_encoder": "--encoder off",
     "disturbance": "intervals",
     "short_window": "coarse window",
-    "axis_tilt": "calibrate the installation",
+    "axis_tilt": "--sensor",
 }
 
 

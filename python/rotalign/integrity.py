@@ -179,10 +179,10 @@ def _innovation_encoder(v: dict[str, float]) -> str:
 def _axis_tilt(v: dict[str, float]) -> str:
     t = v.get("tilt_rad", math.nan) / _DEG * 3600.0
     return (
-        f"the x/y gyros see {t:.3g} arcsec of the turning rate: the IMU is tilted on its axis "
-        "(or its gyros misaligned to it); the IMU attitude holds, the carrier attitude through "
-        "the encoder is off by up to that much: calibrate the installation, or use the IMU "
-        "attitude"
+        f"the x/y gyros see {t:.3g} arcsec of the turning rate, more than the tuning's "
+        "misalignment allows: gyros misaligned to the axis (a level error of about that size; "
+        "give misalignment_arcsec in the --sensor file) or the IMU tilted on its table (the "
+        "carrier attitude through the encoder is off by it: calibrate the installation)"
     )
 
 
