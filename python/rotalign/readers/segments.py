@@ -67,11 +67,20 @@ def find_segments(log: ImuLog, block_s: float = 1.0) -> list[IoWarning]:
         return []
     m = nb * per
     h = dt[:m].reshape(nb, per)
-    w = (log.dtheta[:m] / dt[:m, None]).reshape(nb, per, 3)
-    f = (log.dv[:m] / dt[:m, None]).reshape(nb, per, 3)
+
+    # Block means and scatters in one pass over views (no per-sample temporaries): the rates
+    # are the increments over the median interval (the log is regular once validated).
+    def block_stats(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        b = x[:m].reshape(nb, per, 3)
+        mean = b.sum(axis=1) / (per * med)
+        mean_sq = np.einsum("bpi,bpi->bi", b, b) / (per * med * med)
+        return mean, np.sqrt(np.maximum(mean_sq - mean * mean, 0.0))
+
+    w_mean, w_std = block_stats(log.dtheta)
+    _, f_std = block_stats(log.dv)
     starts = log.t[:m:per] - dt[:m:per] - t0
     ends = starts + h.sum(axis=1)
-    turning = np.abs(w[:, :, 2].mean(axis=1)) > np.radians(TURN_DPS)
+    turning = np.abs(w_mean[:, 2]) > np.radians(TURN_DPS)
     src = log.source or "log"
     turns = _spans(turning, starts, ends)
     stills = _spans(~turning, starts, ends)
@@ -84,8 +93,8 @@ def find_segments(log: ImuLog, block_s: float = 1.0) -> list[IoWarning]:
             {"still_s": stills, "turning_s": turns},
         )
     ]
-    f_sc = np.linalg.norm(f.std(axis=1), axis=1)
-    w_sc = np.linalg.norm(w[:, :, :2].std(axis=1), axis=1)
+    f_sc = np.linalg.norm(f_std, axis=1)
+    w_sc = np.linalg.norm(w_std[:, :2], axis=1)
     burst = (f_sc > max(BURST_FACTOR * float(np.median(f_sc)), _F_FLOOR)) | (
         w_sc > max(BURST_FACTOR * float(np.median(w_sc)), _W_FLOOR)
     )
