@@ -66,8 +66,12 @@ def test_innovation_and_sensor_figures(log) -> None:
     lines = inn[0].get_lines()
     dv_mm_s = 1e3 * res.history.innovation_velocity_mps[:, 0]
     np.testing.assert_allclose(lines[0].get_ydata(), dv_mm_s)
-    # The drawn bound is 3 sigma of the zero-velocity measurement: 3 mm/s at 1 mm/s.
-    assert lines[3].get_ydata()[0] == pytest.approx(3.0)
+    # The drawn bound is 3 sigma of each innovation, h P h^T + r: never below 3 sigma of the
+    # zero-velocity measurement itself (3 mm/s at 1 mm/s), and the history's own sigma.
+    band = np.asarray(lines[1].get_ydata())
+    np.testing.assert_allclose(band, 3e3 * res.history.innovation_velocity_sigma_mps[:, 0])
+    assert band.min() >= 3.0 * (1 - 1e-9)
+    np.testing.assert_allclose(lines[2].get_ydata(), -band)
     sens = figs["sensor_errors"].axes
     assert [a.get_ylabel() for a in sens] == list(res.estimates)
     _, y = sens[0].get_lines()[0].get_data()

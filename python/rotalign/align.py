@@ -417,6 +417,10 @@ class AlignHistory:
         (m, 3) zero-velocity innovations (E, N, U), m/s.
     innovation_encoder_arcsec : numpy.ndarray
         (m,) encoder innovation, arcsec (NaN when unused).
+    innovation_velocity_sigma_mps : numpy.ndarray
+        (m, 3) 1-sigma of the zero-velocity innovations (the model's h P h^T + r), m/s.
+    innovation_encoder_sigma_arcsec : numpy.ndarray
+        (m,) 1-sigma of the encoder innovation, arcsec (NaN when unused).
     """
 
     t_s: np.ndarray
@@ -425,6 +429,8 @@ class AlignHistory:
     phi_sigma_arcsec: np.ndarray
     innovation_velocity_mps: np.ndarray
     innovation_encoder_arcsec: np.ndarray
+    innovation_velocity_sigma_mps: np.ndarray
+    innovation_encoder_sigma_arcsec: np.ndarray
 
     COLUMNS = (
         "t_s",
@@ -441,6 +447,10 @@ class AlignHistory:
         "innovation_vn_mps",
         "innovation_vu_mps",
         "innovation_encoder_arcsec",
+        "innovation_ve_sigma_mps",
+        "innovation_vn_sigma_mps",
+        "innovation_vu_sigma_mps",
+        "innovation_encoder_sigma_arcsec",
     )
 
     def __repr__(self) -> str:
@@ -456,7 +466,7 @@ class AlignHistory:
         return history_dataframe(self)
 
     def table(self) -> np.ndarray:
-        """Return the history as one (m, 14) array in the order of ``COLUMNS``."""
+        """Return the history as one (m, 18) array in the order of ``COLUMNS``."""
         return np.column_stack(
             [
                 self.t_s,
@@ -465,6 +475,8 @@ class AlignHistory:
                 self.phi_sigma_arcsec,
                 self.innovation_velocity_mps,
                 self.innovation_encoder_arcsec,
+                self.innovation_velocity_sigma_mps,
+                self.innovation_encoder_sigma_arcsec,
             ]
         )
 
@@ -651,6 +663,8 @@ def _history(h: dict[str, Any]) -> AlignHistory:
         phi_sigma_arcsec=np.asarray(h["phi_sigma"]) / u.ARCSEC,
         innovation_velocity_mps=np.asarray(h["innovation_velocity"]),
         innovation_encoder_arcsec=np.asarray(h["innovation_encoder"]) / u.ARCSEC,
+        innovation_velocity_sigma_mps=np.asarray(h["innovation_velocity_sigma"]),
+        innovation_encoder_sigma_arcsec=np.asarray(h["innovation_encoder_sigma"]) / u.ARCSEC,
     )
 
 

@@ -12,7 +12,7 @@ Alignment (``rotalign align LOG --plot DIR``):
   for heading and, for pitch and roll, up to how the level sigma is shared between East and
   North.
 * ``innovations``: the zero-velocity innovations (mm/s) and the encoder innovation (arcsec)
-  with +-3 sigma of the measurement noise, the floor of each innovation's own sigma.
+  with +-3 sigma of each innovation (the filter's h P h^T + r).
 * ``sensor_errors``: every estimated sensor error per axis with its 1-sigma.
 
 Monte Carlo (``rotalign montecarlo --plot DIR``): ``montecarlo``, the error histories of all
@@ -138,26 +138,25 @@ def _imu_attitude_figure(result: AlignResult) -> Figure:
 
 def _innovation_figure(result: AlignResult) -> Figure:
     h = result.history
-    opts = result.config.get("options", {})
-    sigma_v = float(opts.get("velocity_noise_mps", 0.0))
     encoder = np.isfinite(h.innovation_encoder_arcsec).any()
     fig, axes = _figure(2 if encoder else 1, height=3.0)
-    fig.suptitle("Innovations with ±3σ of the measurement noise (the floor of their own σ)")
+    fig.suptitle("Innovations with their ±3σ (the filter's h P hᵀ + r)")
     ax = axes[0]
     for i, axis in enumerate("ENU"):
-        ax.plot(h.t_s, 1e3 * h.innovation_velocity_mps[:, i], lw=0.8, label=f"δv_{axis}")
-    bound = 3e3 * sigma_v
-    ax.axhline(bound, color="k", ls="--", lw=0.8, label="±3σ_v")
-    ax.axhline(-bound, color="k", ls="--", lw=0.8)
+        line = ax.plot(h.t_s, 1e3 * h.innovation_velocity_mps[:, i], lw=0.8, label=f"δv_{axis}")
+        band = 3e3 * h.innovation_velocity_sigma_mps[:, i]
+        ax.plot(h.t_s, band, ls="--", lw=0.7, color=line[0].get_color())
+        ax.plot(h.t_s, -band, ls="--", lw=0.7, color=line[0].get_color())
+    ax.plot([], [], "k--", lw=0.7, label="±3σ")
     ax.set_ylabel("zero-velocity innovation (mm/s)")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="upper right", fontsize=8)
     if encoder:
         ax = axes[1]
-        sigma_e = float(opts.get("encoder_sigma_arcsec", 0.0))
         ax.plot(h.t_s, h.innovation_encoder_arcsec, lw=0.8, color="tab:purple", label="encoder")
-        ax.axhline(3 * sigma_e, color="k", ls="--", lw=0.8, label="±3σ_encoder")
-        ax.axhline(-3 * sigma_e, color="k", ls="--", lw=0.8)
+        band = 3.0 * h.innovation_encoder_sigma_arcsec
+        ax.plot(h.t_s, band, "k--", lw=0.8, label="±3σ")
+        ax.plot(h.t_s, -band, "k--", lw=0.8)
         ax.set_ylabel("encoder innovation (arcsec)")
         ax.grid(True, alpha=0.3)
         ax.legend(loc="upper right", fontsize=8)

@@ -195,6 +195,10 @@ pub struct History {
     pub innovation_velocity: Vec<[f64; 3]>,
     /// Encoder innovation, rad (NaN when not used).
     pub innovation_encoder: Vec<f64>,
+    /// 1σ of the velocity innovations (the model's h P hᵀ + r), m/s.
+    pub innovation_velocity_sigma: Vec<[f64; 3]>,
+    /// 1σ of the encoder innovation, rad (NaN when not used).
+    pub innovation_encoder_sigma: Vec<f64>,
 }
 
 /// Jacobian of (heading, pitch, roll) of Ĉ = exp(−[φ×])·C with respect to φ, numerically.
@@ -236,15 +240,25 @@ fn estimate_of(c: &Matrix3<f64>, p_phi: &Matrix3<f64>, extra_heading_var: f64) -
 }
 
 impl History {
-    fn push(&mut self, t: f64, c_pn: &Matrix3<f64>, kf: &Kalman, i_phi: usize, innov_v: [f64; 3], innov_enc: f64) {
+    fn push(
+        &mut self,
+        t: f64,
+        c_pn: &Matrix3<f64>,
+        kf: &Kalman,
+        i_phi: usize,
+        innov_v: ([f64; 3], [f64; 3]),
+        innov_enc: (f64, f64),
+    ) {
         let p_phi = phi_covariance(kf);
         let (h, p, r) = heading_pitch_roll_from_dcm(c_pn);
         self.t.push(t);
         self.attitude.push([h, p, r]);
         self.sigma.push(euler_sigma(c_pn, &p_phi, 0.0));
         self.phi_sigma.push([kf.sigma(i_phi), kf.sigma(i_phi + 1), kf.sigma(i_phi + 2)]);
-        self.innovation_velocity.push(innov_v);
-        self.innovation_encoder.push(innov_enc);
+        self.innovation_velocity.push(innov_v.0);
+        self.innovation_encoder.push(innov_enc.0);
+        self.innovation_velocity_sigma.push(innov_v.1);
+        self.innovation_encoder_sigma.push(innov_enc.1);
     }
 }
 

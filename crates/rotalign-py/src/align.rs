@@ -259,6 +259,8 @@ fn result_dict<'py>(py: Python<'py>, r: AlignResult) -> PyResult<Bound<'py, PyDi
     h.set_item("phi_sigma", rows3(r.history.phi_sigma)?.into_pyarray(py))?;
     h.set_item("innovation_velocity", rows3(r.history.innovation_velocity)?.into_pyarray(py))?;
     h.set_item("innovation_encoder", r.history.innovation_encoder.into_pyarray(py))?;
+    h.set_item("innovation_velocity_sigma", rows3(r.history.innovation_velocity_sigma)?.into_pyarray(py))?;
+    h.set_item("innovation_encoder_sigma", r.history.innovation_encoder_sigma.into_pyarray(py))?;
     d.set_item("history", h)?;
     d.set_item("t_end", r.t_end)?;
     d.set_item("theta_end", r.theta_end)?;

@@ -303,8 +303,9 @@ struct Stream {
 
 impl Stream {
     /// One scalar update z = h·x + noise at time t; `state` is the velocity-error index the
-    /// row measures (for the absorbing policy). Returns the innovation.
-    fn update(&mut self, kf: &mut Kalman, h: &[(usize, f64)], z: f64, t: f64, state: usize) -> Option<f64> {
+    /// row measures (for the absorbing policy). Returns the innovation and its 1σ (the
+    /// model's, before any outlier handling).
+    fn update(&mut self, kf: &mut Kalman, h: &[(usize, f64)], z: f64, t: f64, state: usize) -> Option<(f64, f64)> {
         if self.absorb_in_velocity {
             let pre = kf.innovation(h, z, self.r)?;
             let nis = pre.value * pre.value / pre.variance;
@@ -313,12 +314,12 @@ impl Stream {
                 kf.p.add(state, state, excess);
                 kf.update_scalar(h, z, self.r)?;
                 self.monitor.record(t, nis, true);
-                return Some(pre.value);
+                return Some((pre.value, pre.variance.sqrt()));
             }
         }
         let (inn, down) = kf.update_robust(h, z, self.r, self.monitor.gate)?;
         self.monitor.record(t, inn.value * inn.value / inn.variance, down);
-        Some(inn.value)
+        Some((inn.value, inn.variance.sqrt()))
     }
 }
 
@@ -335,7 +336,7 @@ fn axis_velocity(
 }
 
 /// Zero velocity at the rotation axis: v_axis = 0, one scalar update per axis. Returns the
-/// innovations (NaN where refused).
+/// innovations and their 1σ (NaN where refused).
 fn zero_velocity_update(
     kf: &mut Kalman,
     ix: &Indices,
@@ -343,27 +344,31 @@ fn zero_velocity_update(
     t: f64,
     v_axis: &Vector3<f64>,
     h_lever: &Matrix3<f64>,
-) -> [f64; 3] {
+) -> ([f64; 3], [f64; 3]) {
     let mut innov = [f64::NAN; 3];
-    for (i, iv) in innov.iter_mut().enumerate() {
+    let mut sigma = [f64::NAN; 3];
+    for i in 0..3 {
         let mut h_row = vec![(ix.dv + i, 1.0)];
         if let Some(r0) = ix.lever_arm {
             h_row.extend((0..3).map(|j| (r0 + j, h_lever[(i, j)])));
         }
-        *iv = stream.update(kf, &h_row, v_axis[i], t, ix.dv + i).unwrap_or(f64::NAN);
+        if let Some((v, sd)) = stream.update(kf, &h_row, v_axis[i], t, ix.dv + i) {
+            (innov[i], sigma[i]) = (v, sd);
+        }
     }
-    innov
+    (innov, sigma)
 }
 
 /// Encoder constancy of the carrier against the clone: `delta` = −rotvec(Ĉ_b^n(t)·R0ᵀ) ≈
-/// φ − φ0; the U component (heading mode) or all three. Returns the U innovation (NaN if none).
-fn encoder_update(kf: &mut Kalman, ix: &Indices, stream: &mut Stream, t: f64, delta: &Vector3<f64>) -> f64 {
+/// φ − φ0; the U component (heading mode) or all three. Returns the U innovation and its 1σ
+/// (NaN if none).
+fn encoder_update(kf: &mut Kalman, ix: &Indices, stream: &mut Stream, t: f64, delta: &Vector3<f64>) -> (f64, f64) {
     let rows: Vec<(usize, usize)> = match (ix.heading_clone, ix.attitude_clone) {
         (Some(c), _) => vec![(2, c)],
         (None, Some(c)) => (0..3).map(|i| (i, c + i)).collect(),
         (None, None) => Vec::new(),
     };
-    let mut innov_u = f64::NAN;
+    let mut innov_u = (f64::NAN, f64::NAN);
     for (axis, clone) in rows {
         if let Some(v) = stream.update(kf, &[(ix.phi + axis, 1.0), (clone, -1.0)], delta[axis], t, clone) {
             if axis == 2 {
@@ -553,12 +558,12 @@ pub fn run_pass(
         let time_index = if backward { k.checked_sub(1) } else { Some(k) };
         let theta_now = time_index.and_then(|i| theta.map(|th| th[i]));
         let innov_enc = match (theta_now, carrier_ref, cfg.encoder) {
-            (_, _, EncoderAid::Off) => f64::NAN,
+            (_, _, EncoderAid::Off) => (f64::NAN, f64::NAN),
             (Some(th), Some(r0), _) => {
                 let delta = -rotvec_from_dcm(&(c_now * rz(th).transpose() * r0.transpose()));
                 encoder_update(&mut kf, &ix, &mut encoder, t_now, &delta)
             }
-            _ => f64::NAN,
+            _ => (f64::NAN, f64::NAN),
         };
         feedback(&mut kf, &mut sd, &mut corr, carrier_ref.as_mut());
         steps += 1;
