@@ -188,17 +188,14 @@ def sensor_axes_dict(result: Any, axes: AxisMap) -> dict[str, Any] | None:
     """
     if axes.is_identity:
         return None
+    from rotalign.axes import estimates_in_user_axes, from_axis_map
+
     a = result.imu
     h, p, r = sensor_attitude(a.heading_deg, a.pitch_deg, a.roll_deg, axes)
-    est: dict[str, dict[str, list[float]]] = {}
-    for name, e in result.estimates.items():
-        v = np.asarray(e["value"], dtype=float)
-        s = np.asarray(e["sigma"], dtype=float)
-        if v.shape == (3,) and s.shape == (3,):
-            est[name] = {
-                "value": axes.to_sensor(v).tolist(),
-                "sigma": (np.abs(axes.to_imu.T) @ s).tolist(),
-            }
+    # The vector estimates in the sensor's axes: the one conversion the JSON's
+    # ``estimates_user_axes`` also uses.
+    user = estimates_in_user_axes(result.estimates, from_axis_map(axes))
+    est = {k: v for k, v in user.items() if isinstance(v, dict)}
     return {"axes": axes.spec, "heading_deg": h, "pitch_deg": p, "roll_deg": r, "estimates": est}
 
 
