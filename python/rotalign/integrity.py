@@ -95,8 +95,8 @@ def _latitude(v: dict[str, float]) -> str:
     return (
         f"the Earth rate says latitude {_deg(v, 'lat_estimate_rad')} (1-sigma "
         f"{_deg(v, 'lat_sigma_rad')}), not the given {_deg(v, 'lat_given_rad')}: wrong "
-        "latitude or its sign, or a flipped gyro axis? fix --lat-deg, or the axes "
-        "(--imu-frame/--imu-axes)"
+        "latitude or its sign, a flipped gyro axis, or gyro biases beyond the tuning's prior? "
+        "fix --lat-deg, the axes (--imu-frame/--imu-axes) or the tuning (--sensor)"
     )
 
 
@@ -187,7 +187,12 @@ def _axis_tilt(v: dict[str, float]) -> str:
 
 
 def _disturbance(v: dict[str, float]) -> str:
-    return "the vehicle was disturbed: bursts were gated or down-weighted (intervals listed)"
+    n = v.get("bursts", math.nan)
+    count = f"{n:.0f} burst(s)" if math.isfinite(n) else "bursts"
+    return (
+        f"the carrier was disturbed in {count}: the filter absorbed them as velocity steps or "
+        "attitude noise and down-weighted them (intervals listed)"
+    )
 
 
 def _short_window(v: dict[str, float]) -> str:
