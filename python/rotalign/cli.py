@@ -226,19 +226,6 @@ plot_option = click.option(
     help="Write figures (PNG and SVG) into this directory (created if only it is missing).",
 )
 
-_SCHEME_KEYS = (
-    "rate_dps",
-    "dwell_s",
-    "accel_dps2",
-    "inertia_kgm2",
-    "torque_nm",
-    "theta0_deg",
-    "sense",
-    "second_azimuth_deg",
-    "positions",
-    "index_time_s",
-)
-
 
 def scheme_spec(scheme: str, opts: dict[str, Any]) -> SchemeSpec:
     """Build a ``SchemeSpec`` from the scheme options, naming options in errors.
@@ -255,10 +242,10 @@ def scheme_spec(scheme: str, opts: dict[str, Any]) -> SchemeSpec:
     SchemeSpec
         The validated spec.
     """
-    from rotalign.config import SchemeSpec, validate
+    from rotalign.config import SCHEME_OPTIONS, SchemeSpec, validate
 
     data: dict[str, Any] = {"name": scheme}
-    data.update({k: opts[k] for k in _SCHEME_KEYS if opts.get(k) is not None})
+    data.update({k: opts[k] for k in SCHEME_OPTIONS if opts.get(k) is not None})
     return validate(SchemeSpec, data, "", options=True)
 
 
@@ -438,8 +425,10 @@ def _faults(values: dict[str, Any]) -> tuple[Any, tuple[float, float]]:
 
 def _command_line(scheme: str, opts: dict[str, Any], fixed: dict[str, Any]) -> str:
     """Return the simulate command that reproduces a log (without --out: logs compare equal)."""
+    from rotalign.config import SCHEME_OPTIONS
+
     parts = ["rotalign", "simulate", "--scheme", scheme]
-    for k in _SCHEME_KEYS:
+    for k in SCHEME_OPTIONS:
         if opts.get(k) is not None:
             parts += ["--" + k.replace("_", "-"), str(opts[k])]
     for k, v in fixed.items():
@@ -929,7 +918,9 @@ def montecarlo(
 
     _positive("--duration-s", duration_s)
     _positive("--imu-rate-hz", imu_rate_hz)
-    spec = scheme_spec(scheme, {k: opts.pop(k, None) for k in _SCHEME_KEYS})
+    from rotalign.config import SCHEME_OPTIONS
+
+    spec = scheme_spec(scheme, {k: opts.pop(k, None) for k in SCHEME_OPTIONS})
     stated = any(opts[k] is not None for k in ("gyro_bias_dph", "accel_bias_ug"))
     tuning = _tuning(tune if tune is not None else sensor, opts)
     if tune is None and not stated:

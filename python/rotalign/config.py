@@ -439,6 +439,11 @@ class SchemeSpec(_Model):
         return self.model_dump(exclude_none=True)
 
 
+#: The scheme parameters a user sets (``SchemeSpec`` fields besides the name): the command
+#: line's scheme options and a sweep's scheme axes are these.
+SCHEME_OPTIONS: tuple[str, ...] = tuple(f for f in SchemeSpec.model_fields if f != "name")
+
+
 class StepSpec(_Model):
     """One schedule step: ``{move_deg, rate_dps?}`` or ``{dwell_s}``.
 

@@ -335,17 +335,17 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     // its symptoms (and would name the wrong fix).
     let data_fault = !findings.is_empty();
     let coarse = coarse_align(log, &cfg.site, &cfg.coarse, &cfg.fine.lever_arm)?;
-    let (fine_cfg, handover_findings) = handover(cfg, &coarse)?;
+    let (mut fine_cfg, handover_findings) = handover(cfg, &coarse)?;
     findings.extend(handover_findings);
+    // The attitude algorithm for this log's rotation per sample (`Auto` resolved once).
+    let max_step_z = log.dtheta.iter().fold(0.0_f64, |m, d| m.max(d[2].abs()));
+    fine_cfg.compensation = fine_cfg.compensation.for_log(max_step_z);
     let cfg = &AlignConfig { fine: fine_cfg, ..cfg.clone() };
     let with_theta = log.theta.is_some();
     // Initial velocity of the accelerometer point: C (ω × r) with the first sample's rate.
     let omega0 = Vector3::new(0.0, 0.0, log.dtheta[0][2] / log.dt(0));
     let corrections = Corrections { lever_arm: cfg.fine.lever_arm, ..Corrections::default() };
     let c0 = cfg.initial_c_pn.unwrap_or(coarse.c_pn_start);
-    let max_step_z = log.dtheta.iter().fold(0.0_f64, |m, d| m.max(d[2].abs()));
-    let mut fine_cfg = cfg.fine.clone();
-    fine_cfg.compensation = cfg.fine.compensation.for_log(max_step_z);
     if max_step_z > crate::strapdown::TURNTABLE_MAX_STEP {
         findings.push(Finding::new("coning", vec![("max_rotation_per_sample_rad", max_step_z)]));
     }
@@ -353,8 +353,8 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     let mut last = None;
     for pass in 0..cfg.fine.passes {
         let backward = pass % 2 == 1;
-        let kf = new_filter(&fine_cfg, with_theta)?;
-        let end = run_pass(log, &cfg.site, &fine_cfg, &start, backward, kf)?;
+        let kf = new_filter(&cfg.fine, with_theta)?;
+        let end = run_pass(log, &cfg.site, &cfg.fine, &start, backward, kf)?;
         start = PassStart { c_pn: end.c_pn, v_n: end.v_n, corrections: end.corrections };
         last = Some(end);
     }

@@ -30,24 +30,19 @@ from typing import Any
 
 from rotalign._errors import ConfigError
 from rotalign.align import AlignOptions, Tuning
-from rotalign.config import SchemeSpec, SensorSpec, load_sensor, read_table, validate
+from rotalign.config import (
+    SCHEME_OPTIONS,
+    SchemeSpec,
+    SensorSpec,
+    load_sensor,
+    read_table,
+    validate,
+)
 
 __all__ = ["PARAMETERS", "Criterion", "Point", "SweepSpec", "load_spec"]
 
 #: Scheme parameters (SchemeSpec fields; ``scheme`` is its name or a schedule file).
-SCHEME_PARAMETERS = (
-    "scheme",
-    "rate_dps",
-    "dwell_s",
-    "accel_dps2",
-    "inertia_kgm2",
-    "torque_nm",
-    "theta0_deg",
-    "sense",
-    "second_azimuth_deg",
-    "positions",
-    "index_time_s",
-)
+SCHEME_PARAMETERS = ("scheme", *SCHEME_OPTIONS)
 #: Run parameters with their defaults (those of ``rotalign montecarlo``).
 RUN_DEFAULTS: dict[str, Any] = {
     "duration_s": 480.0,
