@@ -186,7 +186,8 @@ sensor_option = click.option(
     "--sensor",
     default="ideal",
     show_default=True,
-    help="Sensor errors: 'ideal', 'paper' (the paper's set) or a TOML/JSON sensor file.",
+    help="Sensor errors: 'ideal', 'paper' (the paper's set), 'mems' (tactical MEMS), "
+    "'rlg' (navigation RLG) or a TOML/JSON sensor file.",
 )
 
 
@@ -633,7 +634,8 @@ def _align_options(opts: dict[str, Any]) -> AlignOptions:
 @click.option(
     "--sensor",
     default=None,
-    help="Tune the filter from 'ideal', 'paper' or a sensor file [default: navigation-grade "
+    help="Tune the filter from a preset (ideal, paper, mems, rlg) or a sensor file "
+    "[default: navigation-grade "
     "FOG: ARW 0.001 deg/sqrt(h), VRW 10 ug/sqrt(Hz), 0.02 deg/h, 50 ug].",
 )
 @input_options
@@ -857,7 +859,8 @@ def _write_history(path: Path, result: Any) -> None:
 @click.option(
     "--tune",
     default=None,
-    help="Tune the filter from 'ideal', 'paper' or a sensor file [default: the --sensor spec].",
+    help="Tune the filter from a preset (ideal, paper, mems, rlg) or a sensor file "
+    "[default: the --sensor spec].",
 )
 @click.option("--runs", type=click.IntRange(1, 100_000), default=100, show_default=True)
 @click.option(

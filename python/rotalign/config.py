@@ -68,7 +68,7 @@ __all__ = [
     "validate",
 ]
 
-PRESETS: tuple[str, ...] = ("ideal", "paper")
+PRESETS: tuple[str, ...] = ("ideal", "paper", "mems", "rlg")
 _ERR = "rotalign"
 
 Vec3 = tuple[float, float, float]
