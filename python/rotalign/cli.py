@@ -459,6 +459,21 @@ def _command_line(scheme: str, opts: dict[str, Any], fixed: dict[str, Any]) -> s
     help="Output log: .csv (t,dthx,dthy,dthz,dvx,dvy,dvz,theta) or .npz.",
 )
 @fault_options
+@click.option(
+    "--sea",
+    default=None,
+    metavar="calm|moderate|rough|anchor|FILE",
+    help="Carrier sway: a sea-state preset or TOML/JSON file (default: a still carrier).",
+)
+@click.option(
+    "--lever-arm-to-motion-centre-m",
+    "motion_lever",
+    type=(FINITE, FINITE, FINITE),
+    default=(0.0, 0.0, 0.0),
+    show_default=True,
+    metavar="X Y Z",
+    help="The IMU's position from the ship's centre of rotation, m (x right, y bow, z up).",
+)
 def simulate(
     scheme: str,
     duration_s: float,
@@ -471,9 +486,11 @@ def simulate(
     sensor: str,
     seed: int,
     out: Path,
+    sea: str | None,
+    motion_lever: tuple[float, float, float],
     **opts: Any,
 ) -> None:
-    """Simulate a still carrier whose IMU turns by a scheme, and write the log.
+    """Simulate a still or swaying carrier whose IMU turns by a scheme, and write the log.
 
     The log holds increments over each interval in the IMU frame (right-front-up, rad and m/s)
     and the encoder angle theta (rad); the seed, command, versions, scheme, sensor, encoder
@@ -499,6 +516,10 @@ def simulate(
         "seed": seed,
         **{k: v for k, v in faults.items() if v != _FAULT_DEFAULTS[k]},
     }
+    if sea is not None:
+        fixed["sea"] = sea
+    if sea is not None or motion_lever != (0.0, 0.0, 0.0):
+        fixed["lever_arm_to_motion_centre_m"] = " ".join(f"{x:g}" for x in motion_lever)
     log = simulate_log(
         spec,
         lat_deg=lat_deg,
@@ -512,6 +533,8 @@ def simulate(
         seed=seed,
         encoder=encoder,
         axis_tilt_arcsec=tilt,
+        sea=sea,
+        lever_arm_to_motion_centre_m=motion_lever,
     )
     write_log(out, log, {"command": _command_line(scheme, opts, fixed)})
     click.echo(

@@ -3,9 +3,10 @@
 API
 ---
 simulate(scheme, *, lat_deg, height_m, heading_deg, pitch_deg, roll_deg, rate_hz, duration_s,
-         sensor, seed, encoder, axis_tilt_arcsec) -> ImuLog
+         sensor, seed, encoder, axis_tilt_arcsec, sea, lever_arm_to_motion_centre_m) -> ImuLog
     Exact increments from the core's truth model plus the sensor model, the encoder's errors
-    and the IMU's installation tilt, with metadata (including the truth at the last sample).
+    and the IMU's installation tilt, on a still or a swaying carrier (a sea state), with
+    metadata (including the truth at the last sample).
 EncoderErrors
     The encoder's error set: sense, scale, latency (s), LSB (arcsec), offset (arcsec).
 """
@@ -23,6 +24,7 @@ from rotalign._errors import ConfigError
 from rotalign.config import SchemeSpec, SensorSpec, load_sensor
 from rotalign.io import ImuLog
 from rotalign.schemes import build_scheme
+from rotalign.sea import SeaSpec, lever_arm, load_sea
 
 __all__ = ["EncoderErrors", "simulate"]
 
@@ -100,6 +102,8 @@ def simulate(
     seed: int = 0,
     encoder: EncoderErrors | None = None,
     axis_tilt_arcsec: tuple[float, float] = (0.0, 0.0),
+    sea: SeaSpec | str | Path | None = None,
+    lever_arm_to_motion_centre_m: tuple[float, float, float] = (0.0, 0.0, 0.0),
 ) -> ImuLog:
     """Simulate an IMU log for a still carrier with the IMU turning by ``scheme``.
 
@@ -128,13 +132,20 @@ def simulate(
     axis_tilt_arcsec : tuple of float
         Installation tilt of the IMU on the table (about x, then y), arcsec:
         C_p^b = Rz(theta) Rx(tilt_x) Ry(tilt_y); within +-3600 arcsec.
+    sea : SeaSpec or str or pathlib.Path, optional
+        The carrier's sway about its given attitude (a spec, a preset ``calm``, ``moderate``,
+        ``rough``, ``anchor``, or a sea-state file); None: a still carrier.
+    lever_arm_to_motion_centre_m : tuple of float
+        The IMU's rotation-axis point from the ship's centre of rotation, m, in the ship frame
+        (x right, y bow, z up).
 
     Returns
     -------
     ImuLog
         Samples with the encoder angle ``theta`` (as logged) and metadata: seed, versions,
-        scheme, sensor, site, attitude, ``encoder``, ``axis_tilt_arcsec`` and ``truth`` (the
-        true IMU attitude and table angle at the last sample, deg).
+        scheme, sensor, site, attitude, ``encoder``, ``axis_tilt_arcsec``, ``sea`` (the sway
+        and the lever arm, or None) and ``truth`` (the true IMU and carrier attitude, table
+        angle, deg, and the IMU's velocity, m/s, at the last sample).
     """
     lat = _finite("lat_deg", lat_deg)
     if not abs(lat) < 90.0:
@@ -159,6 +170,9 @@ def simulate(
         for a, v in zip("xy", axis_tilt_arcsec, strict=True)
     ]
     lever = list(sens.mounting.lever_arm_m)
+    sea_spec = None if sea is None else load_sea(sea)
+    arm = lever_arm(lever_arm_to_motion_centre_m)
+    sea_core = None if sea_spec is None else sea_spec.to_core(arm)
     d = _core.simulate(
         sch,
         lat * u.DEG,
@@ -173,8 +187,19 @@ def simulate(
         seed,
         enc.to_core(),
         [x * u.ARCSEC for x in tilt],
+        sea_core,
     )
     h_end, p_end, r_end = (math.degrees(x) for x in d["imu_end"])
+    hc, pc, rc = (math.degrees(x) for x in d["carrier_end"])
+    sea_meta = (
+        None
+        if sea_spec is None
+        else {
+            "name": str(sea),
+            **sea_spec.model_dump(mode="json"),
+            "lever_arm_to_motion_centre_m": list(arm),
+        }
+    )
     meta: dict[str, Any] = {
         "seed": seed,
         "versions": {"rotalign": __version__},
@@ -187,8 +212,12 @@ def simulate(
         "frames": "IMU right-front-up, n East-North-Up, theta counter-clockwise about up",
         "encoder": asdict(enc),
         "axis_tilt_arcsec": {"x": tilt[0], "y": tilt[1]},
+        "sea": sea_meta,
         "truth": {
+            # The mean attitude; on a swaying carrier `carrier_end` is the instantaneous one.
             "carrier": {"heading_deg": heading, "pitch_deg": pitch, "roll_deg": roll},
+            "carrier_end": {"heading_deg": hc, "pitch_deg": pc, "roll_deg": rc},
+            "velocity_end_mps": [float(x) for x in d["velocity_end"]],
             "imu_end": {
                 "t_s": float(d["t"][-1]),
                 "heading_deg": h_end,

@@ -9,6 +9,7 @@
 //! * [`earth`] — WGS-84 gravity, Earth rate, radii
 //! * [`scheme`] — rotation schedules, exact θ(t), θ̇(t), θ̈(t)
 //! * [`truth`] — exact increments for a still carrier with a turning IMU
+//! * [`sea`] — a moored ship's sway and the exact increments on it
 //! * [`sensor`] — the gyro/accelerometer error model, seeded streams
 //! * [`encoder`] — the encoder's error set of a simulated log (sense, scale, latency, LSB, offset)
 //! * [`modulation`] — period and window averages of each error term, predicted effects
@@ -35,6 +36,7 @@ pub mod modulation;
 pub mod montecarlo;
 pub mod quadrature;
 pub mod scheme;
+pub mod sea;
 pub mod sensor;
 pub mod strapdown;
 pub mod truth;

@@ -14,6 +14,7 @@ use pyo3::types::PyDict;
 use rotalign_core::attitude::{dcm_from_heading_pitch_roll, heading_pitch_roll_from_dcm};
 use rotalign_core::earth::Site;
 use rotalign_core::encoder::{apply_encoder, EncoderErrors};
+use rotalign_core::sea::{generate_at_sea, kinematics, Harmonic, SeaState};
 use rotalign_core::sensor::{apply, GaussMarkov, Misalignment, Ramp, SensorModel, TriadErrors, Warmup};
 use rotalign_core::truth::{generate, imu_attitude_pn, Carrier, ImuLog, TruthConfig};
 
@@ -126,6 +127,38 @@ fn encoder_from_dict(d: &Bound<'_, PyDict>) -> PyResult<EncoderErrors> {
     Ok(enc)
 }
 
+/// The sea state from `{"pitch": [[a, T, φ], ...], ..., "heave": [...], "lever_arm": [x, y, z]}`
+/// (SI: rad or m, s, rad; any key may be absent, meaning no motion). Unknown keys are errors.
+fn sea_from_dict(d: &Bound<'_, PyDict>) -> PyResult<SeaState> {
+    const KEYS: [&str; 7] = ["pitch", "roll", "yaw", "surge", "sway", "heave", "lever_arm"];
+    check_keys(d, "sea", &KEYS)?;
+    let waves = |key: &str| -> PyResult<Vec<Harmonic>> {
+        match d.get_item(key)? {
+            None => Ok(Vec::new()),
+            Some(v) => {
+                let rows: Vec<[f64; 3]> =
+                    v.extract().map_err(|_| invalid(&format!("sea.{key}"), "a list of [amplitude, period, phase]"))?;
+                Ok(rows.into_iter().map(|[a, t, p]| Harmonic { amplitude: a, period: t, phase: p }).collect())
+            }
+        }
+    };
+    let lever_arm = match d.get_item("lever_arm")? {
+        None => [0.0; 3],
+        Some(v) => v.extract().map_err(|_| invalid("sea.lever_arm", "three numbers, m"))?,
+    };
+    let sea = SeaState {
+        pitch: waves("pitch")?,
+        roll: waves("roll")?,
+        yaw: waves("yaw")?,
+        surge: waves("surge")?,
+        sway: waves("sway")?,
+        heave: waves("heave")?,
+        lever_arm: lever_arm.into(),
+    };
+    sea.validate().map_err(to_py)?;
+    Ok(sea)
+}
+
 /// Convert a core log into a dict of numpy arrays (t, dtheta, dv, theta); moves, no copy.
 pub(crate) fn log_to_dict<'py>(py: Python<'py>, log: ImuLog) -> PyResult<Bound<'py, PyDict>> {
     let n = log.len();
@@ -164,9 +197,12 @@ pub(crate) fn carrier_from_args(lat: f64, height: f64, heading: f64, pitch: f64,
 /// encoder's errors (None = exact); axis_tilt: (α_x, α_y) rad, C_p^b = Rz(θ)·Rx(α_x)·Ry(α_y).
 /// Returns a dict of numpy arrays t (n,), dtheta (n, 3), dv (n, 3), theta (n,) (as logged), the
 /// float t_start, and the truth at the last sample: `imu_end` = (heading, pitch, roll) of the
-/// IMU, rad, and `theta_end` = the true table angle, rad.
+/// IMU, rad, and `theta_end` = the true table angle, rad. With `sea` (see `sea_from_dict`) the
+/// carrier sways about the given attitude; the truth then adds `carrier_end` = (heading, pitch,
+/// roll) of the carrier at the last sample, rad, and `velocity_end` = the triad's velocity in n,
+/// m/s (without `sea` these are the still attitude and the triad's circling velocity).
 #[pyfunction]
-#[pyo3(signature = (scheme, lat, height, heading, pitch, roll, rate_hz, duration, lever_arm, sensor, seed, encoder=None, axis_tilt=[0.0, 0.0]))]
+#[pyo3(signature = (scheme, lat, height, heading, pitch, roll, rate_hz, duration, lever_arm, sensor, seed, encoder=None, axis_tilt=[0.0, 0.0], sea=None))]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
@@ -183,7 +219,9 @@ fn simulate<'py>(
     seed: u64,
     encoder: Option<&Bound<'py, PyDict>>,
     axis_tilt: [f64; 2],
+    sea: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let sea = sea.map(sea_from_dict).transpose()?.unwrap_or_default();
     let carrier = carrier_from_args(lat, height, heading, pitch, roll)?;
     let model = sensor_model_from_dict(sensor)?;
     let enc = encoder.map(encoder_from_dict).transpose()?.unwrap_or_else(EncoderErrors::ideal);
@@ -199,15 +237,25 @@ fn simulate<'py>(
     let scheme = &scheme.get().inner;
     let log = py
         .detach(|| {
-            let mut log = generate(scheme, &carrier, &cfg);
+            // The closed-form still generator stays bit for bit when nothing moves.
+            let mut log = if sea.is_still() {
+                generate(scheme, &carrier, &cfg)
+            } else {
+                generate_at_sea(scheme, &carrier, &cfg, &sea)?
+            };
             apply(&model, seed, &mut log)?;
             apply_encoder(&enc, scheme, &mut log).map(|()| log)
         })
         .map_err(to_py)?;
     let t_end = log.t.last().copied().unwrap_or(log.t_start);
-    let (h, p, r) = heading_pitch_roll_from_dcm(&imu_attitude_pn(scheme, &carrier, &cfg, t_end));
+    let end = kinematics(scheme, &carrier, &cfg, &sea, t_end);
+    // The still closed form's own attitude when nothing moves (identical to round-off).
+    let c_pn = if sea.is_still() { imu_attitude_pn(scheme, &carrier, &cfg, t_end) } else { end.c_pn };
+    let (h, p, r) = heading_pitch_roll_from_dcm(&c_pn);
     let out = log_to_dict(py, log)?;
     out.set_item("imu_end", (h, p, r))?;
+    out.set_item("carrier_end", heading_pitch_roll_from_dcm(&end.c_bn))?;
+    out.set_item("velocity_end", (end.v_n.x, end.v_n.y, end.v_n.z))?;
     out.set_item("theta_end", scheme.theta(t_end))?;
     Ok(out)
 }
