@@ -89,6 +89,7 @@ FIXES = {
     "disturbance": "intervals",
     "short_window": "coarse window",
     "axis_tilt": "--sensor",
+    "base_swaying": "align with the carrier still",
 }
 
 

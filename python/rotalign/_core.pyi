@@ -85,6 +85,14 @@ def simulate(
     seed: int,
     encoder: dict[str, float] | None = None,
     axis_tilt: list[float] | tuple[float, float] = (0.0, 0.0),
+    sea: dict[str, Any] | None = None,
+) -> dict[str, Any]: ...
+def detect_base(
+    t: NDArray[np.float64],
+    dtheta: NDArray[np.float64],
+    dv: NDArray[np.float64],
+    theta: NDArray[np.float64] | None,
+    t_start: float,
 ) -> dict[str, Any]: ...
 def parse_csv(data: bytes, source: str) -> dict[str, Any]: ...
 def write_csv(
@@ -155,6 +163,7 @@ def montecarlo(
     first: int,
     count: int,
     threads: int | None = None,
+    sea: dict[str, Any] | None = None,
 ) -> dict[str, Any]: ...
 def run_seed(base: int, index: int) -> int: ...
 def allan_deviation(

@@ -38,6 +38,7 @@ import numpy as np
 from rotalign import __version__, _core
 from rotalign import units as u
 from rotalign._errors import ConfigError
+from rotalign.base import BaseMotion, base_warnings, resolve_base
 from rotalign.encoder import EncoderCorrection, correct_encoder
 from rotalign.integrity import IntegrityWarning, check_time_base, from_finding, warning
 from rotalign.io import ImuLog, read_log, validate_log
@@ -526,6 +527,8 @@ class AlignResult:
         clean log.
     diagnostics : dict of str to float
         The statistics behind the integrity checks (SI, units in the names), always reported.
+    base : BaseMotion or None
+        The base model (still or swaying, detected or given) and the sway's lines.
     """
 
     imu: AttitudeResult
@@ -538,6 +541,7 @@ class AlignResult:
     theta_end_deg: float | None
     warnings: list[IntegrityWarning] = field(default_factory=list)
     diagnostics: dict[str, float] = field(default_factory=dict)
+    base: BaseMotion | None = None
 
     def __repr__(self) -> str:
         """Return a few lines: the attitudes with 1-sigma; the data are the attributes."""
@@ -550,7 +554,7 @@ class AlignResult:
 
         Keys: ``imu``, ``carrier`` (when known), ``t_end_s``, ``theta_end_deg``, ``estimates``,
         ``coarse``, ``config``, ``warnings`` (``[{code, message, ...values}]``),
-        ``diagnostics``, ``conventions``.
+        ``diagnostics``, ``conventions``, ``base`` (``{model, source, pitch, ...}``).
         """
         d: dict[str, Any] = {
             "imu": self.imu.to_dict(),
@@ -569,6 +573,8 @@ class AlignResult:
         }
         if self.carrier is not None:
             d["carrier"] = self.carrier.to_dict()
+        if self.base is not None:
+            d["base"] = self.base.to_dict()
         return d
 
 
@@ -677,6 +683,7 @@ def align(
     options: AlignOptions | None = None,
     check: bool = True,
     encoder_correction: EncoderCorrection | None = None,
+    base: str = "auto",
 ) -> AlignResult:
     """Align a still carrier's IMU log: coarse, then fine; IMU and carrier attitude with 1-sigma.
 
@@ -697,6 +704,9 @@ def align(
         Validate the log first (``rotalign.io.validate_log``; refuses an implausible time base).
     encoder_correction : EncoderCorrection, optional
         Sense, units, scale and latency of the encoder column (``rotalign.encoder``).
+    base : str
+        ``"auto"`` (detect a swaying base from the log), ``"still"`` or ``"swaying"``. A
+        swaying base raises ``base_swaying`` in place of the still-base checks it explains.
 
     Returns
     -------
@@ -760,6 +770,8 @@ def align(
     }
     theta_end = raw["theta_end"]
     warnings.extend(from_finding(f) for f in raw["findings"])
+    base_motion = resolve_base(log, base)
+    warnings = base_warnings(base_motion, warnings)
     return AlignResult(
         imu=AttitudeResult._from_core(raw["imu"]),
         carrier=carrier,
@@ -771,6 +783,7 @@ def align(
         theta_end_deg=math.degrees(theta_end) if theta_end is not None else None,
         warnings=warnings,
         diagnostics={**raw["diagnostics"], **applied},
+        base=base_motion,
     )
 
 

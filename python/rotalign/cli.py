@@ -410,6 +410,26 @@ fault_options = _stack(
 )
 
 
+# A moored ship's sway (simulate, montecarlo).
+sea_options = _stack(
+    click.option(
+        "--sea",
+        default=None,
+        metavar="calm|moderate|rough|anchor|FILE",
+        help="Carrier sway: a sea-state preset or TOML/JSON file (default: a still carrier).",
+    ),
+    click.option(
+        "--lever-arm-to-motion-centre-m",
+        "motion_lever",
+        type=(FINITE, FINITE, FINITE),
+        default=(0.0, 0.0, 0.0),
+        show_default=True,
+        metavar="X Y Z",
+        help="The IMU's position from the ship's centre of rotation, m (x right, y bow, z up).",
+    ),
+)
+
+
 def _faults(values: dict[str, Any]) -> tuple[Any, tuple[float, float]]:
     """Return simulate's ``EncoderErrors`` and axis tilt (arcsec) from the fault options."""
     from rotalign.sim import EncoderErrors
@@ -459,21 +479,7 @@ def _command_line(scheme: str, opts: dict[str, Any], fixed: dict[str, Any]) -> s
     help="Output log: .csv (t,dthx,dthy,dthz,dvx,dvy,dvz,theta) or .npz.",
 )
 @fault_options
-@click.option(
-    "--sea",
-    default=None,
-    metavar="calm|moderate|rough|anchor|FILE",
-    help="Carrier sway: a sea-state preset or TOML/JSON file (default: a still carrier).",
-)
-@click.option(
-    "--lever-arm-to-motion-centre-m",
-    "motion_lever",
-    type=(FINITE, FINITE, FINITE),
-    default=(0.0, 0.0, 0.0),
-    show_default=True,
-    metavar="X Y Z",
-    help="The IMU's position from the ship's centre of rotation, m (x right, y bow, z up).",
-)
+@sea_options
 def simulate(
     scheme: str,
     duration_s: float,
@@ -705,6 +711,13 @@ def _align_options(opts: dict[str, Any]) -> AlignOptions:
     is_flag=True,
     help="Exit with status 3 when there is any integrity warning (the JSON is still written).",
 )
+@click.option(
+    "--base",
+    type=click.Choice(["auto", "still", "swaying"]),
+    default="auto",
+    show_default=True,
+    help="The carrier's base: auto detects a swaying one (a moored ship) from the log.",
+)
 @plot_option
 def align(
     log: Path,
@@ -718,6 +731,7 @@ def align(
     theta_scale: float,
     encoder_latency_s: str,
     strict: bool,
+    base: str,
     plot_dir: Path | None,
     **opts: Any,
 ) -> int:
@@ -771,6 +785,7 @@ def align(
         tuning=tuning,
         options=options,
         encoder_correction=correction,
+        base=base,
     )
     # The reader's notes join the integrity warnings, except the still/turning spans: a
     # description of every log, not a warning (they go into the JSON as "segments").
@@ -785,6 +800,8 @@ def align(
     console = _console(stderr=table_to_stderr(json_out, history_out))
     print_alignment(result, console, extras.get("truth"))
     print_sensor_axes(result, read.axes, console)
+    if result.base is not None:
+        console.print(result.base.summary(), highlight=False)
     for w in result.warnings:
         click.echo(f"rotalign: warning: {w.code}: {_one_line(w.message)}", err=True)
     if plot_dir is not None:
@@ -909,6 +926,7 @@ def _write_history(path: Path, result: Any) -> None:
     default=None,
     help="Threads of the core [default: all cores]; the results do not depend on it.",
 )
+@sea_options
 @filter_options
 @json_option
 @plot_option
@@ -928,6 +946,8 @@ def montecarlo(
     turn_on_gyro_dph: float,
     turn_on_accel_ug: float,
     jobs: int | None,
+    sea: str | None,
+    motion_lever: tuple[float, float, float],
     json_out: Path | None,
     plot_dir: Path | None,
     **opts: Any,
@@ -980,6 +1000,8 @@ def montecarlo(
             turn_on_accel_ug=turn_on_accel_ug,
             progress=lambda done, total: bar.update(task, completed=done),
             jobs=jobs,
+            sea=sea,
+            lever_arm_to_motion_centre_m=motion_lever,
         )
     print_montecarlo(result, _console(stderr=table_to_stderr(json_out)))
     if plot_dir is not None:

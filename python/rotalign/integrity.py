@@ -195,6 +195,23 @@ def _disturbance(v: dict[str, float]) -> str:
     )
 
 
+def _base_swaying(v: dict[str, float]) -> str:
+    lines = [
+        f"{n} {v[f'{n}_amplitude_deg']:.2g} deg/{v[f'{n}_period_s']:.0f} s"
+        for n in ("pitch", "roll", "yaw")
+        if f"{n}_amplitude_deg" in v
+    ]
+    if "heave_amplitude_m" in v:
+        lines.append(f"heave {v['heave_amplitude_m']:.2g} m/{v['heave_period_s']:.0f} s")
+    seen = f" ({', '.join(lines)})" if lines else ""
+    return (
+        f"the base sways{seen}: the fine filter models a still base, so this attitude and its "
+        "sigma are not valid (a moored ship's sway puts them thousands of arcsec off); align "
+        "with the carrier still (calm water, or ashore), as rotalign has no swaying-base filter "
+        "yet; --base still only if the motion is not the carrier's"
+    )
+
+
 def _short_window(v: dict[str, float]) -> str:
     return (
         f"coarse window shortened to {v.get('coarse_s', math.nan):g} s (half of the "
@@ -221,6 +238,7 @@ CODES: dict[str, Any] = {
     "disturbance": _disturbance,
     "short_window": _short_window,
     "axis_tilt": _axis_tilt,
+    "base_swaying": _base_swaying,
 }
 
 

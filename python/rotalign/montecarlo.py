@@ -34,6 +34,7 @@ from rotalign._errors import ConfigError
 from rotalign.align import AlignOptions, Tuning, _core_config
 from rotalign.config import SchemeSpec, SensorSpec, load_sensor
 from rotalign.schemes import build_scheme
+from rotalign.sea import SeaSpec, lever_arm, load_sea
 
 __all__ = ["McResult", "chi_ratio_band", "monte_carlo", "noise_bound_arcsec", "widened_by_turn_on"]
 
@@ -273,6 +274,8 @@ def monte_carlo(
     progress: Callable[[int, int], None] | None = None,
     jobs: int | None = None,
     first: int = 0,
+    sea: SeaSpec | str | Path | None = None,
+    lever_arm_to_motion_centre_m: tuple[float, float, float] = (0.0, 0.0, 0.0),
 ) -> McResult:
     """Run N seeded simulate + align runs.
 
@@ -309,6 +312,12 @@ def monte_carlo(
     first : int
         Index of the first run (runs ``first .. first + runs - 1``; the seeds do not depend on
         how a study is split, so a sweep can run any range).
+    sea : SeaSpec or str or pathlib.Path, optional
+        The carrier's sway (a preset ``calm``, ``moderate``, ``rough``, ``anchor`` or a file);
+        None: a still carrier. The errors are against the instantaneous truth at the end.
+    lever_arm_to_motion_centre_m : tuple of float
+        The IMU's rotation-axis point from the ship's centre of rotation, m (x right, y bow,
+        z up).
 
     Returns
     -------
@@ -336,6 +345,9 @@ def monte_carlo(
         if tuning is None
         else (tuning if isinstance(tuning, Tuning) else Tuning.from_sensor(tuning))
     )
+    sea_spec = None if sea is None else load_sea(sea)
+    arm = lever_arm(lever_arm_to_motion_centre_m)
+    sea_core = None if sea_spec is None else sea_spec.to_core(arm)
     opts = options or AlignOptions()
     opts, _ = opts.fitted_to(duration_s)
     cfg, mode = _core_config(lat_deg, height_m, tun, opts, has_theta=True)
@@ -365,6 +377,7 @@ def monte_carlo(
                 first + done,
                 n,
                 jobs,
+                sea_core,
             )
         )
         done += n
@@ -394,6 +407,13 @@ def monte_carlo(
         "options": {**opts.__dict__, "encoder_used": mode},
         "seed": seed,
         "runs": runs,
+        "sea": None
+        if sea_spec is None
+        else {
+            "name": str(sea),
+            **sea_spec.model_dump(mode="json"),
+            "lever_arm_to_motion_centre_m": list(arm),
+        },
     }
     return McResult(
         seeds=cat("seed"),

@@ -27,7 +27,7 @@ from pydantic import BaseModel, ConfigDict, StrictStr
 
 from rotalign import units as u
 from rotalign._errors import ConfigError
-from rotalign.config import Finite, Positive, _scalar, read_table, tomllib, validate
+from rotalign.config import Finite, _scalar, read_table, tomllib, validate
 
 __all__ = ["SEA_PRESETS", "AngularWave", "LinearWave", "SeaSpec", "load_sea"]
 
@@ -36,7 +36,9 @@ SEA_PRESETS: tuple[str, ...] = ("calm", "moderate", "rough", "anchor")
 # The core's limits, stated here too so that a file's error names its field and line.
 AngleAmp = Annotated[float, _scalar("an amplitude in [0, 30] deg", lambda x: 0.0 <= x <= 30.0)]
 LinearAmp = Annotated[float, _scalar("an amplitude in [0, 20] m", lambda x: 0.0 <= x <= 20.0)]
-Period = Annotated[float, _scalar("a period >= 1 s (ship motion, not vibration)", lambda x: x >= 1.0)]
+Period = Annotated[
+    float, _scalar("a period >= 1 s (ship motion, not vibration)", lambda x: x >= 1.0)
+]
 
 
 class _Model(BaseModel):
@@ -91,11 +93,15 @@ class SeaSpec(_Model):
     def is_still(self) -> bool:
         """True when no motion has a non-zero amplitude."""
         waves: list[AngularWave | LinearWave] = [
-            *self.pitch, *self.roll, *self.yaw, *self.surge, *self.sway, *self.heave
+            *self.pitch,
+            *self.roll,
+            *self.yaw,
+            *self.surge,
+            *self.sway,
+            *self.heave,
         ]
         return all(
-            (w.amplitude_deg if isinstance(w, AngularWave) else w.amplitude_m) == 0.0
-            for w in waves
+            (w.amplitude_deg if isinstance(w, AngularWave) else w.amplitude_m) == 0.0 for w in waves
         )
 
 

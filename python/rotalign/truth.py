@@ -150,5 +150,9 @@ def truth_errors(
     elif theta_end_rad is not None:
         out["imu"] = _errors(result.imu, imu_attitude_deg(carrier_truth, theta_end_rad))
     if result.carrier is not None:
+        # On a swaying carrier the truth is the instantaneous attitude at the last sample.
+        end = ((meta or {}).get("truth") or {}).get("carrier_end")
+        if isinstance(end, dict) and (meta or {}).get("sea"):
+            carrier_truth = tuple(float(end[k]) for k in ("heading_deg", "pitch_deg", "roll_deg"))  # type: ignore[assignment]
         out["carrier"] = _errors(result.carrier, carrier_truth)
     return out

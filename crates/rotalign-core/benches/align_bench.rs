@@ -136,6 +136,7 @@ fn main() {
     let sc = Scenario {
         scheme,
         carrier,
+        sea: rotalign_core::sea::SeaState::default(),
         truth: truth_cfg,
         sensor: sensor(),
         turn_on: Default::default(),

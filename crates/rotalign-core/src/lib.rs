@@ -16,6 +16,7 @@
 //! * [`strapdown`] — attitude and velocity update with coning/sculling
 //! * [`kalman`] — the error-state filter with named state blocks
 //! * [`align`] — coarse (analytic, inertial-frame) and fine alignment, multi-pass
+//! * [`base`] — is the base still or swaying (from the log, the IMU's own turn removed)
 //! * [`checks`] — data-integrity checks of a log (time base, gravity, axes, encoder, latitude)
 //! * [`findings`] — integrity findings (checks, innovation monitors) as numbers
 //! * [`montecarlo`] — parallel seeded simulate+align runs
@@ -25,6 +26,7 @@
 pub mod align;
 pub mod allan;
 pub mod attitude;
+pub mod base;
 pub mod checks;
 pub mod earth;
 pub mod encoder;

@@ -6,7 +6,8 @@
 //! batch it was computed in, or on the other runs. The truth log is exact and the same for every
 //! run; it is generated once.
 //!
-//! The truth is the configured installation (axis tilt included, `truth::imu_attitude_pn`).
+//! The truth is the configured installation (axis tilt included, `truth::imu_attitude_pn`); on
+//! a swaying carrier ([`Scenario::sea`]) the instantaneous attitudes of `sea::kinematics`.
 //! Errors are estimate − truth: heading clockwise-positive (= +φ_U for a level IMU), pitch and
 //! roll as Euler-angle differences, all in rad, wrapped to (−π, π].
 //!
@@ -17,6 +18,7 @@ use crate::align::{align, AlignConfig};
 use crate::attitude::{heading_pitch_roll_from_dcm, wrap_pi};
 use crate::error::{CoreError, CoreResult};
 use crate::scheme::Scheme;
+use crate::sea::{generate_at_sea, kinematics, SeaState};
 use crate::sensor::{apply, SensorModel};
 use crate::truth::{generate, imu_attitude_pn, Carrier, ImuLog, TruthConfig};
 use nalgebra::Matrix3;
@@ -61,8 +63,10 @@ impl TurnOnSpread {
 pub struct Scenario {
     /// Rotation scheme.
     pub scheme: Scheme,
-    /// Still carrier.
+    /// The carrier's mean attitude and site.
     pub carrier: Carrier,
+    /// The carrier's sway (`SeaState::default()`: a still carrier, the closed-form truth).
+    pub sea: SeaState,
     /// Sampling of the truth.
     pub truth: TruthConfig,
     /// Sensor errors of the simulated IMU.
@@ -140,6 +144,25 @@ impl McResult {
     }
 }
 
+impl Scenario {
+    /// True IMU attitude C_p^n at t.
+    fn imu_truth(&self, t: f64) -> Matrix3<f64> {
+        if self.sea.is_still() {
+            imu_attitude_pn(&self.scheme, &self.carrier, &self.truth, t)
+        } else {
+            kinematics(&self.scheme, &self.carrier, &self.truth, &self.sea, t).c_pn
+        }
+    }
+    /// True carrier attitude C_b^n at t.
+    fn carrier_truth(&self, t: f64) -> Matrix3<f64> {
+        if self.sea.is_still() {
+            self.carrier.c_bn
+        } else {
+            kinematics(&self.scheme, &self.carrier, &self.truth, &self.sea, t).c_bn
+        }
+    }
+}
+
 fn angle_errors(est: &Matrix3<f64>, truth: &Matrix3<f64>) -> [f64; 3] {
     let (he, pe, re) = heading_pitch_roll_from_dcm(est);
     let (ht, pt, rt) = heading_pitch_roll_from_dcm(truth);
@@ -154,21 +177,20 @@ fn one_run(sc: &Scenario, truth_log: &ImuLog, index: usize) -> CoreResult<(RunOu
     apply(&sensor, seed, &mut log)?;
     let res = align(&log, &sc.align)?;
     let t_end = res.t_end;
-    let truth_end = imu_attitude_pn(&sc.scheme, &sc.carrier, &sc.truth, t_end);
+    let truth_end = sc.imu_truth(t_end);
     let imu_error = angle_errors(&res.imu.c_n, &truth_end);
-    let carrier_error = res.carrier.map(|c| angle_errors(&c.c_n, &sc.carrier.c_bn));
+    let carrier_error = res.carrier.map(|c| angle_errors(&c.c_n, &sc.carrier_truth(t_end)));
     let history_error = res
         .history
         .t
         .iter()
         .zip(&res.history.attitude)
         .map(|(&t, a)| {
-            let (ht, pt, rt) = heading_pitch_roll_from_dcm(&imu_attitude_pn(&sc.scheme, &sc.carrier, &sc.truth, t));
+            let (ht, pt, rt) = heading_pitch_roll_from_dcm(&sc.imu_truth(t));
             [wrap_pi(a[0] - ht), wrap_pi(a[1] - pt), wrap_pi(a[2] - rt)]
         })
         .collect();
-    let coarse_error =
-        angle_errors(&res.coarse.c_pn_start, &imu_attitude_pn(&sc.scheme, &sc.carrier, &sc.truth, log.t_start));
+    let coarse_error = angle_errors(&res.coarse.c_pn_start, &sc.imu_truth(log.t_start));
     let outcome = RunOutcome {
         index,
         seed,
@@ -191,7 +213,11 @@ pub fn run(sc: &Scenario, first: usize, count: usize, done: &AtomicUsize) -> Cor
     if count == 0 {
         return Err(CoreError::invalid("runs", "at least one run"));
     }
-    let truth_log = generate(&sc.scheme, &sc.carrier, &sc.truth);
+    let truth_log = if sc.sea.is_still() {
+        generate(&sc.scheme, &sc.carrier, &sc.truth)
+    } else {
+        generate_at_sea(&sc.scheme, &sc.carrier, &sc.truth, &sc.sea)?
+    };
     let outcomes: Vec<CoreResult<(RunOutcome, Vec<f64>)>> = (first..first + count)
         .into_par_iter()
         .map(|i| {

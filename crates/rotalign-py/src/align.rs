@@ -4,7 +4,7 @@
 use crate::dictargs::{check_keys, invalid, non_negative, positive, scalar, sub_dict, triple, NON_NEG, POS};
 use crate::errors::{input_error, to_py};
 use crate::schemes::PyScheme;
-use crate::sim::{carrier_from_args, sensor_model_from_dict};
+use crate::sim::{carrier_from_args, sea_from_dict, sensor_model_from_dict};
 use nalgebra::{Matrix3, Vector3};
 use numpy::ndarray::{Array2, Array3};
 use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
@@ -328,7 +328,7 @@ fn align_arrays<'py>(
 /// `threads` runs the batch on its own pool of that many threads (a Dask worker's share of the
 /// cores); None uses the global pool (all cores).
 #[pyfunction]
-#[pyo3(signature = (scheme, lat, height, heading, pitch, roll, rate_hz, duration, lever_arm, sensor, turn_on, config, seed, first, count, threads=None))]
+#[pyo3(signature = (scheme, lat, height, heading, pitch, roll, rate_hz, duration, lever_arm, sensor, turn_on, config, seed, first, count, threads=None, sea=None))]
 #[allow(clippy::too_many_arguments)]
 fn montecarlo<'py>(
     py: Python<'py>,
@@ -348,8 +348,10 @@ fn montecarlo<'py>(
     first: usize,
     count: usize,
     threads: Option<usize>,
+    sea: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let model = sensor_model_from_dict(sensor)?;
+    let sea = sea.map(sea_from_dict).transpose()?.unwrap_or_default();
     check_keys(turn_on, "turn_on", &["gyro_bias", "accel_bias"])?;
     let spread = TurnOnSpread {
         gyro_bias: triple(turn_on, "gyro_bias", "turn_on", non_negative, NON_NEG)?,
@@ -362,6 +364,7 @@ fn montecarlo<'py>(
     let sc = Scenario {
         scheme: scheme.get().inner.clone(),
         carrier,
+        sea,
         truth,
         sensor: model,
         turn_on: spread,

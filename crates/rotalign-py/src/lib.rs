@@ -4,12 +4,13 @@
 //! `errors` (CoreError → `rotalign._core.InputError`), `schemes` (`Scheme`, `list_schemes`),
 //! `sim` (`simulate`, the sensor-model dict), `io` (`parse_csv`, `write_csv`), `units` (the
 //! core's unit constants), `modulation`, `align`, `allan` (overlapping Allan deviation),
-//! `checks` (`encoder_fit`).
+//! `checks` (`encoder_fit`), `base` (`detect_base`: still or swaying).
 
 use pyo3::prelude::*;
 
 mod align;
 mod allan;
+mod base;
 mod checks;
 mod dictargs;
 mod errors;
@@ -64,6 +65,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     modulation::register(m)?;
     align::register(m)?;
     allan::register(m)?;
+    base::register(m)?;
     checks::register(m)?;
     Ok(())
 }

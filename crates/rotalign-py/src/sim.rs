@@ -129,7 +129,7 @@ fn encoder_from_dict(d: &Bound<'_, PyDict>) -> PyResult<EncoderErrors> {
 
 /// The sea state from `{"pitch": [[a, T, φ], ...], ..., "heave": [...], "lever_arm": [x, y, z]}`
 /// (SI: rad or m, s, rad; any key may be absent, meaning no motion). Unknown keys are errors.
-fn sea_from_dict(d: &Bound<'_, PyDict>) -> PyResult<SeaState> {
+pub(crate) fn sea_from_dict(d: &Bound<'_, PyDict>) -> PyResult<SeaState> {
     const KEYS: [&str; 7] = ["pitch", "roll", "yaw", "surge", "sway", "heave", "lever_arm"];
     check_keys(d, "sea", &KEYS)?;
     let waves = |key: &str| -> PyResult<Vec<Harmonic>> {

@@ -38,6 +38,7 @@ from rotalign.config import (
     read_table,
     validate,
 )
+from rotalign.sea import SeaSpec, lever_arm, load_sea
 
 __all__ = ["PARAMETERS", "Criterion", "Point", "SweepSpec", "load_spec"]
 
@@ -56,7 +57,12 @@ RUN_DEFAULTS: dict[str, Any] = {
     "tune": "sensor",
     "turn_on_gyro_dph": 0.0,
     "turn_on_accel_ug": 0.0,
+    # A moored ship: a sea-state preset or file ("none": a still carrier), and the IMU's
+    # position from the ship's centre of rotation, m.
+    "sea": "none",
+    "lever_arm_to_motion_centre_m": (0.0, 0.0, 0.0),
 }
+_NOT_NUMBERS = ("sensor", "tune", "sea", "lever_arm_to_motion_centre_m")
 PARAMETERS = SCHEME_PARAMETERS + tuple(RUN_DEFAULTS)
 _PREFIXES = ("sensor.", "tune.", "align.")
 _TUNE_FIELDS = {f.name for f in dataclasses.fields(Tuning)} - {"name"}
@@ -109,6 +115,10 @@ class Point:
         ``duration_s``, ``imu_rate_hz``, site, attitude, turn-on spreads (floats).
     index : tuple of int
         Position of each axis value in its axis.
+    sea : SeaSpec or None
+        The carrier's sway (None: still).
+    motion_lever : tuple of float
+        The IMU's position from the ship's centre of rotation, m.
     """
 
     key: str
@@ -119,6 +129,8 @@ class Point:
     options: AlignOptions
     run: dict[str, float]
     index: tuple[int, ...] = ()
+    sea: SeaSpec | None = None
+    motion_lever: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -268,7 +280,7 @@ def _normal(v: Any) -> Any:
         return [_normal(x) for x in v]
     if isinstance(v, dict):
         return {str(k): _normal(x) for k, x in v.items()}
-    if isinstance(v, (SensorSpec, SchemeSpec)):
+    if isinstance(v, (SensorSpec, SchemeSpec, SeaSpec)):
         return _normal(v.model_dump(mode="json"))
     if isinstance(v, (Tuning, AlignOptions)):
         return _normal(dataclasses.asdict(v))
@@ -319,7 +331,7 @@ def _resolve(params: dict[str, Any], root: Path) -> Point:
     options = AlignOptions(**opt_values)
     numbers = {}
     for k, v in run.items():
-        if k in ("sensor", "tune"):
+        if k in _NOT_NUMBERS:
             continue
         if not _is_number(v):
             raise ConfigError(f"{k}: expected a finite number, got {_show(v)}")
@@ -330,7 +342,9 @@ def _resolve(params: dict[str, Any], root: Path) -> Point:
     for k in ("turn_on_gyro_dph", "turn_on_accel_ug"):
         if numbers[k] < 0:
             raise ConfigError(f"{k}: expected a number >= 0, got {numbers[k]!r}")
-    identity = {
+    sea = None if run["sea"] == "none" else load_sea(_file(run["sea"], root))
+    arm = lever_arm(run["lever_arm_to_motion_centre_m"])
+    identity: dict[str, Any] = {
         "scheme": scheme,
         "scheme_file": _file_digest(scheme.name) if scheme.is_schedule_file else None,
         "sensor": sensor,
@@ -338,9 +352,13 @@ def _resolve(params: dict[str, Any], root: Path) -> Point:
         "options": options,
         "run": numbers,
     }
+    if sea is not None or arm != (0.0, 0.0, 0.0):
+        # Only then: a still point keeps the key it had before sea states existed.
+        identity["sea"] = sea
+        identity["motion_lever"] = arm
     key = hashlib.sha256(_canon(identity).encode()).hexdigest()[:16]
     shown = {k: _column_value(v) for k, v in params.items()}
-    return Point(key, shown, scheme, sensor, tuning, options, numbers)
+    return Point(key, shown, scheme, sensor, tuning, options, numbers, sea=sea, motion_lever=arm)
 
 
 def _file_digest(name: str) -> str:

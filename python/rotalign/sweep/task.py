@@ -96,6 +96,8 @@ def _study(task: Task, first: int, count: int) -> Any:
         turn_on_accel_ug=r["turn_on_accel_ug"],
         batch=count,
         jobs=task.threads,
+        sea=p.sea,
+        lever_arm_to_motion_centre_m=p.motion_lever,
     )
 
 

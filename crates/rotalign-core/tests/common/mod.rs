@@ -94,6 +94,7 @@ pub fn matched_study(kind: SchemeKind, seed: u64) -> rotalign_core::montecarlo::
     Scenario {
         scheme: scheme(kind),
         carrier: carrier(39.9, 0.0),
+        sea: rotalign_core::sea::SeaState::default(),
         truth: TruthConfig::new(100.0, 480.0, Vector3::zeros()).unwrap(),
         sensor,
         turn_on: TurnOnSpread { gyro_bias: [0.02 * DEG_PER_HOUR; 3], accel_bias: [50.0 * MICRO_G; 3] },

@@ -1,0 +1,225 @@
+"""A moored ship (issue #15): sea-state files, the swaying simulator's truth, base detection.
+
+The simulator's increments are tested against finite differences and a 480 s strapdown run in
+the core (``sea.rs``); here: the sea-state files' errors, the truth the metadata records against
+the sea state's own closed form, and the detector on still logs of every grade (no false
+alarm, no change) and on the issue's sea states (found, and named as the cause).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import DATA, Run, assert_user_error
+from rotalign.align import align
+from rotalign.base import detect_base
+from rotalign.io import read_log
+from rotalign.sea import SEA_PRESETS, load_sea
+from rotalign.sim import simulate
+
+ARM = (0.5, 2.0, 3.0)  # the issue's IMU position from the ship's centre of rotation, m
+
+
+def _wave(w: object, t: float, amplitude: str) -> float:
+    return float(getattr(w, amplitude)) * math.sin(
+        2.0 * math.pi * t / float(w.period_s) + math.radians(w.phase_deg)
+    )
+
+
+@pytest.mark.parametrize(
+    ("text", "needle"),
+    [
+        ("pitch = [{amplitude_deg = 50, period_s = 9}]", "pitch[0].amplitude_deg: expected"),
+        ("roll = [{amplitude_deg = 1, period_s = 0.2}]", "roll[0].period_s: expected a period"),
+        # A unit mistake names the field the motion needs.
+        ("heave = [{amplitude_deg = 1, period_s = 8}]", "heave[0].amplitude_m: missing"),
+        ("swell = []", "swell: unknown field"),
+        ("yaw = 3", "yaw: expected a list"),
+    ],
+)
+def test_bad_sea_files_are_one_line_errors_naming_the_field(
+    tmp_path: Path, cli: Callable[..., Run], text: str, needle: str
+) -> None:
+    f = tmp_path / "sea.toml"
+    f.write_text(text + "\n")
+    out = tmp_path / "x.csv"
+    line = assert_user_error(cli("simulate", "--sea", f, "--out", out), str(f), needle)
+    assert "Traceback" not in line
+    assert not out.exists()
+
+
+def test_unknown_sea_preset_lists_the_presets(tmp_path: Path, cli: Callable[..., Run]) -> None:
+    run = cli("simulate", "--sea", "stormy", "--out", tmp_path / "x.csv")
+    assert_user_error(run, "stormy", *SEA_PRESETS)
+
+
+def test_metadata_records_the_sway_and_the_attitude_at_the_last_sample() -> None:
+    # The carrier's attitude at the end is the sea state's own closed form (PSINS Euler
+    # angles about the mean attitude: heading = mean - yaw), independent of the generator.
+    log = simulate(
+        "improved",
+        sensor="ideal",
+        duration_s=37.3,
+        heading_deg=30.0,
+        sea="moderate",
+        lever_arm_to_motion_centre_m=ARM,
+    )
+    sea = load_sea("moderate")
+    t = float(log.t[-1])
+    end = log.meta["truth"]["carrier_end"]
+    pitch = sum(_wave(w, t, "amplitude_deg") for w in sea.pitch)
+    roll = sum(_wave(w, t, "amplitude_deg") for w in sea.roll)
+    yaw = sum(_wave(w, t, "amplitude_deg") for w in sea.yaw)
+    # Round trip through a DCM: 1e-9 deg.
+    assert end["pitch_deg"] == pytest.approx(pitch, abs=1e-9)
+    assert end["roll_deg"] == pytest.approx(roll, abs=1e-9)
+    assert end["heading_deg"] == pytest.approx(30.0 - yaw, abs=1e-9)
+    assert log.meta["sea"]["name"] == "moderate"
+    assert log.meta["sea"]["lever_arm_to_motion_centre_m"] == list(ARM)
+    # The IMU's velocity: heave dominates; v_up = sum(a w cos) + the lever arm's share
+    # (|omega x l| <= 2 deg/s x 3.6 m = 0.13 m/s), so within 0.15 m/s of the heave rate.
+    heave_rate = sum(
+        w.amplitude_m
+        * 2.0
+        * math.pi
+        / w.period_s
+        * math.cos(2.0 * math.pi * t / w.period_s + math.radians(w.phase_deg))
+        for w in sea.heave
+    )
+    assert log.meta["truth"]["velocity_end_mps"][2] == pytest.approx(heave_rate, abs=0.15)
+
+
+@pytest.mark.parametrize("sensor", ["mems", "paper", "rlg"])
+def test_still_logs_of_every_grade_stay_still(sensor: str) -> None:
+    # On a still base the residual is the sensor noise: its robust scale over the predicted
+    # noise is 1 +- sqrt(2/N) (N = 479 blocks: +-0.07; quantised RLG gyros read 0.2-0.3,
+    # their block means being far quieter than white noise of the same sample scatter);
+    # the threshold is 3.
+    log = simulate("improved", sensor=sensor, seed=11, pitch_deg=1.0, roll_deg=-0.7)
+    base = detect_base(log)
+    assert base.model == "still", base
+    for line in (base.pitch, base.roll, base.yaw, base.heave):
+        assert line is not None
+        assert line.rms < 1.5 * line.noise, (sensor, line)
+
+
+@pytest.mark.parametrize("sea", ["calm", "moderate", "rough", "anchor"])
+def test_every_sea_state_is_found_on_the_paper_fog(sea: str) -> None:
+    log = simulate("improved", sensor="paper", seed=12, sea=sea, lever_arm_to_motion_centre_m=ARM)
+    base = detect_base(log)
+    assert base.model == "swaying", base
+    spec = load_sea(sea)
+    if sea == "anchor":
+        # Only the yaw swings: 2 deg over the log; a linear trend is a z-gyro bias to the
+        # detector, the rest is a half-cosine's curvature, hundreds of arcsec.
+        assert base.yaw is not None and base.yaw.swaying
+        assert base.yaw_wander_arcsec is not None and base.yaw_wander_arcsec > 100.0
+        return
+    # The dominant lines: periods within the periodogram's resolution T^2/480 s, amplitudes
+    # within 15 % (one line per channel; Euler coupling and leakage are below a few %).
+    for got, waves in ((base.pitch, spec.pitch), (base.roll, spec.roll), (base.yaw, spec.yaw)):
+        assert got is not None and got.swaying
+        main = max(waves, key=lambda w: w.amplitude_deg)
+        assert abs(got.period_s - main.period_s) < main.period_s**2 / 480.0 + 0.2, (got, main)
+        assert got.amplitude == pytest.approx(main.amplitude_deg, rel=0.15)
+
+
+def test_default_align_names_the_sway_not_the_installation_or_latitude(
+    tmp_path: Path, cli: Callable[..., Run]
+) -> None:
+    log = tmp_path / "calm.csv"
+    made = cli(
+        "simulate",
+        "--sensor",
+        "paper",
+        "--seed",
+        "13",
+        "--sea",
+        "calm",
+        "--lever-arm-to-motion-centre-m",
+        *map(str, ARM),
+        "--out",
+        log,
+    )
+    assert made.rc == 0, made.err
+    js = tmp_path / "a.json"
+    run = cli("align", log, "--sensor", "paper", "--lat-deg", "39.9", "--json", js)
+    import json
+
+    out = json.loads(js.read_text())
+    assert out["base"]["model"] == "swaying"
+    codes = [w["code"] for w in out["warnings"]]
+    assert codes[0] == "base_swaying"
+    assert not {"axis_tilt", "latitude_mismatch"} & set(codes), codes
+    assert "base: swaying (detected:" in run.out + run.err
+    # The advice "--base still only if the motion is not the carrier's", followed: the
+    # still-base checks speak again, and the base is recorded as given.
+    js2 = tmp_path / "b.json"
+    cli("align", log, "--sensor", "paper", "--lat-deg", "39.9", "--base", "still", "--json", js2)
+    out2 = json.loads(js2.read_text())
+    assert out2["base"] == {**out2["base"], "model": "still", "source": "given"}
+    assert "base_swaying" not in [w["code"] for w in out2["warnings"]]
+
+
+def test_a_still_log_is_aligned_exactly_as_before() -> None:
+    # The detector only reads the log: the answer with --base auto equals --base still to the
+    # last bit (the issue's "not more than 0.1 sigma" with margin), and no warning is added.
+    log = simulate("improved", sensor="paper", seed=14, duration_s=240.0)
+    auto = align(log, lat_deg=39.9, tuning="paper")
+    still = align(log, lat_deg=39.9, tuning="paper", base="still")
+    assert auto.base is not None and auto.base.model == "still"
+    assert auto.imu.to_dict() == still.imu.to_dict()
+    assert [w.code for w in auto.warnings] == [w.code for w in still.warnings]
+
+
+def test_the_recorded_rlg_vehicle_log_reads_still() -> None:
+    # PSINS's ring-laser log of a still vehicle with disturbance bursts (people boarding):
+    # bursts are not sway, and the robust scale ignores them (its first 480 s do show a
+    # 0.01 deg / 3 s rocking above the RLG's noise; see the README's "On a ship").
+    log = read_log(DATA / "psins-lasergyro" / "lasergyro.imu")
+    assert detect_base(log).model == "still"
+    assert np.isfinite(log.dtheta).all()
+
+
+def test_montecarlo_at_sea_records_the_sea_and_a_still_sea_changes_nothing() -> None:
+    from rotalign.montecarlo import monte_carlo
+    from rotalign.sea import SeaSpec
+
+    kw = {"runs": 2, "duration_s": 90.0, "rate_hz": 50.0, "sensor": "paper"}
+    still = monte_carlo("improved", **kw)  # type: ignore[arg-type]
+    # A sea state with no motion is a still carrier: the same closed-form truth, bit for bit.
+    calm_water = monte_carlo("improved", sea=SeaSpec(), **kw)  # type: ignore[arg-type]
+    np.testing.assert_array_equal(still.error_arcsec, calm_water.error_arcsec)
+    moving = monte_carlo(
+        "improved",
+        sea="calm",
+        lever_arm_to_motion_centre_m=ARM,
+        **kw,  # type: ignore[arg-type]
+    )
+    assert moving.config["sea"]["name"] == "calm"
+    assert moving.config["sea"]["lever_arm_to_motion_centre_m"] == list(ARM)
+
+
+def test_sweep_axes_gain_the_sea_state_and_the_lever_arm(tmp_path: Path) -> None:
+    from rotalign.sweep.spec import load_spec
+
+    f = tmp_path / "s.toml"
+    f.write_text(
+        '[sweep]\nseeds = 1\n[base]\nduration_s = 120.0\n[axes]\nsea = ["none", "calm"]\n'
+        "lever_arm_to_motion_centre_m = [[0.0, 0.0, 0.0], [0.5, 2.0, 3.0]]\n"
+    )
+    points = load_spec(f).points()
+    assert len(points) == 4
+    by = {(str(p.params["sea"]), p.motion_lever): p for p in points}
+    assert by[("none", (0.0, 0.0, 0.0))].sea is None
+    assert by[("calm", (0.5, 2.0, 3.0))].sea == load_sea("calm")
+    # A still point keeps the key it had before sea states existed (stores stay resumable).
+    g = tmp_path / "t.toml"
+    g.write_text("[sweep]\nseeds = 1\n[base]\nduration_s = 120.0\n")
+    assert load_spec(g).points()[0].key == by[("none", (0.0, 0.0, 0.0))].key
+    assert len({p.key for p in points}) == 4
