@@ -138,6 +138,14 @@ def encoder_fit(
     t_start: float,
     config: dict[str, Any],
 ) -> dict[str, float] | None: ...
+def integrity_checks(
+    t: NDArray[np.float64],
+    dtheta: NDArray[np.float64],
+    dv: NDArray[np.float64],
+    theta: NDArray[np.float64] | None,
+    t_start: float,
+    config: dict[str, Any],
+) -> dict[str, Any]: ...
 def montecarlo(
     scheme: Scheme,
     lat: float,

@@ -91,18 +91,23 @@ fn median_dt(log: &ImuLog) -> f64 {
     *m
 }
 
-/// The encoder column made continuous: a step of about a full turn (2π rad, or 360 for an
-/// encoder logged in degrees) between two samples is a wrap, not a motion.
+/// The encoder column made continuous. A column that wraps stays within one period (2π rad, or
+/// 360 for an encoder logged in degrees): only then is a step of more than half that period
+/// between two samples a wrap, not a motion. A column spanning more than a turn of degrees is
+/// not wrapped (an encoder logged in counts, 2²⁰ a turn, steps by thousands per sample): it is
+/// left as it is, so its ratio to the gyro angle is the number it is.
 pub fn unwrap_theta(theta: &[f64]) -> Vec<f64> {
+    let (lo, hi) = theta.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    // 0.1 % beyond the period: a reading of exactly one period (360.0 beside 0.0) still wraps.
+    let period = [std::f64::consts::TAU, 360.0].into_iter().find(|p| hi - lo <= p * 1.001);
+    let Some(period) = period else { return theta.to_vec() };
     let mut out = Vec::with_capacity(theta.len());
     let mut offset = 0.0;
     for (k, &th) in theta.iter().enumerate() {
         if k > 0 {
             let d = th - theta[k - 1];
-            if d.abs() > 3.0 {
-                let wrap = |period: f64| period * (d / period).round();
-                let (a, b) = (wrap(std::f64::consts::TAU), wrap(360.0));
-                offset -= if (d - a).abs() <= (d - b).abs() { a } else { b };
+            if d.abs() > 0.5 * period {
+                offset -= period * (d / period).round();
             }
         }
         out.push(th + offset);
@@ -112,41 +117,56 @@ pub fn unwrap_theta(theta: &[f64]) -> Vec<f64> {
 
 /// Columns of an encoder-fit row: Δθ_enc, Δθ̇, Δt, Σ|Δψ|; then the target Δψ − c_site·Δt.
 const ROW: usize = 5;
+/// A nuisance column is reported as estimated only when the data shrink its prior variance at
+/// least this many times (its posterior σ at most half the prior): below that the estimate is
+/// the prior's, and the statistic built on it (a latency, the vertical Earth-rate share) is left
+/// out rather than reported with a σ that only restates the prior.
+const INFORMATION_GAIN: f64 = 4.0;
 
-/// Least squares of the target on the columns of `rows` that are not (nearly) linear
-/// combinations of the earlier ones (a scheme that never changes its rate cannot tell a latency
-/// from an angle offset; one that turns one way only cannot tell the asymmetry from the scale).
-/// Returns, per column, the estimate and its σ from the residual scatter, but never less than
-/// `floor` per row (None: not fitted): noise-free data would otherwise turn tiny model errors
-/// of nearly collinear columns into confident biases.
-fn least_squares(rows: &[[f64; ROW]], floor: f64) -> Option<Vec<Option<(f64, f64)>>> {
+/// Least squares of the target on the columns of `rows`, each nuisance column with a Gaussian
+/// prior of 1σ `prior[j]` about 0 (∞: no prior; 0: the column is left out). The priors make
+/// every fit well posed: a scheme that never changes its rate cannot tell a latency from an
+/// angle offset, one that turns one way only cannot tell the asymmetry from the scale, and
+/// without priors such nearly collinear columns turn into estimates of ±10¹¹ whose sign then
+/// means nothing. Returns, per column, the estimate, its posterior σ (residual scatter, never
+/// less than `floor` per row, since noise-free data would otherwise turn tiny model errors into
+/// confident biases) and its information gain (prior over posterior variance; ∞ without prior).
+/// None: not fitted.
+type Fitted = Option<(f64, f64, f64)>;
+fn least_squares(rows: &[[f64; ROW]], floor: f64, prior: &[f64; ROW - 1]) -> Option<Vec<Fitted>> {
     let p_all = ROW - 1;
     let gram = |i: usize, j: usize| rows.iter().map(|r| r[i] * r[j]).sum::<f64>();
-    let mut cols: Vec<usize> = Vec::new();
-    for c in 0..p_all {
-        let trial: Vec<usize> = cols.iter().copied().chain([c]).collect();
-        let diag: Vec<f64> = trial.iter().map(|&i| gram(i, i).sqrt()).collect();
-        if diag.contains(&0.0) {
-            continue;
-        }
-        // Smallest eigenvalue of the correlation matrix: 0 for collinear columns.
-        let corr = DMatrix::from_fn(trial.len(), trial.len(), |a, b| gram(trial[a], trial[b]) / (diag[a] * diag[b]));
-        if corr.symmetric_eigenvalues().min() > 1e-9 {
-            cols = trial;
-        }
-    }
+    // A column of zeros (no rate change, no encoder motion) carries nothing: left out.
+    let cols: Vec<usize> = (0..p_all).filter(|&c| gram(c, c) > 0.0 && prior[c] > 0.0).collect();
     let p = cols.len();
     if p == 0 || rows.len() <= p + 2 {
         return None;
     }
-    let x = DMatrix::from_fn(rows.len(), p, |i, j| rows[i][cols[j]]);
+    // Columns scaled to unit norm: Δt, angles and rates differ by orders of magnitude.
+    let scale: Vec<f64> = cols.iter().map(|&c| gram(c, c).sqrt()).collect();
+    let x = DMatrix::from_fn(rows.len(), p, |i, j| rows[i][cols[j]] / scale[j]);
     let y = DVector::from_fn(rows.len(), |i, _| rows[i][p_all]);
-    let inv = (x.transpose() * &x).cholesky()?.inverse();
-    let b = &inv * (x.transpose() * &y);
-    let s2 = ((&y - &x * &b).norm_squared() / (rows.len() - p) as f64).max(floor * floor);
+    let xtx = x.transpose() * &x;
+    let xty = x.transpose() * &y;
+    let solve = |s2: f64| -> Option<(DVector<f64>, DMatrix<f64>)> {
+        let mut a = xtx.clone();
+        for (j, &c) in cols.iter().enumerate() {
+            // The prior as a pseudo-observation: s2/σ_prior² in the scaled coordinates.
+            a[(j, j)] += s2 / (prior[c] * scale[j]).powi(2);
+        }
+        let inv = a.cholesky()?.inverse();
+        Some((&inv * &xty, inv))
+    };
+    // Two passes: the residual scatter sets the weight of the priors.
+    let (b0, _) = solve(floor * floor)?;
+    let dof = (rows.len() - p) as f64;
+    let s2 = ((&y - &x * &b0).norm_squared() / dof).max(floor * floor);
+    let (b, inv) = solve(s2)?;
     let mut out = vec![None; p_all];
     for (j, &c) in cols.iter().enumerate() {
-        out[c] = Some((b[j], (inv[(j, j)] * s2).sqrt()));
+        let sigma = (inv[(j, j)] * s2).sqrt() / scale[j];
+        let gain = (prior[c] / sigma).powi(2);
+        out[c] = Some((b[j] / scale[j], sigma, gain));
     }
     Some(out)
 }
@@ -158,6 +178,9 @@ pub fn encoder_fit(log: &ImuLog, cfg: &AlignConfig) -> Option<EncoderFit> {
     }
     fit_encoder(log, cfg, median_dt(log))
 }
+
+/// Prior 1σ of the latency column (s·τ), s: a latency beyond a second is a different time base.
+const LATENCY_PRIOR_S: f64 = 1.0;
 
 fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit> {
     let theta = unwrap_theta(log.theta.as_deref()?);
@@ -171,14 +194,13 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
     let rate_at = |k: usize| if k + 1 < n { 0.5 * (rate(k) + rate(k + 1)) } else { rate(k) };
     let earth_z_site = OMEGA_IE * cfg.site.lat.sin();
     let (mut psi, mut psi_min, mut psi_max, mut abs_psi) = (0.0, 0.0f64, 0.0f64, 0.0);
-    let (mut rate_sq, mut prev) = (0.0, None::<[f64; 5]>);
+    let mut prev = None::<[f64; 5]>;
     let mut rows = Vec::with_capacity(n / step + 1);
     for (k, &th) in theta.iter().enumerate() {
         psi += log.dtheta[k][2];
         abs_psi += log.dtheta[k][2].abs();
         psi_min = psi_min.min(psi);
         psi_max = psi_max.max(psi);
-        rate_sq += rate(k).powi(2) * log.dt(k);
         if k % step == 0 || k + 1 == n {
             let now = [th, rate_at(k), log.t[k], abs_psi, psi];
             if let Some(p) = prev {
@@ -189,22 +211,30 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
         }
     }
     let (th_min, th_max) = theta.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
-    let duration = log.t[n - 1] - log.t_start;
     // Each increment carries two encoder readings of σ_enc each and the z gyro's ARW over it.
     let sigma_enc = match cfg.fine.encoder {
         EncoderAid::Heading { sigma } | EncoderAid::Attitude { sigma } => sigma,
         EncoderAid::Off => DEFAULT_ENCODER_SIGMA,
     };
     let floor = (2.0 * sigma_enc.powi(2) + cfg.fine.noise.gyro_white[2].powi(2) * step as f64 * h_med).sqrt();
-    let fit = least_squares(&rows, floor)?;
-    let prior = cfg.fine.sigma_gyro_scale_z.hypot(cfg.fine.sigma_gyro_asymmetry_z);
+    // Priors of the nuisance columns: a latency within a second; a vertical share within the
+    // whole Earth rate plus the z-gyro bias (the site's value is off by at most Ω·(carrier tilt),
+    // but a wrong latitude must not be pulled back to the given one); the asymmetry the tuning
+    // allows (0: the column is left out).
+    let prior = [
+        f64::INFINITY,
+        LATENCY_PRIOR_S,
+        OMEGA_IE + BAND * cfg.fine.sigma_gyro_bias[2],
+        cfg.fine.sigma_gyro_asymmetry_z,
+    ];
+    let fit = least_squares(&rows, floor, &prior)?;
     let (gyro_range, encoder_range) = (psi_max - psi_min, th_max - th_min);
-    let Some((s, s_sigma)) = fit[0] else {
+    let Some((s, s_sigma, _)) = fit[0] else {
         // A constant encoder column under a turning IMU: the ratio is its range over the gyro's
         // (≈ 0), not a fit. A still IMU with a still encoder is simply static: nothing to fit.
         return (gyro_range >= MIN_TURN).then_some(EncoderFit {
             ratio: encoder_range / gyro_range,
-            ratio_sigma: prior,
+            ratio_sigma: cfg.fine.sigma_gyro_scale_z,
             latency: 0.0,
             latency_sigma: f64::INFINITY,
             earth_z: earth_z_site,
@@ -213,20 +243,19 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
             encoder_range,
         });
     };
-    let rate_rms = (rate_sq / duration.max(f64::MIN_POSITIVE)).sqrt().max(f64::MIN_POSITIVE);
     let ratio = 1.0 / s;
-    // Without its own column the vertical share is the site's Ω sin L: its error (the z-gyro
-    // bias prior, and up to Ω sin(tilt) on a tilted carrier) then reads as a scale error of
-    // (that)/θ̇_rms.
-    let f: Vector3<f64> = log.dv.iter().map(|d| Vector3::from(*d)).sum();
-    let tilt = (f.z / f.norm().max(f64::MIN_POSITIVE)).clamp(-1.0, 1.0).acos();
-    let (earth_z, earth_z_sigma, ratio_extra) = match fit[2] {
-        Some((dc, sig)) => (earth_z_site + dc, sig, 0.0),
-        None => (earth_z_site, f64::INFINITY, cfg.fine.sigma_gyro_bias[2].hypot(OMEGA_IE * tilt.sin()) / rate_rms),
+    let informed = |c: Fitted| c.filter(|&(_, _, gain)| gain >= INFORMATION_GAIN);
+    let (earth_z, earth_z_sigma) = match informed(fit[2]) {
+        Some((dc, sig, _)) => (earth_z_site + dc, sig),
+        None => (earth_z_site, f64::INFINITY),
     };
-    let ratio_sigma = (s_sigma / (s * s)).hypot(prior * ratio.abs()).hypot(ratio_extra * ratio.abs());
-    let (latency, latency_sigma) = match fit[1] {
-        Some((b, sig)) => (b / s, (sig / s.abs()).hypot(sigma_enc * ratio.abs() / rate_rms)),
+    // The z-gyro scale error reads as an encoder scale error of the same size.
+    let ratio_sigma = (s_sigma / (s * s)).hypot(cfg.fine.sigma_gyro_scale_z * ratio.abs());
+    let rate_rms = rows.iter().map(|r| r[4].powi(2) / r[2].max(f64::MIN_POSITIVE)).sum::<f64>();
+    let duration = rows.iter().map(|r| r[2]).sum::<f64>().max(f64::MIN_POSITIVE);
+    let rate_rms = (rate_rms / duration).sqrt().max(f64::MIN_POSITIVE);
+    let (latency, latency_sigma) = match informed(fit[1]) {
+        Some((b, sig, _)) => (b / s, (sig / s.abs()).hypot(sigma_enc * ratio.abs() / rate_rms)),
         None => (0.0, f64::INFINITY),
     };
     Some(EncoderFit { ratio, ratio_sigma, latency, latency_sigma, earth_z, earth_z_sigma, gyro_range, encoder_range })
@@ -246,6 +275,9 @@ struct Sums {
     z_back: [f64; 2],
     /// Σ Δθ_x Δψ, Σ Δθ_y Δψ, Σ Δψ²: that share's regression.
     xz_yz_zz: [f64; 3],
+    /// Σ Δθ_x h, Σ Δθ_y h, Σ Δψ h, Σ h²: its bias column (a constant x/y rate is not a share of
+    /// the turning; on a turning IMU the bias would read as ε/θ̇).
+    xt_yt_zt_tt: [f64; 4],
     omega_p: Vector3<f64>,
     outer: Matrix3<f64>,
     psi_range: f64,
@@ -264,6 +296,7 @@ fn sums(log: &ImuLog, earth_z: f64) -> Sums {
         modulation: [0.0; 2],
         z_back: [0.0; 2],
         xz_yz_zz: [0.0; 3],
+        xt_yt_zt_tt: [0.0; 4],
         omega_p: Vector3::zeros(),
         outer: Matrix3::zeros(),
         psi_range: 0.0,
@@ -290,6 +323,10 @@ fn sums(log: &ImuLog, earth_z: f64) -> Sums {
         s.xz_yz_zz[0] += dth.x * dth.z;
         s.xz_yz_zz[1] += dth.y * dth.z;
         s.xz_yz_zz[2] += dth.z * dth.z;
+        s.xt_yt_zt_tt[0] += dth.x * h;
+        s.xt_yt_zt_tt[1] += dth.y * h;
+        s.xt_yt_zt_tt[2] += dth.z * h;
+        s.xt_yt_zt_tt[3] += h * h;
         s.f_back[0] += cs * dv.x - sn * dv.y;
         s.f_back[1] += sn * dv.x + cs * dv.y;
         s.modulation[0] += cs * h;
@@ -306,6 +343,37 @@ fn sums(log: &ImuLog, earth_z: f64) -> Sums {
     s.psi_range = hi - lo;
     s.axis_range = (cmax - cmin).max();
     s
+}
+
+/// The x/y gyros' share of the turning rate, from Δθ_xy = M·Δψ + b·h (b: their bias).
+struct TurnShare {
+    x: f64,
+    y: f64,
+    /// The share's σ per unit of per-sample x/y noise angle (rad per rad), i.e. √(G⁻¹)_ψψ of
+    /// the 2×2 normal matrix G; multiplied by the per-sample noise (ARW·√h) it is the 1σ.
+    sigma: f64,
+    /// |Σ e^{iψ}(Δψ − r̄h)|/Σ(Δψ − r̄h)², s/rad: times Ω·h the bound of the Earth rate's leak.
+    earth_weight: f64,
+}
+
+fn turn_share(s: &Sums) -> TurnShare {
+    let [xz, yz, zz] = s.xz_yz_zz;
+    let [xt, yt, zt, tt] = s.xt_yt_zt_tt;
+    // Normal equations of [Δψ, h]: the share is the Δψ coefficient once the bias is fitted.
+    let det = zz * tt - zt * zt;
+    if !(det > 1e-12 * zz * tt) {
+        // A constant turning rate: the share cannot be told from a bias.
+        return TurnShare { x: 0.0, y: 0.0, sigma: f64::INFINITY, earth_weight: f64::INFINITY };
+    }
+    // |Σ e^{iψ}(Δψ − r̄h)| / Σ(Δψ − r̄h)², with Σ e^{iψ}h = modulation (h ≈ constant).
+    let r_bar = zt / tt;
+    let weight = (s.z_back[0] - r_bar * s.modulation[0]).hypot(s.z_back[1] - r_bar * s.modulation[1]) * tt / det;
+    TurnShare {
+        x: (xz * tt - xt * zt) / det,
+        y: (yz * tt - yt * zt) / det,
+        sigma: (tt / det).sqrt(),
+        earth_weight: weight,
+    }
 }
 
 /// The latitude self-check's numbers: estimate and σ (rad), z-score against the site.
@@ -410,19 +478,25 @@ pub fn before_alignment(log: &ImuLog, cfg: &AlignConfig) -> (Vec<Finding>, Diagn
         // accelerometers (the tilt is real) can see. Beyond three times the specification's
         // misalignment plus a floor (noise and the Earth rate's leak into the regression, well
         // under 1" for a turning log), the share is reported as a tilt.
-        let zz = s.xz_yz_zz[2].max(f64::MIN_POSITIVE);
-        let share = (s.xz_yz_zz[0] / zz, s.xz_yz_zz[1] / zz);
-        diag.push(("xy_gyro_turn_share_x_rad", share.0));
-        diag.push(("xy_gyro_turn_share_y_rad", share.1));
+        let share = turn_share(&s);
+        diag.push(("xy_gyro_turn_share_x_rad", share.x));
+        diag.push(("xy_gyro_turn_share_y_rad", share.y));
         let m = &cfg.fine.spec.gyro_misalignment;
         let expected = m[1].hypot(m[3]);
-        let size = share.0.hypot(share.1);
+        let size = share.x.hypot(share.y);
         // The horizontal Earth rate the x/y gyros see turns with the table, so it leaks into
-        // the regression as Ω_h·h·Σ(cos, sin)(ψ+ψ0)Δψ/ΣΔψ²; with the unknown heading ψ0 its size
-        // is at most Ω·h·|Σ(cos, sin)ψ Δψ|/ΣΔψ² (24" for one 180° move, near 0 for whole periods).
-        let leak = OMEGA_IE * h_med * s.z_back[0].hypot(s.z_back[1]) / zz;
+        // the regression as Ω_h·h·Σ e^{i(ψ+ψ0)}(Δψ − r̄h)/Σ(Δψ − r̄h)² (r̄ = ΣΔψh/Σh², the part the
+        // bias column takes); with the unknown heading ψ0 its size is at most that modulus with
+        // Ω (24" for one 180° move, near 0 for whole periods; large for a constant rate, whose
+        // share rests on the spin-up alone).
+        let leak = OMEGA_IE * h_med * share.earth_weight;
         diag.push(("xy_gyro_turn_share_leak_rad", leak));
-        if size > 3.0 * expected + leak + AXIS_TILT_FLOOR {
+        // The share's own noise: the x/y gyros' ARW (and their bias instability over the log)
+        // over the turning that the bias column leaves (a constant rate tells nothing).
+        let arw = cfg.fine.noise.gyro_white[0].max(cfg.fine.noise.gyro_white[1]);
+        let noise = arw * h_med.sqrt() * share.sigma;
+        diag.push(("xy_gyro_turn_share_sigma_rad", noise));
+        if size > 3.0 * expected + leak + AXIS_TILT_FLOOR + BAND * noise {
             findings.push(Finding::new(
                 "axis_tilt",
                 vec![("tilt_rad", size), ("spec_misalignment_rad", expected), ("earth_leak_rad", leak)],
@@ -450,8 +524,11 @@ pub fn before_alignment(log: &ImuLog, cfg: &AlignConfig) -> (Vec<Finding>, Diagn
     let eig = SymmetricEigen::new(s.outer);
     let imax = eig.eigenvalues.imax();
     let axis = eig.eigenvectors.column(imax);
-    // The principal axis means something only when some axis turned.
-    let turn_tilt = if s.axis_range >= MIN_TURN { axis[2].abs().clamp(0.0, 1.0).acos() } else { 0.0 };
+    // The principal axis means something only when some axis turned by more than the Earth
+    // rate alone turns any axis over the log (Ω·T: 10° in 40 min, where a still IMU's principal
+    // axis is the Earth's, 90° − L from up). The up axis itself is gravity's (up_tilt).
+    let earth_turn = OMEGA_IE * t;
+    let turn_tilt = if s.axis_range >= MIN_TURN + earth_turn { axis[2].abs().clamp(0.0, 1.0).acos() } else { 0.0 };
     diag.push(("turn_axis_tilt_rad", turn_tilt));
     let axis_bad = up_tilt > MAX_AXIS_TILT || turn_tilt > MAX_AXIS_TILT;
     if axis_bad {
@@ -503,6 +580,11 @@ fn encoder_findings(e: &EncoderFit, findings: &mut Vec<Finding>, diag: &mut Diag
     let ratio = ("ratio", e.ratio);
     let ratio_sigma = ("ratio_sigma", e.ratio_sigma);
     let mag = e.ratio.abs();
+    // The fit says something about the ratio only when its σ is well below its size and
+    // below 1: a degenerate fit (−1.5e6 ± 8.7e11) has no sense, units or scale to report.
+    if !(e.ratio_sigma * BAND < mag.max(1.0)) {
+        return;
+    }
     let units = [1.0 / DEG, DEG].iter().any(|u| (mag / u - 1.0).abs() < UNITS_TOL);
     if e.ratio < 0.0 {
         findings.push(Finding::new("encoder_sense", vec![ratio, ratio_sigma]));

@@ -1,12 +1,14 @@
 //! `encoder_fit`: the encoder-against-gyro fit of the integrity checks (ratio, latency with 1σ),
-//! for the Python edge that compensates an encoder latency before aligning.
+//! for the Python edge that compensates an encoder latency before aligning; `integrity_checks`:
+//! the checks before alignment alone (findings and diagnostics, no filter), for the clean-log
+//! grid and the reader.
 
 use crate::align::align_config_from_dict;
 use crate::dictargs::invalid;
 use numpy::{PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
-use rotalign_core::checks::encoder_fit as fit;
+use pyo3::types::{PyDict, PyList};
+use rotalign_core::checks::{before_alignment, encoder_fit as fit};
 use rotalign_core::truth::ImuLog;
 
 /// Fit the encoder θ (n,) against the z gyro of dtheta (n, 3) (SI; t (n,), t_start as for
@@ -56,7 +58,60 @@ fn encoder_fit<'py>(
     Ok(Some(out))
 }
 
+/// The checks before alignment on arrays (SI, as `align_arrays`): a dict of `findings` (a list
+/// of `{"code", "values", "intervals"}`) and `diagnostics` (name -> value).
+#[pyfunction]
+#[pyo3(signature = (t, dtheta, dv, theta, t_start, config))]
+fn integrity_checks<'py>(
+    py: Python<'py>,
+    t: PyReadonlyArray1<'py, f64>,
+    dtheta: PyReadonlyArray2<'py, f64>,
+    dv: PyReadonlyArray2<'py, f64>,
+    theta: Option<PyReadonlyArray1<'py, f64>>,
+    t_start: f64,
+    config: &Bound<'py, PyDict>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let cfg = align_config_from_dict(config)?;
+    let n = t.len()?;
+    let rows = |a: &PyReadonlyArray2<'py, f64>, name: &str| -> PyResult<Vec<[f64; 3]>> {
+        let v = a.as_array();
+        if v.shape() != [n, 3] {
+            return Err(invalid(name, &format!("an array of shape ({n}, 3)")));
+        }
+        Ok(v.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect())
+    };
+    let theta = match theta {
+        None => None,
+        Some(th) if th.len()? == n => Some(th.as_array().to_vec()),
+        Some(_) => return Err(invalid("theta", &format!("an array of length {n}"))),
+    };
+    let log =
+        ImuLog { t: t.as_array().to_vec(), dtheta: rows(&dtheta, "dtheta")?, dv: rows(&dv, "dv")?, theta, t_start };
+    let (findings, diagnostics) = py.detach(|| before_alignment(&log, &cfg));
+    let out = PyDict::new(py);
+    let list = PyList::empty(py);
+    for f in &findings {
+        let fd = PyDict::new(py);
+        fd.set_item("code", f.code)?;
+        let values = PyDict::new(py);
+        for (name, v) in &f.values {
+            values.set_item(*name, *v)?;
+        }
+        fd.set_item("values", values)?;
+        fd.set_item("intervals", f.intervals.iter().map(|&(a, b)| vec![a, b]).collect::<Vec<_>>())?;
+        list.append(fd)?;
+    }
+    out.set_item("findings", list)?;
+    let diag = PyDict::new(py);
+    for (name, v) in &diagnostics {
+        diag.set_item(*name, *v)?;
+    }
+    out.set_item("diagnostics", diag)?;
+    Ok(out)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(encoder_fit, m)?)?;
+    m.add_function(wrap_pyfunction!(integrity_checks, m)?)?;
     Ok(())
 }
