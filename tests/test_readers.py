@@ -9,6 +9,7 @@ the construction of each test input.
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import replace
 from pathlib import Path
 
@@ -146,6 +147,11 @@ def test_lasergyro_aligns_to_the_header_heading(cli, tmp_path: Path) -> None:
     assert abs(h - 90.6) * 3600.0 <= 3.0 * s + 180.0
     warnings = " | ".join(w["message"] for w in d["warnings"])
     assert "disturbance burst" in warnings and "latitude 34.246" in warnings
+    # The vehicle rocked (the accelerometers see the tilt change by 387"/845"): with that net
+    # rotation removed, the Earth rate says 34.17 deg +- 0.14 deg, no latitude mismatch.
+    assert "latitude_mismatch" not in {w["code"] for w in d["warnings"]}, warnings
+    lat, lat_sigma = d["diagnostics"]["lat_estimate_rad"], d["diagnostics"]["lat_sigma_rad"]
+    assert abs(math.degrees(lat) - 34.246048) < 5.0 * math.degrees(lat_sigma)
     # The still/turning spans describe the log (JSON "segments"), they are not a warning.
     assert d["segments"]["turning_s"] == [] and d["segments"]["still_s"]
 

@@ -77,6 +77,13 @@ def _encoder_scale(v: dict[str, float]) -> str:
             "turns: a stuck or wrong theta column? --theta-scale cannot fix that; check the "
             "column, or drop it (without theta only the IMU attitude is reported)"
         )
+    if abs(r) > 10.0:
+        # Far from 1: a column in counts (or another unit), stated as the counts a turn.
+        return (
+            f"the encoder angle is {r:.8g} (1-sigma {s:.2g}) times the z-gyro angle, "
+            f"{abs(r) * 2.0 * math.pi:.6g} counts a turn: encoder logged in counts? use "
+            f"--theta-scale {1.0 / abs(r):.8g}" + (" --theta-sign -1" if r < 0 else "")
+        )
     return (
         f"the encoder angle is {r:.8g} (1-sigma {s:.2g}) times the z-gyro angle: encoder scale "
         f"error? use --theta-scale {1.0 / r:.8g}"

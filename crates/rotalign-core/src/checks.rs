@@ -199,8 +199,10 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
     for (k, &th) in theta.iter().enumerate() {
         psi += log.dtheta[k][2];
         abs_psi += log.dtheta[k][2].abs();
-        psi_min = psi_min.min(psi);
-        psi_max = psi_max.max(psi);
+        // The table's turn: the z-gyro angle less the Earth's share (10° in an hour at 45°).
+        let table = psi - earth_z_site * (log.t[k] - log.t_start);
+        psi_min = psi_min.min(table);
+        psi_max = psi_max.max(table);
         if k % step == 0 || k + 1 == n {
             let now = [th, rate_at(k), log.t[k], abs_psi, psi];
             if let Some(p) = prev {
@@ -280,6 +282,8 @@ struct Sums {
     xt_yt_zt_tt: [f64; 4],
     omega_p: Vector3<f64>,
     outer: Matrix3<f64>,
+    /// The first and the last stretch of the log, for the base's own net rotation.
+    ends: [EndWindow; 2],
     psi_range: f64,
     /// Largest range of the cumulative angle of any one gyro axis, rad.
     axis_range: f64,
@@ -287,7 +291,45 @@ struct Sums {
     samples: f64,
 }
 
-fn sums(log: &ImuLog, earth_z: f64) -> Sums {
+/// Sums over one end of the log: the mean cumulative gyro angle and the mean specific force, in
+/// the IMU axes (a still IMU) and turned back into the carrier (x, y; z as it is).
+#[derive(Clone, Copy, Default)]
+struct EndWindow {
+    n: f64,
+    time: f64,
+    phi: Vector3<f64>,
+    phi_back: Vector3<f64>,
+    f: Vector3<f64>,
+    f_back: Vector3<f64>,
+    /// Σ f², Σ f_back² per axis: the scatter of the window's mean.
+    f_sq: Vector3<f64>,
+    f_back_sq: Vector3<f64>,
+    /// Σ(cos, sin)(angle)·h: the modulation residual of the window (the turned-back
+    /// accelerometer bias does not cancel between the two ends of a turning log).
+    modulation: [f64; 2],
+    duration: f64,
+}
+
+impl EndWindow {
+    fn add(&mut self, time: f64, phi: Vector3<f64>, phi_back: Vector3<f64>, f: Vector3<f64>, f_back: Vector3<f64>) {
+        self.n += 1.0;
+        self.time += time;
+        self.phi += phi;
+        self.phi_back += phi_back;
+        self.f += f;
+        self.f_back += f_back;
+        self.f_sq += f.component_mul(&f);
+        self.f_back_sq += f_back.component_mul(&f_back);
+    }
+}
+
+/// Length of each end window for the net-rotation estimate: a tenth of the log, at most 60 s
+/// (long enough to average the accelerometer noise to well under an arcsecond on any grade's
+/// 480 s log, short enough to leave the log's middle, where a base rocks, between the two).
+const END_FRACTION: f64 = 0.1;
+const END_MAX_S: f64 = 60.0;
+
+fn sums(log: &ImuLog, earth_z: f64, h_med: f64) -> Sums {
     let mut s = Sums {
         f_norm: 0.0,
         f_p: Vector3::zeros(),
@@ -299,6 +341,7 @@ fn sums(log: &ImuLog, earth_z: f64) -> Sums {
         xt_yt_zt_tt: [0.0; 4],
         omega_p: Vector3::zeros(),
         outer: Matrix3::zeros(),
+        ends: [EndWindow::default(); 2],
         psi_range: 0.0,
         axis_range: 0.0,
         time: 0.0,
@@ -306,15 +349,20 @@ fn sums(log: &ImuLog, earth_z: f64) -> Sums {
     };
     let (mut psi, mut lo, mut hi) = (0.0, 0.0f64, 0.0f64);
     let (mut cum, mut cmin, mut cmax) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
-    for k in 0..log.len() {
+    let n = log.len();
+    let duration = n as f64 * h_med;
+    let m = ((END_FRACTION * duration).min(END_MAX_S) / h_med).round().clamp(1.0, (n / 4).max(1) as f64) as usize;
+    let mut cum_back = Vector3::zeros();
+    for k in 0..n {
         let h = log.dt(k);
         let dth = Vector3::from(log.dtheta[k]);
         let dv = Vector3::from(log.dv[k]);
         // The carrier-fixed angle at mid-interval: the z-gyro angle less its Earth share.
         let angle = psi + 0.5 * dth.z - earth_z * (s.time + 0.5 * h);
         psi += dth.z;
-        lo = lo.min(psi);
-        hi = hi.max(psi);
+        // The table's turn (the Earth's share of the z gyro is no turning of the table).
+        lo = lo.min(psi - earth_z * (s.time + h));
+        hi = hi.max(psi - earth_z * (s.time + h));
         let (sn, cs) = angle.sin_cos();
         s.w_back[0] += cs * dth.x - sn * dth.y;
         s.w_back[1] += sn * dth.x + cs * dth.y;
@@ -339,6 +387,23 @@ fn sums(log: &ImuLog, earth_z: f64) -> Sums {
         cmax = cmax.sup(&cum);
         s.outer += dth * dth.transpose();
         s.time += h;
+        cum_back += Vector3::new(cs * dth.x - sn * dth.y, sn * dth.x + cs * dth.y, dth.z);
+        let end = if k < m {
+            Some(0)
+        } else if k >= n - m {
+            Some(1)
+        } else {
+            None
+        };
+        if let Some(e) = end {
+            let w = &mut s.ends[e];
+            let f = dv / h;
+            let f_back = Vector3::new(cs * f.x - sn * f.y, sn * f.x + cs * f.y, f.z);
+            w.add(s.time, cum, cum_back, f, f_back);
+            w.modulation[0] += cs * h;
+            w.modulation[1] += sn * h;
+            w.duration += h;
+        }
     }
     s.psi_range = hi - lo;
     s.axis_range = (cmax - cmin).max();
@@ -361,7 +426,7 @@ fn turn_share(s: &Sums) -> TurnShare {
     let [xt, yt, zt, tt] = s.xt_yt_zt_tt;
     // Normal equations of [Δψ, h]: the share is the Δψ coefficient once the bias is fitted.
     let det = zz * tt - zt * zt;
-    if !(det > 1e-12 * zz * tt) {
+    if det.is_nan() || det <= 1e-12 * zz * tt {
         // A constant turning rate: the share cannot be told from a bias.
         return TurnShare { x: 0.0, y: 0.0, sigma: f64::INFINITY, earth_weight: f64::INFINITY };
     }
@@ -374,6 +439,52 @@ fn turn_share(s: &Sums) -> TurnShare {
         sigma: (tt / det).sqrt(),
         earth_weight: weight,
     }
+}
+
+/// The mean Earth rate with the base's own net rotation removed, and the 1σ of that removal,
+/// rad/s. A base that rocks (a vehicle on its suspension) turns the gyros' sum by its net
+/// rotation ρ over the log, which reads as a rate ρ/T; the accelerometers see ρ's level part as
+/// the tilt change δf = −ρ × f̄, so ρ⊥ = −f̄ × δf/|f̄|². Between the mean instants of the two end
+/// windows, w = (Φ̄_end − Φ̄_start − ρ⊥)/(t̄_end − t̄_start), Φ̄ the windows' mean cumulative
+/// gyro angle: exact for any motion in between, since both sides are the same windows' means.
+/// Still: Φ in the IMU axes (all three components); turning: the turned-back x, y. The σ is
+/// the windows' accelerometer scatter (never below the tuning's VRW) and, turning, the
+/// accelerometer bias left by each window's modulation residual, over the windows' spacing.
+/// The rotation about the vertical is invisible to the accelerometers and stays in w.
+fn net_rotation_removed(
+    s: &Sums,
+    fine: &crate::align::FineConfig,
+    f_mean: Vector3<f64>,
+    still: bool,
+) -> Option<(Vector3<f64>, f64)> {
+    let [a, b] = &s.ends;
+    let span = b.time / b.n.max(1.0) - a.time / a.n.max(1.0);
+    let g2 = f_mean.norm_squared();
+    if a.n < 2.0 || b.n < 2.0 || span.is_nan() || span <= 0.0 || g2.is_nan() || g2 <= 0.0 {
+        return None;
+    }
+    let vrw = fine.noise.accel_white.iter().fold(0.0f64, |m, &x| m.max(x));
+    let mean = |w: &EndWindow| if still { (w.phi / w.n, w.f / w.n) } else { (w.phi_back / w.n, w.f_back / w.n) };
+    // Variance of a window's mean specific force (summed over the axes), m²/s⁴.
+    let mean_var = |w: &EndWindow| {
+        let (sum, sq) = if still { (w.f, w.f_sq) } else { (w.f_back, w.f_back_sq) };
+        let scatter = (sq - sum.component_mul(&sum) / w.n).sum().max(0.0) / (w.n * w.n);
+        scatter.max(3.0 * vrw * vrw / w.duration.max(f64::MIN_POSITIVE))
+    };
+    let ((phi_a, f_a), (phi_b, f_b)) = (mean(a), mean(b));
+    let rho = -f_mean.cross(&(f_b - f_a)) / g2;
+    let mut w = (phi_b - phi_a - rho) / span;
+    if !still {
+        w.z = 0.0;
+    }
+    let bias = if still {
+        0.0
+    } else {
+        let res = |w: &EndWindow| w.modulation[0].hypot(w.modulation[1]) / w.duration.max(f64::MIN_POSITIVE);
+        fine.sigma_accel_bias[0].max(fine.sigma_accel_bias[1]) * res(a).hypot(res(b))
+    };
+    let sigma_f = (mean_var(a) + mean_var(b)).sqrt().hypot(bias);
+    Some((w, sigma_f / g2.sqrt() / span))
 }
 
 /// The latitude self-check's numbers: estimate and σ (rad), z-score against the site.
@@ -393,28 +504,36 @@ fn latitude(cfg: &AlignConfig, s: &Sums, vertical: Option<(f64, f64)>, still: bo
     // at most 2|w|h (|Σ e^{iθ} Δθ| ≤ 2 over any path): M is known to 2|w|h/ΣΔψ², and w to that
     // times |Σ e^{i·angle} Δψ|/T.
     let mut correction_sigma = 0.0;
-    let (w, f): (Vector3<f64>, Vector3<f64>) = if still {
-        (s.omega_p / t, s.f_p / t)
+    let fine = &cfg.fine;
+    let (w, f, rotation_sigma): (Vector3<f64>, Vector3<f64>, f64) = if still {
+        let f = s.f_p / t;
+        let (w, sig) = net_rotation_removed(s, fine, f, true).unwrap_or((s.omega_p / t, 0.0));
+        (w, f, sig)
     } else {
         let zz = s.xz_yz_zz[2].max(f64::MIN_POSITIVE);
         let (mx, my) = (s.xz_yz_zz[0] / zz, s.xz_yz_zz[1] / zz);
         let (c, sn) = (s.z_back[0], s.z_back[1]);
         let w_raw = s.w_back[0].hypot(s.w_back[1]) / t;
         correction_sigma = c.hypot(sn) * 2.0 * w_raw * (t / s.samples) / zz / t;
-        let wx = s.w_back[0] - (c * mx - sn * my);
-        let wy = s.w_back[1] - (sn * mx + c * my);
-        (Vector3::new(wx / t, wy / t, 0.0), Vector3::new(s.f_back[0] / t, s.f_back[1] / t, s.f_p.z / t))
+        let f = Vector3::new(s.f_back[0] / t, s.f_back[1] / t, s.f_p.z / t);
+        let whole = Vector3::new(s.w_back[0] / t, s.w_back[1] / t, 0.0);
+        let (w_gyro, sig) = net_rotation_removed(s, fine, f, false).unwrap_or((whole, 0.0));
+        let wx = w_gyro.x - (c * mx - sn * my) / t;
+        let wy = w_gyro.y - (sn * mx + c * my) / t;
+        (Vector3::new(wx, wy, 0.0), f, sig)
     };
     let u = f.try_normalize(1e-9)?;
-    let fine = &cfg.fine;
     let arw = fine.noise.gyro_white;
     let bias = fine.sigma_gyro_bias;
     let residual = if still { 1.0 } else { s.modulation[0].hypot(s.modulation[1]) / t };
     let horizontal_bias = bias[0].max(bias[1]) * residual;
     let misalignment = if still { 0.0 } else { 2.0 * fine.sigma_axis_misalignment / t };
-    let sigma_h =
-        (arw[0].max(arw[1]).powi(2) / t + horizontal_bias.powi(2) + misalignment.powi(2) + correction_sigma.powi(2))
-            .sqrt();
+    let sigma_h = (arw[0].max(arw[1]).powi(2) / t
+        + horizontal_bias.powi(2)
+        + misalignment.powi(2)
+        + correction_sigma.powi(2)
+        + rotation_sigma.powi(2))
+    .sqrt();
     let vertical = if still { Some((w.z, (arw[2].powi(2) / t).sqrt())) } else { vertical };
     let vertical = vertical.filter(|&(_, sig)| sig.is_finite());
     // The magnitude test |ω×u| = Ω cos L. Without a measured vertical share, ω takes the one
@@ -466,7 +585,8 @@ pub fn before_alignment(log: &ImuLog, cfg: &AlignConfig) -> (Vec<Finding>, Diagn
     // Turning the horizontal axes back needs the vertical share; the site's value serves
     // before the encoder's is known (its error turns w by less than a degree over the log).
     let earth_z_site = OMEGA_IE * cfg.site.lat.sin();
-    let s = sums(log, fit.map_or(earth_z_site, |f| if f.gyro_range >= MIN_TURN { f.earth_z } else { earth_z_site }));
+    let s =
+        sums(log, fit.map_or(earth_z_site, |f| if f.gyro_range >= MIN_TURN { f.earth_z } else { earth_z_site }), h_med);
     let t = s.time;
     let still = s.psi_range < MIN_TURN;
     diag.push(("turned_rad", s.psi_range));
@@ -582,7 +702,7 @@ fn encoder_findings(e: &EncoderFit, findings: &mut Vec<Finding>, diag: &mut Diag
     let mag = e.ratio.abs();
     // The fit says something about the ratio only when its σ is well below its size and
     // below 1: a degenerate fit (−1.5e6 ± 8.7e11) has no sense, units or scale to report.
-    if !(e.ratio_sigma * BAND < mag.max(1.0)) {
+    if e.ratio_sigma.is_nan() || e.ratio_sigma * BAND >= mag.max(1.0) {
         return;
     }
     let units = [1.0 / DEG, DEG].iter().any(|u| (mag / u - 1.0).abs() < UNITS_TOL);
