@@ -8,7 +8,7 @@ VENV := .venv
 BIN := $(CURDIR)/$(VENV)/bin
 export VIRTUAL_ENV := $(CURDIR)/$(VENV)
 RUST_SRCS := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock
-PY_DIRS := python tests bench
+PY_DIRS := python tests bench tools
 # Dependencies are read from pyproject.toml (project + dev), so they are listed once. Python
 # 3.10 has no tomllib: tomli (the same parser) is installed into the venv first there.
 DEPS_CMD := import importlib, sys; \
