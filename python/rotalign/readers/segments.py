@@ -3,8 +3,14 @@
 Turning: the mean rate about the IMU's up axis (the turntable axis) in a block exceeds
 ``TURN_DPS``. A disturbance burst: a block whose scatter of specific force or of horizontal
 angular rate is ``BURST_FACTOR`` times the log's median block scatter and above an absolute
-floor (so a noise-free simulated log has none). Spin-ups inside a move change the up-axis
-rate, not the horizontal ones, so moves of the turntable are not counted as bursts.
+floor (so a noise-free simulated log has none).
+
+A move of the turntable (or a stall, a late start) turns the horizontal axes under whatever is
+fixed on the carrier: on a carrier pitched 1 deg the x/y specific force swings by g sin 1 deg
+(0.17 m/s^2) over a 180 deg move. The scatters are therefore taken after turning the x/y
+increments back into the carrier by the z-gyro angle; what is left moving is the carrier. With
+an encoder column that follows the z gyro (same sense and scale within 10 %), a block where the
+encoder stands still and the z gyro turns beyond the rate floor is the carrier turning in yaw.
 """
 
 from __future__ import annotations
@@ -34,6 +40,45 @@ def _spans(flags: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> list[tupl
 def _fmt(spans: list[tuple[float, float]], most: int = 6) -> str:
     shown = ", ".join(f"{a:.0f}-{b:.0f} s" for a, b in spans[:most])
     return shown + (f", ... ({len(spans) - most} more)" if len(spans) > most else "")
+
+
+def _carrier_yaw(
+    log: ImuLog, w_z: np.ndarray, w_z_std: np.ndarray, nb: int, per: int, med: float
+) -> np.ndarray | None:
+    """Per block, whether the carrier turned in yaw while the table stood still.
+
+    Blocks where the encoder moves are 0: during a move the gyro and the encoder differ by the
+    encoder's timing (a 10 ms latency, a 10 Hz hold: up to 0.03 rad/s over a block), which is
+    no motion of the carrier. None without an encoder column, or with one that does not follow
+    the z gyro over the log (another sense, unit or scale: the integrity checks name that; the
+    reader must not call every turn a disturbance for it).
+    """
+    if log.theta is None or len(log.theta) != len(log):
+        return None
+    theta = np.unwrap(np.asarray(log.theta, dtype=float))
+    psi = np.cumsum(log.dtheta[:, 2])
+    turned = float(np.ptp(psi))
+    span_gyro, span_enc = float(psi[-1] - psi[0]), float(theta[-1] - theta[0])
+    # 10 %: well beyond the Earth's share of the z gyro (1.4 deg in 480 s at 45 deg against a
+    # 180 deg move), well below a reversed (200 %), degree (5600 %) or counts encoder.
+    if turned >= np.radians(10.0) and abs(span_enc - span_gyro) > 0.1 * turned:
+        return None
+    # The block's encoder increment over the same instants as the gyro's (sample ends).
+    idx = np.arange(nb + 1) * per - 1
+    idx[0] = 0
+    enc_rate = np.diff(theta[idx]) / (per * med)
+    # Still: the encoder moved less than a tenth of the rate floor over the block (4" in 1 s);
+    # a block holding the tail of a move is left out, its hold or latency error is no yaw.
+    still = np.abs(enc_rate) < 0.1 * _W_FLOOR
+    if not still.any():
+        return None
+    yaw = w_z - enc_rate
+    # Less the Earth's share and the z-gyro bias (the still blocks' median); beyond the floor
+    # and the z gyro's own noise over a block (a MEMS's 0.15 deg/sqrt(h) is 4e-5 rad/s in 1 s:
+    # the still blocks' within-block scatter over sqrt(samples)).
+    noise = float(np.median(w_z_std[still])) / np.sqrt(per)
+    off = np.abs(yaw - float(np.median(yaw[still])))
+    return still & (off > _W_FLOOR + BURST_FACTOR * noise)
 
 
 def find_segments(log: ImuLog, block_s: float = 1.0) -> list[IoWarning]:
@@ -76,8 +121,20 @@ def find_segments(log: ImuLog, block_s: float = 1.0) -> list[IoWarning]:
         mean_sq = np.einsum("bpi,bpi->bi", b, b) / (per * med * med)
         return mean, np.sqrt(np.maximum(mean_sq - mean * mean, 0.0))
 
-    w_mean, w_std = block_stats(log.dtheta)
-    _, f_std = block_stats(log.dv)
+    # The z-gyro angle at each interval's middle turns x/y back into the carrier.
+    psi = np.cumsum(log.dtheta[:, 2]) - 0.5 * log.dtheta[:, 2]
+    c, sn = np.cos(psi), np.sin(psi)
+
+    def back(x: np.ndarray) -> np.ndarray:
+        out = np.empty_like(x)
+        out[:, 0] = c * x[:, 0] - sn * x[:, 1]
+        out[:, 1] = sn * x[:, 0] + c * x[:, 1]
+        out[:, 2] = x[:, 2]
+        return out
+
+    w_mean, w_raw_std = block_stats(log.dtheta)
+    _, w_std = block_stats(back(log.dtheta))
+    _, f_std = block_stats(back(log.dv))
     starts = log.t[:m:per] - dt[:m:per] - t0
     ends = starts + h.sum(axis=1)
     turning = np.abs(w_mean[:, 2]) > np.radians(TURN_DPS)
@@ -98,6 +155,9 @@ def find_segments(log: ImuLog, block_s: float = 1.0) -> list[IoWarning]:
     burst = (f_sc > max(BURST_FACTOR * float(np.median(f_sc)), _F_FLOOR)) | (
         w_sc > max(BURST_FACTOR * float(np.median(w_sc)), _W_FLOOR)
     )
+    yaw = _carrier_yaw(log, w_mean[:, 2], w_raw_std[:, 2], nb, per, med)
+    if yaw is not None:
+        burst |= yaw
     if burst.any():
         bursts = _spans(burst, starts, ends)
         total = sum(b - a for a, b in bursts)
