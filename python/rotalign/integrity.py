@@ -86,7 +86,8 @@ def _encoder_scale(v: dict[str, float]) -> str:
         )
     return (
         f"the encoder angle is {r:.8g} (1-sigma {s:.2g}) times the z-gyro angle: encoder scale "
-        f"error? use --theta-scale {1.0 / r:.8g}"
+        f"error (use --theta-scale {1.0 / r:.8g}), or a z-gyro scale factor beyond the "
+        "tuning's (a lower grade: use --sensor, with its gyro scale_factor_ppm)?"
     )
 
 
@@ -111,7 +112,8 @@ def _gravity(v: dict[str, float]) -> str:
     g, e = v.get("gravity_mps2", math.nan), v.get("expected_mps2", math.nan)
     return (
         f"mean |f| = {g:.6g} m/s^2, normal gravity at the site is {e:.6g} m/s^2: accelerometer "
-        "units or scale, or the height? check --accel-units and --height-m"
+        "units or scale, or the height? check --accel-units and --height-m; or accelerometers "
+        "of a lower grade than the tuning (bias, scale factor): use --sensor"
     )
 
 
