@@ -85,6 +85,13 @@ def _as_frd(log: ImuLog, rng: np.random.Generator) -> ImuLog:
     return replace(log, dtheta=frd(log.dtheta), dv=frd(log.dv))
 
 
+def _flip_accel_xy(log: ImuLog, rng: np.random.Generator) -> ImuLog:
+    """The accelerometers' x and y negated against the gyros' (a triad turned 180 deg in z)."""
+    dv = log.dv.copy()
+    dv[:, :2] *= -1.0
+    return replace(log, dv=dv)
+
+
 def _time_in_ms(log: ImuLog, rng: np.random.Generator) -> ImuLog:
     """The time column written in milliseconds."""
     return replace(log, t=log.t * 1000.0)
@@ -241,6 +248,18 @@ CASES: tuple[Case, ...] = (
         align=("--lat-deg", "29.9"),
         codes=_codes("latitude_mismatch"),
         seed=108,
+    ),
+    Case(
+        "accel_xy_flipped",
+        "mistake",
+        "accelerometer x, y negated against the gyros, carrier pitched 0.8 deg",
+        # Theory: on a carrier tilted along the Earth rate's horizontal part the flip moves
+        # omega.u by 2 Omega cos L sin(tilt); the heading would be 180 deg off.
+        simulate=("--pitch-deg", "0.8", "--heading-deg", "0"),
+        codes=_codes("imu_axes_mismatch"),
+        transform=_flip_accel_xy,
+        seed=110,
+        duration_s=LONG_S,
     ),
     Case(
         "time_in_ms",

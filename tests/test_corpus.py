@@ -40,6 +40,7 @@ FIX = {
     "encoder_scale": "--theta-scale",
     "encoder_latency": "--encoder-latency-s",
     "latitude_mismatch": "--lat-deg",
+    "imu_axes_mismatch": "--accel-axes",
     "gravity_magnitude": "--accel-units",
     "axis_not_up": "--imu-",  # --imu-frame or --imu-axes
     "time_base": "--time-units",
@@ -146,7 +147,7 @@ def test_corpus_is_the_must_show() -> None:
     names = [c.name for c in CASES]
     assert len(names) >= 16 and len(set(names)) == len(names)
     kinds = {k: sum(c.kind == k for c in CASES) for k in ("mistake", "hard", "clean")}
-    assert kinds == {"mistake": 9, "hard": 7, "clean": 6}
+    assert kinds == {"mistake": 10, "hard": 7, "clean": 6}
     for c in CASES:
         # A mistake names its cause; a control has nothing to name.
         assert bool(c.codes) == (c.kind == "mistake") or c.name == "tilted_imu_axis", c.name
@@ -181,6 +182,7 @@ _CONTRACT = {
     "encoder_scale",
     "encoder_latency",
     "latitude_mismatch",
+    "imu_axes_mismatch",
     "gravity_magnitude",
     "axis_not_up",
     "time_base",

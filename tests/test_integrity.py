@@ -77,6 +77,7 @@ FIXES = {
     "encoder_scale": "--theta-scale",
     "encoder_latency": "--encoder-latency-s auto",
     "latitude_mismatch": "--lat-deg",
+    "imu_axes_mismatch": "--accel-axes",
     "gravity_magnitude": "--accel-units",
     "axis_not_up": "--imu-frame",
     "time_base": "--time-units",

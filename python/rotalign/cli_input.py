@@ -1,16 +1,17 @@
 """The command line's log-input options (shared by ``align`` and ``convert``) and their report.
 
 ``input_options`` adds ``--format``, ``--columns``, ``--time-units``, ``--imu-axes``,
-``--imu-frame``, ``--gyro-units``, ``--accel-units``, ``--max-gap-samples``, ``--start-s`` and
-``--end-s``; ``read_from_options`` pops them from a command's keyword arguments and reads the
-log; ``report_warnings`` prints what the reader found; ``print_sensor_axes`` shows an
-alignment in the user's own sensor axes.
+``--imu-frame``, ``--accel-axes``, ``--gyro-units``, ``--accel-units``, ``--max-gap-samples``,
+``--start-s`` and ``--end-s``; ``read_from_options`` pops them from a command's keyword
+arguments and reads the log; ``report_warnings`` prints what the reader found;
+``print_sensor_axes`` shows an alignment in the user's own sensor axes.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -19,7 +20,15 @@ import numpy as np
 from rich.console import Console
 
 from rotalign._errors import ConfigError
-from rotalign.readers import FORMATS, AxisMap, IoWarning, ReadResult, io_warnings, read_input
+from rotalign.readers import (
+    FORMATS,
+    AxisMap,
+    IoWarning,
+    ReadResult,
+    io_warnings,
+    parse_axes,
+    read_input,
+)
 from rotalign.readers.text import TIME_UNITS
 
 __all__ = [
@@ -63,6 +72,12 @@ _OPTIONS = (
         help="Shorthand of --imu-axes: right-front-up, forward-right-down, forward-left-up.",
     ),
     click.option(
+        "--accel-axes",
+        help="The accelerometer triad's own axes when they differ from the gyros' "
+        "(--imu-axes), same form, e.g. x=L,y=B,z=U for accelerometers whose x, y run "
+        "against the gyros' [as --imu-axes].",
+    ),
+    click.option(
         "--gyro-units",
         type=click.Choice(["rad", "deg", "rad/s", "deg/s", "deg/h"]),
         help="Gyro columns: increments (rad, deg) or interval-mean rates (rad/s, deg/s, "
@@ -90,6 +105,7 @@ _KEYS = (
     "time_units",
     "imu_axes",
     "imu_frame",
+    "accel_axes",
     "gyro_units",
     "accel_units",
     "max_gap_samples",
@@ -129,7 +145,7 @@ def read_from_options(path: Path, opts: dict[str, Any], *, segments: bool = True
     axes, frame = o["imu_axes"], o["imu_frame"]
     if axes is not None and frame is not None:
         raise ConfigError("--imu-axes and --imu-frame: give one (--imu-frame is a shorthand)")
-    return read_input(
+    read = read_input(
         path,
         fmt=o["in_format"],
         columns=o["columns"],
@@ -142,6 +158,26 @@ def read_from_options(path: Path, opts: dict[str, Any], *, segments: bool = True
         end_s=o["end_s"],
         segments=segments,
     )
+    return _accel_axes(read, o["accel_axes"])
+
+
+def _accel_axes(read: ReadResult, spec: str | None) -> ReadResult:
+    """Re-map the accelerometer triad by its own axes (``--accel-axes``), if given.
+
+    The reader mapped both triads by the gyros' axes M_g: dv_imu = M_g dv_s. The
+    accelerometers' own M_a gives M_a dv_s = M_a M_g^T dv_imu.
+    """
+    if spec is None:
+        return read
+    try:
+        axes = parse_axes(spec)
+    except ConfigError as e:
+        # The parser names --imu-axes; this mapping came from --accel-axes.
+        raise ConfigError(str(e).replace("--imu-axes", "--accel-axes", 1)) from None
+    remap = axes.to_imu @ read.axes.to_imu.T
+    log = read.log
+    meta = {**log.meta, "accel_axes": axes.spec}
+    return replace(read, log=replace(log, dv=log.dv @ remap.T, meta=meta))
 
 
 def report_warnings(warnings: list[IoWarning]) -> list[str]:

@@ -108,6 +108,18 @@ def _latitude(v: dict[str, float]) -> str:
     )
 
 
+def _imu_axes(v: dict[str, float]) -> str:
+    return (
+        f"the gyros' Earth rate and the accelerometers' up agree only with the x, y axes of one "
+        f"triad negated (latitude {_deg(v, 'lat_estimate_rad')} as read, "
+        f"{_deg(v, 'lat_flipped_rad')} with the flip, 1-sigma {_deg(v, 'lat_sigma_rad')}; "
+        f"given {_deg(v, 'lat_given_rad')}): gyro and accelerometer axes disagree, the heading "
+        "is then 180 deg off. Negate x, y of the wrong triad: accelerometers --accel-axes "
+        "x=L,y=B,z=U, or gyros --imu-axes x=L,y=B,z=U --accel-axes rfu (for an rfu log; "
+        "compose with your --imu-axes otherwise)"
+    )
+
+
 def _gravity(v: dict[str, float]) -> str:
     g, e = v.get("gravity_mps2", math.nan), v.get("expected_mps2", math.nan)
     return (
@@ -218,6 +230,7 @@ CODES: dict[str, Any] = {
     "encoder_scale": _encoder_scale,
     "encoder_latency": _encoder_latency,
     "latitude_mismatch": _latitude,
+    "imu_axes_mismatch": _imu_axes,
     "gravity_magnitude": _gravity,
     "axis_not_up": _axis,
     "time_base": _time_base,

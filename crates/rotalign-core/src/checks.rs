@@ -492,6 +492,8 @@ struct Latitude {
     estimate: f64,
     sigma: f64,
     z: f64,
+    /// With the x/y of one triad negated: the latitude estimate and the largest |z|.
+    flipped: Option<(f64, f64)>,
 }
 
 fn latitude(cfg: &AlignConfig, s: &Sums, vertical: Option<(f64, f64)>, still: bool) -> Option<Latitude> {
@@ -550,7 +552,17 @@ fn latitude(cfg: &AlignConfig, s: &Sums, vertical: Option<(f64, f64)>, still: bo
     let sigma_mag = sigma_h / slope.max(f64::MIN_POSITIVE);
     let z_mag = (h - OMEGA_IE * lat.cos()) / sigma_h.hypot(OMEGA_IE * lat.sin().abs() * LAT_FLOOR);
     let Some((_, c_sigma)) = vertical else {
-        return Some(Latitude { estimate: magnitude.copysign(lat), sigma: sigma_mag, z: z_mag });
+        // The x/y flip of one triad (see below), with the vertical share the site predicts.
+        let c_f = if u.z.abs() > 1e-3 { (OMEGA_IE * lat.sin() + (w.x * u.x + w.y * u.y)) / u.z } else { 0.0 };
+        let h_f = Vector3::new(-w.x, -w.y, c_f).cross(&u).norm();
+        let z_f = (h_f - OMEGA_IE * lat.cos()) / sigma_h.hypot(OMEGA_IE * lat.sin().abs() * LAT_FLOOR);
+        let lat_f = (h_f / OMEGA_IE).min(1.0).acos().copysign(lat);
+        return Some(Latitude {
+            estimate: magnitude.copysign(lat),
+            sigma: sigma_mag,
+            z: z_mag,
+            flipped: Some((lat_f, z_f.abs())),
+        });
     };
     // With the vertical share: L̂ = atan2(ω·u, |ω×u|) tests the sign as well.
     let v = omega.dot(&u);
@@ -564,7 +576,18 @@ fn latitude(cfg: &AlignConfig, s: &Sums, vertical: Option<(f64, f64)>, still: bo
     let (estimate, sigma) =
         if sigma_mag < sigma_full { (magnitude.copysign(sign), sigma_mag) } else { (full, sigma_full) };
     let z = if z_full.abs() > z_mag.abs() { z_full } else { z_mag };
-    Some(Latitude { estimate, sigma, z })
+    // The gyro and accelerometer triads disagreeing on x/y (one of them negated, a rotation by
+    // 180° about z): the turned-back horizontal rate changes sign against the accelerometers'
+    // up, which on a tilted carrier moves ω·u by 2·w_h·u_h. The same test with w_h negated says
+    // whether that hypothesis explains the data (nothing to say on a level carrier, or one
+    // tilted east-west of the Earth rate: there the flip changes neither ω·u nor |ω×u|).
+    let flipped = Vector3::new(-w.x, -w.y, c);
+    let (h_f, v_f) = (flipped.cross(&u).norm(), flipped.dot(&u));
+    let full_f = v_f.atan2(h_f);
+    let z_flipped = ((full_f - lat) / sigma_full.hypot(LAT_FLOOR))
+        .abs()
+        .max(((h_f - OMEGA_IE * lat.cos()) / sigma_h.hypot(OMEGA_IE * lat.sin().abs() * LAT_FLOOR)).abs());
+    Some(Latitude { estimate, sigma, z, flipped: Some((full_f, z_flipped)) })
 }
 
 /// The checks before alignment: findings (empty on a clean log) and their statistics.
@@ -675,11 +698,22 @@ pub fn before_alignment(log: &ImuLog, cfg: &AlignConfig) -> (Vec<Finding>, Diagn
         if let Some(l) = latitude(cfg, &s, vertical, still) {
             diag.push(("lat_estimate_rad", l.estimate));
             diag.push(("lat_sigma_rad", l.sigma));
-            if l.z.abs() > BAND {
-                findings.push(Finding::new(
-                    "latitude_mismatch",
-                    vec![("lat_estimate_rad", l.estimate), ("lat_sigma_rad", l.sigma), ("lat_given_rad", cfg.site.lat)],
-                ));
+            if let Some((lat_f, z_f)) = l.flipped {
+                diag.push(("lat_xy_flipped_rad", lat_f));
+                diag.push(("lat_xy_flipped_z", z_f));
+            }
+            let values =
+                vec![("lat_estimate_rad", l.estimate), ("lat_sigma_rad", l.sigma), ("lat_given_rad", cfg.site.lat)];
+            match l.flipped {
+                // The flip explains what the given latitude does not (within 3σ): the triads
+                // disagree on their x/y axes, the cause a heading 180° off would have.
+                Some((lat_f, z_f)) if l.z.abs() > BAND && z_f < 3.0 => {
+                    let mut v = values;
+                    v.push(("lat_flipped_rad", lat_f));
+                    findings.push(Finding::new("imu_axes_mismatch", v));
+                }
+                _ if l.z.abs() > BAND => findings.push(Finding::new("latitude_mismatch", values)),
+                _ => {}
             }
         }
     }

@@ -1,0 +1,72 @@
+"""Issue #14: a user's mistakes named by their cause, and each advice followed.
+
+Every case goes through the command line as a user runs it; the advice printed in the warning
+is parsed and followed, and the second run must then be quiet and right within 5 sigma (the
+corpus band: a Gaussian error exceeds it with probability 6e-7).
+"""
+
+from __future__ import annotations
+
+import json
+import shlex
+from collections.abc import Callable
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from conftest import Run
+from rotalign.io import ImuLog, write_log
+from rotalign.sim import simulate
+
+LAT = 45.0
+FLIP_XY = np.diag([-1.0, -1.0, 1.0])
+
+
+def _run(cli: Callable[..., Run], log: Path, out: Path, *extra: str) -> tuple[Run, dict[str, Any]]:
+    r = cli("align", log, "--lat-deg", f"{LAT:g}", "--sensor", "paper", *extra, "--json", out)
+    assert r.rc == 0, r.err
+    return r, json.loads(out.read_text())
+
+
+def _heading_error_arcsec(result: dict[str, Any], truth: dict[str, Any]) -> float:
+    err = result["imu"]["heading_deg"] - truth["imu_end"]["heading_deg"]
+    return ((err + 180.0) % 360.0 - 180.0) * 3600.0
+
+
+def _advice(message: str, triad: str) -> list[str]:
+    """The options the message advises for ``triad`` ("accelerometers" or "gyros")."""
+    if triad == "accelerometers":
+        return shlex.split(message.split("accelerometers ")[1].split(", or")[0])
+    return shlex.split(message.split("gyros ")[1].split(" (")[0])
+
+
+@pytest.mark.parametrize("triad", ["accelerometers", "gyros"])
+def test_triads_that_disagree_on_x_y_are_named_and_the_advice_works(
+    cli: Callable[..., Run], tmp_path: Path, triad: str
+) -> None:
+    # Carrier pitched 0.8 deg, heading 0: the tilt lies along the Earth rate's horizontal part,
+    # so negating x, y of one triad moves omega.u by 2 Omega cos L sin 0.8 deg (1.6 deg of
+    # latitude, 7 sigma of the check's 0.23 deg); today 179 deg / -1,960" off with sigma 48".
+    log: ImuLog = simulate(
+        "improved", lat_deg=LAT, duration_s=480.0, sensor="paper", seed=21, pitch_deg=0.8
+    )
+    if triad == "gyros":
+        bad = replace(log, dtheta=log.dtheta @ FLIP_XY)
+    else:
+        bad = replace(log, dv=log.dv @ FLIP_XY)
+    path = tmp_path / "flipped.csv"
+    write_log(path, bad)
+    r, d = _run(cli, path, tmp_path / "a.json")
+    codes = [w["code"] for w in d["warnings"]]
+    assert "imu_axes_mismatch" in codes, (codes, r.err)
+    message = next(w["message"] for w in d["warnings"] if w["code"] == "imu_axes_mismatch")
+    assert "--accel-axes" in message and "--imu-axes" in message
+    truth = log.meta["truth"]
+    # Followed, the advice for the triad really flipped gives a quiet, right answer.
+    r2, d2 = _run(cli, path, tmp_path / "b.json", *_advice(message, triad))
+    assert d2["warnings"] == [], d2["warnings"]
+    err = _heading_error_arcsec(d2, truth)
+    assert abs(err) <= 5.0 * d2["imu"]["heading_sigma_arcsec"], err
