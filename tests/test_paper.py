@@ -102,11 +102,11 @@ def test_static_is_bias_limited(built: tuple[Path, dict[str, Any], str]) -> None
     assert st["deterministic_arcsec"] == pytest.approx(closed, rel=0.10)
     # The turn-on spread equals the prior, so the filter's sigma is the Bayesian posterior of
     # a 1800" heading prior against the unobservable sqrt(357.5^2 + 8.6^2)" (3 %: the noise
-    # and the ramp's share; docs/theory.md §7 quotes 354").
+    # and the ramp's share; docs/theory.md §7 quotes 351").
     b = math.hypot(eps, accel)
     posterior = 1.0 / math.sqrt(1.0 / 1800.0**2 + 1.0 / b**2)
     assert st["sigma_arcsec"] == pytest.approx(posterior, rel=0.03)
-    assert st["sigma_arcsec"] == pytest.approx(354.0, rel=0.03)
+    assert st["sigma_arcsec"] == pytest.approx(351.0, rel=0.03)
     # The runs: centred on the deterministic part, spread by sigma.
     assert abs(st["mean_arcsec"] - st["deterministic_arcsec"]) < Z999 * st[
         "std_arcsec"
@@ -225,7 +225,7 @@ def test_tradeoff_asymmetry_grows_with_rate(built: tuple[Path, dict[str, Any], s
     det = [abs(e["grid"]["off"]["deterministic_arcsec"][i][j]) for i in range(len(rates))]
     assert det == sorted(det)
     c = res(built[1], "c")["schemes"]["improved"]["off"]["deterministic_arcsec"]
-    assert e["grid"]["off"]["paper_point"]["deterministic_arcsec"] == pytest.approx(c, abs=1e-6)
+    assert e["analysis"]["off"]["paper_point"]["deterministic_arcsec"] == pytest.approx(c, abs=1e-6)
     # sigma does not depend on the rate for white noise (docs/theory.md §1.3): 3 % over the grid.
     sig = [e["grid"]["heading"]["sigma_arcsec"][i][j] for i in range(len(rates))]
     assert max(sig) / min(sig) < 1.03
@@ -249,7 +249,8 @@ def test_report_has_all_sections_and_figures(built: tuple[Path, dict[str, Any], 
     # (plus the front matter's schemes figure)
     assert page.count('src="data:image/png;base64,') == len(stems) + 1
     assert "<script" not in page and "<link" not in page
-    assert not re.search(r"(src|href)=\"(?!data:|#)", page)
+    # Links stay inside the report folder (test_links_resolve_inside_the_report checks them).
+    assert not re.search(r"(src|href)=\"(?!data:|#|theory\.html|figures/|summary\.json)", page)
     assert "http://" not in page and "https://" not in page
     # The configuration and the seed are in the summary and in the page's header.
     assert summary["seed"] == SEED and summary["config"]["runs"] == RUNS
@@ -425,10 +426,21 @@ def test_paper_literal_monte_carlo_readings(built: tuple[Path, dict[str, Any], s
     assert abs(imp["mu_without_axis_asymmetry_arcsec"]) < 5.0
     assert imp["as_rms"] == "improbable" and imp["p_rms_below"] < 1e-4
     assert imp["as_rms_without_axis_asymmetry"] == "consistent"
-    # Static: bias-limited mu (docs/theory.md §1.2, -444" with every term), 120" far off both ways.
+    # Static: bias-limited mu (docs/theory.md §1.2, -444" with every term). sigma is the std s
+    # of the same 10 runs, so the paper's std against ours is a ratio of two sample variances:
+    # P(paper's std <= 120") = P(F(9, 9) <= (120/s)^2), the reference from SciPy. As an RMS,
+    # even with sigma at its upper 97.5 % limit s sqrt(9 / chi2_{0.025, 9}), mu = -444" puts
+    # an RMS of 120" far in the lower tail.
+    from scipy import stats as sps
+
     st = lit["schemes"]["static"]
     assert st["mu_arcsec"] == pytest.approx(-444.0, rel=0.10)
-    assert st["as_std"] == st["as_rms"] == "improbable"
+    ref = sps.f.cdf((120.0 / st["std_arcsec"]) ** 2, n - 1, n - 1)
+    assert st["p_std_below"] == pytest.approx(ref, rel=1e-6)
+    assert st["sigma_for_rms_arcsec"] == pytest.approx(
+        st["std_arcsec"] * math.sqrt((n - 1) / sps.chi2.ppf(0.025, n - 1)), rel=1e-6
+    )
+    assert st["as_rms"] == "improbable" and st["p_rms_below"] < 1e-4
 
 
 def test_report_front_matter(built: tuple[Path, dict[str, Any], str]) -> None:
@@ -473,8 +485,387 @@ def test_repository_cites_only_itself() -> None:
         and p != Path(__file__).resolve()  # this test spells the patterns out
     ]:
         for i, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
-            if (re.search(r"(?<!docs/)theory\.md", line) and path.name != "theory.md") or re.search(
+            # theory.py ships docs/theory.md as package data (the symlink theory.md beside it);
+            # a quoted "theory.md" is that copy's file name in the report folder.
+            shipped = path.name in ("theory.md", "theory.py")
+            if (re.search(r"(?<!docs/)(?<![\"`])theory\.md", line) and not shipped) or re.search(
                 r"design\.md|/work/shared|\.\./shared|theory §", line
             ):
                 bad.append(f"{path.relative_to(root)}:{i}: {line.strip()}")
     assert bad == []
+
+
+# --- The verdict table, section e, the statistics, the links (issue 16) --------------------
+
+#: Every claim of the paper, by its number: the abstract, eqs. 2/5/9/12/15/22, figs. 2-6, table
+#: 1 (its std and "better than 15″"), §2's rate and reversal time, and the conclusions.
+CLAIMS = {
+    "abstract",
+    "eq2",
+    "eq5",
+    "eq9",
+    "eq12",
+    "eq15",
+    "eq22",
+    "fig2-ideal",
+    "fig2-constant",
+    "fig2-ramp",
+    "fig3-scale",
+    "fig3-asymmetry",
+    "fig4",
+    "fig5",
+    "fig6-static",
+    "fig6-two-position",
+    "fig6-improved",
+    "table1-std",
+    "table1-15",
+    "sec2-rate",
+    "sec2-reversal",
+    "sec2-warmup",
+    "concl-two-position",
+    "concl-static",
+    "concl-c-vs-b",
+    "concl-convergence",
+}
+
+# A number as prose prints it; references to the paper's own numbering are stripped first.
+_NUM = re.compile(r"(?<![\w.])[+\-−]?\d+(?:\.\d+)?(?:e[+\-]?\d+)?")
+_REF = re.compile(
+    r"(eqs?\.|figs?\.|table|§)\s?\d+(?:\.\d+)*(?:[,/]\s?\d+)*|\(\d+\)|[kδε]′?[₀-₉]|χ²|T_s|Rz|"
+    r"0\.01·e\^\(−t/300 s\)|0\.0005 °/√h|\d+-state|30′|30″|1σ|±"
+)
+
+
+def _tokens(text: str) -> list[str]:
+    return _NUM.findall(_REF.sub(" ", text))
+
+
+def _leaves(obj: Any) -> list[float]:
+    if isinstance(obj, dict):
+        return [x for v in obj.values() for x in _leaves(v)]
+    if isinstance(obj, list):
+        return [x for v in obj for x in _leaves(v)]
+    if isinstance(obj, bool):
+        return []
+    if isinstance(obj, (int, float)):
+        return [float(obj)]
+    return []
+
+
+def _printed(token: str, values: list[float]) -> bool:
+    # The token is a printed rounding of some value: within half a unit of its last digit
+    # (or of its last significant digit, for "e" and "g" formats), magnitudes compared.
+    t = token.replace("−", "-")
+    x = abs(float(t))
+    mant = t.split("e")[0]
+    dec = len(mant.split(".")[1]) if "." in mant else 0
+    scale = 10.0 ** int(t.split("e")[1]) if "e" in t else 1.0
+    tol = 0.5 * 10.0**-dec * scale * 1.0001
+    if x > 0 and dec == 0 and "e" not in t:
+        tol = max(tol, 0.5)
+    return any(abs(abs(v) - x) <= tol for v in values)
+
+
+def test_verdict_table_lists_every_claim(built: tuple[Path, dict[str, Any], str]) -> None:
+    rows = built[1]["verdicts"]
+    ids = [r["id"] for r in rows]
+    assert set(ids) == CLAIMS and len(ids) == len(CLAIMS)
+    for r in rows:
+        # Each names its rule and what it rests on: a closed form or rotalign's filter.
+        assert r["rule"] and r["basis"] and r["verdict"]
+        assert "closed form" in r["basis"] or "rotalign's 12-state filter" in r["basis"], r
+        assert "paper's filter" not in json.dumps(r, ensure_ascii=False)
+    # Two-position's "30.0′" is an unknown misprint, both readings tested.
+    tp = next(r for r in rows if r["id"] == "fig6-two-position")
+    assert "misprint" in tp["verdict"] and "1800" in tp["evidence"] and '30"' in tp["evidence"]
+    # Table 1's "better than 15″": the paper's own rows, recounted here: 7 of 24, the largest
+    # 24.5″ (0.0068 deg of installation 2 at 45 deg).
+    from rotalign.paper.turntable import PAPER_TABLE1
+
+    heads = [abs(p[4]) * 3600.0 for p in PAPER_TABLE1]
+    t15 = next(r for r in rows if r["id"] == "table1-15")
+    assert t15["values"]["over"] == sum(h > 15.0 for h in heads) == 7
+    assert t15["values"]["largest"] == pytest.approx(max(heads)) and max(heads) == pytest.approx(
+        24.48
+    )
+    assert t15["verdict"] == "false as printed"
+    # The page shows the table with every claim.
+    page = built[2]
+    table = page[
+        page.index('class="verdicts"') : page.index("</table>", page.index('class="verdicts"'))
+    ]
+    assert table.count("<tr>") == len(CLAIMS) + 1
+
+
+def test_every_number_in_the_verdicts_is_a_summary_field(
+    built: tuple[Path, dict[str, Any], str],
+) -> None:
+    # Every number the verdict rows print is one of the row's recorded values (a field of
+    # summary.json), printed with rounding; and section e's notes print only its analysis.
+    for r in built[1]["verdicts"]:
+        vals = _leaves(r["values"])
+        for field in ("claim", "verdict", "evidence"):
+            for tok in _tokens(r[field]):
+                assert _printed(tok, vals), (r["id"], field, tok, r[field])
+    # The check can fail: a number no value explains is caught.
+    assert not _printed("12.3", [12.0, 12.4])
+    e = built[1]["sections"]["e"]
+    vals = _leaves(e["results"]["analysis"]) + [0.05, 1.0, 95.0, 18.0]
+    for note in e["notes"]:
+        for tok in _tokens(note):
+            assert _printed(tok, vals), (tok, note)
+
+
+def _sections(summary: dict[str, Any]) -> dict[str, Any]:
+    import copy
+
+    from rotalign.paper.common import Section
+
+    return {
+        k: Section(key=k, title="", lead="", summary=copy.deepcopy(v["results"]))
+        for k, v in summary["sections"].items()
+    }
+
+
+def _set(d: dict[str, Any], path: str, value: Any) -> None:
+    keys = path.split("/")
+    for k in keys[:-1]:
+        d = d[k]
+    d[keys[-1]] = value
+
+
+# One perturbation per claim that must move its verdict: no verdict is written in advance.
+_NOT_PAIR = {"ratio": 1.0, "ratio_ci": [0.8, 1.2], "p_two_sided": 0.5, "runs": 20, "t": 0.0}
+PERTURB: dict[str, list[tuple[str, str, Any]]] = {
+    "abstract": [("c", "schemes/improved/off/noise_bound_arcsec", 20.0)],
+    "eq2": [("a", "equations/eq2/period_mean_b_dph", [1e-3, 1e-3, 0.02])],
+    "eq5": [("a", "equations/eq5/closed_form_mean_b_dph", [1.0, 1.0])],
+    "eq9": [("a", "equations/eq9/rotation_axis_heading_arcsec/improved", 30.0)],
+    "eq12": [("a", "equations/eq12/equivalent_vertical_drift_dph", 0.0)],
+    "eq15": [
+        ("a", "equations/eq15/earth_rate_block/upper_arcsec", 7.720943),
+        ("a", "equations/eq15/earth_rate_block/lower_arcsec", 7.720943),
+    ],
+    "eq22": [("a", "equations/eq22/schemes/improved/effective_arw_x_dpsh", 0.001)],
+    "fig2-ideal": [("b", "cases/ideal/off/final_error_arcsec", 5.0)],
+    "fig2-constant": [("b", "cases/constant/off/final_error_arcsec", 0.5)],
+    "fig2-ramp": [("b", "cases/ramp/off/final_error_arcsec", 9.0)],
+    "fig3-scale": [("b", "cases/scale/off/max_abs_error_second_half_arcsec", 30.0)],
+    "fig3-asymmetry": [("b", "cases/asymmetry/off/final_error_arcsec", 0.5)],
+    "fig4": [("b", "cases/misalignment/off/final_error_arcsec", 3.0)],
+    "fig5": [("b", "arw_paper_10_arcsec/p_one_run_abs_below", 0.999)],
+    "fig6-static": [("c", "paper_literal/schemes/static/p_rms_below", 0.5)],
+    "fig6-two-position": [("c", "paper_literal/schemes/two-position/p_std_below", 0.5)],
+    "fig6-improved": [("c", "paper_literal/schemes/improved/p_rms_below", 0.5)],
+    "table1-std": [("d", "paper_heading_sigma_interval_95_arcsec", [50.0, 90.0])],
+    "table1-15": [("d", "paper_rows_over_bound", 0)],
+    "sec2-rate": [("e", "analysis/off/paper_vs_optimum", {**_NOT_PAIR, "p_two_sided": 1e-3})],
+    "sec2-reversal": [("a", "schemes/improved/schedule/accel_time_s", 0.175)],
+    "sec2-warmup": [("c", "slow_drift/cases/warmup/heading_arcsec/improved", -500.0)],
+    "concl-two-position": [("c", "paired/improved_vs_two-position_off", _NOT_PAIR)],
+    "concl-static": [("c", "paired/improved_vs_static_off", _NOT_PAIR)],
+    "concl-c-vs-b": [
+        ("c", "paired/improved_vs_typical_off", {**_NOT_PAIR, "p_two_sided": 1e-3, "ratio": 0.8})
+    ],
+    "concl-convergence": [
+        ("c", "convergence/static/settle_s", 479.0),
+        ("c", "convergence/two-position/settle_s", 479.0),
+        ("c", "convergence/improved/settle_s", 100.0),
+    ],
+}
+
+
+def test_no_verdict_is_written_in_advance(built: tuple[Path, dict[str, Any], str]) -> None:
+    from rotalign.paper import verdicts
+
+    assert set(PERTURB) == CLAIMS
+    before = {r["id"]: r["verdict"] for r in built[1]["verdicts"]}
+    # The rows rebuilt from summary.json alone are the rows the report printed.
+    assert {r["id"]: r["verdict"] for r in verdicts.verdict_rows(_sections(built[1]))} == before
+    for ident, changes in PERTURB.items():
+        secs = _sections(built[1])
+        for key, path, value in changes:
+            _set(secs[key].summary, path, value)
+        after = {r["id"]: r["verdict"] for r in verdicts.verdict_rows(secs)}
+        assert after[ident] != before[ident], (ident, before[ident])
+
+
+def test_verdict_rules() -> None:
+    from rotalign.paper import verdicts as v
+
+    assert v.within(1.0, -0.9) == "reproduced" and v.within(1.0, -11.4) == "not reproduced"
+    assert v.about(3.0, -1.1) == "smaller than claimed" and v.about(3.0, 2.0) == "reproduced"
+    assert v.about(3.0, 7.0) == "larger than claimed"
+    assert v.by_tail(0.015) == "improbable" and v.by_tail(0.3) == "consistent"
+    assert v.by_tail(0.99) == "improbable"
+    assert v.by_pair({"p_two_sided": 0.01, "ratio": 1.9}) == "reversed"
+    assert v.by_pair({"p_two_sided": 0.01, "ratio": 0.5}) == "supported"
+    assert v.by_pair({"p_two_sided": 0.2, "ratio": 0.5}) == "not resolved"
+
+
+def test_tradeoff_is_a_paired_monte_carlo(built: tuple[Path, dict[str, Any], str]) -> None:
+    # Section e: sweep_runs runs per grid point on the same seeds. The RMS of each point is
+    # the RMS of its stored errors; the points tied with the best are those a paired t-test
+    # of squared errors (SciPy's ttest_rel on e², an independent implementation) cannot tell
+    # apart at 5 %; the optimum is called an edge point exactly when it is one.
+    from scipy import stats as sps
+
+    e = res(built[1], "e")
+    n = e["runs_per_point"]
+    assert n == PaperConfig.quick_config().sweep_runs and e["common_random_numbers"]
+    rates, dwells = e["rates_dps"], e["dwells_s"]
+    for mode in ("off", "heading"):
+        g, an = e["grid"][mode], e["analysis"][mode]
+        err = np.asarray(g["errors_by_seed_arcsec"])
+        assert err.shape == (len(rates), len(dwells), n)
+        rms = np.sqrt(np.mean(err**2, axis=2))
+        assert np.allclose(rms, np.asarray(g["rms_arcsec"]), rtol=1e-6)
+        bi, bj = an["optimum_index"]
+        assert (bi, bj) == np.unravel_index(int(np.argmin(rms)), rms.shape)
+        tied = set()
+        for i in range(len(rates)):
+            for j in range(len(dwells)):
+                if (i, j) != (bi, bj):
+                    p = sps.ttest_rel(err[i, j] ** 2, err[bi, bj] ** 2).pvalue
+                    assert an["p_vs_optimum"][i][j] == pytest.approx(p, rel=1e-5, abs=1e-9)
+                    if p >= 0.05:
+                        tied.add((i, j))
+        assert {tuple(t) for t in an["indistinguishable_from_optimum"]} == tied
+        edge = bi in (0, len(rates) - 1) or bj in (0, len(dwells) - 1)
+        assert bool(an["edge_side"]) == edge
+    notes = built[1]["sections"]["e"]["notes"]
+    for note, mode in zip(notes, ("off", "heading"), strict=True):
+        assert ("edge" in note) == bool(e["analysis"][mode]["edge_side"])
+        assert "No sharp optimum" not in note
+    # With the aid the deterministic part is a few arcsec: each point's RMS/sigma lies in the
+    # 99.9 % chi-square band of n runs (6 points: a false failure below 1 %).
+    lo, hi = chi_ratio_band(n, 0.999)
+    g = e["grid"]["heading"]
+    ratio = np.asarray(g["rms_arcsec"]) / np.asarray(g["sigma_arcsec"])
+    assert np.all((lo < ratio) & (ratio < hi)), ratio
+
+
+def test_turntable_intervals(built: tuple[Path, dict[str, Any], str]) -> None:
+    # The sigma behind a 24-row std of 12.5": 12.5 sqrt(23 / chi2_q) with the tabulated
+    # chi-square quantiles of 23 dof, 38.076 (97.5 %) and 11.689 (2.5 %): 9.71-17.53".
+    d = res(built[1], "d")
+    lo, hi = d["paper_heading_sigma_interval_95_arcsec"]
+    assert lo == pytest.approx(12.5 * math.sqrt(23 / 38.076), rel=1e-3)
+    assert hi == pytest.approx(12.5 * math.sqrt(23 / 11.689), rel=1e-3)
+    # The ARW is proportional to the bound: 0.001 deg/sqrt(h) x sigma / 49.0".
+    a_lo, a_hi = d["arw_for_paper_heading_interval_95_dpsh"]
+    assert a_lo == pytest.approx(0.001 * lo / BOUND, rel=1e-4)
+    assert a_hi == pytest.approx(0.001 * hi / BOUND, rel=1e-4)
+    # The paper's printed std is the plain std of its rows, not the demeaned one.
+    assert d["paper_std_recomputed_arcsec"][2] == pytest.approx(12.5, abs=0.05)
+    assert abs(d["paper_std_installation_means_removed_arcsec"]["heading"] - 12.5) > 0.3
+    # Without the aid each row carries the asymmetry's -97" (docs/theory.md §4, 10 %) in common.
+    assert d["aid_off"]["heading_mean_arcsec"] == pytest.approx(-97.0, rel=0.3)
+
+
+def test_static_decomposition_is_labelled(built: tuple[Path, dict[str, Any], str]) -> None:
+    # Section f: the closed-form prediction (section a) beside one filter run per term. The
+    # constant drift alone through the filter: -eps_E/(Omega cos L) = -357.5" plus the
+    # vertical lag of a few arcsec (docs/theory.md §1.2, §2.2: within 5 %).
+    f = res(built[1], "f")
+    assert "prediction" in f["static_decomposition_is"]
+    runs, pred = f["static_filter_run_per_term_arcsec"], f["static_decomposition_arcsec"]
+    assert runs["gyro bias (constant)"] == pytest.approx(-357.5, rel=0.05)
+    # The prediction and the filter runs model the same linear filter: 5 % apart at most.
+    for k, v in runs.items():
+        assert v == pytest.approx(pred[k], rel=0.05, abs=0.5), k
+
+
+def test_links_resolve_inside_the_report(built: tuple[Path, dict[str, Any], str]) -> None:
+    from html.parser import HTMLParser
+
+    out = built[0]
+
+    class Links(HTMLParser):
+        def __init__(self) -> None:
+            super().__init__()
+            self.links: list[str] = []
+            self.ids: set[str] = set()
+
+        def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+            a = dict(attrs)
+            if a.get("id"):
+                self.ids.add(str(a["id"]))
+            for k in ("href", "src"):
+                if a.get(k) and not str(a[k]).startswith("data:"):
+                    self.links.append(str(a[k]))
+
+    pages = {}
+    for name in ("index.html", "theory.html"):
+        p = Links()
+        p.feed((out / name).read_text(encoding="utf-8"))
+        pages[name] = p
+    checked = 0
+    for name, p in pages.items():
+        for link in p.links:
+            target, _, frag = link.partition("#")
+            target = target or name
+            assert "://" not in link and not target.startswith("/"), link
+            assert (out / target).is_file(), (name, link)
+            if frag:
+                assert frag in pages[target].ids, (name, link)
+            checked += 1
+    assert checked > 20
+    # Every theory citation of the page is a link into the rendered notes, §7.2 included.
+    page = re.sub(r'alt="[^"]*"', "", built[2])
+    assert page.count("docs/theory.md §") == page.count('">docs/theory.md §')
+    assert 'href="theory.html#s7-2"' in page or 'href="theory.html#s7"' in page
+    assert (out / "theory.md").read_text(encoding="utf-8") == (
+        Path(__file__).resolve().parents[1] / "docs" / "theory.md"
+    ).read_text(encoding="utf-8")
+
+
+def test_scheme_colours_are_one_mapping(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # Every line or bar labelled with a scheme in the report's figures carries that scheme's
+    # one colour (the a_residual and schemes figures used different cycles before).
+    from matplotlib.colors import to_hex
+
+    from rotalign.paper import frontmatter, modulation
+    from rotalign.paper.common import SCHEME_COLORS, SCHEMES, Context
+
+    labels = {lab: name for name, lab in SCHEMES} | {lab: name for name, lab in frontmatter._SHOWN}
+    figs: list[Any] = []
+    for mod in (modulation, frontmatter):
+        monkeypatch.setattr(mod, "save_figure", lambda fig, stem, d: figs.append(fig))
+    ctx = Context(PaperConfig.quick_config(), tmp_path)
+    modulation._fig_residual(ctx)
+    frontmatter.scheme_figure(ctx)
+    seen = 0
+    for fig in figs:
+        for ax in fig.axes:
+            for art in [*ax.get_lines(), *ax.patches]:
+                name = labels.get(art.get_label())
+                if name is None:
+                    continue
+                col = art.get_color() if hasattr(art, "get_color") else art.get_facecolor()
+                assert to_hex(col) == to_hex(SCHEME_COLORS[name]), (art.get_label(), col)
+                seen += 1
+    assert seen >= 6
+
+
+def test_theory_agrees_with_the_report(built: tuple[Path, dict[str, Any], str]) -> None:
+    # docs/theory.md quotes the filter's numbers rounded; they must be this run's (the
+    # deterministic slow-drift runs and the static sigma do not depend on the seed), and its
+    # 90 % bands for 10 runs must be the chi-square quantiles (SciPy): the std's 9 dof, the
+    # RMS's 10.
+    from scipy import stats as sps
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "theory.md").read_text(encoding="utf-8")
+    row = next(ln for ln in text.splitlines() if ln.startswith("| warm-up 0.01"))
+    cells = [c.strip().rstrip('"').replace("−", "-") for c in row.split("|")[2:4]]
+    warm = res(built[1], "c")["slow_drift"]["cases"]["warmup"]["heading_arcsec"]
+    assert float(cells[0]) == pytest.approx(warm["static"], abs=0.5)
+    assert float(cells[1]) == pytest.approx(warm["two-position"], abs=0.5)
+    static = res(built[1], "c")["schemes"]["static"]["off"]["sigma_arcsec"]
+    assert f'static | {static:.0f}"' in text
+    for dof, label in (
+        (9, "[{:.2f}, {:.2f}] at 90 % for n = 10;"),
+        (10, "[{:.2f}, {:.2f}] at 90 %"),
+    ):
+        lo, hi = (math.sqrt(sps.chi2.ppf(p, dof) / dof) for p in (0.05, 0.95))
+        assert label.format(lo, hi) in text, (dof, lo, hi)

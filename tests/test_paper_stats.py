@@ -74,3 +74,44 @@ def test_bad_arguments() -> None:
         stats.chi2_cdf(1.0, 0)
     with pytest.raises(ValueError, match="noncentrality"):
         stats.ncx2_cdf(1.0, 3, -1.0)
+
+
+@pytest.mark.parametrize(("x", "d1", "d2"), [(5.47, 9, 9), (0.3, 9, 9), (2.0, 3, 20), (1.0, 23, 5)])
+def test_f_cdf_against_scipy(x: float, d1: int, d2: int) -> None:
+    # SciPy's F distribution (Cephes' incomplete beta, not this continued fraction) is the
+    # reference; the issue's static case: P(F(9, 9) >= 5.47) = 0.009.
+    from scipy import stats as sps
+
+    assert stats.f_cdf(x, d1, d2) == pytest.approx(sps.f.cdf(x, d1, d2), abs=1e-12)
+    assert 1.0 - stats.f_cdf(5.47, 9, 9) == pytest.approx(0.009, abs=0.0005)
+
+
+@pytest.mark.parametrize(("x", "dof"), [(-2.5, 3), (0.7, 9), (2.262, 9), (4.0, 29)])
+def test_t_cdf_and_chi2_quantile_against_scipy(x: float, dof: int) -> None:
+    from scipy import stats as sps
+
+    assert stats.t_cdf(x, dof) == pytest.approx(sps.t.cdf(x, dof), abs=1e-12)
+    for p in (0.025, 0.5, 0.975):
+        assert stats.chi2_quantile(p, dof) == pytest.approx(sps.chi2.ppf(p, dof), rel=1e-9)
+
+
+def test_paired_rms_is_the_paired_t_test_and_its_interval_covers() -> None:
+    # The P value is SciPy's paired t-test of the squared errors. The 95 % interval of the RMS
+    # ratio covers the true ratio in about 95 % of seeded sets: 2000 sets of 30 pairs sharing
+    # their noise (true ratio sqrt(1.5)); the binomial 99.9 % band of 2000 draws at 0.95 is
+    # +-0.016, and the delta method's own error at n = 30 is a percent or two: 0.91-0.98.
+    from scipy import stats as sps
+
+    rng = np.random.default_rng(20261218)
+    common = rng.normal(0.0, 50.0, 30)
+    a = math.sqrt(1.5) * common + rng.normal(0.0, 10.0, 30)
+    t = stats.paired_rms(a, common)
+    assert t["p_two_sided"] == pytest.approx(sps.ttest_rel(a**2, common**2).pvalue, rel=1e-9)
+    hits = 0
+    true = math.sqrt((1.5 * 50.0**2 + 10.0**2) / 50.0**2)
+    for _ in range(2000):
+        b = rng.normal(0.0, 50.0, 30)
+        x = math.sqrt(1.5) * b + rng.normal(0.0, 10.0, 30)
+        lo, hi = stats.paired_rms(x, b)["ratio_ci"]
+        hits += lo <= true <= hi
+    assert 0.91 <= hits / 2000 <= 0.98, hits

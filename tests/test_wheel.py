@@ -164,3 +164,33 @@ def test_the_output_suite_passes_under_python_310(venvs) -> None:
             [str(venv / "bin" / "python"), "--version"], capture_output=True, text=True
         ).stdout
     )
+
+
+def test_paper_report_from_the_wheel_ships_its_theory(venvs, tmp_path: Path) -> None:
+    # `rotalign paper` from the installed wheel (no checkout: run in a temporary directory)
+    # writes the theory notes beside the report, docs/theory.md byte for byte, and every link
+    # of its pages resolves inside the report folder (files and #anchors).
+    import re
+
+    venv = venvs(sys.executable)
+    env = _env(venv)
+    run = {"cwd": tmp_path, "env": env, "check": True, "capture_output": True, "text": True}
+    subprocess.run(
+        [str(venv / "bin" / "rotalign"), "paper", "--quick", "--runs", "2", "--out", "rep"], **run
+    )
+    rep = tmp_path / "rep"
+    theory = (ROOT / "docs" / "theory.md").read_text(encoding="utf-8")
+    assert (rep / "theory.md").read_text(encoding="utf-8") == theory
+    pages = {n: (rep / n).read_text(encoding="utf-8") for n in ("index.html", "theory.html")}
+    ids = {n: set(re.findall(r'\bid="([^"]+)"', t)) for n, t in pages.items()}
+    links = 0
+    for name, text in pages.items():
+        for link in re.findall(r'\b(?:href|src)="([^"]+)"', text):
+            if link.startswith("data:"):
+                continue
+            target, _, frag = link.partition("#")
+            target = target or name
+            assert "://" not in link and (rep / target).is_file(), (name, link)
+            assert not frag or frag in ids[target], (name, link)
+            links += 1
+    assert links > 20 and 'href="theory.html#s7-2"' in pages["index.html"]

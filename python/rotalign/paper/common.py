@@ -21,8 +21,8 @@ simulate_align(config, scheme, sensor, encoder=..., ...) -> AlignRun
 new_figure(width_in, height_in), style(), save_figure(fig, stem, directory)
     Print-sized matplotlib figures (Agg, no pyplot), the report's style, and deterministic
     PNG + SVG files.
-SCHEMES
-    The five compared schemes with their labels.
+SCHEMES, SCHEME_COLORS
+    The five compared schemes with their labels, and the one colour of each in every figure.
 clean(obj)
     Round floats for ``summary.json`` and refuse NaN/inf.
 """
@@ -42,6 +42,7 @@ from rotalign.config import SensorSpec, load_sensor
 
 __all__ = [
     "SCHEMES",
+    "SCHEME_COLORS",
     "AlignRun",
     "Context",
     "FigureSpec",
@@ -69,6 +70,15 @@ SCHEMES: tuple[tuple[str, str], ...] = (
     ("typical", "(b) typical"),
     ("improved", "(c) improved"),
 )
+
+#: One colour per scheme in every figure of the report (matplotlib's default cycle, fixed).
+SCHEME_COLORS: dict[str, str] = {
+    "static": "C0",
+    "two-position": "C1",
+    "continuous": "C2",
+    "typical": "C3",
+    "improved": "C4",
+}
 
 
 @dataclass(frozen=True)
@@ -107,6 +117,8 @@ class PaperConfig:
         Turntable positions, deg (the paper: 0, 45, ..., 315).
     sweep_rates_dps, sweep_dwells_s : tuple of float
         Grid of the rate/dwell trade-off.
+    sweep_runs : int
+        Monte Carlo runs per grid point of the trade-off (the same seeds at every point).
     """
 
     runs: int = 100
@@ -128,6 +140,7 @@ class PaperConfig:
     table_headings_deg: tuple[float, ...] = (0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0)
     sweep_rates_dps: tuple[float, ...] = (3.0, 6.0, 9.0, 12.0, 18.0, 24.0, 36.0, 48.0, 60.0)
     sweep_dwells_s: tuple[float, ...] = (0.5, 1.0, 2.0, 5.0, 10.0)
+    sweep_runs: int = 20
 
     @classmethod
     def quick_config(cls, runs: int = 10, seed: int = 1) -> PaperConfig:
@@ -138,6 +151,7 @@ class PaperConfig:
             quick=True,
             sweep_rates_dps=(6.0, 18.0, 48.0),
             sweep_dwells_s=(1.0, 5.0),
+            sweep_runs=8,
         )
 
     def to_dict(self) -> dict[str, Any]:

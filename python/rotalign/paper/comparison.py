@@ -4,7 +4,7 @@ Each scheme: ``runs`` seeded simulate + align runs of the paper's §3.1.5 set wi
 spread equal to the filter's prior added to its constant biases, so the random part is the
 quantity the filter's sigma describes and the mean is the set's deterministic part. Every
 scheme uses the same base seed (common random numbers: run i draws the same noise and
-turn-on biases in every scheme), once with the encoder aid off (the paper's filter) and once
+turn-on biases in every scheme), once with the encoder aid off (the paper's configuration) and once
 with it on. A noise-free run of the same set gives the deterministic part on its own.
 
 Two more tables come from ``rotalign.paper.literal``: the paper's set as printed (10 runs,
@@ -26,8 +26,9 @@ import numpy as np
 from rotalign import units as u
 from rotalign.align import AlignOptions, Tuning
 from rotalign.montecarlo import McResult, chi_ratio_band, monte_carlo, noise_bound_arcsec
-from rotalign.paper import literal
+from rotalign.paper import literal, stats
 from rotalign.paper.common import (
+    SCHEME_COLORS,
     SCHEMES,
     Context,
     FigureSpec,
@@ -44,7 +45,13 @@ from rotalign.paper.common import (
 from rotalign.paper.modulation import scheme_spec
 from rotalign.paper.single_factor import ENCODER_MODES
 
-__all__ = ["PAPER_VALUES", "run"]
+__all__ = ["CONVERGED_WITHIN", "PAPER_VALUES", "TUNINGS", "run"]
+
+#: "Converged": the RMS over the runs stays within this factor of its final value from then on.
+CONVERGED_WITHIN = 1.1
+#: The tunings every scheme comparison is shown with: the report's and the sensor-derived one
+#: (the sweep study's), by name.
+TUNINGS = ("navigation-grade", "from the sensor file")
 
 #: What the paper reports for the schemes it compared (§3.1.5), as printed.
 PAPER_VALUES = {"static": '120"', "two-position": "30.0′ (sic)", "improved": '45"'}
@@ -80,6 +87,77 @@ def _stats(m: McResult, deterministic: float) -> dict[str, Any]:
     }
 
 
+def _settle_time(t: np.ndarray, rms: np.ndarray, level: float) -> float | None:
+    """First time after which ``rms`` stays at or below ``level`` (None: it never does)."""
+    above = np.nonzero(rms > level)[0]
+    if above.size == 0:
+        return float(t[0])
+    k = int(above[-1]) + 1
+    return float(t[k]) if k < len(t) else None
+
+
+def _convergence(mcs: dict[tuple[str, str], McResult]) -> dict[str, Any]:
+    """Per scheme (aid off): when the RMS settles within ``CONVERGED_WITHIN`` of its final value."""
+    out: dict[str, Any] = {"rule_within": CONVERGED_WITHIN}
+    for name, _ in SCHEMES:
+        m = mcs[(name, "off")]
+        rms = m.history_rms_arcsec()[:, 0]
+        t = m.history_t_s
+        out[name] = {
+            "final_rms_arcsec": float(rms[-1]),
+            "settle_s": _settle_time(t, rms, CONVERGED_WITHIN * float(rms[-1])),
+        }
+    return out
+
+
+def _tuning_sensitivity(ctx: Context, seed: int) -> dict[str, Any]:
+    """(c) and two-position without the aid under the sensor-derived tuning (same seeds)."""
+    cfg = ctx.config
+    sens = paper_sensor(cfg)
+    tuning = Tuning.from_sensor(sens)
+    out: dict[str, Any] = {"tuning": TUNINGS[1], "encoder": "off", "schemes": {}}
+    errs = {}
+    for k, name in enumerate(("two-position", "improved")):
+        spec = scheme_spec(name, cfg)
+        det = simulate_align(cfg, spec, noise_free(sens), encoder="off", tuning=tuning)
+        m = monte_carlo(
+            spec,
+            runs=cfg.runs,
+            seed=seed,
+            lat_deg=cfg.lat_deg,
+            height_m=cfg.height_m,
+            rate_hz=cfg.imu_rate_hz,
+            duration_s=cfg.duration_s,
+            sensor=sens,
+            tuning=tuning,
+            options=AlignOptions(encoder="off"),
+            turn_on_gyro_dph=cfg.turn_on_gyro_dph,
+            turn_on_accel_ug=cfg.turn_on_accel_ug,
+        )
+        ctx.progress("c: the second tuning", k + 1, 2)
+        st = _stats(m, det.final_error_arcsec)
+        out["schemes"][name] = {k2: v for k2, v in st.items()}
+        errs[name] = m.error_arcsec[:, 0]
+    out["improved_vs_two_position"] = stats.paired_rms(errs["improved"], errs["two-position"])
+    return out
+
+
+def _paired(mcs: dict[tuple[str, str], McResult]) -> dict[str, Any]:
+    """Paired tests of the comparisons the paper makes (same seeds in every scheme)."""
+    out: dict[str, Any] = {}
+    for a, b in (
+        ("improved", "two-position"),
+        ("typical", "two-position"),
+        ("improved", "static"),
+        ("improved", "typical"),
+    ):
+        for mode, _ in ENCODER_MODES:
+            out[f"{a}_vs_{b}_{mode}"] = stats.paired_rms(
+                mcs[(a, mode)].error_arcsec[:, 0], mcs[(b, mode)].error_arcsec[:, 0]
+            )
+    return out
+
+
 def _bound_curve(t: np.ndarray, arw_dpsh: float, lat_deg: float) -> np.ndarray:
     """N / (Omega cos L sqrt(t)), arcsec (docs/theory.md §1.3)."""
     return np.asarray(noise_bound_arcsec(arw_dpsh, arw_dpsh, lat_deg, t))
@@ -91,9 +169,9 @@ def _fig_rms(mcs: dict[tuple[str, str], McResult], ctx: Context, arw: float) -> 
         fig = new_figure(7.0, 3.6)
         axes = fig.subplots(1, 2, sharey=True)
         for ax, (mode, mode_label) in zip(axes, ENCODER_MODES, strict=True):
-            for i, (name, label) in enumerate(SCHEMES):
+            for name, label in SCHEMES:
                 m = mcs[(name, mode)]
-                col = f"C{i}"
+                col = SCHEME_COLORS[name]
                 ax.semilogy(m.history_t_s, m.history_rms_arcsec()[:, 0], color=col, label=label)
                 ax.semilogy(
                     m.history_t_s, m.history_sigma_mean_arcsec()[:, 0], color=col, ls="--", lw=1.0
@@ -131,7 +209,12 @@ def _fig_one_run(mcs: dict[tuple[str, str], McResult], ctx: Context) -> FigureSp
             m = mcs[(name, "off")]
             i = _median_run(m)
             shown.append(f"{label.split(' (')[0]} run {i}")
-            ax.plot(m.history_t_s, m.history_error_arcsec[i, :, 0], label=label)
+            ax.plot(
+                m.history_t_s,
+                m.history_error_arcsec[i, :, 0],
+                color=SCHEME_COLORS[name],
+                label=label,
+            )
         ax.set_ylim(-800, 800)
         ax.set_xlabel("time (s)")
         ax.set_ylabel("heading error (arcsec, + = clockwise)")
@@ -155,14 +238,14 @@ def run(ctx: Context) -> Section:
     tuning = Tuning.navigation_grade()
     seed = sub_seed(cfg.seed, 3)
     mcs: dict[tuple[str, str], McResult] = {}
-    stats: dict[str, dict[str, Any]] = {}
+    by_scheme: dict[str, dict[str, Any]] = {}
     rows = []
     total = cfg.runs * len(SCHEMES) * len(ENCODER_MODES)
     done = 0
     step = "c: Monte Carlo of the five schemes"
     for name, label in SCHEMES:
         spec = scheme_spec(name, cfg)
-        stats[name] = {}
+        by_scheme[name] = {}
         for mode, mode_label in ENCODER_MODES:
             det = simulate_align(cfg, spec, det_sensor, encoder=mode, tuning=tuning)
             base = done
@@ -188,12 +271,13 @@ def run(ctx: Context) -> Section:
             done += cfg.runs
             mcs[(name, mode)] = m
             st = _stats(m, det.final_error_arcsec)
+            st["final_errors_arcsec"] = m.error_arcsec[:, 0]
             st["history"] = {
                 "t_s": m.history_t_s,
                 "rms_arcsec": m.history_rms_arcsec()[:, 0],
                 "sigma_arcsec": m.history_sigma_mean_arcsec()[:, 0],
             }
-            stats[name][mode] = st
+            by_scheme[name][mode] = st
             rows.append(
                 [
                     label,
@@ -238,14 +322,17 @@ def run(ctx: Context) -> Section:
         ),
     )
     figs = [_fig_rms(mcs, ctx, arw), _fig_one_run(mcs, ctx)]
+    paired = _paired(mcs)
+    convergence = _convergence(mcs)
+    second_tuning = _tuning_sensitivity(ctx, seed)
     lit = literal.run_literal(ctx)
     slow = literal.run_slow_drift(ctx)
-    imp_off, imp_on = stats["improved"]["off"], stats["improved"]["heading"]
-    typ_off, tp_off = stats["typical"]["off"], stats["two-position"]["off"]
+    imp_off, imp_on = by_scheme["improved"]["off"], by_scheme["improved"]["heading"]
+    typ_off, tp_off = by_scheme["typical"]["off"], by_scheme["two-position"]["off"]
     rot_rms = min(imp_off["rms_arcsec"], typ_off["rms_arcsec"])
     warm = slow["cases"]["warmup"]["heading_arcsec"]
     ramp = slow["cases"]["ramp"]["heading_arcsec"]
-    st = stats["static"]["off"]
+    st = by_scheme["static"]["off"]
     # docs/theory.md §1.2: the east drift's share of the heading, -eps_E / (Omega cos L).
     eps_e = sens.gyro.bias_dph[0]
     om_cl = u.OMEGA_IE * math.cos(math.radians(cfg.lat_deg))
@@ -258,7 +345,8 @@ def run(ctx: Context) -> Section:
             "set (the paper ran 10; `--runs 10` matches it). The paper's set has constant "
             "biases, so a turn-on spread equal to the filter's prior is added to them: the "
             "static case is then the bias-limited random quantity the filter's σ describes. "
-            "The paper's filter has no encoder aid, so the first row of each scheme runs "
+            "The paper describes no filter and no encoder aid: the first row of each scheme runs "
+            "rotalign's filter (navigation-grade tuning) "
             "without it; the second row switches it on.\n\n"
             "The second table runs the paper's set as printed instead: fixed biases, no "
             'turn-on spread, 10 runs, no aid. The paper does not say whether its 120", 30" '
@@ -278,7 +366,10 @@ def run(ctx: Context) -> Section:
                 "common_random_numbers": True,
             },
             "arw_eff_dpsh": arw,
-            "schemes": stats,
+            "schemes": by_scheme,
+            "paired": paired,
+            "convergence": convergence,
+            "tuning_sensitivity": second_tuning,
             "paper_literal": lit,
             "slow_drift": slow,
         },
@@ -293,14 +384,14 @@ def run(ctx: Context) -> Section:
             f'{imp_on["rms_arcsec"]:.1f}" against σ {imp_on["sigma_arcsec"]:.1f}".',
             "The rotating schemes (a), (b), (c) share one white-noise σ; two-position is a "
             "little worse, static is bias-limited.",
-            "Rotation against two-position, with the paper's filter (no aid): two-position's "
+            "Rotation against two-position, with rotalign's filter without the aid: two-position's "
             f"RMS {tp_off['rms_arcsec']:.0f}\" is about half of (b)'s "
             f'{typ_off["rms_arcsec"]:.0f}" and (c)\'s {imp_off["rms_arcsec"]:.0f}" '
             f"(ratio {tp_off['rms_arcsec'] / rot_rms:.2f}): the unmodulated rotation-axis "
             "asymmetry costs the rotating schemes more than rotation gains. The paper's claim "
             "holds only with the aid (RMS "
             f'{imp_on["rms_arcsec"]:.0f}" against '
-            f'{stats["two-position"]["heading"]["rms_arcsec"]:.0f}") '
+            f'{by_scheme["two-position"]["heading"]["rms_arcsec"]:.0f}") '
             "or for drifts the filter does not model (next point).",
             "Where rotation does win: the slow drifts of the last table. Warm-up: static "
             f'{warm["static"]:+.0f}", two-position {warm["two-position"]:+.0f}", (b) '
@@ -314,7 +405,7 @@ def run(ctx: Context) -> Section:
             "aid the "
             f'deterministic parts are {typ_off["deterministic_arcsec"]:+.0f}" (b) and '
             f'{imp_off["deterministic_arcsec"]:+.0f}" (c), with the aid '
-            f'{stats["typical"]["heading"]["deterministic_arcsec"]:+.1f}" and '
+            f'{by_scheme["typical"]["heading"]["deterministic_arcsec"]:+.1f}" and '
             f'{imp_on["deterministic_arcsec"]:+.1f}": differences of a few arcsec under a σ of '
             f'{imp_on["sigma_arcsec"]:.0f}".',
         ],

@@ -10,8 +10,9 @@ ASSUMPTIONS
     (topic, what we assumed, why) for every input the paper does not state.
 ENCODER_AID
     The encoder aid defined: what it is, when it is valid, that it is not in the paper.
-APPENDIX
-    (title, text) paragraphs: bound, statistics, period averages, filter, asymmetry, tilt,
+appendix(sections) -> tuple
+    (title, text) paragraphs, numbers from the run: bound, statistics, period averages,
+    filter, asymmetry, tilt,
     misalignment, each pointing to its docs/theory.md section.
 """
 
@@ -21,11 +22,18 @@ from typing import Any
 
 import numpy as np
 
-from rotalign.paper.common import Context, FigureSpec, new_figure, save_figure, style
+from rotalign.paper.common import (
+    SCHEME_COLORS,
+    Context,
+    FigureSpec,
+    new_figure,
+    save_figure,
+    style,
+)
 from rotalign.paper.modulation import scheme_spec
 from rotalign.schemes import build_scheme
 
-__all__ = ["APPENDIX", "ASSUMPTIONS", "ENCODER_AID", "scheme_figure"]
+__all__ = ["ASSUMPTIONS", "ENCODER_AID", "appendix", "scheme_figure"]
 
 _SHOWN = (
     ("continuous", "(a) continuous"),
@@ -44,14 +52,15 @@ def scheme_figure(ctx: Context) -> tuple[FigureSpec, dict[str, Any]]:
         (a1, a2), (b1, b2) = fig.subplots(2, 2, sharex="row")
         per = float(build_scheme(scheme_spec("improved", cfg)).period or 0.0)
         t = np.linspace(0.0, 2.0 * per, 4001)
-        for i, (name, label) in enumerate(_SHOWN[:3]):
+        for name, label in _SHOWN[:3]:
             sch = build_scheme(scheme_spec(name, cfg), duration_s=cfg.duration_s)
             th = np.degrees(sch.theta(t))
             if name == "continuous":
                 th = (th + 180.0) % 360.0 - 180.0  # wrapped, or it leaves the axis
                 th[1:][np.abs(np.diff(th)) > 180.0] = np.nan  # no line across the wrap
-            a1.plot(t, th, color=f"C{i + 2}", label=label, lw=1.1)
-            a2.plot(t, np.degrees(sch.rate(t)), color=f"C{i + 2}", label=label, lw=1.1)
+            col = SCHEME_COLORS[name]
+            a1.plot(t, th, color=col, label=label, lw=1.1)
+            a2.plot(t, np.degrees(sch.rate(t)), color=col, label=label, lw=1.1)
         for k in (1, 2):
             for ax in (a1, a2):
                 ax.axvline(k * per, color="0.6", lw=0.7, ls=":")
@@ -72,10 +81,11 @@ def scheme_figure(ctx: Context) -> tuple[FigureSpec, dict[str, Any]]:
             "second_azimuth_deg": float(th[-1]),
             "rotating_period_s": per,
         }
-        b1.plot(tt, th, color="C1", lw=1.2, label="two-position")
-        b2.plot(tt, np.degrees(tp.rate(tt)), color="C1", lw=1.2)
+        tp_col = SCHEME_COLORS["two-position"]
+        b1.plot(tt, th, color=tp_col, lw=1.2, label="two-position")
+        b2.plot(tt, np.degrees(tp.rate(tt)), color=tp_col, lw=1.2)
         for ax in (b1, b2):
-            ax.axvspan(start, end, color="C1", alpha=0.15)
+            ax.axvspan(start, end, color=tp_col, alpha=0.15)
         b1.set_title(
             f"two-position: 0° for {start:.1f} s, move {end - start:.1f} s, 180° to "
             f"{cfg.duration_s:g} s",
@@ -159,65 +169,101 @@ ENCODER_AID = (
     "When it is valid: the carrier must not yaw during alignment (a turntable or a parked "
     "vehicle, not a moored ship); the IMU's mounting on the axis must be calibrated; encoder "
     "errors enter the measurement directly.\n\n"
-    "It is not in the paper. Every 'aid off' result is the paper's filter; 'aid on' rows show "
+    "It is not in the paper. Every 'aid off' result is rotalign's filter in the paper's "
+    "configuration; 'aid on' rows show "
     "what rotalign adds (docs/theory.md §2.4)."
 )
 
-APPENDIX: tuple[tuple[str, str], ...] = (
-    (
-        "White-noise heading bound (docs/theory.md §1.3)",
-        "The horizontal gyros see the Earth rate Ω cos L resolved on the turning IMU plus white "
-        "noise of density N. Once the horizontal biases are modulated (whole periods), the "
-        "only information about heading is the Earth-rate signal against that noise, and no "
-        'estimator does better than σ_ψ = N / (Ω cos L √T): 49.0" for N = 0.001 °/√h, '
-        "L = 39.9°, T = 480 s. Rotation does not lower it; it only removes the bias limit.",
-    ),
-    (
-        "Statistics of 10 runs (docs/theory.md §7)",
-        "For n runs N(μ, σ²): the sample std s obeys (n − 1)s²/σ² ~ χ²(n − 1) and does not see "
-        "μ; the RMS about zero obeys n·RMS²/σ² ~ noncentral χ²(n, nμ²/σ²). A 10-run std lies "
-        "in [0.61, 1.37]σ with 90 % probability. One run has |e| ≤ x with probability "
-        "erf(x/(σ√2)).",
-    ),
-    (
-        "Period averages (docs/theory.md §3)",
-        "A p-frame error E turns into the carrier frame as Rz(θ)E. Over whole periods of a "
-        "scheme whose moves are symmetric, ⟨cos θ⟩ = ⟨sin θ⟩ = 0, so constant horizontal "
-        "errors vanish; ⟨cos 2θ⟩ does not (dwells at 0°/180° add 4T_s/T and the slow "
-        "acceleration phases more: 0.116 here), which is what eqs. 9, 15 and 22 carry. A ramp "
-        "leaks through the first moment (1/T)∫Rz(θ)(t − t₀)dt.",
-    ),
-    (
-        "Eq. 15 (docs/theory.md §3.6)",
-        "Split M = [[0, δ₁], [δ₂, 0]] into a symmetric part (δ₁ + δ₂)/2·[[0, 1], [1, 0]] and an "
-        "antisymmetric part (δ₁ − δ₂)/2·[[0, 1], [−1, 0]]. The antisymmetric part is a "
-        "rotation generator and commutes with Rz(θ): it stays. The symmetric part turns at 2θ: "
-        "Rz[[0, 1], [1, 0]]Rzᵀ = [[−sin 2θ, cos 2θ], [cos 2θ, sin 2θ]]. So the average is "
-        "±(δ₁ − δ₂)/2 + (δ₁ + δ₂)/2·⟨cos 2θ⟩ off the diagonal.",
-    ),
-    (
-        "Asymmetry and the rotation axis (docs/theory.md §3.5, §4)",
-        "The asymmetry error k′|θ̇| has the sign of nothing: reversing the direction does not "
-        "reverse it. On the rotation axis it is an unmodulated vertical drift k′⟨|θ̇|⟩ "
-        "(0.40 °/h for 7 ppm at 15.9 °/s mean speed), which the filter cannot tell from a "
-        "heading error without the encoder aid.",
-    ),
-    (
-        "Filter model (docs/theory.md §2.1)",
-        "States: attitude error φ (3), velocity error (3), gyro bias (3), accelerometer bias "
-        "(3) in the IMU frame; measurement: zero velocity. The IMU's rotation enters only "
-        "through C_p^n(t), which is what modulates the bias columns.",
-    ),
-    (
-        "Tilt coupling (docs/theory.md §4)",
-        "If the rotation axis is tilted by β from vertical, any error of the rotation-axis gyro "
-        "has a horizontal part ε·sin β fixed in the carrier: rotation does not modulate it, "
-        "and its east part moves the heading by ε·sin β_E/(Ω cos L).",
-    ),
-    (
-        "Misalignment and level (docs/theory.md §3.6)",
-        "The two angles that couple the turntable rate into the horizontal gyros integrate to "
-        "an attitude error that depends on θ only; the filter takes its IMU-fixed part for an "
-        "accelerometer bias and leaves a level error about equal to the angle.",
-    ),
-)
+
+def appendix(sections: dict[str, Any]) -> tuple[tuple[str, str], ...]:
+    """Return the appendix paragraphs, every number taken from the built sections' summaries."""
+    from rotalign.paper import stats
+
+    a, c = sections["a"].summary, sections["c"].summary
+    cfg_bound = c["schemes"]["improved"]["off"]["noise_bound_arcsec"]
+    arw = c["arw_eff_dpsh"]
+    n = c["paper_literal"]["runs"]
+    lo = (stats.chi2_quantile(0.05, n - 1) / (n - 1)) ** 0.5
+    hi = (stats.chi2_quantile(0.95, n - 1) / (n - 1)) ** 0.5
+    eq = a["equations"]
+    c2 = eq["eq15"]["earth_rate_block"]["mean_cos2"]
+    drift = eq["eq12"]["equivalent_vertical_drift_dph"]
+    speed = eq["eq12"]["mean_abs_rate_period_dps"]
+    return _appendix(cfg_bound, arw, n, lo, hi, c2, drift, speed)
+
+
+def _appendix(
+    bound: float,
+    arw: float,
+    n: int,
+    lo: float,
+    hi: float,
+    c2: float,
+    drift: float,
+    speed: float,
+) -> tuple[tuple[str, str], ...]:
+    return (
+        (
+            "White-noise heading bound (docs/theory.md §1.3)",
+            "The horizontal gyros see the Earth rate Ω cos L resolved on the turning IMU plus "
+            "white "
+            "noise of density N. Once the horizontal biases are modulated (whole periods), the "
+            "only information about heading is the Earth-rate signal against that noise, and no "
+            f'estimator does better than σ_ψ = N / (Ω cos L √T): {bound:.1f}" for N = {arw:g} °/√h '
+            "at the report's latitude and window. Rotation does not lower it; it only removes the "
+            "bias limit.",
+        ),
+        (
+            "Statistics of the runs (docs/theory.md §7.2)",
+            "For n runs N(μ, σ²): the sample std s obeys (n − 1)s²/σ² ~ χ²(n − 1) and does not see "
+            "μ; the RMS about zero obeys n·RMS²/σ² ~ noncentral χ²(n, nμ²/σ²). A "
+            f"{n}-run std lies in [{lo:.2f}, {hi:.2f}]σ with 90 % probability. Where σ is itself "
+            "the std of runs, a std against it is a ratio of sample variances, F(n − 1, m − 1). "
+            "One run has |e| ≤ x with probability erf(x/(σ√2)); two designs on the same seeds are "
+            "compared by the paired t-test of their squared errors.",
+        ),
+        (
+            "Period averages (docs/theory.md §3)",
+            "A p-frame error E turns into the carrier frame as Rz(θ)E. Over whole periods of a "
+            "scheme whose moves are symmetric, ⟨cos θ⟩ = ⟨sin θ⟩ = 0, so constant horizontal "
+            "errors vanish; ⟨cos 2θ⟩ does not (dwells at 0°/180° add 4T_s/T and the slow "
+            f"acceleration phases more: {c2:.3f} here), which is what eqs. 9, 15 and 22 "
+            "carry. A ramp "
+            "leaks through the first moment (1/T)∫Rz(θ)(t − t₀)dt.",
+        ),
+        (
+            "Eq. 15 (docs/theory.md §3.6)",
+            "Split M = [[0, δ₁], [δ₂, 0]] into a symmetric part (δ₁ + δ₂)/2·[[0, 1], [1, 0]] "
+            "and an "
+            "antisymmetric part (δ₁ − δ₂)/2·[[0, 1], [−1, 0]]. The antisymmetric part is a "
+            "rotation generator and commutes with Rz(θ): it stays. The symmetric part turns at 2θ: "
+            "Rz[[0, 1], [1, 0]]Rzᵀ = [[−sin 2θ, cos 2θ], [cos 2θ, sin 2θ]]. So the average is "
+            "±(δ₁ − δ₂)/2 + (δ₁ + δ₂)/2·⟨cos 2θ⟩ off the diagonal.",
+        ),
+        (
+            "Asymmetry and the rotation axis (docs/theory.md §3.5, §4)",
+            "The asymmetry error k′|θ̇| has the sign of nothing: reversing the direction does not "
+            "reverse it. On the rotation axis it is an unmodulated vertical drift k′⟨|θ̇|⟩ "
+            f"({drift:.2f} °/h at {speed:.1f} °/s mean speed), which the filter cannot tell from a "
+            "heading error without the encoder aid.",
+        ),
+        (
+            "Filter model (docs/theory.md §2.1)",
+            "States: attitude error φ (3), velocity error (3), gyro bias (3), accelerometer bias "
+            "(3) in the IMU frame; measurement: zero velocity. The IMU's rotation enters only "
+            "through C_p^n(t), which is what modulates the bias columns.",
+        ),
+        (
+            "Tilt coupling (docs/theory.md §4)",
+            "If the rotation axis is tilted by β from vertical, any error of the "
+            "rotation-axis gyro "
+            "has a horizontal part ε·sin β fixed in the carrier: rotation does not modulate it, "
+            "and its east part moves the heading by ε·sin β_E/(Ω cos L).",
+        ),
+        (
+            "Misalignment and level (docs/theory.md §3.6)",
+            "The two angles that couple the turntable rate into the horizontal gyros integrate to "
+            "an attitude error that depends on θ only; the filter takes its IMU-fixed part for an "
+            "accelerometer bias and leaves a level error about equal to the angle.",
+        ),
+    )

@@ -1,6 +1,7 @@
 """The report page: one self-contained ``index.html`` (figures as base64 PNG, CSS inline).
 
-No scripts, no external references: it reads offline and prints. Every text is escaped.
+No scripts, no external references: it reads offline and prints. Every text is escaped; its
+theory citations link to ``theory.html`` in the same folder (``rotalign.paper.theory``).
 
 API
 ---
@@ -18,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from rotalign.paper.common import Section, Table
+from rotalign.paper.theory import THEORY_HTML, link_citations
 
 __all__ = ["render"]
 
@@ -68,8 +70,13 @@ def _is_num(cell: str) -> bool:
     return bool(c) and c[0] in "+-−0123456789" and all(ch in _NUMERIC for ch in c)
 
 
+def _text(text: str) -> str:
+    """Escape a text and link its theory citations to the rendered notes in the report folder."""
+    return link_citations(escape(text))
+
+
 def _paragraphs(text: str) -> str:
-    return "".join(f"<p>{escape(p.strip())}</p>" for p in text.split("\n\n") if p.strip())
+    return "".join(f"<p>{_text(p.strip())}</p>" for p in text.split("\n\n") if p.strip())
 
 
 def _table(t: Table, number: str, cls: str = "") -> str:
@@ -77,13 +84,13 @@ def _table(t: Table, number: str, cls: str = "") -> str:
     body = "".join(
         "<tr>"
         + "".join(
-            f'<td class="num">{escape(c)}</td>' if _is_num(c) else f"<td>{escape(c)}</td>"
+            f'<td class="num">{escape(c)}</td>' if _is_num(c) else f"<td>{_text(c)}</td>"
             for c in row
         )
         + "</tr>"
         for row in t.rows
     )
-    note = f'<p class="note">{escape(t.note)}</p>' if t.note else ""
+    note = f'<p class="note">{_text(t.note)}</p>' if t.note else ""
     klass = f' class="{cls}"' if cls else ""
     html = (
         f'<div class="tablewrap"><table{klass}><caption>Table {number}. {escape(t.title)}'
@@ -103,9 +110,10 @@ def _figure(stem: str, caption: str, number: str, figures_dir: Path) -> str:
     return (
         f'<figure id="fig-{escape(stem)}"><img src="data:image/png;base64,{data}" '
         f'alt="{escape(caption, quote=True)}">'
-        f"<figcaption><b>Figure {number}.</b> {escape(caption)} "
-        f'<span class="note">(files: <code>figures/{escape(stem)}.png</code>, '
-        f"<code>figures/{escape(stem)}.svg</code>)</span></figcaption></figure>"
+        f"<figcaption><b>Figure {number}.</b> {_text(caption)} "
+        f'<span class="note">(files: <a href="figures/{escape(stem)}.png"><code>'
+        f'figures/{escape(stem)}.png</code></a>, <a href="figures/{escape(stem)}.svg"><code>'
+        f"figures/{escape(stem)}.svg</code></a>)</span></figcaption></figure>"
     )
 
 
@@ -130,7 +138,7 @@ def render(sections: Sequence[Section], header: dict[str, Any], figures_dir: Pat
         The HTML document.
     """
     cfg_rows = "".join(
-        f"<tr><td>{escape(k)}</td><td>{escape(v)}</td></tr>" for k, v in header["config"]
+        f"<tr><td>{_text(k)}</td><td>{_text(v)}</td></tr>" for k, v in header["config"]
     )
     nav = "".join(
         f'<li><a href="#{ref}">{escape(label)}</a></li>'
@@ -140,6 +148,10 @@ def render(sections: Sequence[Section], header: dict[str, Any], figures_dir: Pat
         ]
         + [(f"section-{s.key}", f"{s.key}. {s.title}") for s in sections]
         + [("appendix", "Appendix: what a reader needs")]
+    )
+    nav += (
+        f'<li><a href="{THEORY_HTML}">The theory notes (docs/theory.md, in this folder)</a></li>'
+        '<li><a href="summary.json">summary.json: every number of this report</a></li>'
     )
     front = header["front"]
     parts = [
@@ -177,12 +189,12 @@ def render(sections: Sequence[Section], header: dict[str, Any], figures_dir: Pat
         if s.notes:
             parts.append(
                 '<h3>Findings</h3><ul class="findings">'
-                + "".join(f"<li>{escape(n)}</li>" for n in s.notes)
+                + "".join(f"<li>{_text(n)}</li>" for n in s.notes)
                 + "</ul>"
             )
         parts.append("</section>")
     appendix = "".join(
-        f"<dt>{escape(title)}</dt><dd>{escape(text)}</dd>" for title, text in front["appendix"]
+        f"<dt>{_text(title)}</dt><dd>{_text(text)}</dd>" for title, text in front["appendix"]
     )
     parts.append(
         '</main><aside id="appendix"><h2>Appendix: what a reader needs</h2>'

@@ -13,9 +13,16 @@ tested against the sampling distribution of 10 runs (``rotalign.paper.stats``):
 σ is the filter's 1σ for the two-position and rotating schemes (their biases are modulated, so
 the filter's σ is the noise scatter: section c checks it). For static alignment the filter's σ
 is the prior on the unobservable east drift, not the scatter of runs that share one fixed
-drift, so σ there is the sample std of the runs themselves (flagged as such).
+drift, so σ there is estimated by the sample std s of the runs themselves, and the test allows
+for that estimate's own uncertainty: the paper's std against ours is a ratio of two sample
+variances, (value/s)² ~ F(n − 1, n − 1); the RMS reading takes σ at the upper end of its
+97.5 % χ² confidence limit (the reading most favourable to the paper).
 
-**Slow drifts.** Deterministic runs (noise-free sensor, the paper's filter) of the two drift
+Two-position's printed "30.0′" is an unknown misprint: both readings, 30′ = 1800" and 30", are
+tested, and neither is assumed.
+
+**Slow drifts.** Deterministic runs (noise-free sensor, rotalign's filter without the aid) of
+the two drift
 shapes rotation is for: the paper's ramp (0 → 0.005 °/h over 200 s, held) and a warm-up
 0.01·exp(-t/300 s) °/h, both on the horizontal gyros only.
 
@@ -24,7 +31,8 @@ API
 LITERAL_RUNS
     10, the paper's count.
 PAPER_NUMBERS
-    scheme -> the paper's value, arcsec (two-position's "30.0′" read as 30").
+    scheme -> the paper's value, arcsec (two-position's "30.0′" read as 30"; ``ARCMIN_READING``
+    is the other reading, 1800").
 run_literal(ctx) -> dict
     The paper-literal Monte Carlo and both readings of each of the paper's numbers.
 run_slow_drift(ctx) -> dict
@@ -34,6 +42,7 @@ literal_table(lit), slow_drift_table(sd) -> Table
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -54,6 +63,7 @@ from rotalign.paper.common import (
 from rotalign.paper.modulation import scheme_spec
 
 __all__ = [
+    "ARCMIN_READING",
     "LITERAL_RUNS",
     "PAPER_NUMBERS",
     "literal_table",
@@ -64,6 +74,8 @@ __all__ = [
 
 LITERAL_RUNS = 10
 PAPER_NUMBERS = {"static": 120.0, "two-position": 30.0, "improved": 45.0}
+#: Two-position's "30.0′" as printed (arcmin), in arcsec.
+ARCMIN_READING = 1800.0
 _LABELS = {
     "static": "single-position",
     "two-position": "two-position",
@@ -131,12 +143,32 @@ def run_literal(ctx: Context) -> dict[str, Any]:
         filt = float(m.sigma_rms_arcsec()[0])
         if name == "static":
             sigma, source = std, "sample std of these runs (the filter's σ is the bias prior)"
+            # The paper's 10-run std against ours: a ratio of two sample variances.
+            p_std = stats.f_cdf((value / std) ** 2, n - 1, n - 1)
+            std_test = f"F({n - 1}, {n - 1}) of the paper's std against ours"
+            # σ at its upper 97.5 % limit, the RMS reading most favourable to the paper.
+            sigma_rms = std * math.sqrt((n - 1) / stats.chi2_quantile(0.025, n - 1))
+            rms_test = "noncentral χ² with σ at the upper 97.5 % limit of the runs' std"
         else:
             sigma, source = filt, "the filter's 1σ"
-        p_std = stats.p_std_below(value, sigma, n)
-        p_rms = stats.p_rms_below(value, mu, sigma, n)
-        p_rms0 = stats.p_rms_below(value, mu0, sigma, n)
+            p_std = stats.p_std_below(value, sigma, n)
+            std_test = f"χ²({n - 1}) with the filter's σ"
+            sigma_rms = sigma
+            rms_test = "noncentral χ² with the filter's σ"
+        p_rms = stats.p_rms_below(value, mu, sigma_rms, n)
+        p_rms0 = stats.p_rms_below(value, mu0, sigma_rms, n)
         lo, hi = chi_ratio_band(n - 1, 0.99)
+        extra: dict[str, Any] = {}
+        if name == "two-position":
+            p_std_m = stats.p_std_below(ARCMIN_READING, sigma, n)
+            p_rms_m = stats.p_rms_below(ARCMIN_READING, mu, sigma_rms, n)
+            extra["arcmin_reading"] = {
+                "paper_arcsec": ARCMIN_READING,
+                "p_std_below": p_std_m,
+                "p_rms_below": p_rms_m,
+                "as_std": _verdict(p_std_m),
+                "as_rms": _verdict(p_rms_m),
+            }
         out["schemes"][name] = {
             "paper_arcsec": value,
             "mean_arcsec": float(np.mean(err)),
@@ -157,6 +189,10 @@ def run_literal(ctx: Context) -> dict[str, Any]:
             "as_std": _verdict(p_std),
             "as_rms": _verdict(p_rms),
             "as_rms_without_axis_asymmetry": _verdict(p_rms0),
+            "std_test": std_test,
+            "rms_test": rms_test,
+            "sigma_for_rms_arcsec": sigma_rms,
+            **extra,
         }
     return out
 
@@ -205,12 +241,14 @@ def literal_table(lit: dict[str, Any]) -> Table:
         ],
         rows,
         note=(
-            "P is the probability of a 10-run statistic at least as far out as the paper's "
-            "value on its side: (n − 1)s²/σ² ~ χ²(n − 1) for the std; nRMS²/σ² ~ noncentral "
-            "χ²(n, nμ²/σ²) for the RMS. 'Consistent' means P ≥ 2.5 %. σ: the filter's 1σ, "
-            "except static (the sample std of its runs, since the filter's σ there is the "
-            "prior on the unobservable east drift). Seed "
-            f"{lit['seed']}; two-position's printed '30.0′' is read as 30\"."
+            "P(≤): the probability of a 10-run statistic at or below the paper's value (the "
+            "lower tail); P(≥): at or above it (the upper tail), whichever side the value is "
+            "on. Std: (n − 1)s²/σ² ~ χ²(n − 1) with the filter's σ; static: the paper's std "
+            "against the std of our 10 runs, F(9, 9), since there σ is estimated from the same "
+            "runs. RMS: nRMS²/σ² ~ noncentral χ²(n, nμ²/σ²); static with σ at the upper 97.5 % "
+            "limit of its estimate. 'Consistent' means the tail P ≥ 2.5 %. Seed "
+            f"{lit['seed']}. Two-position's printed '30.0′' is an unknown misprint: the row "
+            'reads it as 30"; as 30′ = 1800" see the verdict table.'
         ),
     )
 

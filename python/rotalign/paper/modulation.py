@@ -23,6 +23,7 @@ from rotalign import units as u
 from rotalign.analysis import Analysis, analyze
 from rotalign.config import SchemeSpec
 from rotalign.paper.common import (
+    SCHEME_COLORS,
     SCHEMES,
     Context,
     FigureSpec,
@@ -37,6 +38,8 @@ from rotalign.paper.common import (
 from rotalign.schemes import build_scheme, window_stats
 
 __all__ = ["run", "scheme_spec"]
+
+SCHEME_LABELS = dict(SCHEMES)
 
 
 def scheme_spec(name: str, config: PaperConfig, **update: float) -> SchemeSpec:
@@ -277,7 +280,8 @@ def _equations(cfg: PaperConfig, an: dict[str, Analysis]) -> tuple[Table, dict[s
             "2 (constant drift)",
             "⟨ε^b⟩ = [0, ε_y, 0]ᵀ over a period",
             "Right over whole periods; over a window that is not whole periods the horizontal "
-            "residual is not zero (end on a period boundary).",
+            "residual is not zero, but it does not show in the filter's heading (the verdict "
+            "table compares the schemes' residuals with their constant-drift terms).",
             f"(c), ε = 0.02 °/h: period mean {_vec(e2['period_mean_b_dph'])} °/h; "
             f"{cfg.duration_s:g} s window {_vec(e2['window_mean_b_dph'])} °/h; "
             f"{boundary:.1f} s window (a boundary) {_vec(e2['boundary_window_mean_b_dph'])} °/h",
@@ -489,7 +493,7 @@ def _fig_terms(an: dict[str, Analysis], ctx: Context) -> FigureSpec:
             for term in terms:
                 t = next((x for x in an[name].terms if _term_name(x) == term), None)
                 vals.append(0.0 if t is None or t.heading_arcsec is None else t.heading_arcsec)
-            ax.barh(y + (i - 2) * h, vals, height=h, label=label)
+            ax.barh(y + (i - 2) * h, vals, height=h, label=label, color=SCHEME_COLORS[name])
         ax.set_yticks(
             y,
             [
@@ -505,14 +509,15 @@ def _fig_terms(an: dict[str, Analysis], ctx: Context) -> FigureSpec:
         ax.set_xticks([], minor=True)
         ax.set_xlim(-1000.0, 100.0)
         ax.set_xlabel('predicted heading error after 480 s (", symlog: linear within ±1")')
-        ax.set_title("Predicted heading error per gyro error term and scheme")
+        ax.set_title("Predicted heading error per error term (gyro and accelerometer) and scheme")
         handles, names = ax.get_legend_handles_labels()
         fig.legend(handles, names, loc="outside lower center", ncol=5, fontsize=7)
         save_figure(fig, "a_terms", ctx.figures_dir)
     return FigureSpec(
         "a_terms",
-        "Predicted heading effect of each deterministic gyro term of the paper's set, per "
-        "scheme (the modulation analysis). The rotation-axis asymmetry dominates every "
+        "Predicted heading effect of each deterministic term of the paper's set (gyro terms "
+        "and the accelerometer bias), per scheme (the modulation analysis). The rotation-axis "
+        "asymmetry dominates every "
         "rotating scheme; constant drift dominates static alignment.",
     )
 
@@ -521,6 +526,7 @@ def _fig_residual(ctx: Context) -> tuple[FigureSpec, dict[str, Any]]:
     cfg = ctx.config
     windows = np.arange(20.0, 560.0 + 1e-9, 0.5)
     out: dict[str, Any] = {}
+    boundary: dict[str, float] = {}
     with style():
         fig = new_figure(7.0, 3.8)
         ax = fig.add_subplot()
@@ -530,9 +536,18 @@ def _fig_residual(ctx: Context) -> tuple[FigureSpec, dict[str, Any]]:
             for w in windows:
                 ws = window_stats(sch, 0.0, float(w))
                 mag.append(math.hypot(ws["mean_cos"], ws["mean_sin"]))
-            ax.semilogy(windows, np.maximum(mag, 1e-6), label=label)
+            col = SCHEME_COLORS[name]
+            ax.semilogy(windows, np.maximum(mag, 1e-6), label=label, color=col)
             ws480 = window_stats(sch, 0.0, cfg.duration_s)
             out[name] = math.hypot(ws480["mean_cos"], ws480["mean_sin"])
+            per = float(sch.period or 0.0)
+            if per > 0.0:
+                # The 0.5 s sampling misses the boundaries: evaluate the residual exactly there.
+                ends = per * np.arange(1, int(windows[-1] / per) + 1)
+                at = [window_stats(sch, 0.0, float(w)) for w in ends]
+                exact = [math.hypot(x["mean_cos"], x["mean_sin"]) for x in at]
+                boundary[name] = max(exact)
+                ax.semilogy(ends, np.maximum(exact, 1e-6), "v", color=col, ms=4)
         period = float(build_scheme(scheme_spec("improved", cfg)).period or 0.0)
         for k in range(1, int(windows[-1] / period) + 1):
             ax.axvline(k * period, color="0.75", lw=0.6, zorder=0)
@@ -547,11 +562,15 @@ def _fig_residual(ctx: Context) -> tuple[FigureSpec, dict[str, Any]]:
     return (
         FigureSpec(
             "a_residual",
-            "Window residual of a constant horizontal drift, |⟨Rz(θ)⟩| over [0, T] (floored at "
-            "1e-6 for the log axis): zero at every period boundary of the reciprocating "
-            "schemes, not at 480 s, which is 10.6 periods (docs/theory.md §3.2).",
+            "Window residual of a constant horizontal drift, |⟨Rz(θ)⟩| over [0, T], sampled "
+            "every 0.5 s (lines; floored at 1e-6 for the log axis). The samples miss the period "
+            "boundaries, so the lines bottom out above zero; the triangles evaluate the "
+            "residual exactly at each boundary (largest: "
+            + ", ".join(f"{SCHEME_LABELS[k]} {v:.1g}" for k, v in boundary.items())
+            + f"). At {cfg.duration_s:g} s the window is not whole periods "
+            f"(docs/theory.md §3.2).",
         ),
-        out,
+        {**out, "at_period_boundaries_max": boundary},
     )
 
 
@@ -620,7 +639,12 @@ def run(ctx: Context) -> Section:
         ),
         figures=figs,
         tables=[eqs, _term_pivot(summ), terms],
-        summary={"schemes": summ, "equations": eq_summ, "window_residual_480s": residual},
+        summary={
+            "window_s": ctx.config.duration_s,
+            "schemes": summ,
+            "equations": eq_summ,
+            "window_residual_480s": residual,
+        },
         notes=[
             "Eq. 12 is the consequential error: the rotation-axis asymmetry is an unmodulated "
             f"vertical drift of {eq_summ['eq12']['equivalent_vertical_drift_dph']:.3f} °/h, "

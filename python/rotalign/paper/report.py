@@ -32,6 +32,7 @@ from rotalign.paper import (
     html,
     modulation,
     single_factor,
+    theory,
     tradeoff,
     turntable,
     verdicts,
@@ -55,13 +56,17 @@ CITATION = (
     "2095-8110(2016)02-0001-06 (in Chinese, with an English abstract)."
 )
 
-_REPORT_FILES = ("index.html", "summary.json")
+_REPORT_FILES = ("index.html", "summary.json", theory.THEORY_HTML, theory.THEORY_MD)
 
 _SUMMARY_LEAD = (
-    "Each claim of the paper, the verdict after rerunning it, and the number that settles it. "
-    "'Aid' is rotalign's encoder heading-constancy measurement, which the paper does not have "
-    "(defined below); every verdict on the paper's own numbers uses the paper's filter "
-    "without it. The sections a–f show the derivations and runs behind each row."
+    "Each claim of the paper by its number, the verdict after rerunning it, and the numbers "
+    "that settle it. Every verdict follows from those numbers by the rule stated under the "
+    "table, and each row names what it rests on: a closed form, or rotalign's 12-state filter "
+    "with a named tuning (the paper describes no filter, so a verdict that depends on one is "
+    "a verdict on rotalign's filter in the paper's configuration). 'Aid' is rotalign's encoder "
+    "heading-constancy measurement, which the paper does not have (defined below); every "
+    "verdict on the paper's own numbers runs the filter without it. The sections a–f show "
+    "the derivations and runs behind each row."
 )
 
 
@@ -108,6 +113,13 @@ def summary_bytes(
         "tuning": {
             k: v for k, v in Tuning.navigation_grade().__dict__.items() if not k.startswith("_")
         },
+        "tuning_name": "navigation-grade (Tuning.navigation_grade())",
+        "second_tuning": {
+            "name": "sensor-derived (Tuning.from_sensor of the paper's set; the sweep study's)",
+            "values": {
+                k: v for k, v in Tuning.from_sensor(sens).__dict__.items() if not k.startswith("_")
+            },
+        },
         "versions": {"rotalign": __version__},
         "conventions": (
             "n East-North-Up; IMU and carrier right-front-up; theta counter-clockwise about up; "
@@ -119,7 +131,8 @@ def summary_bytes(
         "assumptions": [
             {"topic": t, "assumed": a, "why": w} for t, a, w in frontmatter.ASSUMPTIONS
         ],
-        "theory": "docs/theory.md (derivations behind every closed form in this report)",
+        "theory": f"{theory.THEORY_HTML} and {theory.THEORY_MD} in this folder: rotalign's "
+        "docs/theory.md, the derivations behind every closed form in this report",
         "sections": {
             s.key: {
                 "title": s.title,
@@ -174,15 +187,15 @@ def _header(config: PaperConfig) -> dict[str, Any]:
         ),
         (
             "filter",
-            "12-state Kalman filter, docs/theory.md §7 tuning: ARW 0.001 °/√h, VRW 10 µg/√Hz, "
-            "priors "
-            '0.02 °/h, 50 µg, heading 0.5°, level 60"; zero-velocity σ 1 mm/s; step 0.1 s; '
-            "coarse alignment in the inertial frame over 60 s",
+            "rotalign's 12-state Kalman filter (the paper describes none), navigation-grade "
+            "tuning (docs/theory.md §7; values in summary.json 'tuning'); the sensor-derived "
+            "tuning for the comparisons in the verdict table; coarse alignment in the inertial "
+            "frame",
         ),
         (
             "encoder aid",
             'heading-constancy measurement from the logged encoder angle, σ 2" (defined below; '
-            "docs/theory.md §2.4); 'off' rows are the paper's filter",
+            "docs/theory.md §2.4); 'off' rows are the paper's configuration",
         ),
         (
             "turntable test (section d)",
@@ -287,10 +300,12 @@ def build_report(
             "encoder_aid": frontmatter.ENCODER_AID,
             "appendix_lead": (
                 "Short statements of the results this report relies on. The derivations are "
-                "in docs/theory.md of the rotalign repository, section by section."
+                f"in docs/theory.md, shipped with this report as {theory.THEORY_HTML} (and "
+                f"{theory.THEORY_MD}), section by section."
             ),
-            "appendix": frontmatter.APPENDIX,
+            "appendix": frontmatter.appendix(by_key),
         }
+        theory.write_theory(tmp)
         page = html.render(sections, header, figures).encode("utf-8")
         atomic_write(tmp / "index.html", lambda fh: fh.write(page))
         os.chmod(tmp, 0o777 & ~_umask())

@@ -1,7 +1,7 @@
 """Section b: single-factor studies as the paper's figs. 2-5 (heading error vs time).
 
 The improved scheme (c), 480 s, 39.9 deg N, heading 0; each of the paper's error terms alone
-(§3.1.1-3.1.4, in the code frame), run with the encoder aid off (the paper's filter) and on.
+(§3.1.1-3.1.4, in the code frame), run with the encoder aid off (the paper's configuration) and on.
 The deterministic cases use a noise-free sensor and the section 7 filter tuning, so the curve
 is the deterministic response and the band the filter's 1-sigma. The random-walk case is one
 seeded run plus a Monte Carlo of ``runs`` runs for its statistics.
@@ -143,7 +143,20 @@ def _figure(
             # A curve much larger than the others hides them: zoom on the small ones.
             small = [k for k in keys if k != "ideal" and spans[k] < lim / 8.0]
             if small:
-                ins = ax.inset_axes((0.45, 0.06, 0.52, 0.38))
+                # The inset goes in the half the large curves leave free after the zoom time.
+                late = [
+                    float(
+                        np.mean(
+                            runs[(k, mode)].heading_error_arcsec[
+                                runs[(k, mode)].t_s >= _ZOOM_FROM_S
+                            ]
+                        )
+                    )
+                    for k in keys
+                    if k not in small and k != "ideal"
+                ]
+                low = bool(late) and min(late) < -lim / 4.0
+                ins = ax.inset_axes((0.45, 0.58 if low else 0.06, 0.52, 0.36))
                 zl = max(2.0, 1.3 * max(spans[k] for k in small))
                 for i, k in enumerate(keys):
                     if k in small:
@@ -165,7 +178,8 @@ def _figure(
         f"{title} of the paper, reproduced: heading error vs time, scheme (c), 480 s. Each "
         f"panel's scale is set by the curves after {_ZOOM_FROM_S:g} s, so the coarse start and "
         "the first transient run off-scale; the dashed lines are the filter's ±1σ. Left: the "
-        "paper's filter (no encoder aid); right: with the encoder heading-constancy "
+        "paper's configuration (rotalign's filter, no encoder aid); right: with the encoder "
+        "heading-constancy "
         "measurement." + zoom,
     )
 
@@ -289,7 +303,8 @@ def run(ctx: Context) -> Section:
         lead=(
             "Heading error against time for the ideal IMU and with each of the paper's error "
             "terms added alone, scheme (c) at 18 °/s and T_s = 1 s, 480 s at 39.9°N, carrier "
-            "heading 0. Each case runs twice: without the encoder aid, as the paper's filter, "
+            "heading 0. Each case runs twice: without the encoder aid, as the paper's "
+            "configuration, "
             "and with the encoder heading-constancy measurement (rotalign's default when the "
             "encoder angle is logged). The rotation-axis asymmetry is where it matters."
         ),

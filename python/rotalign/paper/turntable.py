@@ -34,6 +34,7 @@ import numpy as np
 
 from rotalign.align import Tuning
 from rotalign.montecarlo import chi_ratio_band, noise_bound_arcsec
+from rotalign.paper import stats
 from rotalign.paper.common import (
     Context,
     FigureSpec,
@@ -71,6 +72,8 @@ PAPER_TABLE1: tuple[tuple[int, float, float, float, float], ...] = tuple(
 )
 #: The standard deviations the paper prints under its table, arcsec (pitch, roll, heading).
 PAPER_STD_ARCSEC = (3.7, 2.7, 12.5)
+#: The paper's conclusion from table 1: alignment "better than 15"" (优于 15").
+PAPER_BOUND_ARCSEC = 15.0
 
 
 def _rot(axis: int, angle: float) -> np.ndarray:
@@ -235,18 +238,22 @@ def run(ctx: Context) -> Section:
                     ins["mounting_roll_arcsec"],
                 ),
             )
-            r = simulate_align(
-                cfg,
-                spec,
-                sens,
-                encoder="heading",
-                tuning=tuning,
-                seed=sub_seed(cfg.seed, 4, j, k),
-                heading_deg=ch,
-                pitch_deg=cp,
-                roll_deg=cr,
-            ).result
-            c = r.carrier
+            runs = {
+                mode: simulate_align(
+                    cfg,
+                    spec,
+                    sens,
+                    encoder=mode,
+                    tuning=tuning,
+                    seed=sub_seed(cfg.seed, 4, j, k),
+                    heading_deg=ch,
+                    pitch_deg=cp,
+                    roll_deg=cr,
+                ).result
+                for mode in ("heading", "off")
+            }
+            c = runs["heading"].carrier
+            c_off = runs["off"].carrier
             rows.append(
                 {
                     "installation": j + 1,
@@ -257,6 +264,8 @@ def run(ctx: Context) -> Section:
                     "heading_sigma_arcsec": c.heading_sigma_arcsec,
                     "pitch_sigma_arcsec": c.pitch_sigma_arcsec,
                     "roll_sigma_arcsec": c.roll_sigma_arcsec,
+                    "heading_error_off_arcsec": float(wrap_arcsec(c_off.heading_deg - hdg)),
+                    "heading_sigma_off_arcsec": c_off.heading_sigma_arcsec,
                 }
             )
             ctx.progress("d: turntable test", len(rows), total)
@@ -276,7 +285,7 @@ def run(ctx: Context) -> Section:
             x[inst == j] -= x[inst == j].mean()
         demeaned[angle_name] = float(np.sqrt(np.sum(x**2) / (n - len(installs))))
     fit = paper_level_fit()
-    # The constant offset the paper's filter (no aid) would leave: the set's deterministic part.
+    # The constant offset the filter without the aid would leave: the set's deterministic part.
     c_off = simulate_align(
         cfg, spec, noise_free(base), encoder="off", tuning=tuning
     ).final_error_arcsec
@@ -292,6 +301,26 @@ def run(ctx: Context) -> Section:
     bound = float(noise_bound_arcsec(arw, arw, cfg.lat_deg, cfg.duration_s))
     # The gyro ARW that would put the white-noise bound at the paper's 12.5".
     arw_for_paper = arw * PAPER_STD_ARCSEC[2] / bound
+    # 95 % interval of the σ behind the paper's 24-row std (23 dof), hence of the ARW it implies
+    # (the white-noise bound is proportional to the ARW).
+    dof = len(PAPER_TABLE1) - 1
+    s_lo = PAPER_STD_ARCSEC[2] * math.sqrt(dof / stats.chi2_quantile(0.975, dof))
+    s_hi = PAPER_STD_ARCSEC[2] * math.sqrt(dof / stats.chi2_quantile(0.025, dof))
+    arw_interval = [arw * s_lo / bound, arw * s_hi / bound]
+    paper_head = [p[4] * 3600.0 for p in PAPER_TABLE1]
+    paper_over_15 = [h for h in paper_head if abs(h) > PAPER_BOUND_ARCSEC]
+    paper_demeaned = {}
+    for name_i, idx in (("pitch", 2), ("roll", 3), ("heading", 4)):
+        xs = np.asarray([p[idx] * 3600.0 for p in PAPER_TABLE1])
+        inst_p = np.asarray([p[0] for p in PAPER_TABLE1])
+        for j in set(inst_p.tolist()):
+            xs[inst_p == j] -= xs[inst_p == j].mean()
+        paper_demeaned[name_i] = float(
+            np.sqrt(np.sum(xs**2) / (len(xs) - len(set(inst_p.tolist()))))
+        )
+    head_off = col("heading_error_off_arcsec")
+    std_off = _std(head_off)
+    sigma_off = float(np.sqrt(np.mean(np.square(col("heading_sigma_off_arcsec")))))
 
     table_rows = [
         [
@@ -448,6 +477,23 @@ def run(ctx: Context) -> Section:
         "paper_heading_mean_per_installation_arcsec": {
             j: fit[j]["heading"]["mean_arcsec"] for j in sorted(fit)
         },
+        "paper_std_installation_means_removed_arcsec": paper_demeaned,
+        "paper_bound_arcsec": PAPER_BOUND_ARCSEC,
+        "paper_rows_over_bound": len(paper_over_15),
+        "paper_rows": len(paper_head),
+        "paper_largest_abs_heading_arcsec": max(abs(h) for h in paper_head),
+        "arw_for_paper_heading_interval_95_dpsh": arw_interval,
+        "paper_heading_sigma_interval_95_arcsec": [s_lo, s_hi],
+        "aid_off": {
+            "encoder": "off",
+            "heading_std_arcsec": std_off,
+            "heading_mean_arcsec": float(np.mean(head_off)),
+            "heading_sigma_rms_arcsec": sigma_off,
+            "rows_over_bound": int(sum(abs(h) > PAPER_BOUND_ARCSEC for h in head_off)),
+        },
+        "rows_over_bound": int(
+            sum(abs(h) > PAPER_BOUND_ARCSEC for h in col("heading_error_arcsec"))
+        ),
     }
     return Section(
         key="d",
@@ -464,13 +510,22 @@ def run(ctx: Context) -> Section:
             "\n\n"
             "This is a consistency check, not a reproduction. The level spreads are inputs "
             'chosen so that the level std comes out near the paper\'s 3.7"/2.7": the level '
-            "match is tuned in and confirms nothing. The paper's heading std is taken with the "
-            "installation means removed (its columns are near zero-mean per installation: "
+            "match is tuned in and confirms nothing. Every position is aligned twice on the "
+            "same data seed: with rotalign's filter without the encoder aid (the paper's "
+            "configuration, and what the verdicts use) and with it (rotalign's best).\n\n"
+            "What the paper's std is: the plain sample std of its 24 printed rows is "
+            + ", ".join(f'{x:.1f}"' for x in paper_std)
+            + ' (pitch, roll, heading) against the printed 3.7/2.7/12.5"; with each '
+            "installation's mean removed it would be "
+            + ", ".join(f'{paper_demeaned[k]:.1f}"' for k in ("pitch", "roll", "heading"))
+            + ". Its installation means are heading "
             + ", ".join(f'{fit[j]["heading"]["mean_arcsec"]:+.1f}"' for j in sorted(fit))
-            + "), so a constant heading offset common to all rows, such as the "
+            + ", pitch "
+            + ", ".join(f'{fit[j]["pitch"]["mean_arcsec"]:+.1f}"' for j in sorted(fit))
+            + ". A constant heading offset common to all 24 rows, such as the "
             f'{c_off:+.0f}" the rotation-axis asymmetry leaves without the encoder aid '
-            "(section c), is invisible in it. What the check can show is whether the scatter "
-            "fits the filter's σ; it cannot show the paper's absolute accuracy."
+            "(section c), does not enter any std: what the check can show is whether the "
+            "scatter fits the filter's σ, not the paper's absolute accuracy."
         ),
         figures=[_fig(rows, ctx)],
         tables=[table, inst_table, fit_table],
@@ -480,18 +535,30 @@ def run(ctx: Context) -> Section:
             f'{expected_h:.1f}" (filter σ and mounting): ratio '
             f"{std['heading'] / expected_h:.2f}, 99 % band [{lo:.2f}, {hi:.2f}]. The white-"
             f"noise bound of the simulated gyro (ARW 0.001 °/√h, the paper's simulation value) "
-            f'is {bound:.1f}"; the experiment\'s ARW is not stated, and 12.5" as a 1σ scatter '
-            f"implies ARW ≲ {arw_for_paper:.5f} °/√h.",
+            f'is {bound:.1f}"; the experiment\'s ARW is not stated. 12.5" as the std of 24 '
+            f'rows puts the σ behind it in {s_lo:.1f}–{s_hi:.1f}" (95 %, χ² with {dof} dof), '
+            f"so the white-noise bound it allows implies ARW ≲ {arw_for_paper:.5f} °/√h "
+            f"({arw_interval[0]:.5f}–{arw_interval[1]:.5f} °/√h, 95 %).",
+            f"Without the encoder aid (the paper's configuration) the heading std is "
+            f'{std_off:.1f}" about a mean of {float(np.mean(head_off)):+.1f}" (filter σ '
+            f'{sigma_off:.1f}"). The paper concludes "better than 15"": '
+            f'{len(paper_over_15)} of its own {len(paper_head)} printed headings exceed 15" '
+            f'(the largest {max(abs(h) for h in paper_head):.1f}").',
             f'Level std {std["pitch"]:.1f}" / {std["roll"]:.1f}" comes from the mounting and '
             'table-tilt spreads we assumed (about the paper\'s 3.7"/2.7" by construction); the '
             "level means carry the misalignment's level error ≈ m (section a, eq. 15).",
-            "The paper's level columns are zero-mean per installation and follow a "
-            "once-per-revolution sinusoid of the table heading (amplitudes "
+            "The paper's level columns have installation means of "
+            + ", ".join(
+                f'{fit[j]["pitch"]["mean_arcsec"]:+.1f}/{fit[j]["roll"]["mean_arcsec"]:+.1f}"'
+                for j in sorted(fit)
+            )
+            + " (pitch/roll) and follow a once-per-revolution sinusoid of the table heading "
+            "(amplitudes "
             + ", ".join(
                 f'{fit[j]["pitch"]["amplitude_arcsec"]:.1f}/{fit[j]["roll"]["amplitude_arcsec"]:.1f}"'
                 for j in sorted(fit)
             )
-            + " pitch/roll): they measure the turntable's level after removing each "
-            "installation's offset, not the alignment's level accuracy.",
+            + " pitch/roll): a level reference fixed in the navigation frame, the turntable's "
+            "tilt, rather than the alignment's level accuracy.",
         ],
     )

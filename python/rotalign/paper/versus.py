@@ -14,7 +14,10 @@ import math
 from typing import Any
 
 from rotalign import units as u
-from rotalign.paper.common import Context, Section, Table, paper_sensor
+from rotalign.align import Tuning
+from rotalign.config import SensorSpec
+from rotalign.paper.common import Context, Section, Table, paper_sensor, simulate_align
+from rotalign.paper.modulation import scheme_spec
 
 __all__ = ["run"]
 
@@ -23,6 +26,32 @@ def _tail(p: float) -> str:
     """Return the probability of the paper's value or further out on its side, for display."""
     t = min(p, 1.0 - p)
     return f"= {t:.2g}" if t >= 1e-4 else "< 1e-4"
+
+
+def _static_filter_terms(ctx: Context) -> dict[str, float]:
+    """Run static alignment with one deterministic term at a time through the filter (one pass).
+
+    The decomposition of section a is the closed-form prediction (the modulation analysis);
+    these are what a single noise-free filter run gives for each term alone.
+    """
+    cfg = ctx.config
+    g = paper_sensor(cfg).gyro
+    a = paper_sensor(cfg).accel
+    terms: dict[str, dict[str, Any]] = {
+        "gyro bias (constant)": {"gyro": {"bias_dph": list(g.bias_dph)}},
+        "gyro ramp": {"gyro": {"ramp": g.ramp.model_dump() if g.ramp else None}},
+        "accel bias": {"accel": {"bias_ug": list(a.bias_ug)}},
+        "misalignment x Earth rate": {
+            "gyro": {"misalignment_arcsec": g.misalignment_arcsec.model_dump()}
+        },
+    }
+    out = {}
+    spec = scheme_spec("static", cfg)
+    for name, upd in terms.items():
+        sens = SensorSpec.model_validate({"description": f"static, {name} only", **upd})
+        r = simulate_align(cfg, spec, sens, encoder="off", tuning=Tuning.navigation_grade())
+        out[name] = r.final_error_arcsec
+    return out
 
 
 def run(ctx: Context, sections: dict[str, Section]) -> Section:
@@ -76,6 +105,9 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
     decomposition["other terms"] = a["schemes"]["static"]["heading_arcsec"] - sum(
         decomposition.values()
     )
+    filter_terms = _static_filter_terms(ctx)
+    tp_m = lit["two-position"]["arcmin_reading"]
+    tp_on, imp_on = cs["two-position"]["heading"], imp["heading"]
 
     def readings(name: str) -> str:
         r = lit[name]
@@ -118,15 +150,19 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
             'single-position: "within 120""',
             f"the paper's 10 runs: mean {lit['static']['mean_arcsec']:+.0f}\", std "
             f'{lit["static"]["std_arcsec"]:.0f}", RMS {lit["static"]["rms_arcsec"]:.0f}"; '
-            f'deterministic {st["deterministic_arcsec"]:+.0f}" = '
+            f'deterministic (filter, all terms) {st["deterministic_arcsec"]:+.0f}"; closed-form '
+            "prediction (section a's modulation analysis): "
             + " + ".join(f'{v:+.1f}" ({k})' for k, v in decomposition.items())
-            + " (section a)",
+            + "; one filter run per term alone: "
+            + ", ".join(f'{v:+.1f}" ({k})' for k, v in filter_terms.items()),
             f"{readings('static')}. Bias-limited: the closed form −ε_E/(Ω cos L) is "
-            f'{static_bias:+.1f}" for 0.02 °/h east (the filter reports a share of it plus the '
-            f"vertical lag), the ramp's held value would give {static_ramp:+.1f}\" but the "
-            f'filter weights its history ({decomposition["gyro ramp"]:+.1f}"), tan L·∇_E/g '
-            f'{static_accel:+.1f}" (docs/theory.md §1.2). 120" needs ε_E ≈ '
-            f"{eps_for_120:.4f} °/h.",
+            f'{static_bias:+.1f}" for 0.02 °/h east; the prediction adds the vertical lag '
+            f'({decomposition["gyro bias (constant)"]:+.1f}"), the single-pass filter run gives '
+            f"{filter_terms['gyro bias (constant)']:+.1f}\" for the drift alone. The ramp's held "
+            f'value would give {static_ramp:+.1f}" but the filter weights its history '
+            f'(prediction {decomposition["gyro ramp"]:+.1f}", filter run '
+            f'{filter_terms["gyro ramp"]:+.1f}"), tan L·∇_E/g {static_accel:+.1f}" '
+            f"(docs/theory.md §1.2). 120\" needs ε_E ≈ {eps_for_120:.4f} °/h.'",
         ],
         [
             "§3.1.5, fig. 6",
@@ -134,9 +170,10 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
             f"the paper's 10 runs: std {lit['two-position']['std_arcsec']:.1f}\", RMS "
             f'{lit["two-position"]["rms_arcsec"]:.1f}"; σ {tp["sigma_arcsec"]:.1f}", '
             f'deterministic {lit["two-position"]["mu_arcsec"]:+.1f}"',
-            '30′ = 1800" is far above any plausible value; read as 30": '
-            f"{readings('two-position')}. Improbable under either reading, not a mere "
-            "misprint.",
+            'An unknown misprint (the printed unit is arcmin); both readings: as 30′ = 1800": '
+            f"as a 10-run std P {_tail(tp_m['p_std_below'])} ({tp_m['as_std']}), as an RMS P "
+            f'{_tail(tp_m["p_rms_below"])} ({tp_m["as_rms"]}); as 30": '
+            f"{readings('two-position')}.",
         ],
         [
             "§3.1.5, fig. 6",
@@ -169,15 +206,17 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
         [
             "§3.1.5, §4",
             "rotation beats single- and two-position alignment",
-            f"paper's filter (no aid), RMS over {n_runs} runs: two-position "
+            f"rotalign's filter without the aid, RMS over {n_runs} runs: two-position "
             f'{tp["rms_arcsec"]:.0f}", (b) {cs["typical"]["off"]["rms_arcsec"]:.0f}", (c) '
             f'{imp["off"]["rms_arcsec"]:.0f}"; with the aid: two-position '
             f'{cs["two-position"]["heading"]["rms_arcsec"]:.0f}", (c) '
             f'{imp["heading"]["rms_arcsec"]:.0f}"',
             "Against single-position: yes. Against two-position: reversed with the paper's set "
-            "and filter — two-position has about half the RMS of (b)/(c), because the "
-            "rotation-axis asymmetry is not modulated. With the encoder aid rotation wins "
-            'narrowly (white noise only: σ 53.5" against 59").',
+            "and rotalign's filter (navigation-grade tuning) — two-position has about half the "
+            "RMS of (b)/(c), because the rotation-axis asymmetry is not modulated; the paired "
+            "tests and the second tuning are in the verdict table. With the encoder aid: σ "
+            f'{imp_on["sigma_arcsec"]:.1f}" for (c) against {tp_on["sigma_arcsec"]:.1f}" for '
+            "two-position (white noise only).",
         ],
         [
             "§2",
@@ -269,8 +308,11 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
             f'{tt["expected_heading_std_arcsec"]:.1f}")',
             f"Below the {tt['noise_bound_arcsec']:.1f}\" bound of the simulations' ARW 0.001 "
             "°/√h; the experiment's ARW is not stated. 12.5\" as a 1σ scatter implies ARW ≲ "
-            f"{tt['arw_for_paper_heading_dpsh']:.5f} °/√h. The std is taken with the "
-            "installation means removed, which hides any constant offset (section d).",
+            f"{tt['arw_for_paper_heading_dpsh']:.5f} °/√h "
+            f"({tt['arw_for_paper_heading_interval_95_dpsh'][0]:.5f}–"
+            f"{tt['arw_for_paper_heading_interval_95_dpsh'][1]:.5f} °/√h, 95 %). The printed std "
+            f'is the plain std of its 24 rows ({tt["paper_std_recomputed_arcsec"][2]:.1f}"); a '
+            "constant offset common to all rows would not enter it (section d).",
         ],
         [
             "§2",
@@ -314,6 +356,8 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
         "duration_for_10_arcsec_s": t_for_10,
         "rate_for_0p35_s_dps": rate_for_035,
         "static_decomposition_arcsec": decomposition,
+        "static_decomposition_is": "closed-form prediction (section a's modulation analysis)",
+        "static_filter_run_per_term_arcsec": filter_terms,
         "rows": [{"where": r[0], "paper": r[1], "ours": r[2], "reason": r[3]} for r in rows],
     }
     return Section(
