@@ -35,7 +35,7 @@ header .cite { color: #333; font-style: italic; }
 nav ul { columns: 2; margin: 0.5em 0; list-style: none; padding-left: 1em; }
 details { margin: 0.8em 0 1.2em; }
 details > summary { cursor: pointer; font-weight: bold; }
-.verdicts td:nth-child(2) { font-weight: bold; }
+.verdicts td:nth-child(3) { font-weight: bold; }
 dl.appendix dt { font-weight: bold; margin-top: 0.6em; }
 dl.appendix dd { margin: 0.2em 0 0.4em 1.2em; }
 figure { margin: 1.2em 0; text-align: center; break-inside: avoid; page-break-inside: avoid; }

@@ -269,7 +269,8 @@ def paired_rms(a: Iterable[float], b: Iterable[float], confidence: float = 0.95)
     -------
     dict
         ``runs``, ``rms_a_arcsec``, ``rms_b_arcsec``, ``ratio`` (RMS_a / RMS_b), ``ratio_ci``
-        (its interval: the delta method on the paired mean squares, t quantile), ``t`` and
+        (its interval: the delta method for the log of the ratio of paired mean squares,
+        t quantile), ``t`` and
         ``p_two_sided`` (P(|T| >= |t|) of the paired test).
     """
     x, y = [float(v) for v in a], [float(v) for v in b]
@@ -285,12 +286,14 @@ def paired_rms(a: Iterable[float], b: Iterable[float], confidence: float = 0.95)
     p = 2.0 * (1.0 - t_cdf(abs(t), n - 1)) if math.isfinite(t) else 0.0
     q = _t_quantile(0.5 + confidence / 2.0, n - 1)
     # The ratio of mean squares R = <a²>/<b²> by the delta method on the paired residuals
-    # r_i = a_i² - R b_i² (both means uncertain, their correlation kept).
+    # r_i = a_i² - R b_i² (both means uncertain, their correlation kept), for log R.
     ms_a = sum(p_ * p_ for p_ in x) / n
     big_r = ms_a / ms_b
     r = [p_ * p_ - big_r * q_ * q_ for p_, q_ in zip(x, y, strict=True)]
     se_r = math.sqrt(sum(v * v for v in r) / (n - 1) / n) / ms_b
-    lo, hi = max(big_r - q * se_r, 0.0), big_r + q * se_r
+    # On the log scale, so the interval of a ratio stays positive with few runs.
+    half = q * se_r / big_r if big_r > 0 else math.inf
+    lo, hi = big_r * math.exp(-half), big_r * math.exp(half)
     return {
         "runs": n,
         "rms_a_arcsec": math.sqrt(ms_a),
