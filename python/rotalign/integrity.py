@@ -86,7 +86,8 @@ def _encoder_scale(v: dict[str, float]) -> str:
         )
     return (
         f"the encoder angle is {r:.8g} (1-sigma {s:.2g}) times the z-gyro angle: encoder scale "
-        f"error? use --theta-scale {1.0 / r:.8g}"
+        f"error (use --theta-scale {1.0 / r:.8g}), or a z-gyro scale factor beyond the "
+        "tuning's (a lower grade: use --sensor, with its gyro scale_factor_ppm)?"
     )
 
 
@@ -107,11 +108,24 @@ def _latitude(v: dict[str, float]) -> str:
     )
 
 
+def _imu_axes(v: dict[str, float]) -> str:
+    return (
+        f"the gyros' Earth rate and the accelerometers' up agree only with the x, y axes of one "
+        f"triad negated (latitude {_deg(v, 'lat_estimate_rad')} as read, "
+        f"{_deg(v, 'lat_flipped_rad')} with the flip, 1-sigma {_deg(v, 'lat_sigma_rad')}; "
+        f"given {_deg(v, 'lat_given_rad')}): gyro and accelerometer axes disagree, the heading "
+        "is then 180 deg off. Negate x, y of the wrong triad: accelerometers --accel-axes "
+        "x=L,y=B,z=U, or gyros --imu-axes x=L,y=B,z=U --accel-axes rfu (for an rfu log; "
+        "compose with your --imu-axes otherwise)"
+    )
+
+
 def _gravity(v: dict[str, float]) -> str:
     g, e = v.get("gravity_mps2", math.nan), v.get("expected_mps2", math.nan)
     return (
         f"mean |f| = {g:.6g} m/s^2, normal gravity at the site is {e:.6g} m/s^2: accelerometer "
-        "units or scale, or the height? check --accel-units and --height-m"
+        "units or scale, or the height? check --accel-units and --height-m; or accelerometers "
+        "of a lower grade than the tuning (bias, scale factor): use --sensor"
     )
 
 
@@ -216,6 +230,7 @@ CODES: dict[str, Any] = {
     "encoder_scale": _encoder_scale,
     "encoder_latency": _encoder_latency,
     "latitude_mismatch": _latitude,
+    "imu_axes_mismatch": _imu_axes,
     "gravity_magnitude": _gravity,
     "axis_not_up": _axis,
     "time_base": _time_base,
