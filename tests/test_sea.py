@@ -223,3 +223,34 @@ def test_sweep_axes_gain_the_sea_state_and_the_lever_arm(tmp_path: Path) -> None
     g.write_text("[sweep]\nseeds = 1\n[base]\nduration_s = 120.0\n")
     assert load_spec(g).points()[0].key == by[("none", (0.0, 0.0, 0.0))].key
     assert len({p.key for p in points}) == 4
+
+
+def test_a_swing_at_anchor_is_aligned_with_an_honest_sigma() -> None:
+    # The gyros follow a slow yaw exactly; only the encoder aid (a constant carrier heading)
+    # breaks. Default options detect the swing and turn the aid off: no warning, and the
+    # answer within its sigma. 12 runs: RMS/sigma of heading, pitch, roll inside the two-sided
+    # 99 % chi-square band of N = 12 ([0.53, 1.53]); with the aid on it is ~15 (README).
+    from rotalign.align import AlignOptions
+    from rotalign.montecarlo import chi_ratio_band, monte_carlo
+
+    log = simulate(
+        "improved", sensor="paper", seed=21, sea="anchor", lever_arm_to_motion_centre_m=ARM
+    )
+    r = align(log, lat_deg=39.9, tuning="paper")
+    assert r.base is not None and r.base.slow_yaw_only and r.base.handled_by
+    assert r.config["options"]["encoder_used"] == "off"
+    assert r.warnings == []
+    mc = monte_carlo(
+        "improved",
+        runs=12,
+        seed=21,
+        sensor="paper",
+        sea="anchor",
+        lever_arm_to_motion_centre_m=ARM,
+        options=AlignOptions(encoder="off"),
+    )
+    lo, hi = chi_ratio_band(12)
+    rms = np.sqrt(np.mean(mc.error_arcsec**2, axis=0))
+    sigma = np.sqrt(np.mean(mc.sigma_arcsec**2, axis=0))
+    for ratio in rms / sigma:
+        assert lo <= ratio <= hi, (rms, sigma, lo, hi)

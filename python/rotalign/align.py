@@ -38,7 +38,7 @@ import numpy as np
 from rotalign import __version__, _core
 from rotalign import units as u
 from rotalign._errors import ConfigError
-from rotalign.base import BaseMotion, base_warnings, resolve_base
+from rotalign.base import BaseMotion, base_warnings, fit_to_base, resolve_base
 from rotalign.encoder import EncoderCorrection, correct_encoder
 from rotalign.integrity import IntegrityWarning, check_time_base, from_finding, warning
 from rotalign.io import ImuLog, read_log, validate_log
@@ -734,6 +734,8 @@ def align(
         warnings.append(
             warning("short_window", coarse_s=opts_used.coarse_s, duration_s=log.duration_s)
         )
+    base_motion = resolve_base(log, base)
+    base_motion, opts_used = fit_to_base(base_motion, opts_used)
     cfg, mode = _core_config(lat_deg, height_m, tun, opts_used, log.theta is not None)
     log, applied = correct_encoder(log, encoder_correction or EncoderCorrection(), cfg)
     t_start = float(log.t[0] - (log.t[1] - log.t[0])) if len(log) > 1 else 0.0
@@ -770,7 +772,6 @@ def align(
     }
     theta_end = raw["theta_end"]
     warnings.extend(from_finding(f) for f in raw["findings"])
-    base_motion = resolve_base(log, base)
     warnings = base_warnings(base_motion, warnings)
     return AlignResult(
         imu=AttitudeResult._from_core(raw["imu"]),

@@ -107,6 +107,8 @@ class BaseMotion:
     yaw_wander_arcsec, yaw_wander_noise_arcsec : float or None
         RMS of the detrended yaw angle (z gyro less encoder; a swing at anchor) and its
         still-base prediction, arcsec; None without an encoder angle.
+    handled_by : str
+        How the alignment accounted for the sway ("" when it did not).
     """
 
     model: str
@@ -117,11 +119,25 @@ class BaseMotion:
     heave: SwayLine | None = None
     yaw_wander_arcsec: float | None = None
     yaw_wander_noise_arcsec: float | None = None
+    handled_by: str = ""
 
     @property
     def swaying(self) -> bool:
         """True for a swaying base."""
         return self.model == "swaying"
+
+    @property
+    def slow_yaw_only(self) -> bool:
+        """True when only the heading swings, slower than a minute (a ship at anchor)."""
+        yaw = self.yaw
+        others = (self.pitch, self.roll, self.heave)
+        return (
+            self.source == "detected"
+            and yaw is not None
+            and yaw.swaying
+            and yaw.period_s >= 60.0
+            and not any(line is not None and line.swaying for line in others)
+        )
 
     def summary(self) -> str:
         """One line for the terminal: the model and the swaying channels' lines."""
@@ -139,7 +155,8 @@ class BaseMotion:
             parts.append(f"slow yaw swing, {self.yaw_wander_arcsec or 0.0:.0f} arcsec RMS")
         if self.heave is not None and self.heave.swaying:
             parts.append(f"heave {self.heave.amplitude:.2g} m/{self.heave.period_s:.0f} s")
-        return "base: swaying (detected: " + ", ".join(parts) + ")"
+        line = "base: swaying (detected: " + ", ".join(parts) + ")"
+        return f"{line}; {self.handled_by}" if self.handled_by else line
 
     def to_dict(self) -> dict[str, Any]:
         """Return the JSON object ``{model, source, pitch, roll, yaw, heave}``."""
@@ -151,6 +168,7 @@ class BaseMotion:
             ("heave", self.heave, False),
         ):
             d[name] = None if line is None else line.to_dict(angular)
+        d["handled_by"] = self.handled_by or None
         d["yaw_wander_arcsec"] = self.yaw_wander_arcsec
         d["yaw_wander_noise_arcsec"] = self.yaw_wander_noise_arcsec
         return d
@@ -242,6 +260,37 @@ def resolve_base(log: ImuLog, base: str = "auto") -> BaseMotion:
     return detect_base(log)
 
 
+#: What the encoder's heading-constancy aid assumes (a constant carrier heading) is what a slow
+#: swing breaks; the checks that compare the encoder with the z gyro see the same swing.
+_YAW_EXPLAINS: tuple[str, ...] = ("innovation_encoder", "encoder_scale", "encoder_latency")
+
+
+def fit_to_base(base: BaseMotion, options: Any) -> tuple[BaseMotion, Any]:
+    """Return the base and the aligner options adapted to it.
+
+    A heading that only swings slowly (``slow_yaw_only``: a ship at anchor) breaks nothing but
+    the encoder heading-constancy aid, which assumes a constant carrier heading; the gyros
+    follow the swing. With ``encoder="auto"`` the aid is then turned off (measured: RMS/sigma
+    of heading 15 with it, 0.98 without, 60 runs). Anything else is left to ``base_warnings``.
+
+    Parameters
+    ----------
+    base : BaseMotion
+        The base model.
+    options : AlignOptions
+        The aligner options (``encoder`` is read).
+
+    Returns
+    -------
+    tuple
+        ``(base, options)``, the base with ``handled_by`` set when the options changed.
+    """
+    if base.slow_yaw_only and options.encoder == "auto":
+        base = replace(base, handled_by="encoder aid off: it assumes a constant carrier heading")
+        options = replace(options, encoder="off")
+    return base, options
+
+
 def base_warnings(base: BaseMotion, warnings: list[IntegrityWarning]) -> list[IntegrityWarning]:
     """Return the warnings with a swaying base's own warning in place of those it explains.
 
@@ -261,6 +310,25 @@ def base_warnings(base: BaseMotion, warnings: list[IntegrityWarning]) -> list[In
     """
     if not base.swaying:
         return warnings
+    if base.handled_by:
+        # The alignment accounted for the swing; the encoder's own checks saw only the swing,
+        # and so does the latitude check's vertical share (z gyro less encoder: the swing's
+        # mean yaw rate, 2 deg over 480 s, is a fifth of the Earth's) when its latitude
+        # estimate itself is within 3 sigma of the given one.
+        def by_swing(w: IntegrityWarning) -> bool:
+            if w.code in _YAW_EXPLAINS:
+                return True
+            if w.code != "latitude_mismatch":
+                return False
+            v = w.values
+            est, given, sig = (
+                v.get(k) for k in ("lat_estimate_rad", "lat_given_rad", "lat_sigma_rad")
+            )
+            if est is None or given is None or sig is None:
+                return False
+            return bool(abs(est - given) < 3.0 * sig)
+
+        return [w for w in warnings if not by_swing(w)]
     if any(w.code in GROSS_FAULTS for w in warnings):
         # The log's axes, units or time base are wrong: no sway can be judged from it.
         return warnings
