@@ -410,6 +410,26 @@ fault_options = _stack(
 )
 
 
+# A moored ship's sway (simulate, montecarlo).
+sea_options = _stack(
+    click.option(
+        "--sea",
+        default=None,
+        metavar="calm|moderate|rough|anchor|FILE",
+        help="Carrier sway: a sea-state preset or TOML/JSON file (default: a still carrier).",
+    ),
+    click.option(
+        "--lever-arm-to-motion-centre-m",
+        "motion_lever",
+        type=(FINITE, FINITE, FINITE),
+        default=(0.0, 0.0, 0.0),
+        show_default=True,
+        metavar="X Y Z",
+        help="The IMU's position from the ship's centre of rotation, m (x right, y bow, z up).",
+    ),
+)
+
+
 def _faults(values: dict[str, Any]) -> tuple[Any, tuple[float, float]]:
     """Return simulate's ``EncoderErrors`` and axis tilt (arcsec) from the fault options."""
     from rotalign.sim import EncoderErrors
@@ -459,6 +479,7 @@ def _command_line(scheme: str, opts: dict[str, Any], fixed: dict[str, Any]) -> s
     help="Output log: .csv (t,dthx,dthy,dthz,dvx,dvy,dvz,theta) or .npz.",
 )
 @fault_options
+@sea_options
 def simulate(
     scheme: str,
     duration_s: float,
@@ -471,9 +492,11 @@ def simulate(
     sensor: str,
     seed: int,
     out: Path,
+    sea: str | None,
+    motion_lever: tuple[float, float, float],
     **opts: Any,
 ) -> None:
-    """Simulate a still carrier whose IMU turns by a scheme, and write the log.
+    """Simulate a still or swaying carrier whose IMU turns by a scheme, and write the log.
 
     The log holds increments over each interval in the IMU frame (right-front-up, rad and m/s)
     and the encoder angle theta (rad); the seed, command, versions, scheme, sensor, encoder
@@ -499,6 +522,10 @@ def simulate(
         "seed": seed,
         **{k: v for k, v in faults.items() if v != _FAULT_DEFAULTS[k]},
     }
+    if sea is not None:
+        fixed["sea"] = sea
+    if sea is not None or motion_lever != (0.0, 0.0, 0.0):
+        fixed["lever_arm_to_motion_centre_m"] = " ".join(f"{x:g}" for x in motion_lever)
     log = simulate_log(
         spec,
         lat_deg=lat_deg,
@@ -512,6 +539,8 @@ def simulate(
         seed=seed,
         encoder=encoder,
         axis_tilt_arcsec=tilt,
+        sea=sea,
+        lever_arm_to_motion_centre_m=motion_lever,
     )
     write_log(out, log, {"command": _command_line(scheme, opts, fixed)})
     click.echo(
@@ -682,6 +711,13 @@ def _align_options(opts: dict[str, Any]) -> AlignOptions:
     is_flag=True,
     help="Exit with status 3 when there is any integrity warning (the JSON is still written).",
 )
+@click.option(
+    "--base",
+    type=click.Choice(["auto", "still", "swaying"]),
+    default="auto",
+    show_default=True,
+    help="The carrier's base: auto detects a swaying one (a moored ship) from the log.",
+)
 @plot_option
 def align(
     log: Path,
@@ -695,6 +731,7 @@ def align(
     theta_scale: float,
     encoder_latency_s: str,
     strict: bool,
+    base: str,
     plot_dir: Path | None,
     **opts: Any,
 ) -> int:
@@ -748,6 +785,7 @@ def align(
         tuning=tuning,
         options=options,
         encoder_correction=correction,
+        base=base,
     )
     # The reader's notes join the integrity warnings, except the still/turning spans: a
     # description of every log, not a warning (they go into the JSON as "segments").
@@ -762,6 +800,8 @@ def align(
     console = _console(stderr=table_to_stderr(json_out, history_out))
     print_alignment(result, console, extras.get("truth"))
     print_sensor_axes(result, read.axes, console)
+    if result.base is not None:
+        console.print(result.base.summary(), highlight=False)
     for w in result.warnings:
         click.echo(f"rotalign: warning: {w.code}: {_one_line(w.message)}", err=True)
     if plot_dir is not None:
@@ -886,6 +926,7 @@ def _write_history(path: Path, result: Any) -> None:
     default=None,
     help="Threads of the core [default: all cores]; the results do not depend on it.",
 )
+@sea_options
 @filter_options
 @json_option
 @plot_option
@@ -905,6 +946,8 @@ def montecarlo(
     turn_on_gyro_dph: float,
     turn_on_accel_ug: float,
     jobs: int | None,
+    sea: str | None,
+    motion_lever: tuple[float, float, float],
     json_out: Path | None,
     plot_dir: Path | None,
     **opts: Any,
@@ -957,6 +1000,8 @@ def montecarlo(
             turn_on_accel_ug=turn_on_accel_ug,
             progress=lambda done, total: bar.update(task, completed=done),
             jobs=jobs,
+            sea=sea,
+            lever_arm_to_motion_centre_m=motion_lever,
         )
     print_montecarlo(result, _console(stderr=table_to_stderr(json_out)))
     if plot_dir is not None:
