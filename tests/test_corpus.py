@@ -41,6 +41,7 @@ FIX = {
     "encoder_latency": "--encoder-latency-s",
     "latitude_mismatch": "--lat-deg",
     "imu_axes_mismatch": "--accel-axes",
+    "gyro_units": "--gyro-units",
     "gravity_magnitude": "--accel-units",
     "axis_not_up": "--imu-",  # --imu-frame or --imu-axes
     "time_base": "--time-units",
@@ -183,6 +184,7 @@ _CONTRACT = {
     "encoder_latency",
     "latitude_mismatch",
     "imu_axes_mismatch",
+    "gyro_units",
     "gravity_magnitude",
     "axis_not_up",
     "time_base",

@@ -78,6 +78,7 @@ FIXES = {
     "encoder_latency": "--encoder-latency-s auto",
     "latitude_mismatch": "--lat-deg",
     "imu_axes_mismatch": "--accel-axes",
+    "gyro_units": "--gyro-units",
     "gravity_magnitude": "--accel-units",
     "axis_not_up": "--imu-frame",
     "time_base": "--time-units",

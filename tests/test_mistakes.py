@@ -70,3 +70,32 @@ def test_triads_that_disagree_on_x_y_are_named_and_the_advice_works(
     assert d2["warnings"] == [], d2["warnings"]
     err = _heading_error_arcsec(d2, truth)
     assert abs(err) <= 5.0 * d2["imu"]["heading_sigma_arcsec"], err
+
+
+@pytest.mark.parametrize(
+    ("scheme", "rate_dps"), [("static", None), ("improved", 9.0), ("continuous", 9.0)]
+)
+def test_gyros_in_degrees_read_as_radians_name_gyro_units_first(
+    cli: Callable[..., Run], tmp_path: Path, scheme: str, rate_dps: float | None
+) -> None:
+    # Degrees read as radians: every rate 57.3 times too large (a 9 deg/s table reads 516 deg/s;
+    # at 18 deg/s the reader refuses 1031 deg/s, naming the unit). The encoder runs at 1/57.3
+    # of the z gyro and the Earth rate says no latitude: both consequences. The gyros' rate
+    # against the Earth rate names the cause; following --gyro-units deg gives a quiet, right
+    # answer.
+    from rotalign.config import SchemeSpec
+
+    spec = SchemeSpec(name=scheme, rate_dps=rate_dps)
+    log = simulate(spec, lat_deg=LAT, duration_s=480.0, sensor="paper", seed=22)
+    path = tmp_path / "deg.csv"
+    write_log(path, replace(log, dtheta=np.degrees(log.dtheta)))
+    r, d = _run(cli, path, tmp_path / "a.json")
+    codes = [w["code"] for w in d["warnings"]]
+    assert codes[:1] == ["gyro_units"], (codes, r.err)
+    assert not {"encoder_units", "encoder_scale", "latitude_mismatch"} & set(codes), codes
+    message = d["warnings"][0]["message"]
+    assert "--gyro-units deg" in message
+    r2, d2 = _run(cli, path, tmp_path / "b.json", "--gyro-units", "deg")
+    assert d2["warnings"] == [], d2["warnings"]
+    err = _heading_error_arcsec(d2, log.meta["truth"])
+    assert abs(err) <= 5.0 * d2["imu"]["heading_sigma_arcsec"], err

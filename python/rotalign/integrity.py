@@ -120,6 +120,21 @@ def _imu_axes(v: dict[str, float]) -> str:
     )
 
 
+def _gyro_units(v: dict[str, float]) -> str:
+    r = v.get("earth_rate_ratio", math.nan)
+    where = "the still IMU's gyros" if v.get("still", 0.0) else "the x/y gyros between turns"
+    if r < 1.0:
+        return (
+            f"{where} read {r:.3g} times the Earth rate: gyros in radians declared as degrees? "
+            "use --gyro-units rad (increments) or rad/s (rates)"
+        )
+    return (
+        f"{where} read {r:.3g} times the Earth rate (degrees read as radians give 57.3): gyro "
+        "units? use --gyro-units deg (increments) or deg/s (rates); the encoder and latitude "
+        "checks wait for it"
+    )
+
+
 def _gravity(v: dict[str, float]) -> str:
     g, e = v.get("gravity_mps2", math.nan), v.get("expected_mps2", math.nan)
     return (
@@ -231,6 +246,7 @@ CODES: dict[str, Any] = {
     "encoder_latency": _encoder_latency,
     "latitude_mismatch": _latitude,
     "imu_axes_mismatch": _imu_axes,
+    "gyro_units": _gyro_units,
     "gravity_magnitude": _gravity,
     "axis_not_up": _axis,
     "time_base": _time_base,

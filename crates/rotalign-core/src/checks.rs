@@ -284,6 +284,9 @@ struct Sums {
     outer: Matrix3<f64>,
     /// The first and the last stretch of the log, for the base's own net rotation.
     ends: [EndWindow; 2],
+    /// Per one-second block: the x, y, z angle increments and the block's length (the
+    /// gyro-units check).
+    blocks: Vec<[f64; 4]>,
     psi_range: f64,
     /// Largest range of the cumulative angle of any one gyro axis, rad.
     axis_range: f64,
@@ -342,6 +345,7 @@ fn sums(log: &ImuLog, earth_z: f64, h_med: f64) -> Sums {
         omega_p: Vector3::zeros(),
         outer: Matrix3::zeros(),
         ends: [EndWindow::default(); 2],
+        blocks: Vec::new(),
         psi_range: 0.0,
         axis_range: 0.0,
         time: 0.0,
@@ -353,6 +357,8 @@ fn sums(log: &ImuLog, earth_z: f64, h_med: f64) -> Sums {
     let duration = n as f64 * h_med;
     let m = ((END_FRACTION * duration).min(END_MAX_S) / h_med).round().clamp(1.0, (n / 4).max(1) as f64) as usize;
     let mut cum_back = Vector3::zeros();
+    let per = ((1.0 / h_med).round() as usize).max(1);
+    let mut block = (Vector3::zeros(), 0.0);
     for k in 0..n {
         let h = log.dt(k);
         let dth = Vector3::from(log.dtheta[k]);
@@ -388,6 +394,13 @@ fn sums(log: &ImuLog, earth_z: f64, h_med: f64) -> Sums {
         s.outer += dth * dth.transpose();
         s.time += h;
         cum_back += Vector3::new(cs * dth.x - sn * dth.y, sn * dth.x + cs * dth.y, dth.z);
+        block.0 += dth;
+        block.1 += h;
+        if (k + 1) % per == 0 {
+            let (b, bh) = block;
+            s.blocks.push([b.x, b.y, b.z, bh]);
+            block = (Vector3::zeros(), 0.0);
+        }
         let end = if k < m {
             Some(0)
         } else if k >= n - m {
@@ -590,6 +603,47 @@ fn latitude(cfg: &AlignConfig, s: &Sums, vertical: Option<(f64, f64)>, still: bo
     Some(Latitude { estimate, sigma, z, flipped: Some((full_f, z_flipped)) })
 }
 
+/// The gyros' rate against the Earth rate, for gyro units (deg read as rad: 57.3×). On a still
+/// table the one-second blocks read the Earth rate plus the bias and the noise; on a turning
+/// one the x/y gyros, less their share of the turning, read the horizontal Earth rate (≤ Ω)
+/// plus the same. Tenfold that bound (no grade's bias does it) is a units mistake. Returns the
+/// measured rate over Ω and whether it is one.
+fn gyro_rate_ratio(s: &Sums, cfg: &AlignConfig, still: bool, table_still: bool, h_med: f64) -> Option<(f64, bool)> {
+    let fine = &cfg.fine;
+    let bias = fine.sigma_gyro_bias.iter().map(|b| b * b).sum::<f64>().sqrt();
+    let arw = fine.noise.gyro_white.iter().fold(0.0f64, |m, &x| m.max(x));
+    let t = s.time.max(f64::MIN_POSITIVE);
+    if still {
+        // Below a tenth of the Earth rate (radians declared as degrees): the mean rate over
+        // the log, beyond the bias band.
+        let r = (s.omega_p / t).norm() / OMEGA_IE;
+        if r < 0.1 && (1.0 - r) > (BAND * bias + BAND * arw / t.sqrt()) / OMEGA_IE {
+            return Some((r, true));
+        }
+    }
+    if s.blocks.len() < 5 {
+        return None;
+    }
+    let median = |mut v: Vec<f64>| {
+        let mid = v.len() / 2;
+        *v.select_nth_unstable_by(mid, f64::total_cmp).1
+    };
+    let rate = if table_still {
+        // Most one-second blocks of a still table: the whole Earth rate plus the bias.
+        median(s.blocks.iter().map(|b| Vector3::new(b[0], b[1], b[2]).norm() / b[3]).collect())
+    } else {
+        // The x/y gyros less their share of the turning (the raw regression on Δψ, which takes
+        // a misalignment and, for a constant rate, the bias): the rotating horizontal Earth rate
+        // is what is left, at most Ω plus the bias.
+        let zz = s.xz_yz_zz[2].max(f64::MIN_POSITIVE);
+        let (mx, my) = (s.xz_yz_zz[0] / zz, s.xz_yz_zz[1] / zz);
+        median(s.blocks.iter().map(|b| (b[0] - mx * b[2]).hypot(b[1] - my * b[2]) / b[3]).collect())
+    };
+    // A block's noise: the ARW over one second (a MEMS's 0.15 °/√h is 0.6 Ω).
+    let expected = OMEGA_IE + BAND * bias + BAND * arw / h_med.max(1.0).sqrt();
+    Some((rate / OMEGA_IE, rate > 10.0 * expected))
+}
+
 /// The checks before alignment: findings (empty on a clean log) and their statistics.
 pub fn before_alignment(log: &ImuLog, cfg: &AlignConfig) -> (Vec<Finding>, Diagnostics) {
     let mut findings = Vec::new();
@@ -613,7 +667,45 @@ pub fn before_alignment(log: &ImuLog, cfg: &AlignConfig) -> (Vec<Finding>, Diagn
     let t = s.time;
     let still = s.psi_range < MIN_TURN;
     diag.push(("turned_rad", s.psi_range));
-    if !still {
+    // Gyro units: when the gyros read tens of Earth rates, the findings that would follow (an
+    // encoder ratio of 1/57.3, a latitude of nonsense, the Earth rate's turn read as a turning
+    // axis off z or as an x/y share of it) are consequences, not causes.
+    // For units the IMU is still also when its encoder stands still or its z rate stays below
+    // a turntable's slowest (0.5°/s): a still IMU's Earth share read 57 times too large turns ψ
+    // by 80° in 8 min, which the turning test would take for a table's motion.
+    let median_z = {
+        let mut z: Vec<f64> = s.blocks.iter().map(|b| b[2].abs() / b[3]).collect();
+        let mid = z.len() / 2;
+        if z.is_empty() {
+            0.0
+        } else {
+            *z.select_nth_unstable_by(mid, f64::total_cmp).1
+        }
+    };
+    let table_still = still || median_z < 0.5 * DEG;
+    // Only for an IMU whose axes are right: gravity along +z and, turning, the turning about z
+    // (a table turning about x reads its whole rate on the x/y gyros).
+    let up_ok = {
+        let f = s.f_p / t;
+        (f.z / f.norm().max(f64::MIN_POSITIVE)).clamp(-1.0, 1.0).acos() <= MAX_AXIS_TILT
+    };
+    let eig = SymmetricEigen::new(s.outer);
+    let axis = eig.eigenvectors.column(eig.eigenvalues.imax()).into_owned();
+    let turn_ok = table_still || axis[2].abs().clamp(0.0, 1.0).acos() <= MAX_AXIS_TILT;
+    let gyro_units = match gyro_rate_ratio(&s, cfg, still, table_still, h_med) {
+        Some((r, true)) if up_ok && turn_ok => {
+            findings
+                .push(Finding::new("gyro_units", vec![("earth_rate_ratio", r), ("still", f64::from(u8::from(still)))]));
+            true
+        }
+        Some((r, _)) => {
+            diag.push(("gyro_earth_rate_ratio", r));
+            false
+        }
+        None => false,
+    };
+
+    if !still && !gyro_units {
         // The x/y gyros' share of the turning rate: a misalignment of the gyros to z, or the
         // IMU tilted on its table (its z axis off the rotation axis). A tilt leaves the IMU
         // attitude right but the carrier attitude through Rz(θ) off by up to the tilt, which
@@ -664,14 +756,12 @@ pub fn before_alignment(log: &ImuLog, cfg: &AlignConfig) -> (Vec<Finding>, Diagn
     let f_mean = s.f_p / t;
     let up_tilt = (f_mean.z / f_mean.norm().max(f64::MIN_POSITIVE)).clamp(-1.0, 1.0).acos();
     diag.push(("up_tilt_rad", up_tilt));
-    let eig = SymmetricEigen::new(s.outer);
-    let imax = eig.eigenvalues.imax();
-    let axis = eig.eigenvectors.column(imax);
     // The principal axis means something only when some axis turned by more than the Earth
     // rate alone turns any axis over the log (Ω·T: 10° in 40 min, where a still IMU's principal
     // axis is the Earth's, 90° − L from up). The up axis itself is gravity's (up_tilt).
     let earth_turn = OMEGA_IE * t;
-    let turn_tilt = if s.axis_range >= MIN_TURN + earth_turn { axis[2].abs().clamp(0.0, 1.0).acos() } else { 0.0 };
+    let turned = s.axis_range >= MIN_TURN + earth_turn && !gyro_units;
+    let turn_tilt = if turned { axis[2].abs().clamp(0.0, 1.0).acos() } else { 0.0 };
     diag.push(("turn_axis_tilt_rad", turn_tilt));
     let axis_bad = up_tilt > MAX_AXIS_TILT || turn_tilt > MAX_AXIS_TILT;
     if axis_bad {
@@ -687,14 +777,14 @@ pub fn before_alignment(log: &ImuLog, cfg: &AlignConfig) -> (Vec<Finding>, Diagn
                 "not_turning",
                 vec![("gyro_range_rad", e.gyro_range), ("encoder_range_rad", e.encoder_range)],
             ));
-        } else if e.gyro_range >= MIN_TURN && !axis_bad {
+        } else if e.gyro_range >= MIN_TURN && !axis_bad && !gyro_units {
             encoder_findings(&e, &mut findings, &mut diag);
             vertical = Some((e.earth_z, e.earth_z_sigma));
         }
     }
 
-    // Latitude (meaningless when the axes are wrong: the axis finding names the cause).
-    if !axis_bad {
+    // Latitude (meaningless when the axes or the gyro units are wrong: that finding names it).
+    if !axis_bad && !gyro_units {
         if let Some(l) = latitude(cfg, &s, vertical, still) {
             diag.push(("lat_estimate_rad", l.estimate));
             diag.push(("lat_sigma_rad", l.sigma));
