@@ -97,6 +97,11 @@ def print_alignment(
     if result.warnings:
         # Each warning is one stderr line (rotalign align prints them); the table counts them.
         console.print(f"warnings: {len(result.warnings)} (see stderr)")
+    # What no data can reveal goes one-to-one into the carrier heading: said every time.
+    console.print(
+        "not checkable from the data: the IMU's yaw on its plate, an axis mapping turned about "
+        "z, the encoder's zero"
+    )
 
 
 def print_user_axes(estimates: dict[str, Any], console: Console) -> None:

@@ -9,23 +9,31 @@
 //!   to second order), so the band is the vertical accelerometer prior plus a 200 µg floor for
 //!   gravity anomalies and scale factors.
 //! * **Up axis** — the mean specific force must point along +z (within 30°), and the turning
-//!   (principal axis of Σ Δθ Δθᵀ) must be about ±z.
+//!   (principal axis of Σ Δθ Δθᵀ) must be about ±z once some axis turned by more than the Earth
+//!   rate turns any axis over the log (a still IMU's principal axis is the Earth's).
+//! * **Gyro units** — one-second blocks of the gyros against the Earth rate (still: the whole
+//!   rate; turning: the x/y gyros less their turning share): tenfold the bound is a units
+//!   mistake, named ahead of the findings it would cause.
 //! * **Encoder** — the z-gyro angle ψ(t) = ∫ω_z is θ(t) plus a constant Earth-rate share c·t,
 //!   whatever the tilt (the carrier's z axis is fixed in n). Over epochs ~0.5 s apart, the
 //!   increments are fitted by least squares as Δψ − c_site·Δt = s·Δθ_enc + s·τ·Δθ̇ + δc·Δt +
 //!   a·Σ|Δψ| (θ̇ from the gyro at the epoch instant; a takes the z-gyro asymmetry, which a
-//!   back-and-forth scheme rectifies into a false vertical rate; nearly collinear columns are
-//!   left out). The encoder/gyro ratio 1/s gives sense, units and scale, τ the latency; each σ
-//!   is the fit's (residual scatter, floored at the tuning's noise per increment) plus a model
-//!   floor: the z-gyro scale and asymmetry priors for the ratio, and for τ an encoder error of
-//!   its own σ correlated with the rate (σ_enc/θ̇_rms).
+//!   back-and-forth scheme rectifies into a false vertical rate), each nuisance column with a
+//!   prior so that nearly collinear columns stay well posed, and τ and δc reported only when
+//!   the data inform them. The encoder/gyro ratio 1/s gives sense, units and scale (tested only
+//!   when its σ is well below its size), τ the latency; each σ is the fit's (residual scatter,
+//!   floored at the tuning's noise per increment) plus a model floor: the z-gyro scale prior for
+//!   the ratio, and for τ an encoder error of its own σ correlated with the rate (σ_enc/θ̇_rms).
 //! * **Latitude** — the horizontal gyros, turned back by ψ − c·t into the carrier, average the
-//!   horizontal Earth rate w; the accelerometers give the up direction u. With ω = (w, c), c
-//!   from the encoder fit (or ω the mean rate of a still IMU): |ω×u| against Ω cos L, and
-//!   L̂ = atan2(ω·u, |ω×u|) against L; σ from ARW/√T, the gyro bias prior (times the modulation
-//!   residual for the horizontal axes) and the x/y-gyro misalignment to the z rate (≤ 2·M/T
-//!   after turning back). A turning log without θ has no vertical share: only |ω×u| is tested
-//!   (the latitude's magnitude, not its sign).
+//!   horizontal Earth rate w (the base's own net rotation, seen by the accelerometers as a tilt
+//!   change between the log's two ends, removed); the accelerometers give the up direction u.
+//!   With ω = (w, c), c from the encoder fit (or ω the mean rate of a still IMU): |ω×u| against
+//!   Ω cos L, and L̂ = atan2(ω·u, |ω×u|) against L; σ from ARW/√T, the gyro bias prior (times
+//!   the modulation residual for the horizontal axes), the x/y-gyro misalignment to the z rate
+//!   (≤ 2·M/T after turning back) and the net rotation's estimate. A turning log without θ has
+//!   no vertical share: only |ω×u| is tested (the latitude's magnitude, not its sign). When the
+//!   test fails but passes with the x/y of one triad negated, the gyro and accelerometer axes
+//!   disagree (`imu_axes_mismatch`).
 //! * **Turning** — the IMU never turns although the encoder column moves (`not_turning`). A
 //!   still log without an encoder motion is a legitimate static alignment: no finding (its
 //!   bias-limited heading σ says what it is worth).
