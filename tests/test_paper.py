@@ -869,3 +869,17 @@ def test_theory_agrees_with_the_report(built: tuple[Path, dict[str, Any], str]) 
     ):
         lo, hi = (math.sqrt(sps.chi2.ppf(p, dof) / dof) for p in (0.05, 0.95))
         assert label.format(lo, hi) in text, (dof, lo, hi)
+
+
+def test_section_f_carries_the_verdicts(built: tuple[Path, dict[str, Any], str]) -> None:
+    # Every row of section f's comparison (figs. 2-4 included) carries its claim's verdict
+    # from the summary table, and the 18 deg/s row reads section e's Monte Carlo.
+    verdict = {r["id"]: r["verdict"] for r in built[1]["verdicts"]}
+    rows = res(built[1], "f")["rows"]
+    assert len(rows) >= 19
+    for r in rows:
+        assert r["verdict"] == verdict[r["claim_id"]], r
+    assert {"fig2-constant", "fig2-ramp", "fig3-scale", "fig4"} <= {r["claim_id"] for r in rows}
+    rate = next(r for r in rows if r["claim_id"] == "sec2-rate")
+    e = res(built[1], "e")["analysis"]["off"]["paper_point"]
+    assert f'{e["rms_arcsec"]:.1f}"' in rate["ours"]

@@ -289,6 +289,7 @@ def build_report(
         schemes_fig, timing = frontmatter.scheme_figure(ctx)
         ctx.progress("writing the report", 0, 1)
         rows = verdicts.verdict_rows(by_key)
+        versus.with_verdicts(by_key["f"], rows)
         summary = summary_bytes(sections, config, {"verdicts": rows, "schemes_timing": timing})
         atomic_write(tmp / "summary.json", lambda fh: fh.write(summary))
         header = _header(config)

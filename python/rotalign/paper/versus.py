@@ -6,6 +6,8 @@ and §4, evaluated here), so every "ours" value is one the report shows elsewher
 API
 ---
 run(ctx, sections) -> Section
+with_verdicts(section, verdict_rows) -> None
+    Add the verdict table's verdict to every row (the verdicts need section f first).
 """
 
 from __future__ import annotations
@@ -19,7 +21,30 @@ from rotalign.config import SensorSpec
 from rotalign.paper.common import Context, Section, Table, paper_sensor, simulate_align
 from rotalign.paper.modulation import scheme_spec
 
-__all__ = ["run"]
+__all__ = ["ROW_CLAIMS", "run", "with_verdicts"]
+
+#: The verdict-table claim each row of the comparison table belongs to, in row order.
+ROW_CLAIMS = (
+    "abstract",
+    "fig6-static",
+    "fig6-two-position",
+    "fig6-improved",
+    "concl-c-vs-b",
+    "concl-two-position",
+    "sec2-warmup",
+    "fig2-ideal",
+    "fig2-constant",
+    "fig2-ramp",
+    "fig3-scale",
+    "fig3-asymmetry",
+    "fig4",
+    "fig5",
+    "table1-std",
+    "table1-std",
+    "table1-std",
+    "sec2-reversal",
+    "sec2-rate",
+)
 
 
 def _tail(p: float) -> str:
@@ -59,6 +84,7 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
     cfg = ctx.config
     sens = paper_sensor(cfg)
     a, b, c, d, e = (sections[k].summary for k in "abcde")
+    ea = e["analysis"]
     om_cl = u.OMEGA_IE * math.cos(math.radians(cfg.lat_deg))
     eps = sens.gyro.bias_dph[0] * u.DEG_PER_HOUR
     ramp = sens.gyro.ramp.delta_dph[0] * u.DEG_PER_HOUR if sens.gyro.ramp else 0.0
@@ -324,18 +350,18 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
         [
             "§2",
             "18 °/s, T_s = 1 s chosen as the compromise",
-            f'at 18 °/s, 1 s: {e["grid"]["off"]["paper_point"]["combined_arcsec"]:.1f}" '
-            f'(aid off), {e["grid"]["heading"]["paper_point"]["combined_arcsec"]:.1f}" (aid on); '
-            f"optimum {e['grid']['off']['optimum']['rate_dps']:g} °/s, "
-            f"{e['grid']['off']['optimum']['dwell_s']:g} s "
-            f'({e["grid"]["off"]["optimum"]["combined_arcsec"]:.1f}") / '
-            f"{e['grid']['heading']['optimum']['rate_dps']:g} °/s, "
-            f"{e['grid']['heading']['optimum']['dwell_s']:g} s "
-            f'({e["grid"]["heading"]["optimum"]["combined_arcsec"]:.1f}")',
-            "Without the aid, fewer moves mean less asymmetry error, so slow rotation wins; "
-            "with it, the white-noise σ is the floor at any rate above a few °/s (section e).",
+            f'Monte Carlo RMS at 18 °/s, 1 s: {ea["off"]["paper_point"]["rms_arcsec"]:.1f}" '
+            f'(aid off), {ea["heading"]["paper_point"]["rms_arcsec"]:.1f}" (aid on); best '
+            f"{ea['off']['optimum']['rate_dps']:g} °/s, {ea['off']['optimum']['dwell_s']:g} s "
+            f'({ea["off"]["optimum"]["rms_arcsec"]:.1f}") / '
+            f"{ea['heading']['optimum']['rate_dps']:g} °/s, "
+            f"{ea['heading']['optimum']['dwell_s']:g} s "
+            f'({ea["heading"]["optimum"]["rms_arcsec"]:.1f}")',
+            "Without the aid, fewer moves mean less asymmetry error, so slower rotation or "
+            "longer dwells do better; with it, the white-noise σ is the floor and most of the "
+            "grid ties with its best (section e: paired tests on shared seeds).",
         ]
-        if "paper_point" in e["grid"]["off"]
+        if "paper_point" in ea["off"]
         else [
             "§2",
             "18 °/s, T_s = 1 s chosen as the compromise",
@@ -364,7 +390,11 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
         key="f",
         title="Paper vs rotalign",
         lead=(
-            "Every number the paper reports beside ours, with the reason for each difference. "
+            "Every number the paper reports beside ours, with the reason for each difference "
+            "and the verdict of the summary table. Each number of ours says what it is: a "
+            "filter run (rotalign's 12-state filter, noise-free or Monte Carlo) or a "
+            "closed-form prediction (section a's modulation analysis, or a formula of "
+            "docs/theory.md); where both exist both are given. "
             "The anchor is physics: the white-noise heading bound N/(Ω cos L √T) = "
             f'{bound:.1f}" for the stated ARW 0.001 °/√h at 39.9°N in 480 s; no alignment of '
             "that gyro can do better as a 1σ statistic."
@@ -380,3 +410,19 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
         ],
         summary=summary,
     )
+
+
+def with_verdicts(section: Section, verdict_rows: list[dict[str, Any]]) -> None:
+    """Add a verdict column to the comparison table from the verdict table's rows."""
+    by_id = {r["id"]: r["verdict"] for r in verdict_rows}
+    t = section.tables[0]
+    if len(t.rows) != len(ROW_CLAIMS):
+        raise RuntimeError("section f: the comparison rows and ROW_CLAIMS disagree")
+    section.tables[0] = Table(
+        t.title,
+        [*t.columns, "verdict (summary table)"],
+        [[*row, by_id[k]] for row, k in zip(t.rows, ROW_CLAIMS, strict=True)],
+        note=t.note,
+    )
+    for row, k in zip(section.summary["rows"], ROW_CLAIMS, strict=True):
+        row["claim_id"], row["verdict"] = k, by_id[k]
