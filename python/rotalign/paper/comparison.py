@@ -324,6 +324,11 @@ def run(ctx: Context) -> Section:
     figs = [_fig_rms(mcs, ctx, arw), _fig_one_run(mcs, ctx)]
     paired = _paired(mcs)
     convergence = _convergence(mcs)
+    pv_tp, pv_tp_on = (
+        paired["improved_vs_two-position_off"],
+        paired["improved_vs_two-position_heading"],
+    )
+    pv_cb = paired["improved_vs_typical_off"]
     second_tuning = _tuning_sensitivity(ctx, seed)
     lit = literal.run_literal(ctx)
     slow = literal.run_slow_drift(ctx)
@@ -382,23 +387,28 @@ def run(ctx: Context) -> Section:
             f'asymmetry-dominated deterministic {imp_off["deterministic_arcsec"]:+.1f}" '
             f'combined with σ {imp_off["sigma_arcsec"]:.1f}"; with the aid: RMS '
             f'{imp_on["rms_arcsec"]:.1f}" against σ {imp_on["sigma_arcsec"]:.1f}".',
-            "The rotating schemes (a), (b), (c) share one white-noise σ; two-position is a "
-            "little worse, static is bias-limited.",
-            "Rotation against two-position, with rotalign's filter without the aid: two-position's "
-            f"RMS {tp_off['rms_arcsec']:.0f}\" is about half of (b)'s "
-            f'{typ_off["rms_arcsec"]:.0f}" and (c)\'s {imp_off["rms_arcsec"]:.0f}" '
-            f"(ratio {tp_off['rms_arcsec'] / rot_rms:.2f}): the unmodulated rotation-axis "
-            "asymmetry costs the rotating schemes more than rotation gains. The paper's claim "
-            "holds only with the aid (RMS "
+            "Filter σ without the aid: (a) "
+            f'{by_scheme["continuous"]["off"]["sigma_arcsec"]:.1f}", (b) '
+            f'{typ_off["sigma_arcsec"]:.1f}", (c) {imp_off["sigma_arcsec"]:.1f}", two-position '
+            f'{tp_off["sigma_arcsec"]:.1f}", static {st["sigma_arcsec"]:.0f}".',
+            "Rotation against two-position, with rotalign's filter without the aid: "
+            f"two-position's RMS {tp_off['rms_arcsec']:.0f}\" against (b)'s "
+            f'{typ_off["rms_arcsec"]:.0f}" and (c)\'s {imp_off["rms_arcsec"]:.0f}" (ratio '
+            f"{tp_off['rms_arcsec'] / rot_rms:.2f} to the better of them); paired on the shared "
+            f"seeds, (c) over two-position: ratio {pv_tp['ratio']:.2f} "
+            f"[{pv_tp['ratio_ci'][0]:.2f}, {pv_tp['ratio_ci'][1]:.2f}], P = "
+            f"{pv_tp['p_two_sided']:.2g}. With the aid: RMS "
             f'{imp_on["rms_arcsec"]:.0f}" against '
-            f'{by_scheme["two-position"]["heading"]["rms_arcsec"]:.0f}") '
-            "or for drifts the filter does not model (next point).",
+            f'{by_scheme["two-position"]["heading"]["rms_arcsec"]:.0f}", paired ratio '
+            f"{pv_tp_on['ratio']:.2f}, P = {pv_tp_on['p_two_sided']:.2g}.",
             "Where rotation does win: the slow drifts of the last table. Warm-up: static "
             f'{warm["static"]:+.0f}", two-position {warm["two-position"]:+.0f}", (b) '
             f'{warm["typical"]:+.1f}", (c) {warm["improved"]:+.1f}"; ramp: static '
             f'{ramp["static"]:+.0f}", two-position {ramp["two-position"]:+.1f}", (b) '
             f'{ramp["typical"]:+.1f}", (c) {ramp["improved"]:+.1f}".',
-            "Improved (c) against typical (b): no measurable advantage. Under the filter the "
+            "Improved (c) against typical (b), paired on the shared seeds without the aid: ratio "
+            f"{pv_cb['ratio']:.2f} [{pv_cb['ratio_ci'][0]:.2f}, {pv_cb['ratio_ci'][1]:.2f}], P = "
+            f"{pv_cb['p_two_sided']:.2g}. Under the filter the "
             f'horizontal ramp leaves {ramp["typical"]:+.1f}" (b) and {ramp["improved"]:+.1f}" '
             "(c); the modulation analysis (section a) puts (b) slightly ahead on slow drift, "
             "since only (c) leaks a ramp in quadrature through its first moment. Without the "
@@ -406,7 +416,7 @@ def run(ctx: Context) -> Section:
             f'deterministic parts are {typ_off["deterministic_arcsec"]:+.0f}" (b) and '
             f'{imp_off["deterministic_arcsec"]:+.0f}" (c), with the aid '
             f'{by_scheme["typical"]["heading"]["deterministic_arcsec"]:+.1f}" and '
-            f'{imp_on["deterministic_arcsec"]:+.1f}": differences of a few arcsec under a σ of '
+            f'{imp_on["deterministic_arcsec"]:+.1f}", under a σ of '
             f'{imp_on["sigma_arcsec"]:.0f}".',
         ],
     )

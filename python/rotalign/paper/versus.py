@@ -225,9 +225,10 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
             f'{slow["ramp"]["heading_arcsec"]["improved"]:+.1f}"; full set with the aid: (b) '
             f'{cs["typical"]["heading"]["deterministic_arcsec"]:+.1f}", (c) '
             f'{imp["heading"]["deterministic_arcsec"]:+.1f}"',
-            "Not supported. (c) leaks a ramp in quadrature through its first moment "
-            "(≈ 2/ω · slope), (b) does not, so on slow drift (b) is if anything slightly "
-            'better; every difference is a few arcsec against σ ≈ 53".',
+            "(c) leaks a ramp in quadrature through its first moment (≈ 2/ω · slope), (b) "
+            "does not, so on slow drift (b) is if anything slightly better; every difference "
+            f'is a few arcsec against σ {imp["heading"]["sigma_arcsec"]:.1f}" (the paired '
+            "test of the runs is in the summary table).",
         ],
         [
             "§3.1.5, §4",
@@ -237,10 +238,11 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
             f'{imp["off"]["rms_arcsec"]:.0f}"; with the aid: two-position '
             f'{cs["two-position"]["heading"]["rms_arcsec"]:.0f}", (c) '
             f'{imp["heading"]["rms_arcsec"]:.0f}"',
-            "Against single-position: yes. Against two-position: reversed with the paper's set "
-            "and rotalign's filter (navigation-grade tuning) — two-position has about half the "
-            "RMS of (b)/(c), because the rotation-axis asymmetry is not modulated; the paired "
-            "tests and the second tuning are in the verdict table. With the encoder aid: σ "
+            "Against two-position, without the aid, the rotation-axis asymmetry decides: with "
+            "the paper's set and rotalign's filter (navigation-grade tuning) two-position's "
+            f"RMS is {tp['rms_arcsec'] / imp['off']['rms_arcsec']:.2f} of (c)'s, because the "
+            "rotation-axis asymmetry is not modulated; the paired tests and the second tuning "
+            "are in the verdict table. With the encoder aid: σ "
             f'{imp_on["sigma_arcsec"]:.1f}" for (c) against {tp_on["sigma_arcsec"]:.1f}" for '
             "two-position (white noise only).",
         ],
@@ -251,14 +253,14 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
             f'{warm["two-position"]:+.0f}", (b) {warm["typical"]:+.1f}", (c) '
             f'{warm["improved"]:+.1f}"; ramp: static {ramp_kf["static"]:+.0f}", two-position '
             f'{ramp_kf["two-position"]:+.1f}", (c) {ramp_kf["improved"]:+.1f}"',
-            "Supported: here rotation wins clearly. A drift the filter does not model looks "
+            "A drift the filter does not model looks "
             "like a heading error to static and two-position alignment; rotation modulates it.",
         ],
         [
             "§3.1.1, fig. 2",
             'ideal IMU: within 1"',
             f'{fin("ideal"):+.1f}"',
-            "Agrees.",
+            "No error term: only round-off and the coarse start.",
         ],
         [
             "§3.1.1, fig. 2",
@@ -281,7 +283,7 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
             'symmetric scale factor: "oscillating within 10""',
             f'final {fin("scale"):+.1f}", max |err| over the second half '
             f'{cases["scale"]["off"]["max_abs_error_second_half_arcsec"]:.1f}"',
-            "Agrees: k_z·θ̇ is bounded under reversal, peak 180°·k_z = "
+            "k_z·θ̇ is bounded under reversal, peak 180°·k_z = "
             f'{math.pi * sens.gyro.scale_factor_ppm[2] * 1e-6 / u.ARCSEC:.1f}" '
             "(docs/theory.md §4).",
         ],
