@@ -120,6 +120,21 @@ def _imu_axes(v: dict[str, float]) -> str:
     )
 
 
+def _gyro_units(v: dict[str, float]) -> str:
+    r = v.get("earth_rate_ratio", math.nan)
+    where = "the still IMU's gyros" if v.get("still", 0.0) else "the x/y gyros between turns"
+    if r < 1.0:
+        return (
+            f"{where} read {r:.3g} times the Earth rate: gyros in radians declared as degrees? "
+            "use --gyro-units rad (increments) or rad/s (rates)"
+        )
+    return (
+        f"{where} read {r:.3g} times the Earth rate (degrees read as radians give 57.3): gyro "
+        "units? use --gyro-units deg (increments) or deg/s (rates); the encoder and latitude "
+        "checks wait for it"
+    )
+
+
 def _gravity(v: dict[str, float]) -> str:
     g, e = v.get("gravity_mps2", math.nan), v.get("expected_mps2", math.nan)
     return (
@@ -216,6 +231,23 @@ def _disturbance(v: dict[str, float]) -> str:
     )
 
 
+def _base_swaying(v: dict[str, float]) -> str:
+    lines = [
+        f"{n} {v[f'{n}_amplitude_deg']:.2g} deg/{v[f'{n}_period_s']:.0f} s"
+        for n in ("pitch", "roll", "yaw")
+        if f"{n}_amplitude_deg" in v
+    ]
+    if "heave_amplitude_m" in v:
+        lines.append(f"heave {v['heave_amplitude_m']:.2g} m/{v['heave_period_s']:.0f} s")
+    seen = f" ({', '.join(lines)})" if lines else ""
+    return (
+        f"the base sways{seen}: the fine filter models a still base, so this attitude and its "
+        "sigma are not valid (a moored ship's sway puts them thousands of arcsec off); align "
+        "with the carrier still (calm water, or ashore), as rotalign has no swaying-base filter "
+        "yet; --base still only if the motion is not the carrier's"
+    )
+
+
 def _short_window(v: dict[str, float]) -> str:
     return (
         f"coarse window shortened to {v.get('coarse_s', math.nan):g} s (half of the "
@@ -231,6 +263,7 @@ CODES: dict[str, Any] = {
     "encoder_latency": _encoder_latency,
     "latitude_mismatch": _latitude,
     "imu_axes_mismatch": _imu_axes,
+    "gyro_units": _gyro_units,
     "gravity_magnitude": _gravity,
     "axis_not_up": _axis,
     "time_base": _time_base,
@@ -243,6 +276,7 @@ CODES: dict[str, Any] = {
     "disturbance": _disturbance,
     "short_window": _short_window,
     "axis_tilt": _axis_tilt,
+    "base_swaying": _base_swaying,
 }
 
 

@@ -9,12 +9,14 @@
 //! * [`earth`] — WGS-84 gravity, Earth rate, radii
 //! * [`scheme`] — rotation schedules, exact θ(t), θ̇(t), θ̈(t)
 //! * [`truth`] — exact increments for a still carrier with a turning IMU
+//! * [`sea`] — a moored ship's sway and the exact increments on it
 //! * [`sensor`] — the gyro/accelerometer error model, seeded streams
 //! * [`encoder`] — the encoder's error set of a simulated log (sense, scale, latency, LSB, offset)
 //! * [`modulation`] — period and window averages of each error term, predicted effects
 //! * [`strapdown`] — attitude and velocity update with coning/sculling
 //! * [`kalman`] — the error-state filter with named state blocks
 //! * [`align`] — coarse (analytic, inertial-frame) and fine alignment, multi-pass
+//! * [`base`] — is the base still or swaying (from the log, the IMU's own turn removed)
 //! * [`checks`] — data-integrity checks of a log (time base, gravity, axes, encoder, latitude)
 //! * [`findings`] — integrity findings (checks, innovation monitors) as numbers
 //! * [`montecarlo`] — parallel seeded simulate+align runs
@@ -24,6 +26,7 @@
 pub mod align;
 pub mod allan;
 pub mod attitude;
+pub mod base;
 pub mod checks;
 pub mod earth;
 pub mod encoder;
@@ -35,6 +38,7 @@ pub mod modulation;
 pub mod montecarlo;
 pub mod quadrature;
 pub mod scheme;
+pub mod sea;
 pub mod sensor;
 pub mod strapdown;
 pub mod truth;
