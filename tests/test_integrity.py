@@ -76,6 +76,7 @@ FIXES = {
     "encoder_units": "--theta-units deg",
     "encoder_scale": "--theta-scale",
     "encoder_latency": "--encoder-latency-s auto",
+    "encoder_held": "log the encoder at the IMU rate",
     "latitude_mismatch": "--lat-deg",
     "imu_axes_mismatch": "--accel-axes",
     "gyro_units": "--gyro-units",

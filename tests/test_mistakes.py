@@ -113,3 +113,28 @@ def test_the_terminal_says_what_no_data_can_reveal(cli: Callable[..., Run], tmp_
     r, _ = _run(cli, path, tmp_path / "a.json")
     assert "not checkable from the data: the IMU's yaw on its plate" in r.out
     assert "the encoder's zero" in r.out
+
+
+def test_a_held_encoder_is_named_and_the_advice_works(
+    cli: Callable[..., Run], tmp_path: Path
+) -> None:
+    # An encoder read at 10 Hz on a 100 Hz log, held between readings: the carrier heading takes
+    # the last reading, 9 samples stale at 18 deg/s (1.6 deg) while its sigma says 58". A shift
+    # (--encoder-latency-s auto) leaves a staircase; ending the log where the table rests does
+    # not. The improved scheme at 480 s ends mid-move.
+    log = simulate("improved", lat_deg=LAT, duration_s=480.0, sensor="paper", seed=24)
+    assert log.theta is not None
+    held = replace(log, theta=log.theta[(np.arange(len(log)) // 10) * 10])
+    path = tmp_path / "held.csv"
+    write_log(path, held)
+    r, d = _run(cli, path, tmp_path / "a.json")
+    codes = [w["code"] for w in d["warnings"]]
+    assert "encoder_held" in codes and "encoder_latency" not in codes, codes
+    message = next(w["message"] for w in d["warnings"] if w["code"] == "encoder_held")
+    assert "--encoder-latency-s" in message and "cannot undo" in message
+    end = message.split("--end-s ")[1].split()[0]
+    r2, d2 = _run(cli, path, tmp_path / "b.json", "--end-s", end)
+    assert "encoder_held" not in [w["code"] for w in d2["warnings"]], d2["warnings"]
+    truth = log.meta["truth"]["carrier"]["heading_deg"]
+    err = ((d2["carrier"]["heading_deg"] - truth + 180.0) % 360.0 - 180.0) * 3600.0
+    assert abs(err) <= 5.0 * d2["carrier"]["heading_sigma_arcsec"], err

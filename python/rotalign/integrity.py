@@ -99,6 +99,22 @@ def _encoder_latency(v: dict[str, float]) -> str:
     )
 
 
+def _encoder_held(v: dict[str, float]) -> str:
+    n = v.get("hold_samples", math.nan)
+    stale = v.get("stale_end_rad", math.nan) / _DEG
+    end = v.get("last_still_s")
+    fix = (
+        f"use --end-s {end:.6g} (in the last still stretch, where the reading is fresh)"
+        if end is not None
+        else "log the encoder at the IMU rate"
+    )
+    return (
+        f"the encoder column holds each reading for {n:.3g} samples while the table turns (an "
+        f"encoder read slower than the IMU): the carrier heading takes the last reading, up to "
+        f"{stale:.3g} deg stale here, and --encoder-latency-s cannot undo a hold; {fix}"
+    )
+
+
 def _latitude(v: dict[str, float]) -> str:
     return (
         f"the Earth rate says latitude {_deg(v, 'lat_estimate_rad')} (1-sigma "
@@ -261,6 +277,7 @@ CODES: dict[str, Any] = {
     "encoder_units": _encoder_units,
     "encoder_scale": _encoder_scale,
     "encoder_latency": _encoder_latency,
+    "encoder_held": _encoder_held,
     "latitude_mismatch": _latitude,
     "imu_axes_mismatch": _imu_axes,
     "gyro_units": _gyro_units,

@@ -89,6 +89,14 @@ pub struct EncoderFit {
     pub gyro_range: f64,
     /// Range of the (unwrapped) encoder angle, rad.
     pub encoder_range: f64,
+    /// Samples each encoder reading is held for while the table turns (1: a fresh reading
+    /// every sample; 10: an encoder read at a tenth of the IMU rate).
+    pub hold_samples: f64,
+    /// How stale the last reading may be: |θ̇| at the end times the hold, rad.
+    pub stale_end: f64,
+    /// Middle of the log's last still stretch (the table at rest for longer than twice the
+    /// hold), s from the log's start; None when it never rests.
+    pub last_still_s: Option<f64>,
 }
 
 /// Median sample interval, s.
@@ -204,6 +212,38 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
     let (mut psi, mut psi_min, mut psi_max, mut abs_psi) = (0.0, 0.0f64, 0.0f64, 0.0);
     let mut prev = None::<[f64; 5]>;
     let mut rows = Vec::with_capacity(n / step + 1);
+    // A held column: the reading repeats while the table turns (above 0.5°/s).
+    let (mut turning, mut fresh, mut still_run) = (0usize, 0usize, 0usize);
+    // Still stretches as (end time from the log's start, samples).
+    let mut stills: Vec<(f64, usize)> = Vec::new();
+    // Counted only where the table turns fast (5°/s: 180" a sample at 100 Hz), so a finely
+    // quantised column in a slow turn is not taken for a held one.
+    let moving = 5.0 * DEG;
+    for k in 1..n {
+        if rate(k).abs() > moving {
+            turning += 1;
+            fresh += usize::from(theta[k] != theta[k - 1]);
+        }
+        if rate(k).abs() > 0.5 * DEG {
+            still_run = 0;
+        } else {
+            still_run += 1;
+            let end = log.t[k] - log.t_start;
+            match stills.last_mut() {
+                Some(last) if still_run > 1 => *last = (end, still_run),
+                _ => stills.push((end, still_run)),
+            }
+        }
+    }
+    let hold = if turning > 0 && fresh > 0 { turning as f64 / fresh as f64 } else { 1.0 };
+    // The last still stretch that outlasts the hold: a reading inside it is fresh.
+    // Its middle: at rest on both sides, the reading there is fresh (the end itself may sit on
+    // the next move's first samples).
+    let last_still_s = stills
+        .iter()
+        .rev()
+        .find(|&&(_, len)| len as f64 > 2.0 * hold)
+        .map(|&(end, len)| end - 0.5 * len as f64 * h_med);
     for (k, &th) in theta.iter().enumerate() {
         psi += log.dtheta[k][2];
         abs_psi += log.dtheta[k][2].abs();
@@ -251,6 +291,9 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
             earth_z_sigma: f64::INFINITY,
             gyro_range,
             encoder_range,
+            hold_samples: 1.0,
+            stale_end: 0.0,
+            last_still_s,
         });
     };
     let ratio = 1.0 / s;
@@ -268,7 +311,23 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
         Some((b, sig, _)) => (b / s, (sig / s.abs()).hypot(sigma_enc * ratio.abs() / rate_rms)),
         None => (0.0, f64::INFINITY),
     };
-    Some(EncoderFit { ratio, ratio_sigma, latency, latency_sigma, earth_z, earth_z_sigma, gyro_range, encoder_range })
+    // Stale beyond what the encoder aid allows a reading (5σ_enc): else the hold is harmless at
+    // the end (the log ends at rest) and only the latency test is withheld.
+    let stale_end =
+        Some(rate(n - 1).abs() * (hold - 1.0).max(0.0) * h_med).filter(|&x| x > BAND * sigma_enc).unwrap_or(0.0);
+    Some(EncoderFit {
+        ratio,
+        ratio_sigma,
+        latency,
+        latency_sigma,
+        earth_z,
+        earth_z_sigma,
+        gyro_range,
+        encoder_range,
+        hold_samples: hold,
+        stale_end,
+        last_still_s,
+    })
 }
 
 /// Sums of one pass over the samples.
@@ -845,6 +904,21 @@ fn encoder_findings(e: &EncoderFit, findings: &mut Vec<Finding>, diag: &mut Diag
         findings.push(Finding::new("encoder_units", vec![ratio, ratio_sigma]));
     } else if (mag - 1.0).abs() > BAND * e.ratio_sigma {
         findings.push(Finding::new("encoder_scale", vec![ratio, ratio_sigma]));
+    }
+    // A column held for several samples lags by half its hold on average: no latency a shift
+    // can undo (shifting a staircase leaves a staircase), and the carrier heading takes the
+    // last reading, stale by up to θ̇·hold. Named as what it is, with the end of the last
+    // still stretch, where the reading is fresh.
+    if e.hold_samples >= 2.0 {
+        if e.stale_end <= 0.0 {
+            return;
+        }
+        let mut v = vec![("hold_samples", e.hold_samples), ("stale_end_rad", e.stale_end)];
+        if let Some(t) = e.last_still_s {
+            v.push(("last_still_s", t));
+        }
+        findings.push(Finding::new("encoder_held", v));
+        return;
     }
     if e.latency_sigma.is_finite() && e.latency.abs() > BAND * e.latency_sigma {
         findings.push(Finding::new(
