@@ -75,6 +75,23 @@ OPTIONAL_STATES: tuple[str, ...] = (
 _FLOOR = {"arw": 1e-5, "vrw": 0.1, "gyro_bias": 2e-4, "accel_bias": 0.5}
 
 
+#: The specification terms the default tuning considers (datasheet units, a sensor file's
+#: ``gyro`` table). Only the terms a turntable turns into attitude error are worth their states:
+#: the x/y gyros' share of the rotation rate M_xz, M_yz times 18 deg/s tilts the IMU by up to
+#: 2|M| (20 arcsec covers typical FOG triads, the paper's 10 arcsec among them), and the z scale
+#: factor and asymmetry drive the heading through the turns. The x/y scale factors and the other
+#: misalignments see only the Earth rate (20 ppm of 15 deg/h is 3e-4 deg/h, 1/60 of the bias
+#: prior) and are left out.
+DEFAULT_FOG_SPEC: dict[str, Any] = {
+    "gyro": {
+        "scale_factor_ppm": (0.0, 0.0, 20.0),
+        "asymmetry_ppm": (0.0, 0.0, 10.0),
+        "misalignment_arcsec": {"xz": 20.0, "yz": 20.0},
+    },
+    "accel": {},
+}
+
+
 def _vec3(v: float | tuple[float, ...] | list[float], name: str) -> Vec3:
     xs = [float(v)] * 3 if isinstance(v, (int, float)) else [float(x) for x in v]
     if len(xs) != 3 or not all(math.isfinite(x) and x >= 0.0 for x in xs):
@@ -140,15 +157,20 @@ class Tuning:
     def navigation_grade(cls) -> Tuning:
         """Return the default: a navigation-grade FOG IMU (docs/theory.md §7 tuning).
 
-        ARW 0.001 deg/sqrt(h), VRW 10 ug/sqrt(Hz), gyro bias 0.02 deg/h, accel bias 50 ug.
+        ARW 0.001 deg/sqrt(h), VRW 10 ug/sqrt(Hz), gyro bias 0.02 deg/h, accel bias 50 ug;
+        and, considered so that the 1-sigma covers them (``DEFAULT_FOG_SPEC``), the typical
+        FOG terms that reach the attitude on a turntable: the x/y gyros' sensitivity to the
+        rotation rate (20 arcsec) and the rotation-axis scale factor and asymmetry (20, 10 ppm).
         """
         return cls(
             name="navigation-grade FOG default (ARW 0.001 deg/sqrt(h), VRW 10 ug/sqrt(Hz), "
-            "gyro bias 0.02 deg/h, accel bias 50 ug)",
+            "gyro bias 0.02 deg/h, accel bias 50 ug; considers 20 arcsec x/y-to-z "
+            "misalignment, 20 ppm / 10 ppm z scale factor / asymmetry)",
             arw_dpsh=(0.001,) * 3,
             vrw_ug_per_sqrt_hz=(10.0,) * 3,
             gyro_bias_dph=(0.02,) * 3,
             accel_bias_ug=(50.0,) * 3,
+            spec=DEFAULT_FOG_SPEC,
         )
 
     @classmethod
@@ -640,6 +662,7 @@ def _core_config(
         "accel_white": max(tuning.vrw_ug_per_sqrt_hz) * u.MICRO_G_PER_SQRT_HZ,
         "gyro_bias": max(tuning.gyro_bias_dph[:2]) * dph,
         "accel_bias": max(tuning.accel_bias_ug[:2]) * ug,
+        "gyro_misalignment": tuning.axis_misalignment_arcsec * u.ARCSEC,
     }
     return {"lat": lat_deg * u.DEG, "height": height_m, "coarse": coarse, "fine": fine}, mode
 
@@ -757,6 +780,8 @@ def align(
             "seed": meta.get("seed"),
         },
         "versions": {"rotalign": __version__},
+        # The specification terms carried as considered (Schmidt) states: in every sigma.
+        "considered": list(raw["considered"]),
     }
     theta_end = raw["theta_end"]
     warnings.extend(from_finding(f) for f in raw["findings"])

@@ -93,6 +93,21 @@ pub struct FineConfig {
     pub spec: SpecPriors,
     /// Innovation monitoring.
     pub monitor: MonitorConfig,
+    /// The coarse stage's joint covariance of (φ, ∇), set by the hand-over (None: the
+    /// diagonal priors above).
+    pub attitude_prior: Option<AttitudePrior>,
+}
+
+/// A full initial covariance of the attitude error and its correlation with the accelerometer
+/// bias (from the coarse stage).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AttitudePrior {
+    /// Covariance of φ (E, N, U), rad².
+    pub phi: Matrix3<f64>,
+    /// Cov(φ, ∇) (∇ in the p frame), rad·m/s², for an accelerometer-bias 1σ of `accel_sigma`.
+    pub phi_accel: Matrix3<f64>,
+    /// The bias 1σ `phi_accel` assumes, m/s²; the filter's own ∇ prior rescales it.
+    pub accel_sigma: f64,
 }
 
 /// Innovation-monitor settings of the fine filter.
@@ -288,6 +303,9 @@ pub struct AlignResult {
     pub findings: Vec<Finding>,
     /// The statistics behind the checks, reported whether or not they raised a finding.
     pub diagnostics: Diagnostics,
+    /// Names of the specification terms carried as considered (Schmidt) states: not estimated,
+    /// but in every σ.
+    pub considered: Vec<&'static str>,
 }
 
 fn validate(cfg: &FineConfig) -> CoreResult<()> {
@@ -368,6 +386,8 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     };
     let carrier = end.theta_end.map(|th| estimate_of(&(end.c_pn * rz(th).transpose()), &p_phi, enc_var + quant_var));
     let estimates = collect_estimates(&end.kf, &end.corrections);
+    let considered =
+        end.kf.layout.blocks().iter().filter(|(b, _)| end.kf.layout.is_considered(*b)).map(|(b, _)| b.name()).collect();
     if !data_fault {
         findings.extend(end.findings.iter().cloned());
         findings.extend(crate::checks::after_fine(log, &estimates, cfg));
@@ -389,6 +409,7 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
         steps: end.steps,
         findings,
         diagnostics,
+        considered,
     })
 }
 
@@ -412,6 +433,15 @@ fn handover(cfg: &AlignConfig, coarse: &CoarseResult) -> CoreResult<(FineConfig,
             ));
         }
         fine.sigma_heading = COARSE_PRIOR_SCALE * coarse.sigma_heading;
+        // The full coarse covariance, the (φ, ∇) correlation included, with the heading row
+        // widened by the same factor (a scaling of one variable keeps the joint covariance
+        // positive semi-definite).
+        let d = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, COARSE_PRIOR_SCALE));
+        fine.attitude_prior = Some(AttitudePrior {
+            phi: d * coarse.phi_covariance * d,
+            phi_accel: d * coarse.phi_accel_cross,
+            accel_sigma: coarse.accel_bias_sigma,
+        });
         if coarse.sigma_heading > COARSE_SIGMA_LINEAR {
             fine.passes = fine.passes.max(3);
             findings.push(Finding::new(

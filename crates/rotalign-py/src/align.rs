@@ -23,7 +23,8 @@ use rotalign_core::truth::{ImuLog, TruthConfig};
 use std::sync::atomic::AtomicUsize;
 
 const TOP_KEYS: [&str; 5] = ["lat", "height", "coarse", "fine", "initial_c_pn"];
-const COARSE_KEYS: [&str; 6] = ["method", "duration", "gyro_white", "accel_white", "gyro_bias", "accel_bias"];
+const COARSE_KEYS: [&str; 7] =
+    ["method", "duration", "gyro_white", "accel_white", "gyro_bias", "accel_bias", "gyro_misalignment"];
 const FINE_KEYS: [&str; 22] = [
     "kf_dt",
     "compensation",
@@ -73,6 +74,7 @@ fn coarse_from_dict(d: &Bound<'_, PyDict>) -> PyResult<CoarseConfig> {
         accel_white: nn("accel_white")?,
         gyro_bias: nn("gyro_bias")?,
         accel_bias: nn("accel_bias")?,
+        gyro_misalignment: nn("gyro_misalignment")?,
     })
 }
 
@@ -174,6 +176,7 @@ fn fine_from_dict(d: &Bound<'_, PyDict>) -> PyResult<FineConfig> {
         history_every: nn("history_every")?,
         spec,
         monitor,
+        attitude_prior: None,
     })
 }
 
@@ -283,6 +286,7 @@ fn result_dict<'py>(py: Python<'py>, r: AlignResult) -> PyResult<Bound<'py, PyDi
         diag.set_item(*name, *v)?;
     }
     d.set_item("diagnostics", diag)?;
+    d.set_item("considered", r.considered.clone())?;
     Ok(d)
 }
 

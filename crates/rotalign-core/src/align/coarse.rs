@@ -69,6 +69,9 @@ pub struct CoarseConfig {
     pub gyro_bias: f64,
     /// Accelerometer bias 1σ, m/s².
     pub accel_bias: f64,
+    /// 1σ of the x/y gyros' sensitivity to the rotation rate (M_xz, M_yz), rad: while the IMU
+    /// turns it tilts the attitude by up to 2|M| (see [`turning_level_variance`]).
+    pub gyro_misalignment: f64,
 }
 
 /// Coarse alignment result.
@@ -88,6 +91,12 @@ pub struct CoarseResult {
     pub modulation_residual: f64,
     /// Covariance of φ (E, N, U) at t_start, rad² (heading error = φ_U).
     pub phi_covariance: Matrix3<f64>,
+    /// Cross-covariance of φ with the true accelerometer bias ∇ (p frame), rad·m/s²: after a
+    /// still window the level error *is* ∇ seen through gravity (φ_E = −∇_N/g, φ_N = ∇_E/g), so
+    /// the fine filter must start with this correlation or it reads the bias as tilt.
+    pub phi_accel_cross: Matrix3<f64>,
+    /// The accelerometer-bias 1σ that `phi_accel_cross` assumes, m/s² (each axis).
+    pub accel_bias_sigma: f64,
     /// Accelerometer bias estimated with the attitude (p frame), m/s² (zero for analytic).
     pub accel_bias: Vector3<f64>,
     /// Window requested, s (`duration` is less when the log is shorter).
@@ -186,9 +195,14 @@ pub fn coarse_align(
         sigma_heading: 0.0,
         modulation_residual: residual,
         phi_covariance: Matrix3::zeros(),
+        phi_accel_cross: Matrix3::zeros(),
+        accel_bias_sigma: cfg.accel_bias,
         accel_bias: Vector3::zeros(),
         requested: cfg.duration,
     };
+    // A turning window also tilts the attitude through the x/y gyros' rotation-rate share.
+    let turning = if max_rate > 1.0f64.to_radians() { turning_level_variance(cfg.gyro_misalignment) } else { 0.0 };
+    let level_add = Matrix3::from_diagonal(&Vector3::new(turning, turning, 0.0));
     match cfg.method {
         CoarseMethod::Analytic => {
             if max_rate > 1.0f64.to_radians() {
@@ -202,12 +216,27 @@ pub fn coarse_align(
             let noise = (cfg.gyro_white.powi(2) / window + 12.0 * cfg.accel_white.powi(2) / (g * g * window.powi(3)))
                 .sqrt()
                 / a;
-            let level = cfg.accel_bias / g;
-            let sigma_heading = (noise.powi(2) + (cfg.gyro_bias / a).powi(2) + (site.lat.tan() * level).powi(2)).sqrt();
-            let sigma_level = (level.powi(2) + 3.0 * (cfg.accel_white / g).powi(2) / window).sqrt();
-            let phi_covariance =
-                Matrix3::from_diagonal(&Vector3::new(sigma_level.powi(2), sigma_level.powi(2), sigma_heading.powi(2)));
-            Ok(CoarseResult { c_pn_start: c, sigma_level, sigma_heading, phi_covariance, ..base })
+            // The bias enters through the mean specific force: φ = J∇ with J the TRIAD's own
+            // sensitivity (level ∇/g, heading tan L·∇/g), so P gets σ∇²JJᵀ and Cov(φ, ∇) = σ∇²J.
+            let j = triad_bias_jacobian(&f_n, &omega_ie, &sum_f, &sum_w, window, &c)?;
+            let s2 = cfg.accel_bias.powi(2);
+            let white_level = 3.0 * (cfg.accel_white / g).powi(2) / window;
+            let phi_covariance = Matrix3::from_diagonal(&Vector3::new(
+                white_level,
+                white_level,
+                noise.powi(2) + (cfg.gyro_bias / a).powi(2),
+            )) + j * j.transpose() * s2
+                + level_add;
+            let sigma_level = (0.5 * (phi_covariance[(0, 0)] + phi_covariance[(1, 1)])).max(0.0).sqrt();
+            let sigma_heading = phi_covariance[(2, 2)].max(0.0).sqrt();
+            Ok(CoarseResult {
+                c_pn_start: c,
+                sigma_level,
+                sigma_heading,
+                phi_covariance,
+                phi_accel_cross: j * s2,
+                ..base
+            })
         }
         CoarseMethod::Inertial => {
             let priors = Priors {
@@ -218,17 +247,52 @@ pub fn coarse_align(
             };
             let sol = solve::solve(&epochs, &priors, true)?;
             // C_true = Ĉ exp([δ×]) = exp([Ĉδ×]) Ĉ: φ = −Ĉδ, same covariance shape.
-            let p = sol.c * sol.p_delta * sol.c.transpose();
+            let p = sol.c * sol.p_delta * sol.c.transpose() + level_add;
             Ok(CoarseResult {
                 c_pn_start: sol.c,
                 sigma_level: (0.5 * (p[(0, 0)] + p[(1, 1)])).max(0.0).sqrt(),
                 sigma_heading: p[(2, 2)].max(0.0).sqrt(),
                 phi_covariance: p,
+                phi_accel_cross: -sol.c * sol.delta_accel_cross,
                 accel_bias: sol.accel_bias,
                 ..base
             })
         }
     }
+}
+
+/// Level variance per axis (rad²) of the x/y gyros' rotation-rate share M = (M_xz, M_yz) while
+/// the IMU turns about z: the attitude error is ψ = ∫Rz(θ)M θ̇ dt = (R'(θ) − R'(θ₀))M with
+/// R' = ∫Rz dθ, a function of the angle alone (bounded, not growing), of magnitude
+/// 2|sin((θ−θ₀)/2)|·|M|. Over angles spread round the turn E|ψ|² = 2E|M|² = 4σ_M², so 2σ_M² on
+/// each level axis.
+pub fn turning_level_variance(sigma_m: f64) -> f64 {
+    2.0 * sigma_m * sigma_m
+}
+
+/// J = ∂φ/∂∇ of the analytic (TRIAD) solution, numerically: a bias ∇ shifts the mean specific
+/// force by ∇·T, and the new solution exp(−[Δ×])Ĉ is off by φ = Δ.
+fn triad_bias_jacobian(
+    n1: &Vector3<f64>,
+    n2: &Vector3<f64>,
+    sum_f: &Vector3<f64>,
+    sum_w: &Vector3<f64>,
+    window: f64,
+    c: &Matrix3<f64>,
+) -> CoreResult<Matrix3<f64>> {
+    // 1e-6 m/s² (0.1 µg): linear to 1e-12, far above rounding of |f|·T·eps.
+    let e = 1e-6;
+    let mut j = Matrix3::zeros();
+    for i in 0..3 {
+        let mut d = Vector3::zeros();
+        d[i] = e * window;
+        let plus = triad(n1, n2, &(sum_f + d), sum_w)?;
+        let minus = triad(n1, n2, &(sum_f - d), sum_w)?;
+        let dp = -crate::attitude::rotvec_from_dcm(&(plus * c.transpose()));
+        let dm = -crate::attitude::rotvec_from_dcm(&(minus * c.transpose()));
+        j.set_column(i, &((dp - dm) / (2.0 * e)));
+    }
+    Ok(j)
 }
 
 /// C_p^{ib0} at the middle of a sample, from the attitude at its start.

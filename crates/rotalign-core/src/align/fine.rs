@@ -204,11 +204,38 @@ fn init_clones(kf: &mut Kalman) {
     }
 }
 
+/// Put the coarse stage's joint covariance of (φ, ∇) into P0. Its bias column j assumes the
+/// coarse prior σ_c; with the filter's own σ_j it is scaled by σ_j/σ_c: (φ, ∇/σ_c) is a valid
+/// joint covariance, and ∇_j = σ_j·(∇_j/σ_c) maps it to one again (positive semi-definite).
+fn apply_attitude_prior(kf: &mut Kalman, prior: &super::AttitudePrior) {
+    let phi = kf.layout.index(Block::Attitude).unwrap_or(0);
+    for r in 0..3 {
+        for c in 0..3 {
+            kf.p.set(phi + r, phi + c, prior.phi[(r, c)]);
+        }
+    }
+    let Some(ab) = kf.layout.index(Block::AccelBias) else { return };
+    if prior.accel_sigma <= 0.0 {
+        return;
+    }
+    for j in 0..3 {
+        let scale = kf.p.get(ab + j, ab + j).max(0.0).sqrt() / prior.accel_sigma;
+        for r in 0..3 {
+            let v = prior.phi_accel[(r, j)] * scale;
+            kf.p.set(phi + r, ab + j, v);
+            kf.p.set(ab + j, phi + r, v);
+        }
+    }
+}
+
 /// A fresh filter for a pass.
 pub fn new_filter(cfg: &FineConfig, with_theta: bool) -> CoreResult<Kalman> {
     let layout = layout(cfg, with_theta)?;
     let sigma0 = initial_sigma(&layout, cfg);
     let mut kf = Kalman::new(layout, &sigma0)?;
+    if let Some(prior) = &cfg.attitude_prior {
+        apply_attitude_prior(&mut kf, prior);
+    }
     init_clones(&mut kf);
     Ok(kf)
 }
@@ -248,7 +275,13 @@ const EXCESS_ALPHA: f64 = 1e-7;
 /// to the attitude covariance (the filter then neither trusts the old attitude nor explains
 /// the step as a heading-driven tilt). The rotation-axis gyro is not tested (the turntable's
 /// accelerations dominate its second differences); it is given the x/y mean.
-fn gyro_excess(acc: &StepAccumulator, gyro_white: &[f64; 3], h: f64) -> Option<[f64; 2]> {
+///
+/// Angle quantisation Q of the specification is part of the expected scatter, not an excess:
+/// the accumulated angle's round-off e_k (uniform, variance Q²/12) makes the increments'
+/// second differences e_k − 3e_{k−1} + 3e_{k−2} − e_{k−3}, of variance 20·Q²/12. It is bounded
+/// (it does not accumulate into the attitude), so booking it as rotation would inflate σ (a
+/// 2″-pulse RLG: 3,500× its white-noise share at 100 Hz).
+fn gyro_excess(acc: &StepAccumulator, gyro_white: &[f64; 3], quantization: f64, h: f64) -> Option<[f64; 2]> {
     if acc.d2_count < 4 {
         return None;
     }
@@ -257,7 +290,8 @@ fn gyro_excess(acc: &StepAccumulator, gyro_white: &[f64; 3], h: f64) -> Option<[
     let mut out = [0.0; 2];
     let mut any = false;
     for i in 0..2 {
-        let expected = 6.0 * gyro_white[i] * gyro_white[i] * h * acc.d2_count as f64;
+        let per_sample = 6.0 * gyro_white[i] * gyro_white[i] * h + 20.0 / 12.0 * quantization * quantization;
+        let expected = per_sample * acc.d2_count as f64;
         if expected > 0.0 && acc.d2_sum[i] > bound * expected {
             out[i] = (acc.d2_sum[i] - expected) / 6.0;
             any = true;
@@ -380,17 +414,28 @@ fn encoder_update(kf: &mut Kalman, ix: &Indices, stream: &mut Stream, t: f64, de
 }
 
 /// Take the estimate of every estimated block into the strapdown, the corrections and the
-/// encoder reference, and zero it (closed loop; P unchanged).
-fn feedback(kf: &mut Kalman, sd: &mut Strapdown, corr: &mut Corrections, mut carrier_ref: Option<&mut Matrix3<f64>>) {
+/// encoder reference, and zero it (closed loop; P unchanged). With `hold_heading` the heading
+/// part of φ stays in the state (open loop, see [`run_pass`]).
+fn feedback(
+    kf: &mut Kalman,
+    sd: &mut Strapdown,
+    corr: &mut Corrections,
+    mut carrier_ref: Option<&mut Matrix3<f64>>,
+    hold_heading: bool,
+) {
     let blocks: Vec<(Block, usize)> = kf.layout.blocks().to_vec();
     for (b, i) in blocks {
         if kf.layout.is_considered(b) {
             continue;
         }
+        let held = if hold_heading && b == Block::Attitude { kf.x[i + 2] } else { 0.0 };
         let x: Vec<f64> = kf.x[i..i + b.size()].iter_mut().map(std::mem::take).collect();
         let v3 = || Vector3::new(x[0], x[1], x[2]);
         match b {
-            Block::Attitude => sd.correct_attitude(&v3()),
+            Block::Attitude => {
+                sd.correct_attitude(&Vector3::new(x[0], x[1], x[2] - held));
+                kf.x[i + 2] = held;
+            }
             Block::Velocity => sd.v_n -= v3(),
             Block::GyroBias => corr.gyro_bias += v3(),
             Block::AccelBias => corr.accel_bias += v3(),
@@ -484,6 +529,13 @@ pub fn run_pass(
     let mut prev_rate_z: Option<f64> = None;
     // The last two corrected gyro increments, for the noise-excess test.
     let mut prev_dth: [Option<Vector3<f64>>; 2] = [None, None];
+    // A pass that starts with a heading σ beyond the linear range keeps its heading estimate in
+    // the state instead of rotating the strapdown by it: every large rotation of Ĉ turns the
+    // p-frame biases against the level in the model (Ĉ∇ with a new Ĉ) while P stays, which
+    // the filter reads as a second look at them, a separation of ∇ from the tilt that a still
+    // IMU does not give (a MEMS static log: level σ 37″ against a true ∇/g of 230″). Open loop
+    // in heading the model is linear about one Ĉ; the heading is applied at the end.
+    let hold_heading = kf.sigma(ix.phi + 2) > super::COARSE_SIGMA_LINEAR;
     let order: Box<dyn Iterator<Item = usize>> = if backward { Box::new((0..n).rev()) } else { Box::new(0..n) };
     for (count, k) in order.enumerate() {
         let h = log.dt(k);
@@ -541,7 +593,7 @@ pub fn run_pass(
         };
         let (phi_m, q_m) = disc.step(&kf.layout, &inputs, &cfg.noise);
         kf.predict_sparse(phi_m, q_m);
-        if let Some(ex) = gyro_excess(&acc, &cfg.noise.gyro_white, h) {
+        if let Some(ex) = gyro_excess(&acc, &cfg.noise.gyro_white, cfg.spec.gyro_quantization, h) {
             let ez = 0.5 * (ex[0] + ex[1]);
             let add = c_now * Matrix3::from_diagonal(&Vector3::new(ex[0], ex[1], ez)) * c_now.transpose();
             for r in 0..3 {
@@ -565,10 +617,12 @@ pub fn run_pass(
             }
             _ => (f64::NAN, f64::NAN),
         };
-        feedback(&mut kf, &mut sd, &mut corr, carrier_ref.as_mut());
+        feedback(&mut kf, &mut sd, &mut corr, carrier_ref.as_mut(), hold_heading && !is_last);
         steps += 1;
         if is_last || elapsed >= next_record - 0.5 * h {
-            history.push(t_now, &sd.c_pn(), &kf, ix.phi, innov_v, innov_enc);
+            let held = Vector3::new(0.0, 0.0, kf.x[ix.phi + 2]);
+            let c_report = quat_from_rotvec(&held).to_rotation_matrix().into_inner() * sd.c_pn();
+            history.push(t_now, &c_report, &kf, ix.phi, innov_v, innov_enc);
             while next_record <= elapsed + 0.5 * h {
                 next_record += cfg.history_every.max(f64::MIN_POSITIVE);
                 if cfg.history_every <= 0.0 {

@@ -42,6 +42,7 @@ pub fn theory_fine() -> FineConfig {
         history_every: 1.0,
         spec: SpecPriors::default(),
         monitor: MonitorConfig::default(),
+        attitude_prior: None,
     }
 }
 
@@ -55,6 +56,7 @@ pub fn theory_align(lat_deg: f64) -> AlignConfig {
             accel_white: 10.0 * MICRO_G_PER_SQRT_HZ,
             gyro_bias: 0.02 * DEG_PER_HOUR,
             accel_bias: 50.0 * MICRO_G,
+            gyro_misalignment: 0.0,
         },
         fine: theory_fine(),
         initial_c_pn: None,

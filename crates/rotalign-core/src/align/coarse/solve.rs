@@ -66,6 +66,8 @@ pub struct Solution {
     pub accel_bias: Vector3<f64>,
     /// Covariance of δ, rad².
     pub p_delta: Matrix3<f64>,
+    /// Cross-covariance of the error of δ (estimate minus truth) with the true ∇, rad·m/s².
+    pub delta_accel_cross: Matrix3<f64>,
 }
 
 /// Davenport's q-method for r_k ≈ C b_k: C maximises tr(Cᵀ B), B = Σ r bᵀ. With the attitude
@@ -180,13 +182,16 @@ pub fn solve(epochs: &[Epoch], pr: &Priors, estimate_bias: bool) -> CoreResult<S
     let ne = 3 * epochs.len();
     let m_e = pinv.columns(0, ne) / s_e;
     let mut p = &m_e * sig * m_e.transpose();
+    let mut delta_accel_cross = Matrix3::zeros();
     if with_bias {
-        // Prior rows carry −∇/σ_∇: unit variance after the weight.
+        // Prior rows carry n = −∇/σ_∇: unit variance after the weight, and Cov(n, ∇) = −σ_∇ I,
+        // so the estimate's error M_p n has Cov(·, ∇) = −σ_∇ M_p.
         let m_p = pinv.columns(ne, 3);
         p += m_p * m_p.transpose();
+        delta_accel_cross = Matrix3::from_fn(|i, k| -pr.accel_bias * m_p[(i, k)]);
     }
     let p_delta = Matrix3::from_fn(|i, k| p[(i, k)]);
-    Ok(Solution { c, accel_bias: bias, p_delta })
+    Ok(Solution { c, accel_bias: bias, p_delta, delta_accel_cross })
 }
 
 #[cfg(test)]
