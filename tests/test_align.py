@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +16,8 @@ from rotalign.io import ImuLog, read_log, write_log
 from rotalign.sim import simulate
 
 PSINS = DATA / "psins-rotating-480s"
+# docs/theory.md §7's filter: the default's noise and biases, no specification terms.
+THEORY = replace(Tuning.navigation_grade(), spec=None)
 
 
 def _truth_final(path: Path) -> tuple[float, float, float]:
@@ -32,9 +35,13 @@ def _wrap_arcsec(deg: float) -> float:
 @pytest.mark.parametrize(
     "tuning",
     [
-        # The log's own error settings (its README): ARW 0.001, VRW 1, 0.02 deg/h, 20 ug.
-        Tuning.navigation_grade().with_overrides(
-            arw_dpsh=0.001, vrw_ug_per_sqrt_hz=1.0, gyro_bias_dph=0.02, accel_bias_ug=20.0
+        # The log's own error settings (its README): ARW 0.001, VRW 1, 0.02 deg/h, 20 ug, and
+        # no scale-factor or misalignment terms (PSINS's imuadderr adds none).
+        replace(
+            Tuning.navigation_grade().with_overrides(
+                arw_dpsh=0.001, vrw_ug_per_sqrt_hz=1.0, gyro_bias_dph=0.02, accel_bias_ug=20.0
+            ),
+            spec=None,
         ),
         # And the documented default, as a user who knows nothing would run it.
         Tuning.navigation_grade(),
@@ -52,7 +59,13 @@ def test_psins_made_log_aligns_within_three_sigma(tuning: Tuning) -> None:
     h, p, rl = _truth_final(PSINS / "truth_1hz.csv")
     err = _wrap_arcsec(r.imu.heading_deg - h)
     assert abs(err) < 3.0 * r.imu.heading_sigma_arcsec, (err, r.imu.heading_sigma_arcsec)
-    assert r.imu.heading_sigma_arcsec <= 67.9
+    if tuning.spec is None:
+        assert r.imu.heading_sigma_arcsec <= 67.9
+    else:
+        # The default considers a typical FOG's 10 ppm rotation-axis asymmetry, which without
+        # an encoder nothing estimates: 10 ppm of the ~8,000 deg this scheme turns in 480 s is
+        # 290" of heading, so its sigma is wider than PSINS's (which knows its log has none).
+        assert r.imu.heading_sigma_arcsec <= math.hypot(67.9, 10e-6 * 8000.0 * 3600.0)
     # Never below the white-noise bound of the data's ARW (49" for 480 s at 39.9 deg).
     assert r.imu.heading_sigma_arcsec > 49.0
     # Level: rotation modulates the 20 ug biases, so the tilt is noise-limited (sub-arcsec
@@ -75,17 +88,14 @@ def test_tuning_in_datasheet_units_reproduces_theory_table() -> None:
     # unit conversion on the way to the core. 3 % as in the core's covariance test.
     for lat, want in ((39.9, 53.5), (34.0, 49.5)):
         log = simulate("improved", lat_deg=lat, duration_s=480.0, sensor="ideal")
-        r = align(
-            log, lat_deg=lat, tuning=Tuning.navigation_grade(), options=AlignOptions(encoder="off")
-        )
+        r = align(log, lat_deg=lat, tuning=THEORY, options=AlignOptions(encoder="off"))
         assert abs(r.imu.heading_sigma_arcsec - want) < 0.03 * want, r.imu.heading_sigma_arcsec
         # C_p^n = C_b^n Rz(theta) with theta counter-clockwise: IMU heading = carrier - theta.
         assert abs(_wrap_arcsec(r.imu.heading_deg + r.theta_end_deg - r.carrier.heading_deg)) < 1e-6
         # An ideal log aligns exactly (the filter is linear about the truth): < 1".
         assert abs(_wrap_arcsec(r.carrier.heading_deg - 0.0)) < 1.0
     # Encoder aid with a 1 deg/h epsilon_U prior still gives 53.3" (docs/theory.md §2.4).
-    loose = Tuning.navigation_grade()
-    loose = Tuning(**{**loose.__dict__, "gyro_bias_dph": (0.02, 0.02, 1.0)})
+    loose = Tuning(**{**THEORY.__dict__, "gyro_bias_dph": (0.02, 0.02, 1.0)})
     log = simulate("improved", lat_deg=39.9, duration_s=480.0, sensor="ideal")
     r = align(log, lat_deg=39.9, tuning=loose, options=AlignOptions(encoder="heading"))
     assert abs(r.imu.heading_sigma_arcsec - 53.3) < 0.03 * 53.3

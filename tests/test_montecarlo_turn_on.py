@@ -65,15 +65,17 @@ def test_static_sigma_is_the_bias_limit_of_the_spread(white: Path) -> None:
     # heading sigma = eps/(Omega cos L) = 0.02/(15.041 * cos 39.9) rad = 357.5", plus the
     # white-noise part in quadrature (N/(Omega cos L sqrt T) = 69" at 240 s would give 364";
     # the filter shares it with the bias, so 357.5" to 364" bracket the sigma, +-1 %);
-    # level sigma = the prior 60" and nabla/g = 10.31" combined, 60 * 10.31 / sqrt(60^2 +
-    # 10.31^2) = 10.16" (+-1 %). An unwidened prior would give ~70" and ~0.1".
+    # level sigma = nabla/g = 10.31" (+-1 %): the fine filter starts from the coarse stage's
+    # covariance, whose level error is -nabla/g with that correlation, and a still IMU cannot
+    # tell a tilt from a bias (the coarse window's white-noise share, 0.5", adds < 0.1 %).
+    # An unwidened prior would give ~70" and ~0.1".
     s = _study("static", white, 11, "off")
     cos_l = math.cos(math.radians(39.9))
     bias_limit = GYRO_DPH * u.DEG_PER_HOUR / (u.OMEGA_IE * cos_l) / u.ARCSEC
     assert bias_limit == pytest.approx(357.5, abs=0.3)
     assert 0.99 * bias_limit < s["heading"]["sigma_arcsec"] < 1.01 * 364.0
     tilt = ACCEL_UG * 1e-6 / u.ARCSEC  # nabla/g in arcsec (ug of standard gravity)
-    level = 60.0 * tilt / math.hypot(60.0, tilt)
+    level = tilt
     for axis in ("pitch", "roll"):
         assert s[axis]["sigma_arcsec"] == pytest.approx(level, rel=0.01), s[axis]
 

@@ -5,6 +5,11 @@
 //! (∇ in n), whatever the method. So Cov(φ_E, ∇_N) = −σ∇²/g, Cov(φ_N, ∇_E) = +σ∇²/g, and the
 //! correlation is −1 / +1 up to the white-noise share of the level variance (3N_a²/(g²T) for
 //! the analytic method: ≤ 1e-3 of the bias share here). A closed form, no Monte Carlo.
+//!
+//! The inertial-frame method sees the same for a tilt about north (tilt and bias trace the
+//! same cone about the Earth's axis), but a tilt about east changes the cone's half-angle (the
+//! latitude, which it knows) and is told from a bias in part by the curvature of the gravity
+//! integral over the window; there Cov(φ_E, ∇_N) lies between −σ∇²/g and 0.
 
 mod common;
 use common::*;
@@ -28,11 +33,21 @@ fn still_window_level_error_is_the_bias_over_g() {
         let s2 = cfg.coarse.accel_bias.powi(2);
         let expect_e_n = -s2 / g;
         let expect_n_e = s2 / g;
-        assert!((x[(0, 1)] - expect_e_n).abs() < 0.01 * expect_e_n.abs(), "{method:?} {x}");
         assert!((x[(1, 0)] - expect_n_e).abs() < 0.01 * expect_n_e.abs(), "{method:?} {x}");
         let p = r.phi_covariance;
-        let corr_e = x[(0, 1)] / (p[(0, 0)] * s2).sqrt();
         let corr_n = x[(1, 0)] / (p[(1, 1)] * s2).sqrt();
-        assert!(corr_e < -0.99 && corr_n > 0.99, "{method:?} correlations {corr_e} {corr_n}");
+        assert!(corr_n > 0.99, "{method:?} correlation {corr_n}");
+        if method == CoarseMethod::Analytic {
+            assert!((x[(0, 1)] - expect_e_n).abs() < 0.01 * expect_e_n.abs(), "{x}");
+            let corr_e = x[(0, 1)] / (p[(0, 0)] * s2).sqrt();
+            assert!(corr_e < -0.99, "correlation {corr_e}");
+            // The heading sees the bias through the tilt of the Earth rate: tan L·∇_E/g.
+            let expect_u_e = cfg.site.lat.tan() * s2 / g;
+            assert!((x[(2, 0)] - expect_u_e).abs() < 0.01 * expect_u_e, "{x}");
+        } else {
+            assert!(x[(0, 1)] < 0.0 && x[(0, 1)] > 1.01 * expect_e_n, "{x}");
+        }
+        // The vertical bias does not tilt: no correlation with the z column.
+        assert!(x.column(2).norm() < 1e-3 * s2 / g, "{x}");
     }
 }
