@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -17,7 +16,7 @@ from rotalign.sim import simulate
 
 PSINS = DATA / "psins-rotating-480s"
 # docs/theory.md §7's filter: the default's noise and biases, no specification terms.
-THEORY = replace(Tuning.navigation_grade(), spec=None)
+THEORY = Tuning.navigation_grade()
 
 
 def _truth_final(path: Path) -> tuple[float, float, float]:
@@ -37,14 +36,11 @@ def _wrap_arcsec(deg: float) -> float:
     [
         # The log's own error settings (its README): ARW 0.001, VRW 1, 0.02 deg/h, 20 ug, and
         # no scale-factor or misalignment terms (PSINS's imuadderr adds none).
-        replace(
-            Tuning.navigation_grade().with_overrides(
-                arw_dpsh=0.001, vrw_ug_per_sqrt_hz=1.0, gyro_bias_dph=0.02, accel_bias_ug=20.0
-            ),
-            spec=None,
+        Tuning.navigation_grade().with_overrides(
+            arw_dpsh=0.001, vrw_ug_per_sqrt_hz=1.0, gyro_bias_dph=0.02, accel_bias_ug=20.0
         ),
         # And the documented default, as a user who knows nothing would run it.
-        Tuning.navigation_grade(),
+        Tuning.default(),
     ],
     ids=["log-settings", "default"],
 )

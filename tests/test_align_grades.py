@@ -63,7 +63,7 @@ CASES: dict[str, dict[str, Any]] = {
 def test_rms_over_sigma_inside_the_band(name: str) -> None:
     kw = dict(CASES[name])
     spec, gyro_dph, accel_ug = redrawn(kw.pop("preset"))
-    tuning = Tuning.navigation_grade() if kw.pop("default", False) else None
+    tuning = Tuning.default() if kw.pop("default", False) else None
     r = monte_carlo(
         kw.pop("scheme"),
         runs=RUNS,

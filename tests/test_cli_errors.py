@@ -81,7 +81,9 @@ def test_bad_sensor_files_name_file_and_field(cli, tmp_path: Path, text: str, ex
 
 def test_missing_sensor_file(cli, tmp_path: Path) -> None:
     r = cli(*SIM, "--sensor", tmp_path / "nope.toml", "--out", tmp_path / "x.csv")
-    assert_user_error(r, "nope.toml: no such sensor file or preset (presets: ideal, paper)")
+    assert_user_error(
+        r, "nope.toml: no such sensor file or preset (presets: ideal, paper, mems, rlg)"
+    )
 
 
 def _schedule(tmp_path: Path, text: str, name: str = "scheme.toml") -> Path:

@@ -75,3 +75,24 @@ def test_hopeless_coarse_sigma_is_refused(cli: Callable[..., Run], tmp_path: Pat
     assert (
         cli("align", log, "--lat-deg", "89.5", "--heading-prior-deg", "10", "--json", out).rc == 0
     )
+
+
+def test_prior_tighter_than_the_coarse_sigma_is_said_and_widened(
+    cli: Callable[..., Run], tmp_path: Path
+) -> None:
+    # Issue #14: --heading-prior-deg 0.001 on the paper's FOG was 249" off with sigma 4" and no
+    # warning. The filter starts from the coarse heading, whose own 1-sigma after a 60 s window
+    # at 39.9 deg is hundreds of arcsec: a 3.6" prior of that start error is not knowledge. It
+    # is now replaced by the default (3x the coarse sigma), with a warning naming the option,
+    # and the answer is within 3 sigma (one run, fixed seed: 0.27 % for an honest sigma).
+    sim = ["--sensor", "paper", "--scheme", "two-position", "--seed", "5"]
+    tight = _heading_z(cli, tmp_path, sim, ["--lat-deg", "39.9", "--heading-prior-deg", "0.001"])
+    d = json.loads((tmp_path / "out.json").read_text())
+    codes = [w["code"] for w in d["warnings"]]
+    assert codes == ["heading_prior_tight"], d["warnings"]
+    assert "--heading-prior-deg" in d["warnings"][0]["message"]
+    assert abs(tight["err"]) < 3.0 * tight["sigma"], tight
+    # Following the advice (dropping the option) gives the same answer without the warning.
+    free = _heading_z(cli, tmp_path, sim, ["--lat-deg", "39.9"])
+    assert json.loads((tmp_path / "out.json").read_text())["warnings"] == []
+    assert free["err"] == pytest.approx(tight["err"], abs=1e-3 * free["sigma"])

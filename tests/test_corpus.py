@@ -187,6 +187,8 @@ _CONTRACT = {
     "not_turning",
     "bias_outside_prior",
     "coarse_sigma_large",
+    "heading_prior_tight",
+    "tuning_mismatch",
     "coning",
     "innovation_velocity",
     "innovation_encoder",

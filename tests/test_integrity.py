@@ -83,6 +83,8 @@ FIXES = {
     "not_turning": "bias-limited",
     "bias_outside_prior": "--sensor",
     "coarse_sigma_large": "--coarse-s",
+    "heading_prior_tight": "--heading-prior-deg",
+    "tuning_mismatch": "--tune auto",
     "coning": "IMU rate",
     "innovation_velocity": "--sigma-v-mps",
     "innovation_encoder": "--encoder off",

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -37,8 +36,7 @@ def test_matched_study_is_consistent(tmp_path: Path, scheme: str, seed: int) -> 
         runs=40,
         seed=seed,
         sensor=sensor,
-        # docs/theory.md §7's tuning: the simulated IMU has no specification terms.
-        tuning=replace(Tuning.navigation_grade(), spec=None),
+        tuning=Tuning.navigation_grade(),
         options=AlignOptions(encoder="off"),
         turn_on_gyro_dph=0.02,
         turn_on_accel_ug=50.0,

@@ -131,6 +131,12 @@ def align_arrays(
     t_start: float,
     config: dict[str, Any],
 ) -> dict[str, Any]: ...
+def estimate_noise(
+    t: NDArray[np.float64],
+    dtheta: NDArray[np.float64],
+    dv: NDArray[np.float64],
+    t_start: float,
+) -> dict[str, list[float]] | None: ...
 def encoder_fit(
     t: NDArray[np.float64],
     dtheta: NDArray[np.float64],

@@ -4,7 +4,8 @@ API
 ---
 Tuning
     The filter's sensor specification in datasheet units (deg/sqrt(h), ug/sqrt(Hz), deg/h, ug,
-    ppm, arcsec): ``Tuning.navigation_grade()`` (the documented default), ``Tuning.from_sensor``
+    ppm, arcsec): ``Tuning.default()`` (used when none is given: the §7 tuning
+    ``Tuning.navigation_grade()`` plus the typical FOG terms, considered), ``Tuning.from_sensor``
     (from a sensor spec or file), ``.with_overrides``.
 AlignOptions
     Everything else the aligner can be told: filter step, coarse method and window, encoder
@@ -155,21 +156,35 @@ class Tuning:
 
     @classmethod
     def navigation_grade(cls) -> Tuning:
-        """Return the default: a navigation-grade FOG IMU (docs/theory.md §7 tuning).
+        """Return the docs/theory.md §7 tuning: a navigation-grade FOG, no specification terms.
 
-        ARW 0.001 deg/sqrt(h), VRW 10 ug/sqrt(Hz), gyro bias 0.02 deg/h, accel bias 50 ug;
-        and, considered so that the 1-sigma covers them (``DEFAULT_FOG_SPEC``), the typical
-        FOG terms that reach the attitude on a turntable: the x/y gyros' sensitivity to the
-        rotation rate (20 arcsec) and the rotation-axis scale factor and asymmetry (20, 10 ppm).
+        ARW 0.001 deg/sqrt(h), VRW 10 ug/sqrt(Hz), gyro bias 0.02 deg/h, accel bias 50 ug.
+        The 12-state filter of the theory's tables; ``Tuning.default()`` adds the terms a
+        real FOG has.
         """
         return cls(
             name="navigation-grade FOG default (ARW 0.001 deg/sqrt(h), VRW 10 ug/sqrt(Hz), "
-            "gyro bias 0.02 deg/h, accel bias 50 ug; considers 20 arcsec x/y-to-z "
-            "misalignment, 20 ppm / 10 ppm z scale factor / asymmetry)",
+            "gyro bias 0.02 deg/h, accel bias 50 ug)",
             arw_dpsh=(0.001,) * 3,
             vrw_ug_per_sqrt_hz=(10.0,) * 3,
             gyro_bias_dph=(0.02,) * 3,
             accel_bias_ug=(50.0,) * 3,
+        )
+
+    @classmethod
+    def default(cls) -> Tuning:
+        """Return the tuning used when none is given.
+
+        ``navigation_grade()`` and, considered so that the 1-sigma covers them
+        (``DEFAULT_FOG_SPEC``), the typical FOG terms that reach the attitude on a turntable:
+        the x/y gyros' sensitivity to the rotation rate (20 arcsec) and the rotation-axis scale
+        factor and asymmetry (20, 10 ppm).
+        """
+        return replace(
+            cls.navigation_grade(),
+            name="navigation-grade FOG default (ARW 0.001 deg/sqrt(h), VRW 10 ug/sqrt(Hz), "
+            "gyro bias 0.02 deg/h, accel bias 50 ug; considers 20 arcsec x/y-to-z "
+            "misalignment, 20 ppm / 10 ppm z scale factor / asymmetry)",
             spec=DEFAULT_FOG_SPEC,
         )
 
@@ -255,6 +270,41 @@ class Tuning:
             spec=spec_terms,
         )
 
+    def with_log_noise(self, noise: dict[str, list[float]]) -> Tuning:
+        """Return a copy whose white noises are the log's own (``_core.estimate_noise``).
+
+        The ARW is the x/y gyros' (the rotation axis's second differences carry the
+        turntable's accelerations) on all three axes; the VRW all three accelerometers'. The
+        log's bounded angle noise (dither, vibration) is used by the core on every log and is
+        not a tuning term.
+
+        Parameters
+        ----------
+        noise : dict
+            ``{"gyro_white": [rad/sqrt(s), 1-sigma], "accel_white": [m/s/sqrt(s), 1-sigma], ...}``.
+
+        Returns
+        -------
+        Tuning
+            The tuning, named with the estimates and their 1-sigma.
+        """
+        # The larger of the white estimate and the one-sample scatter (the scale the core's
+        # tuning check and noise-excess test judge), so the tuning is never quieter than the log.
+        g, gs = noise["gyro_white"]
+        a, a_s = noise["accel_white"]
+        g, a = max(g, noise["gyro_scatter"][0]), max(a, noise["accel_scatter"][0])
+        arw, arw_s = g / u.DEG_PER_SQRT_HOUR, gs / u.DEG_PER_SQRT_HOUR
+        vrw, vrw_s = a / u.MICRO_G_PER_SQRT_HZ, a_s / u.MICRO_G_PER_SQRT_HZ
+        # An ideal log has no noise: keep the floors that keep the filter well posed.
+        arw, vrw = max(arw, _FLOOR["arw"]), max(vrw, _FLOOR["vrw"])
+        return replace(
+            self,
+            name=f"{self.name} with the log's own noise (ARW {arw:.3g} +- {arw_s:.2g} "
+            f"deg/sqrt(h), VRW {vrw:.3g} +- {vrw_s:.2g} ug/sqrt(Hz))",
+            arw_dpsh=(arw,) * 3,
+            vrw_ug_per_sqrt_hz=(vrw,) * 3,
+        )
+
     def with_overrides(
         self,
         *,
@@ -318,6 +368,9 @@ class AlignOptions:
         Keep the Coriolis term of the velocity-error equation.
     history_every_s : float
         Interval of the history records, s (0: every filter step).
+    tune : str
+        ``"spec"`` (the tuning as given) or ``"auto"`` (its white noises replaced by the log's
+        own, estimated with a 1-sigma: ``Tuning.with_log_noise``).
     """
 
     kf_dt_s: float = 0.1
@@ -334,6 +387,7 @@ class AlignOptions:
     compensation: str = "auto"
     coriolis: bool = True
     history_every_s: float = 1.0
+    tune: str = "spec"
 
     def __post_init__(self) -> None:
         """Check every field, naming it."""
@@ -357,6 +411,8 @@ class AlignOptions:
             raise ConfigError(
                 f"coarse_method: expected inertial or analytic, got {self.coarse_method!r}"
             )
+        if self.tune not in ("spec", "auto"):
+            raise ConfigError(f"tune: expected spec or auto, got {self.tune!r}")
         if self.encoder not in ("auto", "off", "heading", "attitude"):
             raise ConfigError(
                 f"encoder: expected auto, off, heading or attitude, got {self.encoder!r}"
@@ -713,7 +769,7 @@ def align(
         Height above the WGS-84 ellipsoid, m.
     tuning : Tuning or SensorSpec or str or pathlib.Path, optional
         The filter's sensor model: a ``Tuning``, or a sensor spec / ``"ideal"`` / ``"paper"``
-        / sensor file to tune from. Default: ``Tuning.navigation_grade()``.
+        / sensor file to tune from. Default: ``Tuning.default()``.
     options : AlignOptions, optional
         Aligner settings (default ``AlignOptions()``).
     check : bool
@@ -733,7 +789,7 @@ def align(
         validate_log(log)
     opts = options or AlignOptions()
     if tuning is None:
-        tun = Tuning.navigation_grade()
+        tun = Tuning.default()
     elif isinstance(tuning, Tuning):
         tun = tuning
     else:
@@ -741,6 +797,15 @@ def align(
     for name, v in (("lat_deg", lat_deg), ("height_m", height_m)):
         if not math.isfinite(v):
             raise ConfigError(f"{name}: expected a finite number, got {v!r}")
+    t_start = float(log.t[0] - (log.t[1] - log.t[0])) if len(log) > 1 else 0.0
+    if opts.tune == "auto":
+        noise = _core.estimate_noise(log.t, log.dtheta, log.dv, t_start)
+        if noise is None:
+            raise ConfigError(
+                f"--tune auto: the {log.duration_s:g} s log is too short to estimate its noise "
+                "(at least 2,048 samples); give --sensor or --arw-dpsh"
+            )
+        tun = tun.with_log_noise(noise)
     warnings: list[IntegrityWarning] = []
     opts_used, shortened = opts.fitted_to(log.duration_s)
     if shortened:
@@ -749,7 +814,6 @@ def align(
         )
     cfg, mode = _core_config(lat_deg, height_m, tun, opts_used, log.theta is not None)
     log, applied = correct_encoder(log, encoder_correction or EncoderCorrection(), cfg)
-    t_start = float(log.t[0] - (log.t[1] - log.t[0])) if len(log) > 1 else 0.0
     raw = _core.align_arrays(log.t, log.dtheta, log.dv, log.theta, t_start, cfg)
     carrier = AttitudeResult._from_core(raw["carrier"]) if raw["carrier"] is not None else None
     c = raw["coarse"]

@@ -600,7 +600,7 @@ filter_options = _stack(
 
 
 def _tuning(sensor: str | None, opts: dict[str, Any]) -> Tuning:
-    base = Tuning.navigation_grade() if sensor is None else Tuning.from_sensor(sensor)
+    base = Tuning.default() if sensor is None else Tuning.from_sensor(sensor)
     return base.with_overrides(
         arw_dpsh=opts.pop("arw_dpsh"),
         vrw_ug_per_sqrt_hz=opts.pop("vrw_ugrthz"),
@@ -622,6 +622,7 @@ def _align_options(opts: dict[str, Any]) -> AlignOptions:
         heading_prior_deg=opts.pop("heading_prior_deg"),
         level_prior_arcsec=opts.pop("level_prior_arcsec"),
         velocity_noise_mps=opts.pop("sigma_v_mps"),
+        tune=opts.pop("tune", "spec"),
     )
 
 
@@ -676,6 +677,15 @@ def _align_options(opts: dict[str, Any]) -> AlignOptions:
     show_default=True,
     help="Encoder latency against the gyros, s (theta is read at t + latency), or 'auto' "
     "to estimate it from the log (estimate and 1-sigma reported).",
+)
+@click.option(
+    "--tune",
+    type=click.Choice(["spec", "auto"]),
+    default="spec",
+    show_default=True,
+    help="spec: the tuning as given (--sensor or the default); auto: its gyro and "
+    "accelerometer white noise replaced by the log's own (estimated with a 1-sigma, named in "
+    "the JSON's tuning).",
 )
 @click.option(
     "--strict",

@@ -155,6 +155,47 @@ def _coarse(v: dict[str, float]) -> str:
     )
 
 
+def _heading_prior_tight(v: dict[str, float]) -> str:
+    p = v.get("prior_rad", math.nan) / _DEG
+    c = v.get("coarse_sigma_heading_rad", math.nan) / _DEG
+    used = v.get("used_rad", math.nan) / _DEG
+    return (
+        f"the heading prior ({p:.3g} deg) is tighter than the coarse stage's own 1-sigma "
+        f"({c:.3g} deg) the filter starts from; {used:.3g} deg was used instead: drop "
+        "--heading-prior-deg (or give one >= the coarse sigma; a longer --coarse-s tightens it)"
+    )
+
+
+def _tuning_mismatch(v: dict[str, float]) -> str:
+    # The advised density is the larger of the log's white estimate and its one-sample scatter
+    # (the scale the check judges), so following it silences the check.
+    parts = []
+    if v.get("gyro_mismatch", 1.0) > 0.0:
+        k = u.DEG_PER_SQRT_HOUR
+        g = v.get("log_gyro_white_rad_per_sqrt_s", math.nan) / k
+        gs = v.get("log_gyro_white_sigma_rad_per_sqrt_s", math.nan) / k
+        advice = max(g, v.get("log_gyro_scatter_rad_per_sqrt_s", math.nan) / k)
+        t = v.get("tuning_gyro_white_rad_per_sqrt_s", math.nan) / k
+        parts.append(
+            f"gyro white noise {g:.3g} +- {gs:.2g} deg/sqrt(h) against the tuning's {t:.3g} "
+            f"(use --arw-dpsh {advice:.3g})"
+        )
+    if v.get("accel_mismatch", 0.0) > 0.0:
+        k = u.MICRO_G_PER_SQRT_HZ
+        a = v.get("log_accel_white_m_per_s_per_sqrt_s", math.nan) / k
+        a_s = v.get("log_accel_white_sigma_m_per_s_per_sqrt_s", math.nan) / k
+        advice = max(a, v.get("log_accel_scatter_m_per_s_per_sqrt_s", math.nan) / k)
+        t = v.get("tuning_accel_white_m_per_s_per_sqrt_s", math.nan) / k
+        parts.append(
+            f"accelerometer white noise {a:.3g} +- {a_s:.2g} ug/sqrt(Hz) against the tuning's "
+            f"{t:.3g} (use --vrw-ugrthz {advice:.3g})"
+        )
+    return (
+        "the log's own " + "; ".join(parts) + ": the tuning is for a quieter sensor, so the "
+        "sigma is too small and the monitors cry wolf; give its --sensor file or use --tune auto"
+    )
+
+
 def _coning(v: dict[str, float]) -> str:
     return (
         "the rotation per sample is too large even for the best coning correction (residual "
@@ -215,6 +256,8 @@ CODES: dict[str, Any] = {
     "not_turning": _not_turning,
     "bias_outside_prior": _bias,
     "coarse_sigma_large": _coarse,
+    "heading_prior_tight": _heading_prior_tight,
+    "tuning_mismatch": _tuning_mismatch,
     "coning": _coning,
     "innovation_velocity": _innovation_velocity,
     "innovation_encoder": _innovation_encoder,

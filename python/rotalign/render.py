@@ -85,6 +85,10 @@ def print_alignment(
         f"encoder aid: {result.config['options']['encoder_used']}; "
         f"tuning: {result.config['tuning']['name']}"
     )
+    considered = result.config.get("considered") or []
+    if considered:
+        # Terms in every sigma without being estimated: the user sees what the sigma covers.
+        console.print(f"considered in the 1-sigma (not estimated): {', '.join(considered)}")
     if truth is not None:
         for frame in ("imu", "carrier"):
             if frame in truth:

@@ -96,6 +96,9 @@ pub struct FineConfig {
     /// The coarse stage's joint covariance of (φ, ∇), set by the hand-over (None: the
     /// diagonal priors above).
     pub attitude_prior: Option<AttitudePrior>,
+    /// The log's own bounded gyro angle noise per sample (dither, vibration, quantisation),
+    /// rad, 1σ; set by [`align`] from [`crate::noise::estimate`] (0: none known).
+    pub log_angle_noise: f64,
 }
 
 /// A full initial covariance of the attitude error and its correlation with the accelerometer
@@ -355,6 +358,17 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     let coarse = coarse_align(log, &cfg.site, &cfg.coarse, &cfg.fine.lever_arm)?;
     let (mut fine_cfg, handover_findings) = handover(cfg, &coarse)?;
     findings.extend(handover_findings);
+    let noise = crate::noise::estimate(log);
+    if let Some(ne) = &noise {
+        // The log's steady angle noise (its estimate + 3σ, so the floor is not flagged) is the
+        // floor of the gyro-excess test and enters the heading like quantisation: bounded, it
+        // is not attitude random walk (docs/alignment.md, "Tuning from the log").
+        fine_cfg.log_angle_noise = ne.gyro_angle.value + 3.0 * ne.gyro_angle.sigma;
+        push_noise_diagnostics(&mut diagnostics, ne);
+        // Not behind the data findings: a tuning for another sensor is a cause of its own
+        // (it makes the monitors and the latitude check cry wolf), not a symptom.
+        findings.extend(tuning_mismatch(ne, &fine_cfg));
+    }
     // The attitude algorithm for this log's rotation per sample (`Auto` resolved once).
     let max_step_z = log.dtheta.iter().fold(0.0_f64, |m, d| m.max(d[2].abs()));
     fine_cfg.compensation = fine_cfg.compensation.for_log(max_step_z);
@@ -418,6 +432,23 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
 fn handover(cfg: &AlignConfig, coarse: &CoarseResult) -> CoreResult<(FineConfig, Vec<Finding>)> {
     let mut fine = cfg.fine.clone();
     let mut findings = coarse.findings();
+    if cfg.heading_prior == HeadingPrior::Given && cfg.initial_c_pn.is_none() && coarse.sigma_heading.is_finite() {
+        // The filter starts from the coarse heading, so its prior describes the coarse error:
+        // a prior below the coarse stage's own σ claims a knowledge the start does not have
+        // (`--heading-prior-deg 0.001` after a 60 s window: 249″ off with σ 4″). It is replaced
+        // by the default (3 × the coarse σ) and said.
+        if fine.sigma_heading < coarse.sigma_heading {
+            findings.push(Finding::new(
+                "heading_prior_tight",
+                vec![
+                    ("prior_rad", fine.sigma_heading),
+                    ("coarse_sigma_heading_rad", coarse.sigma_heading),
+                    ("used_rad", COARSE_PRIOR_SCALE * coarse.sigma_heading),
+                ],
+            ));
+            fine.sigma_heading = COARSE_PRIOR_SCALE * coarse.sigma_heading;
+        }
+    }
     if cfg.heading_prior == HeadingPrior::FromCoarse && cfg.initial_c_pn.is_none() {
         if coarse.sigma_heading.is_nan() || coarse.sigma_heading > COARSE_SIGMA_REFUSE {
             return Err(CoreError::data(
@@ -458,11 +489,53 @@ fn handover(cfg: &AlignConfig, coarse: &CoarseResult) -> CoreResult<(FineConfig,
     Ok((fine, findings))
 }
 
+fn push_noise_diagnostics(d: &mut Diagnostics, ne: &crate::noise::NoiseEstimate) {
+    d.push(("log_gyro_white_rad_per_sqrt_s", ne.gyro_white.value));
+    d.push(("log_gyro_white_sigma_rad_per_sqrt_s", ne.gyro_white.sigma));
+    d.push(("log_gyro_angle_noise_rad", ne.gyro_angle.value));
+    d.push(("log_gyro_angle_noise_sigma_rad", ne.gyro_angle.sigma));
+    d.push(("log_accel_white_m_per_s_per_sqrt_s", ne.accel_white.value));
+    d.push(("log_accel_white_sigma_m_per_s_per_sqrt_s", ne.accel_white.sigma));
+}
+
+/// `tuning_mismatch` when the tuning's gyro (x/y) or accelerometer white noise disagrees with
+/// the log's own beyond its σ and the factor [`crate::noise::MISMATCH_FACTOR`].
+fn tuning_mismatch(ne: &crate::noise::NoiseEstimate, fine: &FineConfig) -> Option<Finding> {
+    let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+    let gyro = rms(&fine.noise.gyro_white[..2]);
+    let accel = rms(&fine.noise.accel_white);
+    // The tuning's one-sample scatter as a density: white, plus the specified quantisation's
+    // 20·q²/12 per sample over 6h (the second-difference variance, `noise` module notes).
+    let q2 = fine.spec.gyro_quantization.powi(2) / 12.0;
+    let gyro_scatter = (gyro * gyro + 20.0 * q2 / (6.0 * ne.sample_interval)).sqrt();
+    let g = crate::noise::mismatch(&ne.gyro_scatter, gyro_scatter);
+    let a = crate::noise::mismatch(&ne.accel_scatter, accel);
+    (g || a).then(|| {
+        Finding::new(
+            "tuning_mismatch",
+            vec![
+                ("gyro_mismatch", f64::from(u8::from(g))),
+                ("log_gyro_scatter_rad_per_sqrt_s", ne.gyro_scatter.value),
+                ("tuning_gyro_scatter_rad_per_sqrt_s", gyro_scatter),
+                ("log_gyro_white_rad_per_sqrt_s", ne.gyro_white.value),
+                ("log_gyro_white_sigma_rad_per_sqrt_s", ne.gyro_white.sigma),
+                ("tuning_gyro_white_rad_per_sqrt_s", gyro),
+                ("accel_mismatch", f64::from(u8::from(a))),
+                ("log_accel_scatter_m_per_s_per_sqrt_s", ne.accel_scatter.value),
+                ("log_accel_white_m_per_s_per_sqrt_s", ne.accel_white.value),
+                ("log_accel_white_sigma_m_per_s_per_sqrt_s", ne.accel_white.sigma),
+                ("tuning_accel_white_m_per_s_per_sqrt_s", accel),
+            ],
+        )
+    })
+}
+
 /// Heading variance of the gyros' angle quantisation, rad² (docs/theory.md §6): round-off of the
 /// accumulated angle, uniform with step Q, enters the heading like an angle noise fitted over
-/// the log, (Q/√6)/(Ω cos L·T). Not a state: it is bounded and does not accumulate.
+/// the log, (Q/√6)/(Ω cos L·T). Not a state: it is bounded and does not accumulate. The log's
+/// own bounded angle noise σ_a counts as the step √12·σ_a when larger than the specified Q.
 fn quantization_heading_variance(cfg: &AlignConfig, log: &ImuLog) -> f64 {
-    let q = cfg.fine.spec.gyro_quantization;
+    let q = cfg.fine.spec.gyro_quantization.max(12f64.sqrt() * cfg.fine.log_angle_noise);
     let duration = log.t.last().map_or(0.0, |t| t - log.t_start);
     let omega_h = crate::earth::OMEGA_IE * cfg.site.lat.cos();
     if q <= 0.0 || duration <= 0.0 || omega_h <= 0.0 {

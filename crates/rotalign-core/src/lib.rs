@@ -19,6 +19,7 @@
 //! * [`findings`] — integrity findings (checks, innovation monitors) as numbers
 //! * [`montecarlo`] — parallel seeded simulate+align runs
 //! * [`allan`] — overlapping Allan deviation (noise identification and tests)
+//! * [`noise`] — the log's own white and bounded noise terms, each with a 1σ
 //! * [`logfmt`] — the IMU log CSV text format (parse and write bytes; no file I/O)
 
 pub mod align;
@@ -33,6 +34,7 @@ pub mod kalman;
 pub mod logfmt;
 pub mod modulation;
 pub mod montecarlo;
+pub mod noise;
 pub mod quadrature;
 pub mod scheme;
 pub mod sensor;

@@ -177,6 +177,7 @@ fn fine_from_dict(d: &Bound<'_, PyDict>) -> PyResult<FineConfig> {
         spec,
         monitor,
         attitude_prior: None,
+        log_angle_noise: 0.0,
     })
 }
 
@@ -327,6 +328,48 @@ fn align_arrays<'py>(
     result_dict(py, r)
 }
 
+/// The log's own noise terms (SI, `rotalign_core::noise`): {"gyro_white", "gyro_angle",
+/// "accel_white", "accel_velocity", "gyro_scatter", "accel_scatter"} each [value, 1σ]; None
+/// for a log too short to tell.
+#[pyfunction]
+#[pyo3(signature = (t, dtheta, dv, t_start))]
+fn estimate_noise<'py>(
+    py: Python<'py>,
+    t: PyReadonlyArray1<'py, f64>,
+    dtheta: PyReadonlyArray2<'py, f64>,
+    dv: PyReadonlyArray2<'py, f64>,
+    t_start: f64,
+) -> PyResult<Option<Bound<'py, PyDict>>> {
+    let n = t.len()?;
+    let rows = |a: &PyReadonlyArray2<'py, f64>, name: &str| -> PyResult<Vec<[f64; 3]>> {
+        let v = a.as_array();
+        if v.shape() != [n, 3] {
+            return Err(invalid(name, &format!("an array of shape ({n}, 3)")));
+        }
+        Ok(v.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect())
+    };
+    let log = ImuLog {
+        t: t.as_array().to_vec(),
+        dtheta: rows(&dtheta, "dtheta")?,
+        dv: rows(&dv, "dv")?,
+        theta: None,
+        t_start,
+    };
+    let Some(e) = py.detach(|| rotalign_core::noise::estimate(&log)) else { return Ok(None) };
+    let d = PyDict::new(py);
+    for (name, term) in [
+        ("gyro_white", e.gyro_white),
+        ("gyro_angle", e.gyro_angle),
+        ("accel_white", e.accel_white),
+        ("accel_velocity", e.accel_velocity),
+        ("gyro_scatter", e.gyro_scatter),
+        ("accel_scatter", e.accel_scatter),
+    ] {
+        d.set_item(name, vec![term.value, term.sigma])?;
+    }
+    Ok(Some(d))
+}
+
 /// Runs `first .. first + count` of a Monte Carlo study (SI arguments as `simulate`; `turn_on`
 /// = {"gyro_bias": [3], "accel_bias": [3]} run-to-run 1σ). Returns arrays over the runs.
 /// `threads` runs the batch on its own pool of that many threads (a Dask worker's share of the
@@ -429,6 +472,7 @@ fn run_seed(base: u64, index: u64) -> u64 {
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(align_arrays, m)?)?;
+    m.add_function(wrap_pyfunction!(estimate_noise, m)?)?;
     m.add_function(wrap_pyfunction!(montecarlo, m)?)?;
     m.add_function(wrap_pyfunction!(run_seed, m)?)?;
     Ok(())

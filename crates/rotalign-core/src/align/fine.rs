@@ -276,12 +276,13 @@ const EXCESS_ALPHA: f64 = 1e-7;
 /// the step as a heading-driven tilt). The rotation-axis gyro is not tested (the turntable's
 /// accelerations dominate its second differences); it is given the x/y mean.
 ///
-/// Angle quantisation Q of the specification is part of the expected scatter, not an excess:
-/// the accumulated angle's round-off e_k (uniform, variance Q²/12) makes the increments'
-/// second differences e_k − 3e_{k−1} + 3e_{k−2} − e_{k−3}, of variance 20·Q²/12. It is bounded
-/// (it does not accumulate into the attitude), so booking it as rotation would inflate σ (a
-/// 2″-pulse RLG: 3,500× its white-noise share at 100 Hz).
-fn gyro_excess(acc: &StepAccumulator, gyro_white: &[f64; 3], quantization: f64, h: f64) -> Option<[f64; 2]> {
+/// Bounded angle noise (the specification's quantisation Q, or the log's own dither and
+/// vibration, [`crate::noise`]) is part of the expected scatter, not an excess: an angle error
+/// e_k of variance σ_a² (Q²/12 for round-off of the accumulated angle) makes the increments'
+/// second differences e_k − 3e_{k−1} + 3e_{k−2} − e_{k−3}, of variance 20σ_a². It does not
+/// accumulate into the attitude, so booking it as rotation would inflate σ (a 2″-pulse RLG:
+/// 3,500× its white-noise share at 100 Hz).
+fn gyro_excess(acc: &StepAccumulator, gyro_white: &[f64; 3], angle_noise_var: f64, h: f64) -> Option<[f64; 2]> {
     if acc.d2_count < 4 {
         return None;
     }
@@ -290,7 +291,7 @@ fn gyro_excess(acc: &StepAccumulator, gyro_white: &[f64; 3], quantization: f64, 
     let mut out = [0.0; 2];
     let mut any = false;
     for i in 0..2 {
-        let per_sample = 6.0 * gyro_white[i] * gyro_white[i] * h + 20.0 / 12.0 * quantization * quantization;
+        let per_sample = 6.0 * gyro_white[i] * gyro_white[i] * h + 20.0 * angle_noise_var;
         let expected = per_sample * acc.d2_count as f64;
         if expected > 0.0 && acc.d2_sum[i] > bound * expected {
             out[i] = (acc.d2_sum[i] - expected) / 6.0;
@@ -536,6 +537,8 @@ pub fn run_pass(
     // IMU does not give (a MEMS static log: level σ 37″ against a true ∇/g of 230″). Open loop
     // in heading the model is linear about one Ĉ; the heading is applied at the end.
     let hold_heading = kf.sigma(ix.phi + 2) > super::COARSE_SIGMA_LINEAR;
+    // Bounded angle noise per sample, rad²: the specified quantisation (q²/12) or the log's own.
+    let angle_noise_var = (cfg.spec.gyro_quantization.powi(2) / 12.0).max(cfg.log_angle_noise.powi(2));
     let order: Box<dyn Iterator<Item = usize>> = if backward { Box::new((0..n).rev()) } else { Box::new(0..n) };
     for (count, k) in order.enumerate() {
         let h = log.dt(k);
@@ -593,7 +596,7 @@ pub fn run_pass(
         };
         let (phi_m, q_m) = disc.step(&kf.layout, &inputs, &cfg.noise);
         kf.predict_sparse(phi_m, q_m);
-        if let Some(ex) = gyro_excess(&acc, &cfg.noise.gyro_white, cfg.spec.gyro_quantization, h) {
+        if let Some(ex) = gyro_excess(&acc, &cfg.noise.gyro_white, angle_noise_var, h) {
             let ez = 0.5 * (ex[0] + ex[1]);
             let add = c_now * Matrix3::from_diagonal(&Vector3::new(ex[0], ex[1], ez)) * c_now.transpose();
             for r in 0..3 {

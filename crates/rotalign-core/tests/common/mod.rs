@@ -43,6 +43,7 @@ pub fn theory_fine() -> FineConfig {
         spec: SpecPriors::default(),
         monitor: MonitorConfig::default(),
         attitude_prior: None,
+        log_angle_noise: 0.0,
     }
 }
 

@@ -1,0 +1,89 @@
+"""Tuning from the log (issue #14, Build 2): the log's own white noise with a 1-sigma, the
+``tuning_mismatch`` warning, and ``--tune auto`` that follows it.
+
+The estimates come from the second differences of cluster sums at sizes 1, 4, 16 ... (slope:
+white noise; intercept: bounded angle noise), batch means over 8 blocks for the 1-sigma
+(rotalign-core ``noise``). Each check is one simulated log at a fixed seed: an honest 1-sigma
+puts the truth within 4 sigma with probability 99.994 %, so a failure means a biased estimate.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+
+from conftest import Run
+from rotalign import _core, simulate
+from rotalign import units as u
+from rotalign.align import AlignOptions, align
+from rotalign.config import load_sensor
+
+
+def _estimate(log: object) -> dict[str, list[float]]:
+    t = log.t  # type: ignore[attr-defined]
+    t_start = float(t[0] - (t[1] - t[0]))
+    e = _core.estimate_noise(t, log.dtheta, log.dv, t_start)  # type: ignore[attr-defined]
+    assert e is not None
+    return e
+
+
+@pytest.mark.parametrize(("preset", "scheme"), [("mems", "static"), ("paper", "improved")])
+def test_white_noise_estimate_is_within_its_sigma(preset: str, scheme: str) -> None:
+    # The simulated gyro ARW and accelerometer VRW are the preset's; the estimate must find
+    # them within 4 of its own 1-sigma, and that sigma must be a few % (480 s at 100 Hz: 48,000
+    # samples; 2/sqrt(n/2) per mean square) - not a number that could hide a factor 2.
+    spec = load_sensor(preset)
+    e = _estimate(simulate(scheme, sensor=preset, seed=4, duration_s=480.0))
+    arw = spec.gyro.arw_dpsh[0] * u.DEG_PER_SQRT_HOUR
+    vrw = spec.accel.vrw_ug_per_sqrt_hz[0] * u.MICRO_G_PER_SQRT_HZ
+    for (value, sigma), truth in ((e["gyro_white"], arw), (e["accel_white"], vrw)):
+        assert abs(value - truth) < 4.0 * sigma, (value, sigma, truth)
+        assert sigma < 0.1 * truth, (value, sigma, truth)
+
+
+def test_default_tuning_on_an_rlg_log_names_the_option_and_the_advice_works(
+    cli: Callable[..., Run], tmp_path: Path
+) -> None:
+    # Issue #14: a clean RLG log with the default (FOG) tuning raised innovation_velocity and
+    # disturbance ("base not still"); the real cause is the ARW, 0.003 against the tuning's
+    # 0.001 deg/sqrt(h). The warning must say so and name the fix; following it (--tune auto)
+    # must leave no tuning warning and an answer within 3 sigma.
+    log, out = tmp_path / "rlg.npz", tmp_path / "out.json"
+    sim = ["--sensor", "rlg", "--scheme", "two-position", "--seed", "6", "--heading-deg", "30"]
+    assert cli("simulate", *sim, "--out", log).rc == 0
+    r = cli("align", log, "--lat-deg", "39.9", "--json", out)
+    assert r.rc == 0, r.err
+    d = json.loads(out.read_text())
+    codes = {w["code"] for w in d["warnings"]}
+    assert "tuning_mismatch" in codes, d["warnings"]
+    msg = next(w["message"] for w in d["warnings"] if w["code"] == "tuning_mismatch")
+    assert "--arw-dpsh" in msg and "--tune auto" in msg, msg
+    r = cli("align", log, "--lat-deg", "39.9", "--tune", "auto", "--json", out)
+    assert r.rc == 0, r.err
+    d = json.loads(out.read_text())
+    assert not {w["code"] for w in d["warnings"]} & {"tuning_mismatch", "innovation_velocity"}, d[
+        "warnings"
+    ]
+    assert "log's own noise" in d["config"]["tuning"]["name"]
+    c = d["carrier"]
+    err = ((c["heading_deg"] - 30.0 + 180.0) % 360.0 - 180.0) * 3600.0
+    assert abs(err) < 3.0 * c["heading_sigma_arcsec"], (err, c)
+
+
+@pytest.mark.parametrize("preset", ["mems", "paper", "rlg"])
+def test_matched_tuning_raises_no_mismatch(preset: str) -> None:
+    # No false alarm: the sensor's own file as the tuning agrees with the log.
+    log = simulate("improved", sensor=preset, seed=8, duration_s=480.0)
+    r = align(log, lat_deg=39.9, tuning=preset)
+    assert "tuning_mismatch" not in [w.code for w in r.warnings], r.warnings
+
+
+def test_tune_auto_refuses_a_log_too_short_to_tell() -> None:
+    from rotalign._errors import ConfigError
+
+    log = simulate("improved", sensor="paper", seed=1, duration_s=10.0)
+    with pytest.raises(ConfigError, match="too short to estimate its noise"):
+        align(log, lat_deg=39.9, options=AlignOptions(tune="auto"))
