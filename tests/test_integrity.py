@@ -77,6 +77,8 @@ FIXES = {
     "encoder_scale": "--theta-scale",
     "encoder_latency": "--encoder-latency-s auto",
     "latitude_mismatch": "--lat-deg",
+    "imu_axes_mismatch": "--accel-axes",
+    "gyro_units": "--gyro-units",
     "gravity_magnitude": "--accel-units",
     "axis_not_up": "--imu-frame",
     "time_base": "--time-units",
@@ -91,6 +93,7 @@ FIXES = {
     "disturbance": "intervals",
     "short_window": "coarse window",
     "axis_tilt": "--sensor",
+    "base_swaying": "align with the carrier still",
 }
 
 

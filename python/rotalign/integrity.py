@@ -77,9 +77,17 @@ def _encoder_scale(v: dict[str, float]) -> str:
             "turns: a stuck or wrong theta column? --theta-scale cannot fix that; check the "
             "column, or drop it (without theta only the IMU attitude is reported)"
         )
+    if abs(r) > 10.0:
+        # Far from 1: a column in counts (or another unit), stated as the counts a turn.
+        return (
+            f"the encoder angle is {r:.8g} (1-sigma {s:.2g}) times the z-gyro angle, "
+            f"{abs(r) * 2.0 * math.pi:.6g} counts a turn: encoder logged in counts? use "
+            f"--theta-scale {1.0 / abs(r):.8g}" + (" --theta-sign -1" if r < 0 else "")
+        )
     return (
         f"the encoder angle is {r:.8g} (1-sigma {s:.2g}) times the z-gyro angle: encoder scale "
-        f"error? use --theta-scale {1.0 / r:.8g}"
+        f"error (use --theta-scale {1.0 / r:.8g}), or a z-gyro scale factor beyond the "
+        "tuning's (a lower grade: use --sensor, with its gyro scale_factor_ppm)?"
     )
 
 
@@ -100,11 +108,39 @@ def _latitude(v: dict[str, float]) -> str:
     )
 
 
+def _imu_axes(v: dict[str, float]) -> str:
+    return (
+        f"the gyros' Earth rate and the accelerometers' up agree only with the x, y axes of one "
+        f"triad negated (latitude {_deg(v, 'lat_estimate_rad')} as read, "
+        f"{_deg(v, 'lat_flipped_rad')} with the flip, 1-sigma {_deg(v, 'lat_sigma_rad')}; "
+        f"given {_deg(v, 'lat_given_rad')}): gyro and accelerometer axes disagree, the heading "
+        "is then 180 deg off. Negate x, y of the wrong triad: accelerometers --accel-axes "
+        "x=L,y=B,z=U, or gyros --imu-axes x=L,y=B,z=U --accel-axes rfu (for an rfu log; "
+        "compose with your --imu-axes otherwise)"
+    )
+
+
+def _gyro_units(v: dict[str, float]) -> str:
+    r = v.get("earth_rate_ratio", math.nan)
+    where = "the still IMU's gyros" if v.get("still", 0.0) else "the x/y gyros between turns"
+    if r < 1.0:
+        return (
+            f"{where} read {r:.3g} times the Earth rate: gyros in radians declared as degrees? "
+            "use --gyro-units rad (increments) or rad/s (rates)"
+        )
+    return (
+        f"{where} read {r:.3g} times the Earth rate (degrees read as radians give 57.3): gyro "
+        "units? use --gyro-units deg (increments) or deg/s (rates); the encoder and latitude "
+        "checks wait for it"
+    )
+
+
 def _gravity(v: dict[str, float]) -> str:
     g, e = v.get("gravity_mps2", math.nan), v.get("expected_mps2", math.nan)
     return (
         f"mean |f| = {g:.6g} m/s^2, normal gravity at the site is {e:.6g} m/s^2: accelerometer "
-        "units or scale, or the height? check --accel-units and --height-m"
+        "units or scale, or the height? check --accel-units and --height-m; or accelerometers "
+        "of a lower grade than the tuning (bias, scale factor): use --sensor"
     )
 
 
@@ -236,6 +272,23 @@ def _disturbance(v: dict[str, float]) -> str:
     )
 
 
+def _base_swaying(v: dict[str, float]) -> str:
+    lines = [
+        f"{n} {v[f'{n}_amplitude_deg']:.2g} deg/{v[f'{n}_period_s']:.0f} s"
+        for n in ("pitch", "roll", "yaw")
+        if f"{n}_amplitude_deg" in v
+    ]
+    if "heave_amplitude_m" in v:
+        lines.append(f"heave {v['heave_amplitude_m']:.2g} m/{v['heave_period_s']:.0f} s")
+    seen = f" ({', '.join(lines)})" if lines else ""
+    return (
+        f"the base sways{seen}: the fine filter models a still base, so this attitude and its "
+        "sigma are not valid (a moored ship's sway puts them thousands of arcsec off); align "
+        "with the carrier still (calm water, or ashore), as rotalign has no swaying-base filter "
+        "yet; --base still only if the motion is not the carrier's"
+    )
+
+
 def _short_window(v: dict[str, float]) -> str:
     return (
         f"coarse window shortened to {v.get('coarse_s', math.nan):g} s (half of the "
@@ -250,6 +303,8 @@ CODES: dict[str, Any] = {
     "encoder_scale": _encoder_scale,
     "encoder_latency": _encoder_latency,
     "latitude_mismatch": _latitude,
+    "imu_axes_mismatch": _imu_axes,
+    "gyro_units": _gyro_units,
     "gravity_magnitude": _gravity,
     "axis_not_up": _axis,
     "time_base": _time_base,
@@ -264,6 +319,7 @@ CODES: dict[str, Any] = {
     "disturbance": _disturbance,
     "short_window": _short_window,
     "axis_tilt": _axis_tilt,
+    "base_swaying": _base_swaying,
 }
 
 

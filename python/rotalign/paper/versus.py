@@ -6,6 +6,8 @@ and §4, evaluated here), so every "ours" value is one the report shows elsewher
 API
 ---
 run(ctx, sections) -> Section
+with_verdicts(section, verdict_rows) -> None
+    Add the verdict table's verdict to every row (the verdicts need section f first).
 """
 
 from __future__ import annotations
@@ -14,9 +16,35 @@ import math
 from typing import Any
 
 from rotalign import units as u
-from rotalign.paper.common import Context, Section, Table, paper_sensor
+from rotalign.align import Tuning
+from rotalign.config import SensorSpec
+from rotalign.paper.common import Context, Section, Table, paper_sensor, simulate_align
+from rotalign.paper.modulation import scheme_spec
 
-__all__ = ["run"]
+__all__ = ["ROW_CLAIMS", "run", "with_verdicts"]
+
+#: The verdict-table claim each row of the comparison table belongs to, in row order.
+ROW_CLAIMS = (
+    "abstract",
+    "fig6-static",
+    "fig6-two-position",
+    "fig6-improved",
+    "concl-c-vs-b",
+    "concl-two-position",
+    "sec2-warmup",
+    "fig2-ideal",
+    "fig2-constant",
+    "fig2-ramp",
+    "fig3-scale",
+    "fig3-asymmetry",
+    "fig4",
+    "fig5",
+    "table1-std",
+    "table1-std",
+    "table1-std",
+    "sec2-reversal",
+    "sec2-rate",
+)
 
 
 def _tail(p: float) -> str:
@@ -25,11 +53,38 @@ def _tail(p: float) -> str:
     return f"= {t:.2g}" if t >= 1e-4 else "< 1e-4"
 
 
+def _static_filter_terms(ctx: Context) -> dict[str, float]:
+    """Run static alignment with one deterministic term at a time through the filter (one pass).
+
+    The decomposition of section a is the closed-form prediction (the modulation analysis);
+    these are what a single noise-free filter run gives for each term alone.
+    """
+    cfg = ctx.config
+    g = paper_sensor(cfg).gyro
+    a = paper_sensor(cfg).accel
+    terms: dict[str, dict[str, Any]] = {
+        "gyro bias (constant)": {"gyro": {"bias_dph": list(g.bias_dph)}},
+        "gyro ramp": {"gyro": {"ramp": g.ramp.model_dump() if g.ramp else None}},
+        "accel bias": {"accel": {"bias_ug": list(a.bias_ug)}},
+        "misalignment x Earth rate": {
+            "gyro": {"misalignment_arcsec": g.misalignment_arcsec.model_dump()}
+        },
+    }
+    out = {}
+    spec = scheme_spec("static", cfg)
+    for name, upd in terms.items():
+        sens = SensorSpec.model_validate({"description": f"static, {name} only", **upd})
+        r = simulate_align(cfg, spec, sens, encoder="off", tuning=Tuning.navigation_grade())
+        out[name] = r.final_error_arcsec
+    return out
+
+
 def run(ctx: Context, sections: dict[str, Section]) -> Section:
     """Build section f from sections a-e."""
     cfg = ctx.config
     sens = paper_sensor(cfg)
     a, b, c, d, e = (sections[k].summary for k in "abcde")
+    ea = e["analysis"]
     om_cl = u.OMEGA_IE * math.cos(math.radians(cfg.lat_deg))
     eps = sens.gyro.bias_dph[0] * u.DEG_PER_HOUR
     ramp = sens.gyro.ramp.delta_dph[0] * u.DEG_PER_HOUR if sens.gyro.ramp else 0.0
@@ -76,6 +131,9 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
     decomposition["other terms"] = a["schemes"]["static"]["heading_arcsec"] - sum(
         decomposition.values()
     )
+    filter_terms = _static_filter_terms(ctx)
+    tp_m = lit["two-position"]["arcmin_reading"]
+    tp_on, imp_on = cs["two-position"]["heading"], imp["heading"]
 
     def readings(name: str) -> str:
         r = lit[name]
@@ -118,15 +176,19 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
             'single-position: "within 120""',
             f"the paper's 10 runs: mean {lit['static']['mean_arcsec']:+.0f}\", std "
             f'{lit["static"]["std_arcsec"]:.0f}", RMS {lit["static"]["rms_arcsec"]:.0f}"; '
-            f'deterministic {st["deterministic_arcsec"]:+.0f}" = '
+            f'deterministic (filter, all terms) {st["deterministic_arcsec"]:+.0f}"; closed-form '
+            "prediction (section a's modulation analysis): "
             + " + ".join(f'{v:+.1f}" ({k})' for k, v in decomposition.items())
-            + " (section a)",
+            + "; one filter run per term alone: "
+            + ", ".join(f'{v:+.1f}" ({k})' for k, v in filter_terms.items()),
             f"{readings('static')}. Bias-limited: the closed form −ε_E/(Ω cos L) is "
-            f'{static_bias:+.1f}" for 0.02 °/h east (the filter reports a share of it plus the '
-            f"vertical lag), the ramp's held value would give {static_ramp:+.1f}\" but the "
-            f'filter weights its history ({decomposition["gyro ramp"]:+.1f}"), tan L·∇_E/g '
-            f'{static_accel:+.1f}" (docs/theory.md §1.2). 120" needs ε_E ≈ '
-            f"{eps_for_120:.4f} °/h.",
+            f'{static_bias:+.1f}" for 0.02 °/h east; the prediction adds the vertical lag '
+            f'({decomposition["gyro bias (constant)"]:+.1f}"), the single-pass filter run gives '
+            f"{filter_terms['gyro bias (constant)']:+.1f}\" for the drift alone. The ramp's held "
+            f'value would give {static_ramp:+.1f}" but the filter weights its history '
+            f'(prediction {decomposition["gyro ramp"]:+.1f}", filter run '
+            f'{filter_terms["gyro ramp"]:+.1f}"), tan L·∇_E/g {static_accel:+.1f}" '
+            f"(docs/theory.md §1.2). 120\" needs ε_E ≈ {eps_for_120:.4f} °/h.'",
         ],
         [
             "§3.1.5, fig. 6",
@@ -134,9 +196,10 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
             f"the paper's 10 runs: std {lit['two-position']['std_arcsec']:.1f}\", RMS "
             f'{lit["two-position"]["rms_arcsec"]:.1f}"; σ {tp["sigma_arcsec"]:.1f}", '
             f'deterministic {lit["two-position"]["mu_arcsec"]:+.1f}"',
-            '30′ = 1800" is far above any plausible value; read as 30": '
-            f"{readings('two-position')}. Improbable under either reading, not a mere "
-            "misprint.",
+            'An unknown misprint (the printed unit is arcmin); both readings: as 30′ = 1800": '
+            f"as a 10-run std P {_tail(tp_m['p_std_below'])} ({tp_m['as_std']}), as an RMS P "
+            f'{_tail(tp_m["p_rms_below"])} ({tp_m["as_rms"]}); as 30": '
+            f"{readings('two-position')}.",
         ],
         [
             "§3.1.5, fig. 6",
@@ -162,22 +225,26 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
             f'{slow["ramp"]["heading_arcsec"]["improved"]:+.1f}"; full set with the aid: (b) '
             f'{cs["typical"]["heading"]["deterministic_arcsec"]:+.1f}", (c) '
             f'{imp["heading"]["deterministic_arcsec"]:+.1f}"',
-            "Not supported. (c) leaks a ramp in quadrature through its first moment "
-            "(≈ 2/ω · slope), (b) does not, so on slow drift (b) is if anything slightly "
-            'better; every difference is a few arcsec against σ ≈ 53".',
+            "(c) leaks a ramp in quadrature through its first moment (≈ 2/ω · slope), (b) "
+            "does not, so on slow drift (b) is if anything slightly better; every difference "
+            f'is a few arcsec against σ {imp["heading"]["sigma_arcsec"]:.1f}" (the paired '
+            "test of the runs is in the summary table).",
         ],
         [
             "§3.1.5, §4",
             "rotation beats single- and two-position alignment",
-            f"paper's filter (no aid), RMS over {n_runs} runs: two-position "
+            f"rotalign's filter without the aid, RMS over {n_runs} runs: two-position "
             f'{tp["rms_arcsec"]:.0f}", (b) {cs["typical"]["off"]["rms_arcsec"]:.0f}", (c) '
             f'{imp["off"]["rms_arcsec"]:.0f}"; with the aid: two-position '
             f'{cs["two-position"]["heading"]["rms_arcsec"]:.0f}", (c) '
             f'{imp["heading"]["rms_arcsec"]:.0f}"',
-            "Against single-position: yes. Against two-position: reversed with the paper's set "
-            "and filter — two-position has about half the RMS of (b)/(c), because the "
-            "rotation-axis asymmetry is not modulated. With the encoder aid rotation wins "
-            'narrowly (white noise only: σ 53.5" against 59").',
+            "Against two-position, without the aid, the rotation-axis asymmetry decides: with "
+            "the paper's set and rotalign's filter (navigation-grade tuning) two-position's "
+            f"RMS is {tp['rms_arcsec'] / imp['off']['rms_arcsec']:.2f} of (c)'s, because the "
+            "rotation-axis asymmetry is not modulated; the paired tests and the second tuning "
+            "are in the verdict table. With the encoder aid: σ "
+            f'{imp_on["sigma_arcsec"]:.1f}" for (c) against {tp_on["sigma_arcsec"]:.1f}" for '
+            "two-position (white noise only).",
         ],
         [
             "§2",
@@ -186,14 +253,14 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
             f'{warm["two-position"]:+.0f}", (b) {warm["typical"]:+.1f}", (c) '
             f'{warm["improved"]:+.1f}"; ramp: static {ramp_kf["static"]:+.0f}", two-position '
             f'{ramp_kf["two-position"]:+.1f}", (c) {ramp_kf["improved"]:+.1f}"',
-            "Supported: here rotation wins clearly. A drift the filter does not model looks "
+            "A drift the filter does not model looks "
             "like a heading error to static and two-position alignment; rotation modulates it.",
         ],
         [
             "§3.1.1, fig. 2",
             'ideal IMU: within 1"',
             f'{fin("ideal"):+.1f}"',
-            "Agrees.",
+            "No error term: only round-off and the coarse start.",
         ],
         [
             "§3.1.1, fig. 2",
@@ -216,7 +283,7 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
             'symmetric scale factor: "oscillating within 10""',
             f'final {fin("scale"):+.1f}", max |err| over the second half '
             f'{cases["scale"]["off"]["max_abs_error_second_half_arcsec"]:.1f}"',
-            "Agrees: k_z·θ̇ is bounded under reversal, peak 180°·k_z = "
+            "k_z·θ̇ is bounded under reversal, peak 180°·k_z = "
             f'{math.pi * sens.gyro.scale_factor_ppm[2] * 1e-6 / u.ARCSEC:.1f}" '
             "(docs/theory.md §4).",
         ],
@@ -269,8 +336,11 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
             f'{tt["expected_heading_std_arcsec"]:.1f}")',
             f"Below the {tt['noise_bound_arcsec']:.1f}\" bound of the simulations' ARW 0.001 "
             "°/√h; the experiment's ARW is not stated. 12.5\" as a 1σ scatter implies ARW ≲ "
-            f"{tt['arw_for_paper_heading_dpsh']:.5f} °/√h. The std is taken with the "
-            "installation means removed, which hides any constant offset (section d).",
+            f"{tt['arw_for_paper_heading_dpsh']:.5f} °/√h "
+            f"({tt['arw_for_paper_heading_interval_95_dpsh'][0]:.5f}–"
+            f"{tt['arw_for_paper_heading_interval_95_dpsh'][1]:.5f} °/√h, 95 %). The printed std "
+            f'is the plain std of its 24 rows ({tt["paper_std_recomputed_arcsec"][2]:.1f}"); a '
+            "constant offset common to all rows would not enter it (section d).",
         ],
         [
             "§2",
@@ -282,18 +352,18 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
         [
             "§2",
             "18 °/s, T_s = 1 s chosen as the compromise",
-            f'at 18 °/s, 1 s: {e["grid"]["off"]["paper_point"]["combined_arcsec"]:.1f}" '
-            f'(aid off), {e["grid"]["heading"]["paper_point"]["combined_arcsec"]:.1f}" (aid on); '
-            f"optimum {e['grid']['off']['optimum']['rate_dps']:g} °/s, "
-            f"{e['grid']['off']['optimum']['dwell_s']:g} s "
-            f'({e["grid"]["off"]["optimum"]["combined_arcsec"]:.1f}") / '
-            f"{e['grid']['heading']['optimum']['rate_dps']:g} °/s, "
-            f"{e['grid']['heading']['optimum']['dwell_s']:g} s "
-            f'({e["grid"]["heading"]["optimum"]["combined_arcsec"]:.1f}")',
-            "Without the aid, fewer moves mean less asymmetry error, so slow rotation wins; "
-            "with it, the white-noise σ is the floor at any rate above a few °/s (section e).",
+            f'Monte Carlo RMS at 18 °/s, 1 s: {ea["off"]["paper_point"]["rms_arcsec"]:.1f}" '
+            f'(aid off), {ea["heading"]["paper_point"]["rms_arcsec"]:.1f}" (aid on); best '
+            f"{ea['off']['optimum']['rate_dps']:g} °/s, {ea['off']['optimum']['dwell_s']:g} s "
+            f'({ea["off"]["optimum"]["rms_arcsec"]:.1f}") / '
+            f"{ea['heading']['optimum']['rate_dps']:g} °/s, "
+            f"{ea['heading']['optimum']['dwell_s']:g} s "
+            f'({ea["heading"]["optimum"]["rms_arcsec"]:.1f}")',
+            "Without the aid, fewer moves mean less asymmetry error, so slower rotation or "
+            "longer dwells do better; with it, the white-noise σ is the floor and most of the "
+            "grid ties with its best (section e: paired tests on shared seeds).",
         ]
-        if "paper_point" in e["grid"]["off"]
+        if "paper_point" in ea["off"]
         else [
             "§2",
             "18 °/s, T_s = 1 s chosen as the compromise",
@@ -314,13 +384,19 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
         "duration_for_10_arcsec_s": t_for_10,
         "rate_for_0p35_s_dps": rate_for_035,
         "static_decomposition_arcsec": decomposition,
+        "static_decomposition_is": "closed-form prediction (section a's modulation analysis)",
+        "static_filter_run_per_term_arcsec": filter_terms,
         "rows": [{"where": r[0], "paper": r[1], "ours": r[2], "reason": r[3]} for r in rows],
     }
     return Section(
         key="f",
         title="Paper vs rotalign",
         lead=(
-            "Every number the paper reports beside ours, with the reason for each difference. "
+            "Every number the paper reports beside ours, with the reason for each difference "
+            "and the verdict of the summary table. Each number of ours says what it is: a "
+            "filter run (rotalign's 12-state filter, noise-free or Monte Carlo) or a "
+            "closed-form prediction (section a's modulation analysis, or a formula of "
+            "docs/theory.md); where both exist both are given. "
             "The anchor is physics: the white-noise heading bound N/(Ω cos L √T) = "
             f'{bound:.1f}" for the stated ARW 0.001 °/√h at 39.9°N in 480 s; no alignment of '
             "that gyro can do better as a 1σ statistic."
@@ -336,3 +412,19 @@ def run(ctx: Context, sections: dict[str, Section]) -> Section:
         ],
         summary=summary,
     )
+
+
+def with_verdicts(section: Section, verdict_rows: list[dict[str, Any]]) -> None:
+    """Add a verdict column to the comparison table from the verdict table's rows."""
+    by_id = {r["id"]: r["verdict"] for r in verdict_rows}
+    t = section.tables[0]
+    if len(t.rows) != len(ROW_CLAIMS):
+        raise RuntimeError("section f: the comparison rows and ROW_CLAIMS disagree")
+    section.tables[0] = Table(
+        t.title,
+        [*t.columns, "verdict (summary table)"],
+        [[*row, by_id[k]] for row, k in zip(t.rows, ROW_CLAIMS, strict=True)],
+        note=t.note,
+    )
+    for row, k in zip(section.summary["rows"], ROW_CLAIMS, strict=True):
+        row["claim_id"], row["verdict"] = k, by_id[k]
