@@ -23,7 +23,8 @@ use rotalign_core::truth::{ImuLog, TruthConfig};
 use std::sync::atomic::AtomicUsize;
 
 const TOP_KEYS: [&str; 5] = ["lat", "height", "coarse", "fine", "initial_c_pn"];
-const COARSE_KEYS: [&str; 6] = ["method", "duration", "gyro_white", "accel_white", "gyro_bias", "accel_bias"];
+const COARSE_KEYS: [&str; 7] =
+    ["method", "duration", "gyro_white", "accel_white", "gyro_bias", "accel_bias", "gyro_misalignment"];
 const FINE_KEYS: [&str; 22] = [
     "kf_dt",
     "compensation",
@@ -73,6 +74,7 @@ fn coarse_from_dict(d: &Bound<'_, PyDict>) -> PyResult<CoarseConfig> {
         accel_white: nn("accel_white")?,
         gyro_bias: nn("gyro_bias")?,
         accel_bias: nn("accel_bias")?,
+        gyro_misalignment: nn("gyro_misalignment")?,
     })
 }
 
@@ -174,6 +176,8 @@ fn fine_from_dict(d: &Bound<'_, PyDict>) -> PyResult<FineConfig> {
         history_every: nn("history_every")?,
         spec,
         monitor,
+        attitude_prior: None,
+        log_angle_noise: 0.0,
     })
 }
 
@@ -283,6 +287,7 @@ fn result_dict<'py>(py: Python<'py>, r: AlignResult) -> PyResult<Bound<'py, PyDi
         diag.set_item(*name, *v)?;
     }
     d.set_item("diagnostics", diag)?;
+    d.set_item("considered", r.considered.clone())?;
     Ok(d)
 }
 
@@ -321,6 +326,48 @@ fn align_arrays<'py>(
         ImuLog { t: t.as_array().to_vec(), dtheta: rows(&dtheta, "dtheta")?, dv: rows(&dv, "dv")?, theta, t_start };
     let r = py.detach(|| align(&log, &cfg)).map_err(to_py)?;
     result_dict(py, r)
+}
+
+/// The log's own noise terms (SI, `rotalign_core::noise`): {"gyro_white", "gyro_angle",
+/// "accel_white", "accel_velocity", "gyro_scatter", "accel_scatter"} each [value, 1σ]; None
+/// for a log too short to tell.
+#[pyfunction]
+#[pyo3(signature = (t, dtheta, dv, t_start))]
+fn estimate_noise<'py>(
+    py: Python<'py>,
+    t: PyReadonlyArray1<'py, f64>,
+    dtheta: PyReadonlyArray2<'py, f64>,
+    dv: PyReadonlyArray2<'py, f64>,
+    t_start: f64,
+) -> PyResult<Option<Bound<'py, PyDict>>> {
+    let n = t.len()?;
+    let rows = |a: &PyReadonlyArray2<'py, f64>, name: &str| -> PyResult<Vec<[f64; 3]>> {
+        let v = a.as_array();
+        if v.shape() != [n, 3] {
+            return Err(invalid(name, &format!("an array of shape ({n}, 3)")));
+        }
+        Ok(v.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect())
+    };
+    let log = ImuLog {
+        t: t.as_array().to_vec(),
+        dtheta: rows(&dtheta, "dtheta")?,
+        dv: rows(&dv, "dv")?,
+        theta: None,
+        t_start,
+    };
+    let Some(e) = py.detach(|| rotalign_core::noise::estimate(&log)) else { return Ok(None) };
+    let d = PyDict::new(py);
+    for (name, term) in [
+        ("gyro_white", e.gyro_white),
+        ("gyro_angle", e.gyro_angle),
+        ("accel_white", e.accel_white),
+        ("accel_velocity", e.accel_velocity),
+        ("gyro_scatter", e.gyro_scatter),
+        ("accel_scatter", e.accel_scatter),
+    ] {
+        d.set_item(name, vec![term.value, term.sigma])?;
+    }
+    Ok(Some(d))
 }
 
 /// Runs `first .. first + count` of a Monte Carlo study (SI arguments as `simulate`; `turn_on`
@@ -428,6 +475,7 @@ fn run_seed(base: u64, index: u64) -> u64 {
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(align_arrays, m)?)?;
+    m.add_function(wrap_pyfunction!(estimate_noise, m)?)?;
     m.add_function(wrap_pyfunction!(montecarlo, m)?)?;
     m.add_function(wrap_pyfunction!(run_seed, m)?)?;
     Ok(())
