@@ -70,3 +70,71 @@ def test_triads_that_disagree_on_x_y_are_named_and_the_advice_works(
     assert d2["warnings"] == [], d2["warnings"]
     err = _heading_error_arcsec(d2, truth)
     assert abs(err) <= 5.0 * d2["imu"]["heading_sigma_arcsec"], err
+
+
+@pytest.mark.parametrize(
+    ("scheme", "rate_dps"), [("static", None), ("improved", 9.0), ("continuous", 9.0)]
+)
+def test_gyros_in_degrees_read_as_radians_name_gyro_units_first(
+    cli: Callable[..., Run], tmp_path: Path, scheme: str, rate_dps: float | None
+) -> None:
+    # Degrees read as radians: every rate 57.3 times too large (a 9 deg/s table reads 516 deg/s;
+    # at 18 deg/s the reader refuses 1031 deg/s, naming the unit). The encoder runs at 1/57.3
+    # of the z gyro and the Earth rate says no latitude: both consequences. The gyros' rate
+    # against the Earth rate names the cause; following --gyro-units deg gives a quiet, right
+    # answer.
+    from rotalign.config import SchemeSpec
+
+    spec = SchemeSpec(name=scheme, rate_dps=rate_dps)
+    log = simulate(spec, lat_deg=LAT, duration_s=480.0, sensor="paper", seed=22)
+    path = tmp_path / "deg.csv"
+    write_log(path, replace(log, dtheta=np.degrees(log.dtheta)))
+    r, d = _run(cli, path, tmp_path / "a.json")
+    codes = [w["code"] for w in d["warnings"]]
+    # The checks' findings it would cause are left out (the base detector, which sees the
+    # 57-fold rates as a sway, may accompany it).
+    assert "gyro_units" in codes, (codes, r.err)
+    assert not {"encoder_units", "encoder_scale", "latitude_mismatch"} & set(codes), codes
+    message = next(w["message"] for w in d["warnings"] if w["code"] == "gyro_units")
+    assert "--gyro-units deg" in message
+    r2, d2 = _run(cli, path, tmp_path / "b.json", "--gyro-units", "deg")
+    assert d2["warnings"] == [], d2["warnings"]
+    err = _heading_error_arcsec(d2, log.meta["truth"])
+    assert abs(err) <= 5.0 * d2["imu"]["heading_sigma_arcsec"], err
+
+
+def test_the_terminal_says_what_no_data_can_reveal(cli: Callable[..., Run], tmp_path: Path) -> None:
+    # The IMU's yaw on its plate, a mapping turned about z and the encoder's zero leave every
+    # sensor consistent: a 2 deg yaw on the plate is a 2 deg carrier heading error that no check
+    # sees, so the output says so on every run (README, "What the terminal output says").
+    log = simulate("improved", lat_deg=LAT, duration_s=120.0, sensor="paper", seed=23)
+    path = tmp_path / "clean.csv"
+    write_log(path, log)
+    r, _ = _run(cli, path, tmp_path / "a.json")
+    assert "not checkable from the data: the IMU's yaw on its plate" in r.out
+    assert "the encoder's zero" in r.out
+
+
+def test_a_held_encoder_is_named_and_the_advice_works(
+    cli: Callable[..., Run], tmp_path: Path
+) -> None:
+    # An encoder read at 10 Hz on a 100 Hz log, held between readings: the carrier heading takes
+    # the last reading, 9 samples stale at 18 deg/s (1.6 deg) while its sigma says 58". A shift
+    # (--encoder-latency-s auto) leaves a staircase; ending the log where the table rests does
+    # not. The improved scheme at 480 s ends mid-move.
+    log = simulate("improved", lat_deg=LAT, duration_s=480.0, sensor="paper", seed=24)
+    assert log.theta is not None
+    held = replace(log, theta=log.theta[(np.arange(len(log)) // 10) * 10])
+    path = tmp_path / "held.csv"
+    write_log(path, held)
+    r, d = _run(cli, path, tmp_path / "a.json")
+    codes = [w["code"] for w in d["warnings"]]
+    assert "encoder_held" in codes and "encoder_latency" not in codes, codes
+    message = next(w["message"] for w in d["warnings"] if w["code"] == "encoder_held")
+    assert "--encoder-latency-s" in message and "cannot undo" in message
+    end = message.split("--end-s ")[1].split()[0]
+    r2, d2 = _run(cli, path, tmp_path / "b.json", "--end-s", end)
+    assert "encoder_held" not in [w["code"] for w in d2["warnings"]], d2["warnings"]
+    truth = log.meta["truth"]["carrier"]["heading_deg"]
+    err = ((d2["carrier"]["heading_deg"] - truth + 180.0) % 360.0 - 180.0) * 3600.0
+    assert abs(err) <= 5.0 * d2["carrier"]["heading_sigma_arcsec"], err

@@ -99,6 +99,22 @@ def _encoder_latency(v: dict[str, float]) -> str:
     )
 
 
+def _encoder_held(v: dict[str, float]) -> str:
+    n = v.get("hold_samples", math.nan)
+    stale = v.get("stale_end_rad", math.nan) / _DEG
+    end = v.get("last_still_s")
+    fix = (
+        f"use --end-s {end:.6g} (in the last still stretch, where the reading is fresh)"
+        if end is not None
+        else "log the encoder at the IMU rate"
+    )
+    return (
+        f"the encoder column holds each reading for {n:.3g} samples while the table turns (an "
+        f"encoder read slower than the IMU): the carrier heading takes the last reading, up to "
+        f"{stale:.3g} deg stale here, and --encoder-latency-s cannot undo a hold; {fix}"
+    )
+
+
 def _latitude(v: dict[str, float]) -> str:
     return (
         f"the Earth rate says latitude {_deg(v, 'lat_estimate_rad')} (1-sigma "
@@ -117,6 +133,21 @@ def _imu_axes(v: dict[str, float]) -> str:
         "is then 180 deg off. Negate x, y of the wrong triad: accelerometers --accel-axes "
         "x=L,y=B,z=U, or gyros --imu-axes x=L,y=B,z=U --accel-axes rfu (for an rfu log; "
         "compose with your --imu-axes otherwise)"
+    )
+
+
+def _gyro_units(v: dict[str, float]) -> str:
+    r = v.get("earth_rate_ratio", math.nan)
+    where = "the still IMU's gyros" if v.get("still", 0.0) else "the x/y gyros between turns"
+    if r < 1.0:
+        return (
+            f"{where} read {r:.3g} times the Earth rate: gyros in radians declared as degrees? "
+            "use --gyro-units rad (increments) or rad/s (rates)"
+        )
+    return (
+        f"{where} read {r:.3g} times the Earth rate (degrees read as radians give 57.3): gyro "
+        "units? use --gyro-units deg (increments) or deg/s (rates); the encoder and latitude "
+        "checks wait for it"
     )
 
 
@@ -173,6 +204,47 @@ def _coarse(v: dict[str, float]) -> str:
     return (
         f"the coarse heading 1-sigma ({s / _DEG:.3g} deg) is too large for the linearised fine "
         "filter: log too short or latitude too high? use a longer log or --coarse-s"
+    )
+
+
+def _heading_prior_tight(v: dict[str, float]) -> str:
+    p = v.get("prior_rad", math.nan) / _DEG
+    c = v.get("coarse_sigma_heading_rad", math.nan) / _DEG
+    used = v.get("used_rad", math.nan) / _DEG
+    return (
+        f"the heading prior ({p:.3g} deg) is tighter than the coarse stage's own 1-sigma "
+        f"({c:.3g} deg) the filter starts from; {used:.3g} deg was used instead: drop "
+        "--heading-prior-deg (or give one >= the coarse sigma; a longer --coarse-s tightens it)"
+    )
+
+
+def _tuning_mismatch(v: dict[str, float]) -> str:
+    # The advised density is the larger of the log's white estimate and its one-sample scatter
+    # (the scale the check judges), so following it silences the check.
+    parts = []
+    if v.get("gyro_mismatch", 1.0) > 0.0:
+        k = u.DEG_PER_SQRT_HOUR
+        g = v.get("log_gyro_white_rad_per_sqrt_s", math.nan) / k
+        gs = v.get("log_gyro_white_sigma_rad_per_sqrt_s", math.nan) / k
+        advice = max(g, v.get("log_gyro_scatter_rad_per_sqrt_s", math.nan) / k)
+        t = v.get("tuning_gyro_white_rad_per_sqrt_s", math.nan) / k
+        parts.append(
+            f"gyro white noise {g:.3g} +- {gs:.2g} deg/sqrt(h) against the tuning's {t:.3g} "
+            f"(use --arw-dpsh {advice:.3g})"
+        )
+    if v.get("accel_mismatch", 0.0) > 0.0:
+        k = u.MICRO_G_PER_SQRT_HZ
+        a = v.get("log_accel_white_m_per_s_per_sqrt_s", math.nan) / k
+        a_s = v.get("log_accel_white_sigma_m_per_s_per_sqrt_s", math.nan) / k
+        advice = max(a, v.get("log_accel_scatter_m_per_s_per_sqrt_s", math.nan) / k)
+        t = v.get("tuning_accel_white_m_per_s_per_sqrt_s", math.nan) / k
+        parts.append(
+            f"accelerometer white noise {a:.3g} +- {a_s:.2g} ug/sqrt(Hz) against the tuning's "
+            f"{t:.3g} (use --vrw-ugrthz {advice:.3g})"
+        )
+    return (
+        "the log's own " + "; ".join(parts) + ": the tuning is for a quieter sensor, so the "
+        "sigma is too small and the monitors cry wolf; give its --sensor file or use --tune auto"
     )
 
 
@@ -246,14 +318,18 @@ CODES: dict[str, Any] = {
     "encoder_units": _encoder_units,
     "encoder_scale": _encoder_scale,
     "encoder_latency": _encoder_latency,
+    "encoder_held": _encoder_held,
     "latitude_mismatch": _latitude,
     "imu_axes_mismatch": _imu_axes,
+    "gyro_units": _gyro_units,
     "gravity_magnitude": _gravity,
     "axis_not_up": _axis,
     "time_base": _time_base,
     "not_turning": _not_turning,
     "bias_outside_prior": _bias,
     "coarse_sigma_large": _coarse,
+    "heading_prior_tight": _heading_prior_tight,
+    "tuning_mismatch": _tuning_mismatch,
     "coning": _coning,
     "innovation_velocity": _innovation_velocity,
     "innovation_encoder": _innovation_encoder,

@@ -9,23 +9,31 @@
 //!   to second order), so the band is the vertical accelerometer prior plus a 200 µg floor for
 //!   gravity anomalies and scale factors.
 //! * **Up axis** — the mean specific force must point along +z (within 30°), and the turning
-//!   (principal axis of Σ Δθ Δθᵀ) must be about ±z.
+//!   (principal axis of Σ Δθ Δθᵀ) must be about ±z once some axis turned by more than the Earth
+//!   rate turns any axis over the log (a still IMU's principal axis is the Earth's).
+//! * **Gyro units** — one-second blocks of the gyros against the Earth rate (still: the whole
+//!   rate; turning: the x/y gyros less their turning share): tenfold the bound is a units
+//!   mistake, named ahead of the findings it would cause.
 //! * **Encoder** — the z-gyro angle ψ(t) = ∫ω_z is θ(t) plus a constant Earth-rate share c·t,
 //!   whatever the tilt (the carrier's z axis is fixed in n). Over epochs ~0.5 s apart, the
 //!   increments are fitted by least squares as Δψ − c_site·Δt = s·Δθ_enc + s·τ·Δθ̇ + δc·Δt +
 //!   a·Σ|Δψ| (θ̇ from the gyro at the epoch instant; a takes the z-gyro asymmetry, which a
-//!   back-and-forth scheme rectifies into a false vertical rate; nearly collinear columns are
-//!   left out). The encoder/gyro ratio 1/s gives sense, units and scale, τ the latency; each σ
-//!   is the fit's (residual scatter, floored at the tuning's noise per increment) plus a model
-//!   floor: the z-gyro scale and asymmetry priors for the ratio, and for τ an encoder error of
-//!   its own σ correlated with the rate (σ_enc/θ̇_rms).
+//!   back-and-forth scheme rectifies into a false vertical rate), each nuisance column with a
+//!   prior so that nearly collinear columns stay well posed, and τ and δc reported only when
+//!   the data inform them. The encoder/gyro ratio 1/s gives sense, units and scale (tested only
+//!   when its σ is well below its size), τ the latency; each σ is the fit's (residual scatter,
+//!   floored at the tuning's noise per increment) plus a model floor: the z-gyro scale prior for
+//!   the ratio, and for τ an encoder error of its own σ correlated with the rate (σ_enc/θ̇_rms).
 //! * **Latitude** — the horizontal gyros, turned back by ψ − c·t into the carrier, average the
-//!   horizontal Earth rate w; the accelerometers give the up direction u. With ω = (w, c), c
-//!   from the encoder fit (or ω the mean rate of a still IMU): |ω×u| against Ω cos L, and
-//!   L̂ = atan2(ω·u, |ω×u|) against L; σ from ARW/√T, the gyro bias prior (times the modulation
-//!   residual for the horizontal axes) and the x/y-gyro misalignment to the z rate (≤ 2·M/T
-//!   after turning back). A turning log without θ has no vertical share: only |ω×u| is tested
-//!   (the latitude's magnitude, not its sign).
+//!   horizontal Earth rate w (the base's own net rotation, seen by the accelerometers as a tilt
+//!   change between the log's two ends, removed); the accelerometers give the up direction u.
+//!   With ω = (w, c), c from the encoder fit (or ω the mean rate of a still IMU): |ω×u| against
+//!   Ω cos L, and L̂ = atan2(ω·u, |ω×u|) against L; σ from ARW/√T, the gyro bias prior (times
+//!   the modulation residual for the horizontal axes), the x/y-gyro misalignment to the z rate
+//!   (≤ 2·M/T after turning back) and the net rotation's estimate. A turning log without θ has
+//!   no vertical share: only |ω×u| is tested (the latitude's magnitude, not its sign). When the
+//!   test fails but passes with the x/y of one triad negated, the gyro and accelerometer axes
+//!   disagree (`imu_axes_mismatch`).
 //! * **Turning** — the IMU never turns although the encoder column moves (`not_turning`). A
 //!   still log without an encoder motion is a legitimate static alignment: no finding (its
 //!   bias-limited heading σ says what it is worth).
@@ -81,6 +89,14 @@ pub struct EncoderFit {
     pub gyro_range: f64,
     /// Range of the (unwrapped) encoder angle, rad.
     pub encoder_range: f64,
+    /// Samples each encoder reading is held for while the table turns (1: a fresh reading
+    /// every sample; 10: an encoder read at a tenth of the IMU rate).
+    pub hold_samples: f64,
+    /// How stale the last reading may be: |θ̇| at the end times the hold, rad.
+    pub stale_end: f64,
+    /// Middle of the log's last still stretch (the table at rest for longer than twice the
+    /// hold), s from the log's start; None when it never rests.
+    pub last_still_s: Option<f64>,
 }
 
 /// Median sample interval, s.
@@ -196,6 +212,38 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
     let (mut psi, mut psi_min, mut psi_max, mut abs_psi) = (0.0, 0.0f64, 0.0f64, 0.0);
     let mut prev = None::<[f64; 5]>;
     let mut rows = Vec::with_capacity(n / step + 1);
+    // A held column: the reading repeats while the table turns (above 0.5°/s).
+    let (mut turning, mut fresh, mut still_run) = (0usize, 0usize, 0usize);
+    // Still stretches as (end time from the log's start, samples).
+    let mut stills: Vec<(f64, usize)> = Vec::new();
+    // Counted only where the table turns fast (5°/s: 180" a sample at 100 Hz), so a finely
+    // quantised column in a slow turn is not taken for a held one.
+    let moving = 5.0 * DEG;
+    for k in 1..n {
+        if rate(k).abs() > moving {
+            turning += 1;
+            fresh += usize::from(theta[k] != theta[k - 1]);
+        }
+        if rate(k).abs() > 0.5 * DEG {
+            still_run = 0;
+        } else {
+            still_run += 1;
+            let end = log.t[k] - log.t_start;
+            match stills.last_mut() {
+                Some(last) if still_run > 1 => *last = (end, still_run),
+                _ => stills.push((end, still_run)),
+            }
+        }
+    }
+    let hold = if turning > 0 && fresh > 0 { turning as f64 / fresh as f64 } else { 1.0 };
+    // The last still stretch that outlasts the hold: a reading inside it is fresh.
+    // Its middle: at rest on both sides, the reading there is fresh (the end itself may sit on
+    // the next move's first samples).
+    let last_still_s = stills
+        .iter()
+        .rev()
+        .find(|&&(_, len)| len as f64 > 2.0 * hold)
+        .map(|&(end, len)| end - 0.5 * len as f64 * h_med);
     for (k, &th) in theta.iter().enumerate() {
         psi += log.dtheta[k][2];
         abs_psi += log.dtheta[k][2].abs();
@@ -243,6 +291,9 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
             earth_z_sigma: f64::INFINITY,
             gyro_range,
             encoder_range,
+            hold_samples: 1.0,
+            stale_end: 0.0,
+            last_still_s,
         });
     };
     let ratio = 1.0 / s;
@@ -260,7 +311,23 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
         Some((b, sig, _)) => (b / s, (sig / s.abs()).hypot(sigma_enc * ratio.abs() / rate_rms)),
         None => (0.0, f64::INFINITY),
     };
-    Some(EncoderFit { ratio, ratio_sigma, latency, latency_sigma, earth_z, earth_z_sigma, gyro_range, encoder_range })
+    // Stale beyond what the encoder aid allows a reading (5σ_enc): else the hold is harmless at
+    // the end (the log ends at rest) and only the latency test is withheld.
+    let stale_end =
+        Some(rate(n - 1).abs() * (hold - 1.0).max(0.0) * h_med).filter(|&x| x > BAND * sigma_enc).unwrap_or(0.0);
+    Some(EncoderFit {
+        ratio,
+        ratio_sigma,
+        latency,
+        latency_sigma,
+        earth_z,
+        earth_z_sigma,
+        gyro_range,
+        encoder_range,
+        hold_samples: hold,
+        stale_end,
+        last_still_s,
+    })
 }
 
 /// Sums of one pass over the samples.
@@ -284,6 +351,9 @@ struct Sums {
     outer: Matrix3<f64>,
     /// The first and the last stretch of the log, for the base's own net rotation.
     ends: [EndWindow; 2],
+    /// Per one-second block: the x, y, z angle increments and the block's length (the
+    /// gyro-units check).
+    blocks: Vec<[f64; 4]>,
     psi_range: f64,
     /// Largest range of the cumulative angle of any one gyro axis, rad.
     axis_range: f64,
@@ -342,6 +412,7 @@ fn sums(log: &ImuLog, earth_z: f64, h_med: f64) -> Sums {
         omega_p: Vector3::zeros(),
         outer: Matrix3::zeros(),
         ends: [EndWindow::default(); 2],
+        blocks: Vec::new(),
         psi_range: 0.0,
         axis_range: 0.0,
         time: 0.0,
@@ -353,6 +424,8 @@ fn sums(log: &ImuLog, earth_z: f64, h_med: f64) -> Sums {
     let duration = n as f64 * h_med;
     let m = ((END_FRACTION * duration).min(END_MAX_S) / h_med).round().clamp(1.0, (n / 4).max(1) as f64) as usize;
     let mut cum_back = Vector3::zeros();
+    let per = ((1.0 / h_med).round() as usize).max(1);
+    let mut block = (Vector3::zeros(), 0.0);
     for k in 0..n {
         let h = log.dt(k);
         let dth = Vector3::from(log.dtheta[k]);
@@ -388,6 +461,13 @@ fn sums(log: &ImuLog, earth_z: f64, h_med: f64) -> Sums {
         s.outer += dth * dth.transpose();
         s.time += h;
         cum_back += Vector3::new(cs * dth.x - sn * dth.y, sn * dth.x + cs * dth.y, dth.z);
+        block.0 += dth;
+        block.1 += h;
+        if (k + 1) % per == 0 {
+            let (b, bh) = block;
+            s.blocks.push([b.x, b.y, b.z, bh]);
+            block = (Vector3::zeros(), 0.0);
+        }
         let end = if k < m {
             Some(0)
         } else if k >= n - m {
@@ -590,6 +670,47 @@ fn latitude(cfg: &AlignConfig, s: &Sums, vertical: Option<(f64, f64)>, still: bo
     Some(Latitude { estimate, sigma, z, flipped: Some((full_f, z_flipped)) })
 }
 
+/// The gyros' rate against the Earth rate, for gyro units (deg read as rad: 57.3×). On a still
+/// table the one-second blocks read the Earth rate plus the bias and the noise; on a turning
+/// one the x/y gyros, less their share of the turning, read the horizontal Earth rate (≤ Ω)
+/// plus the same. Tenfold that bound (no grade's bias does it) is a units mistake. Returns the
+/// measured rate over Ω and whether it is one.
+fn gyro_rate_ratio(s: &Sums, cfg: &AlignConfig, still: bool, table_still: bool, h_med: f64) -> Option<(f64, bool)> {
+    let fine = &cfg.fine;
+    let bias = fine.sigma_gyro_bias.iter().map(|b| b * b).sum::<f64>().sqrt();
+    let arw = fine.noise.gyro_white.iter().fold(0.0f64, |m, &x| m.max(x));
+    let t = s.time.max(f64::MIN_POSITIVE);
+    if still {
+        // Below a tenth of the Earth rate (radians declared as degrees): the mean rate over
+        // the log, beyond the bias band.
+        let r = (s.omega_p / t).norm() / OMEGA_IE;
+        if r < 0.1 && (1.0 - r) > (BAND * bias + BAND * arw / t.sqrt()) / OMEGA_IE {
+            return Some((r, true));
+        }
+    }
+    if s.blocks.len() < 5 {
+        return None;
+    }
+    let median = |mut v: Vec<f64>| {
+        let mid = v.len() / 2;
+        *v.select_nth_unstable_by(mid, f64::total_cmp).1
+    };
+    let rate = if table_still {
+        // Most one-second blocks of a still table: the whole Earth rate plus the bias.
+        median(s.blocks.iter().map(|b| Vector3::new(b[0], b[1], b[2]).norm() / b[3]).collect())
+    } else {
+        // The x/y gyros less their share of the turning (the raw regression on Δψ, which takes
+        // a misalignment and, for a constant rate, the bias): the rotating horizontal Earth rate
+        // is what is left, at most Ω plus the bias.
+        let zz = s.xz_yz_zz[2].max(f64::MIN_POSITIVE);
+        let (mx, my) = (s.xz_yz_zz[0] / zz, s.xz_yz_zz[1] / zz);
+        median(s.blocks.iter().map(|b| (b[0] - mx * b[2]).hypot(b[1] - my * b[2]) / b[3]).collect())
+    };
+    // A block's noise: the ARW over one second (a MEMS's 0.15 °/√h is 0.6 Ω).
+    let expected = OMEGA_IE + BAND * bias + BAND * arw / h_med.max(1.0).sqrt();
+    Some((rate / OMEGA_IE, rate > 10.0 * expected))
+}
+
 /// The checks before alignment: findings (empty on a clean log) and their statistics.
 pub fn before_alignment(log: &ImuLog, cfg: &AlignConfig) -> (Vec<Finding>, Diagnostics) {
     let mut findings = Vec::new();
@@ -613,7 +734,45 @@ pub fn before_alignment(log: &ImuLog, cfg: &AlignConfig) -> (Vec<Finding>, Diagn
     let t = s.time;
     let still = s.psi_range < MIN_TURN;
     diag.push(("turned_rad", s.psi_range));
-    if !still {
+    // Gyro units: when the gyros read tens of Earth rates, the findings that would follow (an
+    // encoder ratio of 1/57.3, a latitude of nonsense, the Earth rate's turn read as a turning
+    // axis off z or as an x/y share of it) are consequences, not causes.
+    // For units the IMU is still also when its encoder stands still or its z rate stays below
+    // a turntable's slowest (0.5°/s): a still IMU's Earth share read 57 times too large turns ψ
+    // by 80° in 8 min, which the turning test would take for a table's motion.
+    let median_z = {
+        let mut z: Vec<f64> = s.blocks.iter().map(|b| b[2].abs() / b[3]).collect();
+        let mid = z.len() / 2;
+        if z.is_empty() {
+            0.0
+        } else {
+            *z.select_nth_unstable_by(mid, f64::total_cmp).1
+        }
+    };
+    let table_still = still || median_z < 0.5 * DEG;
+    // Only for an IMU whose axes are right: gravity along +z and, turning, the turning about z
+    // (a table turning about x reads its whole rate on the x/y gyros).
+    let up_ok = {
+        let f = s.f_p / t;
+        (f.z / f.norm().max(f64::MIN_POSITIVE)).clamp(-1.0, 1.0).acos() <= MAX_AXIS_TILT
+    };
+    let eig = SymmetricEigen::new(s.outer);
+    let axis = eig.eigenvectors.column(eig.eigenvalues.imax()).into_owned();
+    let turn_ok = table_still || axis[2].abs().clamp(0.0, 1.0).acos() <= MAX_AXIS_TILT;
+    let gyro_units = match gyro_rate_ratio(&s, cfg, still, table_still, h_med) {
+        Some((r, true)) if up_ok && turn_ok => {
+            findings
+                .push(Finding::new("gyro_units", vec![("earth_rate_ratio", r), ("still", f64::from(u8::from(still)))]));
+            true
+        }
+        Some((r, _)) => {
+            diag.push(("gyro_earth_rate_ratio", r));
+            false
+        }
+        None => false,
+    };
+
+    if !still && !gyro_units {
         // The x/y gyros' share of the turning rate: a misalignment of the gyros to z, or the
         // IMU tilted on its table (its z axis off the rotation axis). A tilt leaves the IMU
         // attitude right but the carrier attitude through Rz(θ) off by up to the tilt, which
@@ -664,14 +823,12 @@ pub fn before_alignment(log: &ImuLog, cfg: &AlignConfig) -> (Vec<Finding>, Diagn
     let f_mean = s.f_p / t;
     let up_tilt = (f_mean.z / f_mean.norm().max(f64::MIN_POSITIVE)).clamp(-1.0, 1.0).acos();
     diag.push(("up_tilt_rad", up_tilt));
-    let eig = SymmetricEigen::new(s.outer);
-    let imax = eig.eigenvalues.imax();
-    let axis = eig.eigenvectors.column(imax);
     // The principal axis means something only when some axis turned by more than the Earth
     // rate alone turns any axis over the log (Ω·T: 10° in 40 min, where a still IMU's principal
     // axis is the Earth's, 90° − L from up). The up axis itself is gravity's (up_tilt).
     let earth_turn = OMEGA_IE * t;
-    let turn_tilt = if s.axis_range >= MIN_TURN + earth_turn { axis[2].abs().clamp(0.0, 1.0).acos() } else { 0.0 };
+    let turned = s.axis_range >= MIN_TURN + earth_turn && !gyro_units;
+    let turn_tilt = if turned { axis[2].abs().clamp(0.0, 1.0).acos() } else { 0.0 };
     diag.push(("turn_axis_tilt_rad", turn_tilt));
     let axis_bad = up_tilt > MAX_AXIS_TILT || turn_tilt > MAX_AXIS_TILT;
     if axis_bad {
@@ -687,14 +844,14 @@ pub fn before_alignment(log: &ImuLog, cfg: &AlignConfig) -> (Vec<Finding>, Diagn
                 "not_turning",
                 vec![("gyro_range_rad", e.gyro_range), ("encoder_range_rad", e.encoder_range)],
             ));
-        } else if e.gyro_range >= MIN_TURN && !axis_bad {
+        } else if e.gyro_range >= MIN_TURN && !axis_bad && !gyro_units {
             encoder_findings(&e, &mut findings, &mut diag);
             vertical = Some((e.earth_z, e.earth_z_sigma));
         }
     }
 
-    // Latitude (meaningless when the axes are wrong: the axis finding names the cause).
-    if !axis_bad {
+    // Latitude (meaningless when the axes or the gyro units are wrong: that finding names it).
+    if !axis_bad && !gyro_units {
         if let Some(l) = latitude(cfg, &s, vertical, still) {
             diag.push(("lat_estimate_rad", l.estimate));
             diag.push(("lat_sigma_rad", l.sigma));
@@ -747,6 +904,21 @@ fn encoder_findings(e: &EncoderFit, findings: &mut Vec<Finding>, diag: &mut Diag
         findings.push(Finding::new("encoder_units", vec![ratio, ratio_sigma]));
     } else if (mag - 1.0).abs() > BAND * e.ratio_sigma {
         findings.push(Finding::new("encoder_scale", vec![ratio, ratio_sigma]));
+    }
+    // A column held for several samples lags by half its hold on average: no latency a shift
+    // can undo (shifting a staircase leaves a staircase), and the carrier heading takes the
+    // last reading, stale by up to θ̇·hold. Named as what it is, with the end of the last
+    // still stretch, where the reading is fresh.
+    if e.hold_samples >= 2.0 {
+        if e.stale_end <= 0.0 {
+            return;
+        }
+        let mut v = vec![("hold_samples", e.hold_samples), ("stale_end_rad", e.stale_end)];
+        if let Some(t) = e.last_still_s {
+            v.push(("last_still_s", t));
+        }
+        findings.push(Finding::new("encoder_held", v));
+        return;
     }
     if e.latency_sigma.is_finite() && e.latency.abs() > BAND * e.latency_sigma {
         findings.push(Finding::new(
