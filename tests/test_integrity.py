@@ -77,6 +77,7 @@ FIXES = {
     "encoder_scale": "--theta-scale",
     "encoder_latency": "--encoder-latency-s auto",
     "encoder_held": "log the encoder at the IMU rate",
+    "records_lost": "real time stamps",
     "latitude_mismatch": "--lat-deg",
     "imu_axes_mismatch": "--accel-axes",
     "gyro_units": "--gyro-units",

@@ -138,3 +138,41 @@ def test_a_held_encoder_is_named_and_the_advice_works(
     truth = log.meta["truth"]["carrier"]["heading_deg"]
     err = ((d2["carrier"]["heading_deg"] - truth + 180.0) % 360.0 - 180.0) * 3600.0
     assert abs(err) <= 5.0 * d2["carrier"]["heading_sigma_arcsec"], err
+
+
+@pytest.mark.parametrize("kind", ["lost", "repeated"])
+def test_lost_or_repeated_records_are_found_and_the_advice_works(
+    cli: Callable[..., Run], tmp_path: Path, kind: str
+) -> None:
+    # Five records lost (or repeated) under time stamps made from a counter: each shifts the z
+    # gyro against the encoder by one sample's turn (0.18 deg at 18 deg/s, 100 Hz), which the
+    # fit's residual shows as a step of that size at that instant. Today they read as an encoder
+    # scale error; the carrier heading is ~800" off with a 58" sigma.
+    log = simulate("improved", lat_deg=LAT, duration_s=480.0, sensor="paper", seed=25)
+    rng = np.random.default_rng(25)
+    at = np.sort(rng.choice(np.arange(15_000, len(log) - 1000), 5, replace=False))
+    if kind == "lost":
+        keep = np.ones(len(log), dtype=bool)
+        keep[at] = False
+        idx = np.flatnonzero(keep)
+    else:
+        idx = np.sort(np.concatenate([np.arange(len(log)), at]))[: len(log)]
+    assert log.theta is not None
+    bad = replace(
+        log, t=log.t[: len(idx)], dtheta=log.dtheta[idx], dv=log.dv[idx], theta=log.theta[idx]
+    )
+    path = tmp_path / f"{kind}.csv"
+    write_log(path, bad)
+    r, d = _run(cli, path, tmp_path / "a.json")
+    found = next((w for w in d["warnings"] if w["code"] == "records_lost"), None)
+    assert found is not None, [w["code"] for w in d["warnings"]]
+    assert found[kind] >= 3 and "encoder_scale" not in [w["code"] for w in d["warnings"]]
+    # The first instant within a row (0.5 s) of the first edit.
+    assert abs(found["first_s"] - log.t[at[0]]) <= 1.0, (found["first_s"], log.t[at[0]])
+    end = found["message"].split("--end-s ")[1].split()[0]
+    r2, d2 = _run(cli, path, tmp_path / "b.json", "--end-s", end)
+    # Quiet (a shortened coarse window is information, not a warning of a fault).
+    assert [w for w in d2["warnings"] if w["code"] != "short_window"] == [], d2["warnings"]
+    truth = log.meta["truth"]["carrier"]["heading_deg"]
+    err = ((d2["carrier"]["heading_deg"] - truth + 180.0) % 360.0 - 180.0) * 3600.0
+    assert abs(err) <= 5.0 * d2["carrier"]["heading_sigma_arcsec"], err

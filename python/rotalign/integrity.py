@@ -99,6 +99,19 @@ def _encoder_latency(v: dict[str, float]) -> str:
     )
 
 
+def _records_lost(v: dict[str, float]) -> str:
+    lost, rep = v.get("lost", 0.0), v.get("repeated", 0.0)
+    first = v.get("first_s", math.nan)
+    end = f"--end-s {max(first - 1.0, 0.0):.6g} (before the first)" if math.isfinite(first) else ""
+    return (
+        f"the z gyro against the encoder steps by one sample's turn at {lost + rep:.0f} "
+        f"instant(s), first at {first:.6g} s: {lost:.0f} record(s) lost and {rep:.0f} repeated "
+        "(time stamps made from a counter hide them; each shifts the gyro against the encoder "
+        "and the carrier heading by that turn): re-export the log with its real time stamps, "
+        f"or use {end or '--start-s/--end-s around them'}"
+    )
+
+
 def _encoder_held(v: dict[str, float]) -> str:
     n = v.get("hold_samples", math.nan)
     stale = v.get("stale_end_rad", math.nan) / _DEG
@@ -319,6 +332,7 @@ CODES: dict[str, Any] = {
     "encoder_scale": _encoder_scale,
     "encoder_latency": _encoder_latency,
     "encoder_held": _encoder_held,
+    "records_lost": _records_lost,
     "latitude_mismatch": _latitude,
     "imu_axes_mismatch": _imu_axes,
     "gyro_units": _gyro_units,

@@ -94,6 +94,11 @@ pub struct EncoderFit {
     pub hold_samples: f64,
     /// How stale the last reading may be: |θ̇| at the end times the hold, rad.
     pub stale_end: f64,
+    /// Rows whose residual steps by one sample's turn against the rate: records lost (the gyro
+    /// missed an increment the encoder saw) and repeated, and the first such instant, s.
+    pub records_lost: f64,
+    pub records_repeated: f64,
+    pub first_step_s: f64,
     /// Middle of the log's last still stretch (the table at rest for longer than twice the
     /// hold), s from the log's start; None when it never rests.
     pub last_still_s: Option<f64>,
@@ -146,10 +151,10 @@ const INFORMATION_GAIN: f64 = 4.0;
 /// without priors such nearly collinear columns turn into estimates of ±10¹¹ whose sign then
 /// means nothing. Returns, per column, the estimate, its posterior σ (residual scatter, never
 /// less than `floor` per row, since noise-free data would otherwise turn tiny model errors into
-/// confident biases) and its information gain (prior over posterior variance; ∞ without prior).
-/// None: not fitted.
+/// confident biases) and its information gain (prior over posterior variance; ∞ without prior),
+/// and the rows' residuals. None: not fitted.
 type Fitted = Option<(f64, f64, f64)>;
-fn least_squares(rows: &[[f64; ROW]], floor: f64, prior: &[f64; ROW - 1]) -> Option<Vec<Fitted>> {
+fn least_squares(rows: &[[f64; ROW]], floor: f64, prior: &[f64; ROW - 1]) -> Option<(Vec<Fitted>, Vec<f64>)> {
     let p_all = ROW - 1;
     let gram = |i: usize, j: usize| rows.iter().map(|r| r[i] * r[j]).sum::<f64>();
     // A column of zeros (no rate change, no encoder motion) carries nothing: left out.
@@ -184,7 +189,8 @@ fn least_squares(rows: &[[f64; ROW]], floor: f64, prior: &[f64; ROW - 1]) -> Opt
         let gain = (prior[c] / sigma).powi(2);
         out[c] = Some((b[j] / scale[j], sigma, gain));
     }
-    Some(out)
+    let residuals = (&y - &x * &b).iter().copied().collect();
+    Some((out, residuals))
 }
 
 /// Fit the encoder against the z gyro (module docs). None without θ or with too few epochs.
@@ -193,6 +199,36 @@ pub fn encoder_fit(log: &ImuLog, cfg: &AlignConfig) -> Option<EncoderFit> {
         return None;
     }
     fit_encoder(log, cfg, median_dt(log))
+}
+
+/// Lost and repeated records from the fit's residuals. A record lost under counter time stamps
+/// takes one gyro increment θ̇·h out of ψ while the encoder, read a sample later, has it: the
+/// row's residual steps by −θ̇·h (repeated: +θ̇·h). A row counts when its residual is beyond 5σ
+/// of the rows' robust scatter (and of the noise floor) and within ±50 % of one sample's turn
+/// at the row's largest rate, of either sign. Returns (lost, repeated, first instant s).
+fn record_steps(residuals: &[f64], epochs: &[(f64, f64, f64)], h: f64, floor: f64) -> (f64, f64, f64) {
+    if residuals.len() < 8 || residuals.len() != epochs.len() {
+        return (0.0, 0.0, f64::NAN);
+    }
+    let mut abs: Vec<f64> = residuals.iter().map(|r| r.abs()).collect();
+    let mid = abs.len() / 2;
+    let mad = *abs.select_nth_unstable_by(mid, f64::total_cmp).1;
+    let band = BAND * (1.4826 * mad).max(floor);
+    let (mut lost, mut repeated, mut first) = (0.0, 0.0, f64::NAN);
+    for (&r, &(t, mean_rate, peak)) in residuals.iter().zip(epochs) {
+        let one = peak * h;
+        if r.abs() > band && (r.abs() - one).abs() < 0.5 * one {
+            if r * mean_rate < 0.0 {
+                lost += 1.0;
+            } else {
+                repeated += 1.0;
+            }
+            if first.is_nan() {
+                first = t;
+            }
+        }
+    }
+    (lost, repeated, first)
 }
 
 /// Prior 1σ of the latency column (s·τ), s: a latency beyond a second is a different time base.
@@ -212,6 +248,9 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
     let (mut psi, mut psi_min, mut psi_max, mut abs_psi) = (0.0, 0.0f64, 0.0f64, 0.0);
     let mut prev = None::<[f64; 5]>;
     let mut rows = Vec::with_capacity(n / step + 1);
+    // Per row: its end time (s from the log's start), mean and largest |rate| of the z gyro.
+    let mut epochs: Vec<(f64, f64, f64)> = Vec::with_capacity(n / step + 1);
+    let mut rate_peak = 0.0f64;
     // A held column: the reading repeats while the table turns (above 0.5°/s).
     let (mut turning, mut fresh, mut still_run) = (0usize, 0usize, 0usize);
     // Still stretches as (end time from the log's start, samples).
@@ -245,6 +284,7 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
         .find(|&&(_, len)| len as f64 > 2.0 * hold)
         .map(|&(end, len)| end - 0.5 * len as f64 * h_med);
     for (k, &th) in theta.iter().enumerate() {
+        rate_peak = rate_peak.max(rate(k).abs());
         psi += log.dtheta[k][2];
         abs_psi += log.dtheta[k][2].abs();
         // The table's turn: the z-gyro angle less the Earth's share (10° in an hour at 45°).
@@ -255,6 +295,8 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
             let now = [th, rate_at(k), log.t[k], abs_psi, psi];
             if let Some(p) = prev {
                 let dt = now[2] - p[2];
+                epochs.push((log.t[k] - log.t_start, 0.5 * (now[1] + p[1]), rate_peak));
+                rate_peak = 0.0;
                 rows.push([now[0] - p[0], now[1] - p[1], dt, now[3] - p[3], now[4] - p[4] - earth_z_site * dt]);
             }
             prev = Some(now);
@@ -277,7 +319,8 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
         OMEGA_IE + BAND * cfg.fine.sigma_gyro_bias[2],
         cfg.fine.sigma_gyro_asymmetry_z,
     ];
-    let fit = least_squares(&rows, floor, &prior)?;
+    let (fit, residuals) = least_squares(&rows, floor, &prior)?;
+    let steps = record_steps(&residuals, &epochs, h_med, floor);
     let (gyro_range, encoder_range) = (psi_max - psi_min, th_max - th_min);
     let Some((s, s_sigma, _)) = fit[0] else {
         // A constant encoder column under a turning IMU: the ratio is its range over the gyro's
@@ -293,6 +336,9 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
             encoder_range,
             hold_samples: 1.0,
             stale_end: 0.0,
+            records_lost: 0.0,
+            records_repeated: 0.0,
+            first_step_s: f64::NAN,
             last_still_s,
         });
     };
@@ -326,6 +372,9 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
         encoder_range,
         hold_samples: hold,
         stale_end,
+        records_lost: steps.0,
+        records_repeated: steps.1,
+        first_step_s: steps.2,
         last_still_s,
     })
 }
@@ -795,8 +844,11 @@ pub fn before_alignment(log: &ImuLog, cfg: &AlignConfig) -> (Vec<Finding>, Diagn
         diag.push(("xy_gyro_turn_share_leak_rad", leak));
         // The share's own noise: the x/y gyros' ARW (and their bias instability over the log)
         // over the turning that the bias column leaves (a constant rate tells nothing).
+        // Per sample: the ARW over h and the angle quantisation (Q/√6 for the difference of two
+        // roundings; at 1 kHz an RLG's 2" pulse is a hundred times its ARW).
         let arw = cfg.fine.noise.gyro_white[0].max(cfg.fine.noise.gyro_white[1]);
-        let noise = arw * h_med.sqrt() * share.sigma;
+        let per_sample = (arw * h_med.sqrt()).hypot(cfg.fine.spec.gyro_quantization / 6f64.sqrt());
+        let noise = per_sample * share.sigma;
         diag.push(("xy_gyro_turn_share_sigma_rad", noise));
         if size > 3.0 * expected + leak + AXIS_TILT_FLOOR + BAND * noise {
             findings.push(Finding::new(
@@ -904,6 +956,14 @@ fn encoder_findings(e: &EncoderFit, findings: &mut Vec<Finding>, diag: &mut Diag
         findings.push(Finding::new("encoder_units", vec![ratio, ratio_sigma]));
     } else if (mag - 1.0).abs() > BAND * e.ratio_sigma {
         findings.push(Finding::new("encoder_scale", vec![ratio, ratio_sigma]));
+    }
+    // Lost or repeated records: the encoder scale and latency findings would be their symptom.
+    if e.records_lost + e.records_repeated > 0.0 {
+        findings.push(Finding::new(
+            "records_lost",
+            vec![("lost", e.records_lost), ("repeated", e.records_repeated), ("first_s", e.first_step_s)],
+        ));
+        return;
     }
     // A column held for several samples lags by half its hold on average: no latency a shift
     // can undo (shifting a staircase leaves a staircase), and the carrier heading takes the
