@@ -82,7 +82,9 @@ fn robust_variance(d2: &[f64], keep: &[bool]) -> Option<f64> {
     let mut sorted = sq.clone();
     let k = ((0.9 * sorted.len() as f64) as usize).min(sorted.len() - 1);
     let (_, p90, _) = sorted.select_nth_unstable_by(k, f64::total_cmp);
-    let limit = OUTLIER_FACTOR * *p90;
+    // Nine in ten exactly zero: a pulse counter's increments (an RLG on a still base), whose
+    // few non-zero second differences are the signal, not outliers.
+    let limit = if *p90 > 0.0 { OUTLIER_FACTOR * *p90 } else { f64::INFINITY };
     sq.retain(|v| *v <= limit);
     (!sq.is_empty()).then(|| sq.iter().sum::<f64>() / sq.len() as f64)
 }
@@ -101,7 +103,8 @@ fn still_rate_masks(z: &[f64]) -> Vec<Vec<bool>> {
         let mut sq: Vec<f64> = d2.iter().map(|v| v * v).collect();
         let k = sq.len() / 4;
         let (_, q25, _) = sq.select_nth_unstable_by(k, f64::total_cmp);
-        let limit = 100.0 * *q25 / 0.1015;
+        // A quarter exactly zero: a pulse-counting z gyro on a still base, nothing to mask.
+        let limit = if *q25 > 0.0 { 100.0 * *q25 / 0.1015 } else { f64::INFINITY };
         out.push(d2.iter().map(|v| v * v <= limit).collect());
         sums = sums.chunks_exact(4).map(|c| c.iter().sum()).collect();
     }
@@ -118,9 +121,10 @@ fn white_and_angle(x: &[f64], h: f64, masks: &[Vec<bool>]) -> Option<(f64, f64)>
     let (mut sw, mut swm, mut swmm, mut swv, mut swmv) = (0.0, 0.0, 0.0, 0.0, 0.0);
     let mut sums = x.to_vec();
     let mut m = 1usize;
-    let mut levels = 0;
+    let (mut levels, mut silent) = (0, 0);
     for keep in masks {
         let Some(v) = robust_variance(&second_differences(&sums), keep) else { break };
+        silent += usize::from(v == 0.0);
         if v > 0.0 {
             let (mf, w) = (m as f64, (n / m) as f64 / (v * v));
             sw += w;
@@ -132,6 +136,11 @@ fn white_and_angle(x: &[f64], h: f64, masks: &[Vec<bool>]) -> Option<(f64, f64)>
         }
         sums = sums.chunks_exact(4).map(|c| c.iter().sum()).collect();
         m *= 4;
+    }
+    if levels == 0 && silent > 0 {
+        // Not one pulse in the block (a pulse counter whose axis sees almost no rate): the
+        // noise is below the resolution, read as none.
+        return Some((0.0, 0.0));
     }
     let det = sw * swmm - swm * swm;
     if levels < 2 || det <= 0.0 {
