@@ -155,7 +155,7 @@ def test_default_align_names_the_sway_not_the_installation_or_latitude(
     assert out["base"]["model"] == "swaying"
     codes = [w["code"] for w in out["warnings"]]
     assert codes[0] == "base_swaying"
-    assert not {"axis_tilt", "latitude_mismatch"} & set(codes), codes
+    assert not {"axis_tilt", "latitude_mismatch", "gyro_units"} & set(codes), codes
     assert "base: swaying (detected:" in run.out + run.err
     # The advice "--base still only if the motion is not the carrier's", followed: the
     # still-base checks speak again, and the base is recorded as given.

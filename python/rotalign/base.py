@@ -222,15 +222,17 @@ SWAY_EXPLAINS: tuple[str, ...] = (
 )
 
 
-#: Faults of the log itself (axes, units, time base, encoder sense or units) under which the
-#: detector's still-base form does not hold: a swaying verdict then says nothing, and their
-#: own warnings name the fix.
+#: Faults of the log itself (axes, units, time base, the encoder column, lost records) under
+#: which the detector's still-base form does not hold: a swaying verdict then says nothing,
+#: and their own warnings name the fix.
 GROSS_FAULTS: tuple[str, ...] = (
     "axis_not_up",
     "gravity_magnitude",
     "time_base",
     "encoder_sense",
     "encoder_units",
+    "encoder_held",
+    "records_lost",
 )
 
 
@@ -329,10 +331,15 @@ def base_warnings(base: BaseMotion, warnings: list[IntegrityWarning]) -> list[In
             return bool(abs(est - given) < 3.0 * sig)
 
         return [w for w in warnings if not by_swing(w)]
-    if any(w.code in GROSS_FAULTS for w in warnings):
+    # gyro_units reads large x/y rates between turns as degrees: a sway gives them too. When
+    # the encoder agrees with the z gyro (the detector's yaw channel exists), the gyros are in
+    # radians and the sway explains it; without an encoder it stays a gross fault.
+    sway_explains = SWAY_EXPLAINS + (("gyro_units",) if base.yaw is not None else ())
+    gross = GROSS_FAULTS + (("gyro_units",) if base.yaw is None else ())
+    if any(w.code in gross for w in warnings):
         # The log's axes, units or time base are wrong: no sway can be judged from it.
         return warnings
-    explained = [w.code for w in warnings if w.code in SWAY_EXPLAINS]
+    explained = [w.code for w in warnings if w.code in sway_explains]
     values: dict[str, float] = {}
     for name, line in (("pitch", base.pitch), ("roll", base.roll), ("yaw", base.yaw)):
         if line is not None and line.swaying:
@@ -344,4 +351,4 @@ def base_warnings(base: BaseMotion, warnings: list[IntegrityWarning]) -> list[In
     w = warning("base_swaying", None, **values)
     if explained:
         w = replace(w, message=f"{w.message}; checks the sway tripped: {', '.join(explained)}")
-    return [w, *(x for x in warnings if x.code not in SWAY_EXPLAINS)]
+    return [w, *(x for x in warnings if x.code not in sway_explains)]
