@@ -43,6 +43,7 @@ from rotalign.base import BaseMotion, base_warnings, fit_to_base, resolve_base
 from rotalign.encoder import EncoderCorrection, correct_encoder
 from rotalign.integrity import IntegrityWarning, check_time_base, from_finding, warning
 from rotalign.io import ImuLog, read_log, validate_log
+from rotalign.schema import SCHEMA_VERSION
 
 if TYPE_CHECKING:
     from rotalign.config import SensorSpec
@@ -628,13 +629,14 @@ class AlignResult:
         return align_result_repr(self)
 
     def to_dict(self) -> dict[str, Any]:
-        """Return the result JSON (README, "The result JSON").
+        """Return the result JSON (README, "The result JSON"; ``rotalign schema align``).
 
         Keys: ``imu``, ``carrier`` (when known), ``t_end_s``, ``theta_end_deg``, ``estimates``,
         ``coarse``, ``config``, ``warnings`` (``[{code, message, ...values}]``),
         ``diagnostics``, ``conventions``, ``base`` (``{model, source, pitch, ...}``).
         """
         d: dict[str, Any] = {
+            "schema_version": SCHEMA_VERSION,
             "imu": self.imu.to_dict(),
             "t_end_s": self.t_end_s,
             "theta_end_deg": self.theta_end_deg,

@@ -269,6 +269,11 @@ def _console(stderr: bool = False) -> Console:
     return Console(width=None if stream.isatty() else 130, highlight=False, stderr=stderr)
 
 
+def _examples(*commands: str) -> str:
+    """Return a command's epilog: its examples, kept as lines (docs/cli.md runs them)."""
+    return "\b\nExamples:\n" + "\n".join(f"  {c}" for c in commands)
+
+
 @click.group(context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100})
 @click.version_option(__version__, prog_name="rotalign")
 def cli() -> None:
@@ -280,7 +285,11 @@ def cli() -> None:
     """
 
 
-@cli.command()
+@cli.command(
+    epilog=_examples(
+        "rotalign schemes",
+    )
+)
 def schemes() -> None:
     """List the built-in rotation schemes: name, aliases, description."""
     from rotalign.schemes import builtin_schemes
@@ -292,7 +301,11 @@ def schemes() -> None:
         click.echo(f"{s.name:<{width}}  {', '.join(s.aliases):<{awidth}}  {s.description}")
 
 
-@cli.command()
+@cli.command(
+    epilog=_examples(
+        "rotalign analyze --scheme improved --rate-dps 18 --dwell-s 1 --duration-s 480",
+    )
+)
 @scheme_options
 @click.option(
     "--duration-s", type=FINITE, default=480.0, show_default=True, help="Alignment window, s."
@@ -457,7 +470,12 @@ def _command_line(scheme: str, opts: dict[str, Any], fixed: dict[str, Any]) -> s
     return " ".join(parts)
 
 
-@cli.command()
+@cli.command(
+    epilog=_examples(
+        "rotalign simulate --scheme improved --sensor paper --duration-s 120 --out sim.csv",
+        "rotalign simulate --sensor paper --duration-s 120 --sea calm --seed 2 --out calm.csv",
+    )
+)
 @scheme_options
 @log_options
 @site_options
@@ -655,7 +673,14 @@ def _align_options(opts: dict[str, Any]) -> AlignOptions:
     )
 
 
-@cli.command()
+@cli.command(
+    epilog=_examples(
+        "rotalign simulate --scheme two-position --sensor paper --duration-s 300 --out two.csv",
+        "rotalign align two.csv --lat-deg 39.9 --sensor paper --json two.json",
+        "rotalign align docs/examples/frd_rates.csv --imu-frame frd --gyro-units deg/s "
+        "--accel-units g --lat-deg 39.9 --sensor paper",
+    )
+)
 @click.argument("log", type=click.Path(dir_okay=False, path_type=Path))
 @click.option(
     "--lat-deg", type=FINITE, help="Geodetic latitude, deg (north +) [the log's header, if any]."
@@ -851,7 +876,12 @@ def _save_plots(directory: Path, figures: dict[str, Any]) -> None:
     save_figures(figures, directory)
 
 
-@cli.command()
+@cli.command(
+    epilog=_examples(
+        "rotalign simulate --scheme improved --duration-s 60 --seed 4 --out c.csv",
+        "rotalign convert c.csv c.npz",
+    )
+)
 @click.argument("src", metavar="IN", type=click.Path(dir_okay=False, path_type=Path))
 @click.argument("dst", metavar="OUT", type=click.Path(dir_okay=False, path_type=Path))
 @click.option(
@@ -895,7 +925,11 @@ def _write_history(path: Path, result: Any) -> None:
     write_output(path, data, "--history")
 
 
-@cli.command()
+@cli.command(
+    epilog=_examples(
+        "rotalign montecarlo --sensor paper --runs 4 --duration-s 120 --json mc.json",
+    )
+)
 @scheme_options
 @log_options
 @site_options
@@ -1086,7 +1120,12 @@ def paper(out: Path, runs: int, seed: int, quick: bool) -> None:
     click.echo(f"report: {index}")
 
 
-@cli.command()
+@cli.command(
+    epilog=_examples(
+        "rotalign simulate --scheme static --duration-s 600 --sensor paper --out still.csv",
+        "rotalign allan still.csv --out allan",
+    )
+)
 @click.argument("log", type=click.Path(dir_okay=False, path_type=Path))
 @click.option(
     "--out",
@@ -1199,6 +1238,24 @@ def sweep(
     from rotalign.sweep.report import print_sweep
 
     print_sweep(result, out, _console())
+
+
+@cli.command(
+    name="schema",
+    epilog=_examples(
+        "rotalign schema align",
+    ),
+)
+@click.argument("kind", type=click.Choice(["align", "montecarlo", "sweep"]))
+def schema_command(kind: str) -> None:
+    """Print the JSON Schema of a result: align, montecarlo or sweep (summary.json).
+
+    Every result carries schema_version = MAJOR.MINOR and follows this schema. A minor version
+    only adds fields (ignore fields you do not know); a major version may remove or change one.
+    """
+    from rotalign.schema import schema_text
+
+    click.echo(schema_text(kind), nl=False)
 
 
 def _one_line(text: str) -> str:

@@ -33,6 +33,7 @@ from rotalign import units as u
 from rotalign._errors import ConfigError
 from rotalign.align import AlignOptions, Tuning, _core_config
 from rotalign.config import SchemeSpec, SensorSpec, load_sensor
+from rotalign.schema import SCHEMA_VERSION
 from rotalign.schemes import build_scheme
 from rotalign.sea import SeaSpec, lever_arm, load_sea
 
@@ -194,8 +195,9 @@ class McResult:
         return out
 
     def to_dict(self) -> dict[str, Any]:
-        """Return summary, per-run finals and the RMS/sigma history as plain lists."""
+        """Return summary, per-run finals and the RMS/sigma history (``rotalign schema``)."""
         return {
+            "schema_version": SCHEMA_VERSION,
             "summary": self.summary(),
             "config": self.config,
             "runs": {

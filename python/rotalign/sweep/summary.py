@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from rotalign.montecarlo import chi_ratio_band
+from rotalign.schema import SCHEMA_VERSION
 from rotalign.sweep.spec import Point, SweepSpec
 
 __all__ = ["CONFIDENCE", "PointStats", "point_stats", "summarize"]
@@ -131,6 +132,7 @@ def summarize(
     ]
     usable = [i for i, s in enumerate(stats) if math.isfinite(s.criterion)]
     out: dict[str, Any] = {
+        "schema_version": SCHEMA_VERSION,
         "criterion": asdict(spec.criterion),
         "seeds": spec.seeds,
         "seed": spec.seed,
