@@ -118,7 +118,8 @@ class PaperConfig:
     sweep_rates_dps, sweep_dwells_s : tuple of float
         Grid of the rate/dwell trade-off.
     sweep_runs : int
-        Monte Carlo runs per grid point of the trade-off (the same seeds at every point).
+        Monte Carlo runs per grid point of the trade-off (the same seeds at every point; 12
+        keeps the default report near 2 minutes on 2 cores: 45 points x 2 modes).
     """
 
     runs: int = 100
@@ -140,7 +141,7 @@ class PaperConfig:
     table_headings_deg: tuple[float, ...] = (0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0)
     sweep_rates_dps: tuple[float, ...] = (3.0, 6.0, 9.0, 12.0, 18.0, 24.0, 36.0, 48.0, 60.0)
     sweep_dwells_s: tuple[float, ...] = (0.5, 1.0, 2.0, 5.0, 10.0)
-    sweep_runs: int = 20
+    sweep_runs: int = 12
 
     @classmethod
     def quick_config(cls, runs: int = 10, seed: int = 1) -> PaperConfig:
