@@ -85,6 +85,10 @@ def print_alignment(
         f"encoder aid: {result.config['options']['encoder_used']}; "
         f"tuning: {result.config['tuning']['name']}"
     )
+    considered = result.config.get("considered") or []
+    if considered:
+        # Terms in every sigma without being estimated: the user sees what the sigma covers.
+        console.print(f"considered in the 1-sigma (not estimated): {', '.join(considered)}")
     if truth is not None:
         for frame in ("imu", "carrier"):
             if frame in truth:
@@ -97,6 +101,11 @@ def print_alignment(
     if result.warnings:
         # Each warning is one stderr line (rotalign align prints them); the table counts them.
         console.print(f"warnings: {len(result.warnings)} (see stderr)")
+    # What no data can reveal goes one-to-one into the carrier heading: said every time.
+    console.print(
+        "not checkable from the data: the IMU's yaw on its plate, an axis mapping turned about "
+        "z, the encoder's zero"
+    )
 
 
 def print_user_axes(estimates: dict[str, Any], console: Console) -> None:

@@ -9,23 +9,31 @@
 //!   to second order), so the band is the vertical accelerometer prior plus a 200 µg floor for
 //!   gravity anomalies and scale factors.
 //! * **Up axis** — the mean specific force must point along +z (within 30°), and the turning
-//!   (principal axis of Σ Δθ Δθᵀ) must be about ±z.
+//!   (principal axis of Σ Δθ Δθᵀ) must be about ±z once some axis turned by more than the Earth
+//!   rate turns any axis over the log (a still IMU's principal axis is the Earth's).
+//! * **Gyro units** — one-second blocks of the gyros against the Earth rate (still: the whole
+//!   rate; turning: the x/y gyros less their turning share): tenfold the bound is a units
+//!   mistake, named ahead of the findings it would cause.
 //! * **Encoder** — the z-gyro angle ψ(t) = ∫ω_z is θ(t) plus a constant Earth-rate share c·t,
 //!   whatever the tilt (the carrier's z axis is fixed in n). Over epochs ~0.5 s apart, the
 //!   increments are fitted by least squares as Δψ − c_site·Δt = s·Δθ_enc + s·τ·Δθ̇ + δc·Δt +
 //!   a·Σ|Δψ| (θ̇ from the gyro at the epoch instant; a takes the z-gyro asymmetry, which a
-//!   back-and-forth scheme rectifies into a false vertical rate; nearly collinear columns are
-//!   left out). The encoder/gyro ratio 1/s gives sense, units and scale, τ the latency; each σ
-//!   is the fit's (residual scatter, floored at the tuning's noise per increment) plus a model
-//!   floor: the z-gyro scale and asymmetry priors for the ratio, and for τ an encoder error of
-//!   its own σ correlated with the rate (σ_enc/θ̇_rms).
+//!   back-and-forth scheme rectifies into a false vertical rate), each nuisance column with a
+//!   prior so that nearly collinear columns stay well posed, and τ and δc reported only when
+//!   the data inform them. The encoder/gyro ratio 1/s gives sense, units and scale (tested only
+//!   when its σ is well below its size), τ the latency; each σ is the fit's (residual scatter,
+//!   floored at the tuning's noise per increment) plus a model floor: the z-gyro scale prior for
+//!   the ratio, and for τ an encoder error of its own σ correlated with the rate (σ_enc/θ̇_rms).
 //! * **Latitude** — the horizontal gyros, turned back by ψ − c·t into the carrier, average the
-//!   horizontal Earth rate w; the accelerometers give the up direction u. With ω = (w, c), c
-//!   from the encoder fit (or ω the mean rate of a still IMU): |ω×u| against Ω cos L, and
-//!   L̂ = atan2(ω·u, |ω×u|) against L; σ from ARW/√T, the gyro bias prior (times the modulation
-//!   residual for the horizontal axes) and the x/y-gyro misalignment to the z rate (≤ 2·M/T
-//!   after turning back). A turning log without θ has no vertical share: only |ω×u| is tested
-//!   (the latitude's magnitude, not its sign).
+//!   horizontal Earth rate w (the base's own net rotation, seen by the accelerometers as a tilt
+//!   change between the log's two ends, removed); the accelerometers give the up direction u.
+//!   With ω = (w, c), c from the encoder fit (or ω the mean rate of a still IMU): |ω×u| against
+//!   Ω cos L, and L̂ = atan2(ω·u, |ω×u|) against L; σ from ARW/√T, the gyro bias prior (times
+//!   the modulation residual for the horizontal axes), the x/y-gyro misalignment to the z rate
+//!   (≤ 2·M/T after turning back) and the net rotation's estimate. A turning log without θ has
+//!   no vertical share: only |ω×u| is tested (the latitude's magnitude, not its sign). When the
+//!   test fails but passes with the x/y of one triad negated, the gyro and accelerometer axes
+//!   disagree (`imu_axes_mismatch`).
 //! * **Turning** — the IMU never turns although the encoder column moves (`not_turning`). A
 //!   still log without an encoder motion is a legitimate static alignment: no finding (its
 //!   bias-limited heading σ says what it is worth).
@@ -81,6 +89,14 @@ pub struct EncoderFit {
     pub gyro_range: f64,
     /// Range of the (unwrapped) encoder angle, rad.
     pub encoder_range: f64,
+    /// Samples each encoder reading is held for while the table turns (1: a fresh reading
+    /// every sample; 10: an encoder read at a tenth of the IMU rate).
+    pub hold_samples: f64,
+    /// How stale the last reading may be: |θ̇| at the end times the hold, rad.
+    pub stale_end: f64,
+    /// Middle of the log's last still stretch (the table at rest for longer than twice the
+    /// hold), s from the log's start; None when it never rests.
+    pub last_still_s: Option<f64>,
 }
 
 /// Median sample interval, s.
@@ -196,6 +212,38 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
     let (mut psi, mut psi_min, mut psi_max, mut abs_psi) = (0.0, 0.0f64, 0.0f64, 0.0);
     let mut prev = None::<[f64; 5]>;
     let mut rows = Vec::with_capacity(n / step + 1);
+    // A held column: the reading repeats while the table turns (above 0.5°/s).
+    let (mut turning, mut fresh, mut still_run) = (0usize, 0usize, 0usize);
+    // Still stretches as (end time from the log's start, samples).
+    let mut stills: Vec<(f64, usize)> = Vec::new();
+    // Counted only where the table turns fast (5°/s: 180" a sample at 100 Hz), so a finely
+    // quantised column in a slow turn is not taken for a held one.
+    let moving = 5.0 * DEG;
+    for k in 1..n {
+        if rate(k).abs() > moving {
+            turning += 1;
+            fresh += usize::from(theta[k] != theta[k - 1]);
+        }
+        if rate(k).abs() > 0.5 * DEG {
+            still_run = 0;
+        } else {
+            still_run += 1;
+            let end = log.t[k] - log.t_start;
+            match stills.last_mut() {
+                Some(last) if still_run > 1 => *last = (end, still_run),
+                _ => stills.push((end, still_run)),
+            }
+        }
+    }
+    let hold = if turning > 0 && fresh > 0 { turning as f64 / fresh as f64 } else { 1.0 };
+    // The last still stretch that outlasts the hold: a reading inside it is fresh.
+    // Its middle: at rest on both sides, the reading there is fresh (the end itself may sit on
+    // the next move's first samples).
+    let last_still_s = stills
+        .iter()
+        .rev()
+        .find(|&&(_, len)| len as f64 > 2.0 * hold)
+        .map(|&(end, len)| end - 0.5 * len as f64 * h_med);
     for (k, &th) in theta.iter().enumerate() {
         psi += log.dtheta[k][2];
         abs_psi += log.dtheta[k][2].abs();
@@ -243,6 +291,9 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
             earth_z_sigma: f64::INFINITY,
             gyro_range,
             encoder_range,
+            hold_samples: 1.0,
+            stale_end: 0.0,
+            last_still_s,
         });
     };
     let ratio = 1.0 / s;
@@ -260,7 +311,23 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
         Some((b, sig, _)) => (b / s, (sig / s.abs()).hypot(sigma_enc * ratio.abs() / rate_rms)),
         None => (0.0, f64::INFINITY),
     };
-    Some(EncoderFit { ratio, ratio_sigma, latency, latency_sigma, earth_z, earth_z_sigma, gyro_range, encoder_range })
+    // Stale beyond what the encoder aid allows a reading (5σ_enc): else the hold is harmless at
+    // the end (the log ends at rest) and only the latency test is withheld.
+    let stale_end =
+        Some(rate(n - 1).abs() * (hold - 1.0).max(0.0) * h_med).filter(|&x| x > BAND * sigma_enc).unwrap_or(0.0);
+    Some(EncoderFit {
+        ratio,
+        ratio_sigma,
+        latency,
+        latency_sigma,
+        earth_z,
+        earth_z_sigma,
+        gyro_range,
+        encoder_range,
+        hold_samples: hold,
+        stale_end,
+        last_still_s,
+    })
 }
 
 /// Sums of one pass over the samples.
@@ -837,6 +904,21 @@ fn encoder_findings(e: &EncoderFit, findings: &mut Vec<Finding>, diag: &mut Diag
         findings.push(Finding::new("encoder_units", vec![ratio, ratio_sigma]));
     } else if (mag - 1.0).abs() > BAND * e.ratio_sigma {
         findings.push(Finding::new("encoder_scale", vec![ratio, ratio_sigma]));
+    }
+    // A column held for several samples lags by half its hold on average: no latency a shift
+    // can undo (shifting a staircase leaves a staircase), and the carrier heading takes the
+    // last reading, stale by up to θ̇·hold. Named as what it is, with the end of the last
+    // still stretch, where the reading is fresh.
+    if e.hold_samples >= 2.0 {
+        if e.stale_end <= 0.0 {
+            return;
+        }
+        let mut v = vec![("hold_samples", e.hold_samples), ("stale_end_rad", e.stale_end)];
+        if let Some(t) = e.last_still_s {
+            v.push(("last_still_s", t));
+        }
+        findings.push(Finding::new("encoder_held", v));
+        return;
     }
     if e.latency_sigma.is_finite() && e.latency.abs() > BAND * e.latency_sigma {
         findings.push(Finding::new(
