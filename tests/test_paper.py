@@ -771,9 +771,10 @@ def test_static_decomposition_is_labelled(built: tuple[Path, dict[str, Any], str
     assert "prediction" in f["static_decomposition_is"]
     runs, pred = f["static_filter_run_per_term_arcsec"], f["static_decomposition_arcsec"]
     assert runs["gyro bias (constant)"] == pytest.approx(-357.5, rel=0.05)
-    # The prediction and the filter runs model the same linear filter: 5 % apart at most.
+    # The prediction (the modulation analysis' model of the filter) and the filter runs agree
+    # to the 10 % docs/theory.md §7.1 quotes for deterministic single-factor tests.
     for k, v in runs.items():
-        assert v == pytest.approx(pred[k], rel=0.05, abs=0.5), k
+        assert v == pytest.approx(pred[k], rel=0.10, abs=0.5), k
 
 
 def test_links_resolve_inside_the_report(built: tuple[Path, dict[str, Any], str]) -> None:
@@ -858,9 +859,20 @@ def test_theory_agrees_with_the_report(built: tuple[Path, dict[str, Any], str]) 
     text = (Path(__file__).resolve().parents[1] / "docs" / "theory.md").read_text(encoding="utf-8")
     row = next(ln for ln in text.splitlines() if ln.startswith("| warm-up 0.01"))
     cells = [c.strip().rstrip('"').replace("−", "-") for c in row.split("|")[2:4]]
-    warm = res(built[1], "c")["slow_drift"]["cases"]["warmup"]["heading_arcsec"]
+    slow = res(built[1], "c")["slow_drift"]["cases"]
+    warm = slow["warmup"]["heading_arcsec"]
     assert float(cells[0]) == pytest.approx(warm["static"], abs=0.5)
     assert float(cells[1]) == pytest.approx(warm["two-position"], abs=0.5)
+    row = next(
+        ln
+        for ln in text.splitlines()
+        if ln.startswith("| ramp 0 → 0.005 °/h over 200 s, held, horizontal")
+    )
+    cells = [c.strip().rstrip('"').replace("−", "-") for c in row.split("|")[2:4]]
+    assert float(cells[0]) == pytest.approx(slow["ramp"]["heading_arcsec"]["static"], abs=0.5)
+    assert float(cells[1]) == pytest.approx(
+        slow["ramp"]["heading_arcsec"]["two-position"], abs=0.05
+    )
     static = res(built[1], "c")["schemes"]["static"]["off"]["sigma_arcsec"]
     assert f'static | {static:.0f}"' in text
     for dof, label in (
