@@ -21,8 +21,8 @@
 //! turn's own harmonics that the regressors absorb.
 //!
 //! A slow yaw (a ship swinging at anchor) hardly shows in 1 s rates, but its angle does: the
-//! z gyro less the encoder, integrated, detrended on [1, t, θ, ∫|θ̇|] (bias, scale factor,
-//! asymmetry), leaves a random walk whose RMS is σ_sample·√(n/15) on a still base (a detrended
+//! z gyro less the encoder, integrated, detrended on [1, t, t², θ, ∫|θ̇|, θ̇_end] (bias, its
+//! linear drift, scale factor, asymmetry, latency), leaves a random walk whose RMS is σ_sample·√(n/15) on a still base (a detrended
 //! Brownian path); the yaw sways when its RMS exceeds [`SWAY_RATIO`] times that and
 //! [`FLOOR_YAW_ANGLE`] (bias instability of a FOG wanders a few arcsec in 480 s).
 //!
@@ -323,8 +323,8 @@ fn yaw_channel(log: &ImuLog, enc: &[f64], b: &Blocks) -> (Channel, (f64, f64)) {
     let z: Vec<f64> = (1..log.len()).map(|k| log.dtheta[k][2] - (enc[k] - enc[k - 1])).collect();
     let sigma = sample_sigma(z.iter().copied());
     let mut c = channel(&rz, sigma * to_block, FLOOR_RATE, BLOCK_S, 1);
-    // The yaw angle at block ends, detrended on bias (t), scale factor (θ), asymmetry (∫|θ̇|)
-    // and an encoder latency (θ̇ at the block end).
+    // The yaw angle at block ends, detrended on bias (t), its drift (t²), scale factor (θ),
+    // asymmetry (∫|θ̇|) and an encoder latency (θ̇ at the block end).
     let mut acc = 0.0;
     let mut ang = Vec::with_capacity(n);
     for (k, zk) in z.iter().enumerate() {
@@ -333,7 +333,10 @@ fn yaw_channel(log: &ImuLog, enc: &[f64], b: &Blocks) -> (Channel, (f64, f64)) {
             ang.push(acc);
         }
     }
-    let r_ang = residual(&ang, &[&ones, &t, &th, &abs_turn, &rate_end], FLOOR_YAW_ANGLE);
+    // t²: a z-gyro bias that drifts linearly (a warm-up ramp) curves the angle as a uniform yaw
+    // acceleration would; a swing is odd about the log's middle and survives it.
+    let t_sq: Vec<f64> = t.iter().map(|x| x * x).collect();
+    let r_ang = residual(&ang, &[&ones, &t, &t_sq, &th, &abs_turn, &rate_end], FLOOR_YAW_ANGLE);
     let (r, typical) = (rms(&r_ang), robust_scale(&r_ang));
     let noise = sigma * (z.len() as f64 / 15.0).sqrt();
     if typical > SWAY_RATIO * noise && typical > FLOOR_YAW_ANGLE {
