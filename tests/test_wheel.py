@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -115,6 +116,10 @@ def test_wheel_installs_and_runs_without_rust(venvs, tmp_path: Path, python: str
     # An ideal simulated sensor: the carrier heading is the simulated 30 deg within 5 sigma.
     h, s = doc["carrier"]["heading_deg"], doc["carrier"]["heading_sigma_arcsec"]
     assert abs(h - 30.0) * 3600.0 < 5.0 * s
+    # The result schema ships in the wheel and names the version the result carries.
+    schema = json.loads(subprocess.run([rotalign, "schema", "align"], **run).stdout)
+    assert re.fullmatch(schema["$defs"]["schema_version"]["pattern"], doc["schema_version"])
+    assert set(schema["required"]) <= set(doc)
     assert (ROOT / "LICENSE").read_text().startswith("MIT License")
 
 
