@@ -18,6 +18,7 @@ appendix(sections) -> tuple
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -121,13 +122,15 @@ ASSUMPTIONS: tuple[tuple[str, str, str], ...] = (
         "latitude",
         "39.9°N (Beijing), 50 m",
         "The paper's institute is in Beijing; the simulations' latitude is not stated. Every "
-        "heading number scales with 1/cos L: at 34°N the white-noise bound is 8 % lower.",
+        "heading number scales with 1/cos L: at 34°N the white-noise bound is "
+        f"{100.0 * (1.0 - math.cos(math.radians(39.9)) / math.cos(math.radians(34.0))):.1f} % "
+        "lower.",
     ),
     (
         "asymmetry convention",
         "the paper's k′ is the model coefficient: ω_out = (1 + k + k′ sign ω)ω",
         "If k′ were the datasheet (K⁺ − K⁻)/K̄, the coefficient is half and so is the "
-        'rotation-axis error (about −50" instead of −100" for (c)).',
+        "rotation-axis error (section a's eq. 12 row gives it for the model coefficient).",
     ),
     (
         "time-varying drift",
