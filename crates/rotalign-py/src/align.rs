@@ -3,6 +3,7 @@
 
 use crate::dictargs::{check_keys, invalid, non_negative, positive, scalar, sub_dict, triple, NON_NEG, POS};
 use crate::errors::{input_error, to_py};
+use crate::io::log_from_arrays;
 use crate::schemes::PyScheme;
 use crate::sim::{carrier_from_args, sea_from_dict, sensor_model_from_dict};
 use nalgebra::{Matrix3, Vector3};
@@ -19,7 +20,7 @@ use rotalign_core::earth::Site;
 use rotalign_core::kalman::Block;
 use rotalign_core::montecarlo::{run, Scenario, TurnOnSpread};
 use rotalign_core::strapdown::Compensation;
-use rotalign_core::truth::{ImuLog, TruthConfig};
+use rotalign_core::truth::TruthConfig;
 use std::sync::atomic::AtomicUsize;
 
 const TOP_KEYS: [&str; 5] = ["lat", "height", "coarse", "fine", "initial_c_pn"];
@@ -305,25 +306,7 @@ fn align_arrays<'py>(
     config: &Bound<'py, PyDict>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let cfg = align_config_from_dict(config)?;
-    let n = t.len()?;
-    let rows = |a: &PyReadonlyArray2<'py, f64>, name: &str| -> PyResult<Vec<[f64; 3]>> {
-        let v = a.as_array();
-        if v.shape() != [n, 3] {
-            return Err(invalid(name, &format!("an array of shape ({n}, 3)")));
-        }
-        Ok(v.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect())
-    };
-    let theta = match theta {
-        None => None,
-        Some(th) => {
-            if th.len()? != n {
-                return Err(invalid("theta", &format!("an array of length {n}")));
-            }
-            Some(th.as_array().to_vec())
-        }
-    };
-    let log =
-        ImuLog { t: t.as_array().to_vec(), dtheta: rows(&dtheta, "dtheta")?, dv: rows(&dv, "dv")?, theta, t_start };
+    let log = log_from_arrays(&t, &dtheta, &dv, theta.as_ref(), t_start)?;
     let r = py.detach(|| align(&log, &cfg)).map_err(to_py)?;
     result_dict(py, r)
 }
@@ -340,21 +323,7 @@ fn estimate_noise<'py>(
     dv: PyReadonlyArray2<'py, f64>,
     t_start: f64,
 ) -> PyResult<Option<Bound<'py, PyDict>>> {
-    let n = t.len()?;
-    let rows = |a: &PyReadonlyArray2<'py, f64>, name: &str| -> PyResult<Vec<[f64; 3]>> {
-        let v = a.as_array();
-        if v.shape() != [n, 3] {
-            return Err(invalid(name, &format!("an array of shape ({n}, 3)")));
-        }
-        Ok(v.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect())
-    };
-    let log = ImuLog {
-        t: t.as_array().to_vec(),
-        dtheta: rows(&dtheta, "dtheta")?,
-        dv: rows(&dv, "dv")?,
-        theta: None,
-        t_start,
-    };
+    let log = log_from_arrays(&t, &dtheta, &dv, None, t_start)?;
     let Some(e) = py.detach(|| rotalign_core::noise::estimate(&log)) else { return Ok(None) };
     let d = PyDict::new(py);
     for (name, term) in [

@@ -1,12 +1,11 @@
 //! `detect_base`: is the base still or swaying (the core's `base::detect`), as a dict (SI).
 
-use crate::dictargs::invalid;
 use crate::errors::to_py;
+use crate::io::log_from_arrays;
 use numpy::{PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rotalign_core::base::{detect, Channel};
-use rotalign_core::truth::ImuLog;
 
 fn channel_dict<'py>(py: Python<'py>, c: &Channel) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
@@ -33,21 +32,7 @@ fn detect_base<'py>(
     theta: Option<PyReadonlyArray1<'py, f64>>,
     t_start: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let n = t.len()?;
-    let rows = |a: &PyReadonlyArray2<'py, f64>, name: &str| -> PyResult<Vec<[f64; 3]>> {
-        let v = a.as_array();
-        if v.shape() != [n, 3] {
-            return Err(invalid(name, &format!("an array of shape ({n}, 3)")));
-        }
-        Ok(v.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect())
-    };
-    let theta = match theta {
-        None => None,
-        Some(th) if th.len()? == n => Some(th.as_array().to_vec()),
-        Some(_) => return Err(invalid("theta", &format!("an array of length {n}"))),
-    };
-    let log =
-        ImuLog { t: t.as_array().to_vec(), dtheta: rows(&dtheta, "dtheta")?, dv: rows(&dv, "dv")?, theta, t_start };
+    let log = log_from_arrays(&t, &dtheta, &dv, theta.as_ref(), t_start)?;
     let m = py.detach(|| detect(&log)).map_err(to_py)?;
     let out = PyDict::new(py);
     out.set_item("model", m.model.name())?;

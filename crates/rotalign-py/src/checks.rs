@@ -5,6 +5,7 @@
 
 use crate::align::align_config_from_dict;
 use crate::dictargs::invalid;
+use crate::io::log_from_arrays;
 use numpy::{PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -72,21 +73,7 @@ fn integrity_checks<'py>(
     config: &Bound<'py, PyDict>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let cfg = align_config_from_dict(config)?;
-    let n = t.len()?;
-    let rows = |a: &PyReadonlyArray2<'py, f64>, name: &str| -> PyResult<Vec<[f64; 3]>> {
-        let v = a.as_array();
-        if v.shape() != [n, 3] {
-            return Err(invalid(name, &format!("an array of shape ({n}, 3)")));
-        }
-        Ok(v.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect())
-    };
-    let theta = match theta {
-        None => None,
-        Some(th) if th.len()? == n => Some(th.as_array().to_vec()),
-        Some(_) => return Err(invalid("theta", &format!("an array of length {n}"))),
-    };
-    let log =
-        ImuLog { t: t.as_array().to_vec(), dtheta: rows(&dtheta, "dtheta")?, dv: rows(&dv, "dv")?, theta, t_start };
+    let log = log_from_arrays(&t, &dtheta, &dv, theta.as_ref(), t_start)?;
     let (findings, diagnostics) = py.detach(|| before_alignment(&log, &cfg));
     let out = PyDict::new(py);
     let list = PyList::empty(py);

@@ -113,6 +113,27 @@ fn rows3(name: &str, a: &PyReadonlyArray2<'_, f64>, n: usize) -> PyResult<Vec<[f
     Ok(v.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect())
 }
 
+/// The log of the bindings' SI arrays: t (n,), dtheta and dv (n, 3), theta (n,) or None, and
+/// `t_start` (the start of the first interval, s); each shape checked, naming the array.
+pub(crate) fn log_from_arrays(
+    t: &PyReadonlyArray1<'_, f64>,
+    dtheta: &PyReadonlyArray2<'_, f64>,
+    dv: &PyReadonlyArray2<'_, f64>,
+    theta: Option<&PyReadonlyArray1<'_, f64>>,
+    t_start: f64,
+) -> PyResult<ImuLog> {
+    let t = t.as_array().to_vec();
+    let n = t.len();
+    let theta = match theta {
+        Some(th) if th.as_array().len() != n => {
+            return Err(input_error(format!("theta: expected shape ({n},), got ({},)", th.as_array().len())))
+        }
+        Some(th) => Some(th.as_array().to_vec()),
+        None => None,
+    };
+    Ok(ImuLog { t, dtheta: rows3("dtheta", dtheta, n)?, dv: rows3("dv", dv, n)?, theta, t_start })
+}
+
 /// CSV bytes of a log (SI arrays as in `parse_csv`) with `comments` as leading `# ` lines;
 /// `delimiter` one of ",", ";", "\t", " " and `header` whether to write the header row.
 #[pyfunction]
@@ -132,16 +153,7 @@ fn write_csv<'py>(
         "," | ";" | "\t" | " " => delimiter.as_bytes()[0],
         d => return Err(input_error(format!("delimiter: expected ',', ';', tab or ' ', got {d:?}"))),
     };
-    let t = t.as_array().to_vec();
-    let n = t.len();
-    let theta = match theta {
-        Some(th) if th.as_array().len() != n => {
-            return Err(input_error(format!("theta: expected shape ({n},), got ({},)", th.as_array().len())))
-        }
-        Some(th) => Some(th.as_array().to_vec()),
-        None => None,
-    };
-    let log = ImuLog { t, dtheta: rows3("dtheta", &dtheta, n)?, dv: rows3("dv", &dv, n)?, theta, t_start: 0.0 };
+    let log = log_from_arrays(&t, &dtheta, &dv, theta.as_ref(), 0.0)?;
     let bytes = py.detach(|| logfmt::write_text(&log, &comments, delimiter, header)).map_err(to_py)?;
     Ok(PyBytes::new(py, &bytes))
 }
