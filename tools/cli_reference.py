@@ -66,7 +66,9 @@ def _examples(cmd: click.Command) -> list[str]:
 
 def render(group: click.Group) -> str:
     """Return the markdown reference of every command of ``group``."""
-    ctx = click.Context(group, info_name="rotalign")
+    # The contexts click itself would make (context_settings such as -h for help): a bare
+    # Context would fall back to click's defaults.
+    ctx = click.Context(group, info_name="rotalign", **group.context_settings)
     out = [HEADER]
     names = group.list_commands(ctx)
     out.append("Commands: " + ", ".join(f"[`{n}`](#rotalign-{n})" for n in names) + ".\n")
@@ -74,7 +76,7 @@ def render(group: click.Group) -> str:
         cmd = group.get_command(ctx, name)
         if cmd is None:
             continue
-        sub = click.Context(cmd, info_name=name, parent=ctx)
+        sub = click.Context(cmd, info_name=name, parent=ctx, **cmd.context_settings)
         out.append(f"## rotalign {name}\n")
         out.append(f"    rotalign {name} " + " ".join(cmd.collect_usage_pieces(sub)) + "\n")
         if cmd.help:
