@@ -26,8 +26,9 @@ HEADER = """# rotalign command reference
 
 Generated from the command definitions by `tools/cli_reference.py`; do not edit by hand
 (`make test` fails when this page and the code disagree). Every command also answers `--help`.
-Errors are one line on stderr with a non-zero exit: 1 for a refused input or option, 2 for a
-usage error, 3 for `--strict` warnings.
+Errors are one line on stderr (`rotalign: error: ...`) naming the option as typed, with exit
+status 2 for bad input or options and 1 for an internal error; `align --strict` exits 3 when it
+warns.
 """
 
 
