@@ -29,7 +29,7 @@ use crate::attitude::{euler_from_dcm, rx, ry, rz, skew};
 use crate::error::{CoreError, CoreResult};
 use crate::quadrature::{gauss_legendre, MAX_PANEL_PHASE};
 use crate::scheme::Scheme;
-use crate::truth::{Carrier, ImuLog, TruthConfig, TruthSample};
+use crate::truth::{collect_log, Carrier, ImuLog, TruthConfig, TruthSample};
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::TAU;
 
@@ -320,22 +320,7 @@ impl Iterator for SwayStream<'_> {
 pub fn generate_at_sea(scheme: &Scheme, carrier: &Carrier, cfg: &TruthConfig, sea: &SeaState) -> CoreResult<ImuLog> {
     let stream = SwayStream::new(scheme, carrier, cfg, sea)?;
     let n = stream.len();
-    let mut log = ImuLog {
-        t: Vec::with_capacity(n),
-        dtheta: Vec::with_capacity(n),
-        dv: Vec::with_capacity(n),
-        theta: Some(Vec::with_capacity(n)),
-        t_start: 0.0,
-    };
-    let mut theta = Vec::with_capacity(n);
-    for s in stream {
-        log.t.push(s.t);
-        log.dtheta.push(s.dtheta.into());
-        log.dv.push(s.dv.into());
-        theta.push(s.theta);
-    }
-    log.theta = Some(theta);
-    Ok(log)
+    Ok(collect_log(n, stream))
 }
 
 #[cfg(test)]

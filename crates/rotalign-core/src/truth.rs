@@ -259,6 +259,11 @@ impl Iterator for TruthStream<'_> {
 pub fn generate(scheme: &Scheme, carrier: &Carrier, cfg: &TruthConfig) -> ImuLog {
     let stream = TruthStream::new(scheme, carrier, cfg);
     let n = stream.len();
+    collect_log(n, stream)
+}
+
+/// A log of `n` truth samples (the encoder angle kept), as the truth streams yield them.
+pub(crate) fn collect_log(n: usize, samples: impl Iterator<Item = TruthSample>) -> ImuLog {
     let mut log = ImuLog {
         t: Vec::with_capacity(n),
         dtheta: Vec::with_capacity(n),
@@ -267,7 +272,7 @@ pub fn generate(scheme: &Scheme, carrier: &Carrier, cfg: &TruthConfig) -> ImuLog
         t_start: 0.0,
     };
     let theta = log.theta.as_mut().expect("allocated above");
-    for s in stream {
+    for s in samples {
         log.t.push(s.t);
         log.dtheta.push(s.dtheta.into());
         log.dv.push(s.dv.into());
