@@ -16,8 +16,8 @@ import time
 import numpy as np
 
 from rotalign.align import Tuning
-from rotalign.config import SensorSpec, load_sensor
-from rotalign.montecarlo import chi_ratio_band, monte_carlo
+from rotalign.config import load_sensor
+from rotalign.montecarlo import biases_as_turn_on, chi_ratio_band, monte_carlo
 
 RUNS = 60
 SEED = 14
@@ -30,19 +30,6 @@ CASES = [
     ("RLG static 45 deg", "static", "rlg", 45.0, 480.0),
     ("RLG two-position 70 deg 1800 s", "two-position", "rlg", 70.0, 1800.0),
 ]
-
-
-def redrawn(preset: str) -> tuple[SensorSpec, float, float]:
-    """Return the preset without its constant biases, and those biases (deg/h, ug)."""
-    s = load_sensor(preset)
-    g, a = s.gyro, s.accel
-    spec = s.model_copy(
-        update={
-            "gyro": g.model_copy(update={"bias_dph": (0.0, 0.0, 0.0)}),
-            "accel": a.model_copy(update={"bias_ug": (0.0, 0.0, 0.0)}),
-        }
-    )
-    return spec, g.bias_dph[0], a.bias_ug[0]
 
 
 def line(
@@ -106,7 +93,7 @@ def fog_redrawn_per_run() -> tuple[np.ndarray, np.ndarray]:
 
 def main() -> None:
     for name, scheme, preset, lat, duration in CASES:
-        spec, gyro_dph, accel_ug = redrawn(preset)
+        spec, gyro_dph, accel_ug = biases_as_turn_on(preset)
         t0 = time.perf_counter()
         r = monte_carlo(
             scheme,
@@ -123,7 +110,7 @@ def main() -> None:
     err, sig = fog_redrawn_per_run()
     print(line("paper FOG, spec re-drawn per run", err, sig, time.perf_counter() - t0), flush=True)
     t0 = time.perf_counter()
-    spec, gyro_dph, accel_ug = redrawn("paper")
+    spec, gyro_dph, accel_ug = biases_as_turn_on("paper")
     r = monte_carlo(
         "improved",
         runs=RUNS,

@@ -30,24 +30,10 @@ import numpy as np
 import pytest
 
 from rotalign.align import Tuning
-from rotalign.config import SensorSpec, load_sensor
-from rotalign.montecarlo import chi_ratio_band, monte_carlo
+from rotalign.montecarlo import biases_as_turn_on, chi_ratio_band, monte_carlo
 
 RUNS = 60
 SEED = 14
-
-
-def redrawn(preset: str) -> tuple[SensorSpec, float, float]:
-    """The preset without its constant biases, and those biases (deg/h, ug) as a turn-on spread."""
-    s = load_sensor(preset)
-    g, a = s.gyro, s.accel
-    spec = s.model_copy(
-        update={
-            "gyro": g.model_copy(update={"bias_dph": (0.0, 0.0, 0.0)}),
-            "accel": a.model_copy(update={"bias_ug": (0.0, 0.0, 0.0)}),
-        }
-    )
-    return spec, g.bias_dph[0], a.bias_ug[0]
 
 
 CASES: dict[str, dict[str, Any]] = {
@@ -62,7 +48,7 @@ CASES: dict[str, dict[str, Any]] = {
 @pytest.mark.parametrize("name", list(CASES))
 def test_rms_over_sigma_inside_the_band(name: str) -> None:
     kw = dict(CASES[name])
-    spec, gyro_dph, accel_ug = redrawn(kw.pop("preset"))
+    spec, gyro_dph, accel_ug = biases_as_turn_on(kw.pop("preset"))
     tuning = Tuning.default() if kw.pop("default", False) else None
     r = monte_carlo(
         kw.pop("scheme"),

@@ -37,7 +37,14 @@ from rotalign.schema import SCHEMA_VERSION
 from rotalign.schemes import build_scheme
 from rotalign.sea import SeaSpec, lever_arm, load_sea
 
-__all__ = ["McResult", "chi_ratio_band", "monte_carlo", "noise_bound_arcsec", "widened_by_turn_on"]
+__all__ = [
+    "McResult",
+    "biases_as_turn_on",
+    "chi_ratio_band",
+    "monte_carlo",
+    "noise_bound_arcsec",
+    "widened_by_turn_on",
+]
 
 
 def noise_bound_arcsec(
@@ -253,6 +260,43 @@ def widened_by_turn_on(tuning: Tuning, gyro_dph: float, accel_ug: float) -> Tuni
         gyro_bias_dph=_rss(tuning.gyro_bias_dph, gyro_dph),
         accel_bias_ug=_rss(tuning.accel_bias_ug, accel_ug),
     )
+
+
+def biases_as_turn_on(sensor: SensorSpec | str) -> tuple[SensorSpec, float, float]:
+    """Return a sensor without its constant biases, and those biases as a turn-on spread.
+
+    A preset's constant biases are one draw, the same in every run of a Monte Carlo; studying
+    whether sigma covers biases *of that size* needs them drawn afresh per run, with the preset's
+    values as the 1-sigma (``monte_carlo(..., turn_on_gyro_dph=g, turn_on_accel_ug=a)``).
+
+    Parameters
+    ----------
+    sensor : SensorSpec or str
+        A sensor spec, preset name or sensor file, with the same bias on every axis.
+
+    Returns
+    -------
+    tuple of (SensorSpec, float, float)
+        The sensor with zero constant biases, the gyro bias (deg/h) and the accelerometer bias
+        (ug).
+
+    Raises
+    ------
+    ConfigError
+        When a triad's bias differs between axes (a scalar spread cannot carry it).
+    """
+    s = load_sensor(sensor)
+    g, a = s.gyro, s.accel
+    for name, b in (("gyro.bias_dph", g.bias_dph), ("accel.bias_ug", a.bias_ug)):
+        if len(set(b)) != 1:
+            raise ConfigError(f"{name}: expected the same bias on every axis, got {list(b)}")
+    spec = s.model_copy(
+        update={
+            "gyro": g.model_copy(update={"bias_dph": (0.0, 0.0, 0.0)}),
+            "accel": a.model_copy(update={"bias_ug": (0.0, 0.0, 0.0)}),
+        }
+    )
+    return spec, g.bias_dph[0], a.bias_ug[0]
 
 
 def monte_carlo(
