@@ -102,3 +102,21 @@ def test_noise_bound_is_the_core_closed_form() -> None:
     assert noise_bound_arcsec(0.001, 0.0, 39.9, 480.0) == pytest.approx(49.0 / 2**0.5, abs=0.05)
     curve = noise_bound_arcsec(0.001, 0.001, 39.9, np.array([120.0, 480.0]))
     assert curve[0] == pytest.approx(2.0 * curve[1], rel=1e-12)
+
+
+def test_biases_as_turn_on_moves_the_constant_biases_and_refuses_unequal_axes() -> None:
+    from rotalign._errors import ConfigError
+    from rotalign.config import load_sensor
+    from rotalign.montecarlo import biases_as_turn_on
+
+    # The mems preset states 3 deg/h and 1000 ug on every axis (its sensor file).
+    spec, gyro_dph, accel_ug = biases_as_turn_on("mems")
+    assert (gyro_dph, accel_ug) == (3.0, 1000.0)
+    assert spec.gyro.bias_dph == (0.0, 0.0, 0.0) and spec.accel.bias_ug == (0.0, 0.0, 0.0)
+    assert spec.gyro.arw_dpsh == load_sensor("mems").gyro.arw_dpsh  # nothing else touched
+    s = load_sensor("paper")
+    uneven = s.model_copy(
+        update={"gyro": s.gyro.model_copy(update={"bias_dph": (0.01, 0.02, 0.02)})}
+    )
+    with pytest.raises(ConfigError, match=r"gyro.bias_dph: expected the same bias on every axis"):
+        biases_as_turn_on(uneven)
