@@ -18,6 +18,8 @@ wrap_arcsec(deg)
     An angle difference in deg wrapped to [-180, 180), in arcsec.
 simulate_align(config, scheme, sensor, encoder=..., ...) -> AlignRun
     Simulate a still carrier and align it with the section 7 filter.
+paper_monte_carlo(config, scheme, sensor, runs=..., seed=..., tuning=..., encoder=...)
+    The report's Monte Carlo at the configuration's site, rate and window.
 new_figure(width_in, height_in), style(), save_figure(fig, stem, directory)
     Print-sized matplotlib figures (Agg, no pyplot), the report's style, and deterministic
     PNG + SVG files.
@@ -56,6 +58,7 @@ __all__ = [
     "noise_free",
     "paper_sensor",
     "save_figure",
+    "paper_monte_carlo",
     "simulate_align",
     "style",
     "sub_seed",
@@ -420,6 +423,64 @@ class AlignRun:
     def final_sigma_arcsec(self) -> float:
         """Final heading 1-sigma, arcsec."""
         return float(self.heading_sigma_arcsec[-1])
+
+
+def paper_monte_carlo(
+    config: PaperConfig,
+    scheme: Any,
+    sensor: SensorSpec,
+    *,
+    runs: int,
+    seed: int,
+    tuning: Any,
+    encoder: str,
+    turn_on: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+) -> Any:
+    """Run the report's Monte Carlo of one scheme at the configuration's site, rate and window.
+
+    Parameters
+    ----------
+    config : PaperConfig
+        Site, window, IMU rate and the turn-on spread.
+    scheme : SchemeSpec
+        The rotation scheme.
+    sensor : SensorSpec
+        The simulated errors.
+    runs, seed : int
+        Number of runs and the base seed.
+    tuning : rotalign.align.Tuning
+        The filter's sensor model.
+    encoder : str
+        ``"off"`` or ``"heading"``.
+    turn_on : bool
+        Draw fresh biases per run from the configuration's turn-on spread (deg/h, ug).
+    progress : callable, optional
+        ``progress(done, total)`` after each batch of runs.
+
+    Returns
+    -------
+    rotalign.montecarlo.McResult
+        The runs.
+    """
+    from rotalign.align import AlignOptions
+    from rotalign.montecarlo import monte_carlo
+
+    return monte_carlo(
+        scheme,
+        runs=runs,
+        seed=seed,
+        lat_deg=config.lat_deg,
+        height_m=config.height_m,
+        rate_hz=config.imu_rate_hz,
+        duration_s=config.duration_s,
+        sensor=sensor,
+        tuning=tuning,
+        options=AlignOptions(encoder=encoder),
+        turn_on_gyro_dph=config.turn_on_gyro_dph if turn_on else 0.0,
+        turn_on_accel_ug=config.turn_on_accel_ug if turn_on else 0.0,
+        progress=progress,
+    )
 
 
 def simulate_align(

@@ -24,8 +24,8 @@ from typing import Any
 import numpy as np
 
 from rotalign import units as u
-from rotalign.align import AlignOptions, Tuning
-from rotalign.montecarlo import McResult, chi_ratio_band, monte_carlo, noise_bound_arcsec
+from rotalign.align import Tuning
+from rotalign.montecarlo import McResult, chi_ratio_band, noise_bound_arcsec
 from rotalign.paper import literal, stats
 from rotalign.paper.common import (
     SCHEME_COLORS,
@@ -36,6 +36,7 @@ from rotalign.paper.common import (
     Table,
     new_figure,
     noise_free,
+    paper_monte_carlo,
     paper_sensor,
     save_figure,
     simulate_align,
@@ -120,19 +121,8 @@ def _tuning_sensitivity(ctx: Context, seed: int) -> dict[str, Any]:
     for k, name in enumerate(("two-position", "improved")):
         spec = scheme_spec(name, cfg)
         det = simulate_align(cfg, spec, noise_free(sens), encoder="off", tuning=tuning)
-        m = monte_carlo(
-            spec,
-            runs=cfg.runs,
-            seed=seed,
-            lat_deg=cfg.lat_deg,
-            height_m=cfg.height_m,
-            rate_hz=cfg.imu_rate_hz,
-            duration_s=cfg.duration_s,
-            sensor=sens,
-            tuning=tuning,
-            options=AlignOptions(encoder="off"),
-            turn_on_gyro_dph=cfg.turn_on_gyro_dph,
-            turn_on_accel_ug=cfg.turn_on_accel_ug,
+        m = paper_monte_carlo(
+            cfg, spec, sens, runs=cfg.runs, seed=seed, tuning=tuning, encoder="off", turn_on=True
         )
         ctx.progress("c: the second tuning", k + 1, 2)
         st = _stats(m, det.final_error_arcsec)
@@ -253,19 +243,15 @@ def run(ctx: Context) -> Section:
             def report_progress(d: int, _n: int, b: int = base) -> None:
                 ctx.progress(step, b + d, total)
 
-            m = monte_carlo(
+            m = paper_monte_carlo(
+                cfg,
                 spec,
+                sens,
                 runs=cfg.runs,
                 seed=seed,
-                lat_deg=cfg.lat_deg,
-                height_m=cfg.height_m,
-                rate_hz=cfg.imu_rate_hz,
-                duration_s=cfg.duration_s,
-                sensor=sens,
                 tuning=tuning,
-                options=AlignOptions(encoder=mode),
-                turn_on_gyro_dph=cfg.turn_on_gyro_dph,
-                turn_on_accel_ug=cfg.turn_on_accel_ug,
+                encoder=mode,
+                turn_on=True,
                 progress=report_progress,
             )
             done += cfg.runs

@@ -47,15 +47,16 @@ from typing import Any
 
 import numpy as np
 
-from rotalign.align import AlignOptions, Tuning
+from rotalign.align import Tuning
 from rotalign.config import SensorSpec
-from rotalign.montecarlo import chi_ratio_band, monte_carlo
+from rotalign.montecarlo import chi_ratio_band
 from rotalign.paper import stats
 from rotalign.paper.common import (
     Context,
     Table,
     factor_sensor,
     noise_free,
+    paper_monte_carlo,
     paper_sensor,
     simulate_align,
     sub_seed,
@@ -125,18 +126,7 @@ def run_literal(ctx: Context) -> dict[str, Any]:
         spec = scheme_spec(name, cfg)
         mu = simulate_align(cfg, spec, det_all, encoder="off", tuning=tuning).final_error_arcsec
         mu0 = simulate_align(cfg, spec, det_noasym, encoder="off", tuning=tuning).final_error_arcsec
-        m = monte_carlo(
-            spec,
-            runs=n,
-            seed=seed,
-            lat_deg=cfg.lat_deg,
-            height_m=cfg.height_m,
-            rate_hz=cfg.imu_rate_hz,
-            duration_s=cfg.duration_s,
-            sensor=sens,
-            tuning=tuning,
-            options=AlignOptions(encoder="off"),
-        )
+        m = paper_monte_carlo(cfg, spec, sens, runs=n, seed=seed, tuning=tuning, encoder="off")
         ctx.progress("c: the paper's 10 runs", k + 1, len(PAPER_NUMBERS))
         err = m.error_arcsec[:, 0]
         std = float(np.std(err, ddof=1))

@@ -19,8 +19,8 @@ from typing import Any
 
 import numpy as np
 
-from rotalign.align import AlignOptions, Tuning
-from rotalign.montecarlo import chi_ratio_band, monte_carlo
+from rotalign.align import Tuning
+from rotalign.montecarlo import chi_ratio_band
 from rotalign.paper import stats
 from rotalign.paper.common import (
     AlignRun,
@@ -30,6 +30,7 @@ from rotalign.paper.common import (
     Table,
     factor_sensor,
     new_figure,
+    paper_monte_carlo,
     save_figure,
     simulate_align,
     style,
@@ -209,17 +210,14 @@ def run(ctx: Context) -> Section:
     arw_sensor = factor_sensor("ARW only", dict(CASES[-1][2]))
     mc: dict[str, Any] = {}
     for mode, _ in ENCODER_MODES:
-        m = monte_carlo(
+        m = paper_monte_carlo(
+            cfg,
             spec,
+            arw_sensor,
             runs=cfg.runs,
             seed=sub_seed(cfg.seed, 2, 100),
-            lat_deg=cfg.lat_deg,
-            height_m=cfg.height_m,
-            rate_hz=cfg.imu_rate_hz,
-            duration_s=cfg.duration_s,
-            sensor=arw_sensor,
             tuning=_tuning("arw"),
-            options=AlignOptions(encoder=mode),
+            encoder=mode,
         )
         s = m.summary()
         mc[mode] = {
