@@ -178,6 +178,7 @@ def montecarlo(
     count: int,
     threads: int | None = None,
     sea: dict[str, Any] | None = None,
+    random_sea_phases: bool = False,
 ) -> dict[str, Any]: ...
 def run_seed(base: int, index: int) -> int: ...
 def allan_deviation(

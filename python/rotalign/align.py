@@ -575,6 +575,7 @@ _ESTIMATE_UNITS: dict[str, tuple[str, float]] = {
     "gyro_cross_misalignment": ("gyro_cross_misalignment_arcsec", u.ARCSEC),
     "gyro_drift": ("gyro_drift_amplitude", 1.0),
     "accel_drift": ("accel_drift_amplitude", 1.0),
+    "sway_lever_arm": ("lever_arm_to_motion_centre_m", 1.0),
 }
 
 
@@ -659,9 +660,17 @@ class AlignResult:
 
 
 def _core_config(
-    lat_deg: float, height_m: float, tuning: Tuning, options: AlignOptions, has_theta: bool
+    lat_deg: float,
+    height_m: float,
+    tuning: Tuning,
+    options: AlignOptions,
+    has_theta: bool,
+    sway: dict[str, Any] | None = None,
 ) -> tuple[dict[str, Any], str]:
-    """Return the binding's SI configuration dict and the encoder mode used."""
+    """Return the binding's SI configuration dict and the encoder mode used.
+
+    ``sway``: the swaying-base model (``rotalign.base.fit_to_base``), None on a still base.
+    """
     dph, ug = u.DEG_PER_HOUR, u.MICRO_G
     mode = options.encoder
     if mode == "auto":
@@ -707,6 +716,8 @@ def _core_config(
         "passes": options.passes,
         "history_every": options.history_every_s,
     }
+    if sway is not None:
+        fine["sway"] = sway
     if tuning.spec is not None:
         from rotalign.config import AccelSpec, GyroSpec
 
@@ -787,7 +798,8 @@ def align(
         Sense, units, scale and latency of the encoder column (``rotalign.encoder``).
     base : str
         ``"auto"`` (detect a swaying base from the log), ``"still"`` or ``"swaying"``. A
-        swaying base raises ``base_swaying`` in place of the still-base checks it explains.
+        swaying base is aligned with the swaying-base model (``rotalign.base.fit_to_base``;
+        it needs the encoder angle, else ``base_swaying`` says the answer is not valid).
 
     Returns
     -------
@@ -825,8 +837,10 @@ def align(
             warning("short_window", coarse_s=opts_used.coarse_s, duration_s=log.duration_s)
         )
     base_motion = resolve_base(log, base)
-    base_motion, opts_used = fit_to_base(base_motion, opts_used)
-    cfg, mode = _core_config(lat_deg, height_m, tun, opts_used, log.theta is not None)
+    base_motion, opts_used, sway = fit_to_base(
+        base_motion, opts_used, log.theta is not None, log.duration_s
+    )
+    cfg, mode = _core_config(lat_deg, height_m, tun, opts_used, log.theta is not None, sway)
     log, applied = correct_encoder(log, encoder_correction or EncoderCorrection(), cfg)
     raw = _core.align_arrays(log.t, log.dtheta, log.dv, log.theta, t_start, cfg)
     carrier = AttitudeResult._from_core(raw["carrier"]) if raw["carrier"] is not None else None

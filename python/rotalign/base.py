@@ -13,12 +13,16 @@ detect_base(log)
     Classify a log's base.
 resolve_base(log, base)
     The base for ``--base auto|still|swaying``.
+fit_to_base(base, options, has_theta)
+    The aligner options and the swaying-base model for the base.
 base_warnings(base, warnings)
-    A swaying base's warning in place of the still-base checks it explains.
+    On a swaying base the still-base checks are dropped; ``base_swaying`` only where the
+    swaying-base model cannot be used (no encoder angle).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -31,6 +35,8 @@ from rotalign.io import ImuLog
 __all__ = [
     "BASE_CHOICES",
     "GROSS_FAULTS",
+    "STILL_BASE_CHECKS",
+    "SWAY_LEVER_SIGMA_M",
     "SWAY_EXPLAINS",
     "BaseMotion",
     "SwayLine",
@@ -266,14 +272,43 @@ def resolve_base(log: ImuLog, base: str = "auto") -> BaseMotion:
 #: swing breaks; the checks that compare the encoder with the z gyro see the same swing.
 _YAW_EXPLAINS: tuple[str, ...] = ("innovation_encoder", "encoder_scale", "encoder_latency")
 
+#: Prior 1-sigma of each component of the lever arm from the ship's centre of rotation, m (a
+#: ship's IMU sits within tens of metres of it; the sway makes it observable).
+SWAY_LEVER_SIGMA_M: float = 10.0
 
-def fit_to_base(base: BaseMotion, options: Any) -> tuple[BaseMotion, Any]:
-    """Return the base and the aligner options adapted to it.
+#: The data checks built for a still base (checks.rs: the mean Earth rate for the latitude, the
+#: x/y share of the turning rate for the axis tilt, the encoder against the z gyro). On a
+#: swaying base they see the sway and would name a wrong cause, so they are not reported there;
+#: the swaying-base filter's own innovation monitors stay.
+STILL_BASE_CHECKS: tuple[str, ...] = (
+    "axis_tilt",
+    "latitude_mismatch",
+    "encoder_scale",
+    "encoder_latency",
+)
 
-    A heading that only swings slowly (``slow_yaw_only``: a ship at anchor) breaks nothing but
-    the encoder heading-constancy aid, which assumes a constant carrier heading; the gyros
-    follow the swing. With ``encoder="auto"`` the aid is then turned off (measured: RMS/sigma
-    of heading 15 with it, 0.98 without, 60 runs). Anything else is left to ``base_warnings``.
+_MODEL_TEXT = "swaying-base model (lever arm to the centre of rotation, linear-motion states"
+
+#: Coarse window on a swaying base, s: its heading lives in the velocity integral's Earth-rate
+#: share (g Omega cos L t^2/2), which grows fourfold from 60 s to 120 s against a bounded sway
+#: velocity (measured: moderate sea 15,600" at 60 s, 2,500" at 120 s, inside the fine
+#: filter's linear range).
+SWAY_COARSE_S: float = 120.0
+
+
+def fit_to_base(
+    base: BaseMotion, options: Any, has_theta: bool = True, duration_s: float = math.inf
+) -> tuple[BaseMotion, Any, dict[str, Any] | None]:
+    """Return the base, the aligner options and the swaying-base model for the core.
+
+    A swaying base with the encoder angle is aligned with the swaying-base model (the core's
+    ``align::sway``: the lever arm to the centre of rotation, the linear motion, and with the
+    encoder aid the carrier's yaw as states). The aid's three-axis mode is reduced to heading
+    (the carrier pitches and rolls). A heading that only swings slowly (``slow_yaw_only``: a
+    ship at anchor, periods beyond the log) cannot be told from a heading error by the aid,
+    so with ``encoder="auto"`` the aid is turned off (measured: RMS/sigma of heading 3.8 with
+    it, 0.84 without, 8 runs). Without the encoder angle the carrier's rate cannot be told from
+    the table's and the model is not used (``base_warnings`` then warns).
 
     Parameters
     ----------
@@ -281,16 +316,34 @@ def fit_to_base(base: BaseMotion, options: Any) -> tuple[BaseMotion, Any]:
         The base model.
     options : AlignOptions
         The aligner options (``encoder`` is read).
+    has_theta : bool
+        Whether the log has the encoder angle.
+    duration_s : float
+        The log's length, s (the coarse window is widened to ``SWAY_COARSE_S`` when the log
+        holds twice that).
 
     Returns
     -------
     tuple
-        ``(base, options)``, the base with ``handled_by`` set when the options changed.
+        ``(base, options, sway)``: the base with ``handled_by`` set when the model or the
+        options changed, and the core's sway dict (None on a still base).
     """
+    if not base.swaying or not has_theta:
+        return base, options, None
+    notes = []
     if base.slow_yaw_only and options.encoder == "auto":
-        base = replace(base, handled_by="encoder aid off: it assumes a constant carrier heading")
+        notes.append("encoder aid off: a slow swing looks like a heading error to it")
         options = replace(options, encoder="off")
-    return base, options
+    elif options.encoder == "attitude":
+        notes.append("encoder aid reduced to heading: the carrier pitches and rolls")
+        options = replace(options, encoder="heading")
+    if options.coarse_s < SWAY_COARSE_S <= duration_s / 2.0:
+        notes.append(f"coarse window {SWAY_COARSE_S:.0f} s")
+        options = replace(options, coarse_s=SWAY_COARSE_S)
+    aid = options.encoder != "off"
+    text = _MODEL_TEXT + (", carrier yaw)" if aid else ")")
+    base = replace(base, handled_by="; ".join([text, *notes]))
+    return base, options, {"lever_sigma": SWAY_LEVER_SIGMA_M}
 
 
 def base_warnings(base: BaseMotion, warnings: list[IntegrityWarning]) -> list[IntegrityWarning]:
@@ -312,25 +365,13 @@ def base_warnings(base: BaseMotion, warnings: list[IntegrityWarning]) -> list[In
     """
     if not base.swaying:
         return warnings
-    if base.handled_by:
-        # The alignment accounted for the swing; the encoder's own checks saw only the swing,
-        # and so does the latitude check's vertical share (z gyro less encoder: the swing's
-        # mean yaw rate, 2 deg over 480 s, is a fifth of the Earth's) when its latitude
-        # estimate itself is within 3 sigma of the given one.
-        def by_swing(w: IntegrityWarning) -> bool:
-            if w.code in _YAW_EXPLAINS:
-                return True
-            if w.code != "latitude_mismatch":
-                return False
-            v = w.values
-            est, given, sig = (
-                v.get(k) for k in ("lat_estimate_rad", "lat_given_rad", "lat_sigma_rad")
-            )
-            if est is None or given is None or sig is None:
-                return False
-            return bool(abs(est - given) < 3.0 * sig)
-
-        return [w for w in warnings if not by_swing(w)]
+    if base.handled_by.startswith(_MODEL_TEXT):
+        # The swaying-base model accounted for the sway; the still-base data checks saw only
+        # the sway. gyro_units reads large x/y rates between turns as degrees: a sway gives
+        # them too, and the encoder agreeing with the z gyro (the detector's yaw channel)
+        # says the gyros are in radians.
+        dropped = STILL_BASE_CHECKS + (("gyro_units",) if base.yaw is not None else ())
+        return [w for w in warnings if w.code not in dropped]
     # gyro_units reads large x/y rates between turns as degrees: a sway gives them too. When
     # the encoder agrees with the z gyro (the detector's yaw channel exists), the gyros are in
     # radians and the sway explains it; without an encoder it stays a gross fault.

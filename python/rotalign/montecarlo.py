@@ -32,6 +32,7 @@ from rotalign import _core
 from rotalign import units as u
 from rotalign._errors import ConfigError
 from rotalign.align import AlignOptions, Tuning, _core_config
+from rotalign.base import BaseMotion, SwayLine, fit_to_base
 from rotalign.config import SchemeSpec, SensorSpec, load_sensor
 from rotalign.schema import SCHEMA_VERSION
 from rotalign.schemes import build_scheme
@@ -322,6 +323,8 @@ def monte_carlo(
     first: int = 0,
     sea: SeaSpec | str | Path | None = None,
     lever_arm_to_motion_centre_m: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    base: str = "auto",
+    sea_phases: str = "fixed",
 ) -> McResult:
     """Run N seeded simulate + align runs.
 
@@ -364,6 +367,14 @@ def monte_carlo(
     lever_arm_to_motion_centre_m : tuple of float
         The IMU's rotation-axis point from the ship's centre of rotation, m (x right, y bow,
         z up).
+    base : str
+        ``"auto"`` (the swaying-base model when ``sea`` moves, as ``align`` does on a log it
+        detects as swaying), ``"still"`` (the still-base filter whatever the sea) or
+        ``"swaying"``.
+    sea_phases : str
+        ``"fixed"`` (every run on the sea file's phases: one sea realisation) or ``"random"``
+        (each run draws every sinusoid's phase uniformly from its seed: the sea as a random
+        process, which is what the filter's sigma describes).
 
     Returns
     -------
@@ -396,7 +407,22 @@ def monte_carlo(
     sea_core = None if sea_spec is None else sea_spec.to_core(arm)
     opts = options or AlignOptions()
     opts, _ = opts.fitted_to(duration_s)
-    cfg, mode = _core_config(lat_deg, height_m, tun, opts, has_theta=True)
+    if base not in ("auto", "still", "swaying"):
+        raise ConfigError(f"base: expected auto, still or swaying, got {base!r}")
+    if sea_phases not in ("fixed", "random"):
+        raise ConfigError(f"sea_phases: expected fixed or random, got {sea_phases!r}")
+    moving = sea_spec is not None and not sea_spec.is_still
+    sway = None
+    if base == "swaying" or (base == "auto" and moving):
+        # The options align() takes for such a log (rotalign.base.fit_to_base).
+        slow = sea_spec is not None and sea_spec.slow_yaw_only()
+        motion = BaseMotion(
+            model="swaying",
+            yaw=SwayLine(True, 0.0, 0.0, 960.0 if slow else 20.0, 0.0),
+        )
+        motion = replace(motion, source="detected") if slow else motion
+        _, opts, sway = fit_to_base(motion, opts, True, duration_s)
+    cfg, mode = _core_config(lat_deg, height_m, tun, opts, has_theta=True, sway=sway)
     turn_on = {
         "gyro_bias": [turn_on_gyro_dph * u.DEG_PER_HOUR] * 3,
         "accel_bias": [turn_on_accel_ug * u.MICRO_G] * 3,
@@ -424,6 +450,7 @@ def monte_carlo(
                 n,
                 jobs,
                 sea_core,
+                sea_phases == "random",
             )
         )
         done += n
@@ -453,6 +480,8 @@ def monte_carlo(
         "options": {**opts.__dict__, "encoder_used": mode},
         "seed": seed,
         "runs": runs,
+        "base": "still" if sway is None else "swaying",
+        "sea_phases": sea_phases,
         "sea": None
         if sea_spec is None
         else {

@@ -89,6 +89,15 @@ class SeaSpec(_Model):
         d["lever_arm"] = [float(x) for x in lever_arm_m]
         return d
 
+    def slow_yaw_only(self) -> bool:
+        """Return True when only the heading swings, slower than a minute (a ship at anchor)."""
+        others = (*self.pitch, *self.roll, *self.surge, *self.sway, *self.heave)
+        return (
+            any(w.amplitude_deg > 0 for w in self.yaw)
+            and all(w.period_s >= 60.0 for w in self.yaw if w.amplitude_deg > 0)
+            and not any(w.to_core()[0] > 0 for w in others)
+        )
+
     @property
     def is_still(self) -> bool:
         """True when no motion has a non-zero amplitude."""

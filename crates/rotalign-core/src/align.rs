@@ -17,6 +17,7 @@ pub mod coarse;
 pub mod fine;
 pub mod model;
 pub mod monitor;
+pub mod sway;
 
 use crate::attitude::{heading_pitch_roll_from_dcm, quat_from_rotvec, rz};
 use crate::earth::Site;
@@ -25,7 +26,7 @@ use crate::findings::{Diagnostics, Finding};
 use crate::kalman::{Block, Kalman};
 use crate::strapdown::Compensation;
 use crate::truth::ImuLog;
-use coarse::{coarse_align, CoarseConfig, CoarseResult};
+use coarse::{CoarseConfig, CoarseResult};
 use fine::{new_filter, run_pass, Corrections, PassStart};
 pub use model::{DriftProfile, ProcessNoise, SpecPriors};
 use nalgebra::{Matrix3, Vector3};
@@ -99,6 +100,9 @@ pub struct FineConfig {
     /// The log's own bounded gyro angle noise per sample (dither, vibration, quantisation),
     /// rad, 1σ; set by [`align`] from [`crate::noise::estimate`] (0: none known).
     pub log_angle_noise: f64,
+    /// A swaying base's model (None: a still base). Needs the encoder angle; the coarse stage
+    /// then solves for the lever arm and sets the linear-motion lines (module [`sway`]).
+    pub sway: Option<sway::SwayModel>,
 }
 
 /// A full initial covariance of the attitude error and its correlation with the accelerometer
@@ -355,9 +359,19 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     // A data finding already names the cause; the filter's monitors and odd biases would only be
     // its symptoms (and would name the wrong fix).
     let data_fault = !findings.is_empty();
-    let coarse = coarse_align(log, &cfg.site, &cfg.coarse, &cfg.fine.lever_arm)?;
+    let coarse =
+        coarse::coarse_align_on_base(log, &cfg.site, &cfg.coarse, &cfg.fine.lever_arm, cfg.fine.sway.as_ref())?;
     let (mut fine_cfg, handover_findings) = handover(cfg, &coarse)?;
     findings.extend(handover_findings);
+    if let (Some(model), Some(sea)) = (fine_cfg.sway.as_mut(), &coarse.sway) {
+        // The linear-motion lines the coarse rows' residuals gave, unless given.
+        model.lines = model.lines.or(Some(sea.lines));
+        // The yaw line from the whole log (the coarse window holds two or three yaw periods, too
+        // few to place a narrow line), else from the coarse window.
+        if model.yaw.is_none() && matches!(fine_cfg.encoder, EncoderAid::Heading { .. }) {
+            model.yaw = sway::yaw_line_of_log(log).or(Some(sea.yaw));
+        }
+    }
     let noise = crate::noise::estimate(log);
     if let Some(ne) = &noise {
         // The log's steady angle noise (its estimate + 3σ, so the floor is not flagged) is the
@@ -376,12 +390,19 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     let with_theta = log.theta.is_some();
     // Initial velocity of the accelerometer point: C (ω × r) with the first sample's rate.
     let omega0 = Vector3::new(0.0, 0.0, log.dtheta[0][2] / log.dt(0));
-    let corrections = Corrections { lever_arm: cfg.fine.lever_arm, ..Corrections::default() };
+    let mut corrections = Corrections { lever_arm: cfg.fine.lever_arm, ..Corrections::default() };
     let c0 = cfg.initial_c_pn.unwrap_or(coarse.c_pn_start);
+    let mut v0 = c0 * omega0.cross(&cfg.fine.lever_arm);
+    if let Some(sea) = &coarse.sway {
+        // The coarse lever arm is the fine filter's linearisation point (its prior stays the
+        // configured one) and its start velocity the strapdown's.
+        corrections.sway_lever = sea.lever;
+        v0 = sea.velocity_start;
+    }
     if max_step_z > crate::strapdown::TURNTABLE_MAX_STEP {
         findings.push(Finding::new("coning", vec![("max_rotation_per_sample_rad", max_step_z)]));
     }
-    let mut start = PassStart { c_pn: c0, v_n: c0 * omega0.cross(&cfg.fine.lever_arm), corrections };
+    let mut start = PassStart { c_pn: c0, v_n: v0, corrections };
     let mut last = None;
     for pass in 0..cfg.fine.passes {
         let backward = pass % 2 == 1;
@@ -411,6 +432,9 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
         diagnostics.push(("encoder_mean_nis", end.mean_nis.1));
     }
     diagnostics.push(("max_rotation_per_sample_rad", max_step_z));
+    if let Some(model) = &cfg.fine.sway {
+        sway::push_diagnostics(&mut diagnostics, model);
+    }
     Ok(AlignResult {
         imu,
         carrier,
@@ -566,7 +590,13 @@ fn collect_estimates(kf: &Kalman, c: &Corrections) -> Vec<Estimate> {
             Block::AccelDrift => c.drift_amplitude.1.to_vec(),
             Block::GyroMarkov => c.gyro_markov.iter().copied().collect(),
             Block::LeverArm => c.lever_arm.iter().copied().collect(),
-            Block::Attitude | Block::Velocity | Block::HeadingClone | Block::AttitudeClone => continue,
+            Block::SwayLeverArm => c.sway_lever.iter().copied().collect(),
+            Block::Attitude
+            | Block::Velocity
+            | Block::HeadingClone
+            | Block::AttitudeClone
+            | Block::SwayMotion
+            | Block::SwayYaw => continue,
         };
         let sigma = (0..b.size()).map(|j| kf.sigma(i + j)).collect();
         out.push(Estimate { name: b.name(), value, sigma });

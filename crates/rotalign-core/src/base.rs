@@ -255,7 +255,7 @@ fn sample_sigma(x: impl Iterator<Item = f64>) -> f64 {
 
 /// Period (s) of the periodogram peak between 2.5 s and the log's length, and the attenuation of a 1 s block mean
 /// there.
-fn dominant_period(x: &[f64], block: f64) -> (f64, f64) {
+pub(crate) fn dominant_period(x: &[f64], block: f64) -> (f64, f64) {
     let n = x.len() as f64;
     let (f_lo, f_hi) = (1.0 / (n * block), 0.4 / block);
     let steps = 600;

@@ -64,6 +64,15 @@ pub enum Block {
     HeadingClone,
     /// Clone of the whole φ at the start (three-axis encoder constancy), rad.
     AttitudeClone,
+    /// Swaying base: the rotation-axis point's lever arm from the ship's centre of rotation, in
+    /// the carrier frame b, m (`align::sway`).
+    SwayLeverArm,
+    /// Swaying base: the linear motion of the centre of rotation, second-order Markov per n
+    /// axis: displacement (E, N, U) then velocity (E, N, U), m and m/s (`align::sway`).
+    SwayMotion,
+    /// Swaying base with the encoder aid: the carrier's yaw about its mean and its rate,
+    /// second-order Markov, rad and rad/s (`align::sway`).
+    SwayYaw,
 }
 
 impl Block {
@@ -71,7 +80,9 @@ impl Block {
     pub fn size(self) -> usize {
         match self {
             Block::Attitude | Block::Velocity | Block::GyroBias | Block::AccelBias => 3,
-            Block::GyroMarkov | Block::LeverArm | Block::AttitudeClone => 3,
+            Block::GyroMarkov | Block::LeverArm | Block::AttitudeClone | Block::SwayLeverArm => 3,
+            Block::SwayMotion => 6,
+            Block::SwayYaw => 2,
             Block::GyroDrift | Block::AccelDrift => 3,
             Block::GyroCrossMisalignment => 4,
             Block::GyroAxisMisalignment | Block::GyroScaleXY | Block::GyroAsymmetryXY => 2,
@@ -98,6 +109,9 @@ impl Block {
             Block::LeverArm => "lever_arm",
             Block::HeadingClone => "heading_clone",
             Block::AttitudeClone => "attitude_clone",
+            Block::SwayLeverArm => "sway_lever_arm",
+            Block::SwayMotion => "sway_motion",
+            Block::SwayYaw => "sway_yaw",
         }
     }
 

@@ -144,7 +144,26 @@ impl McResult {
     }
 }
 
+/// Stream number of a run's sea phases (random-phase studies).
+const SEA_PHASE_STREAM: u64 = 8192;
+
 impl Scenario {
+    /// The scenario of one run with every sinusoid of the sea at a phase drawn uniformly from
+    /// the run seed (the sea as a random process; amplitudes and periods kept).
+    fn with_random_sea_phases(&self, seed: u64) -> Self {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed ^ SEA_PHASE_STREAM.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+        let mut sc = self.clone();
+        let s = &mut sc.sea;
+        for group in [&mut s.pitch, &mut s.roll, &mut s.yaw, &mut s.surge, &mut s.sway, &mut s.heave] {
+            for h in group.iter_mut() {
+                // The angle of a standard normal pair is uniform.
+                let (a, b): (f64, f64) = (StandardNormal.sample(&mut rng), StandardNormal.sample(&mut rng));
+                h.phase = b.atan2(a);
+            }
+        }
+        sc
+    }
+
     /// True IMU attitude C_p^n at t.
     fn imu_truth(&self, t: f64) -> Matrix3<f64> {
         if self.sea.is_still() {
@@ -207,6 +226,49 @@ fn one_run(sc: &Scenario, truth_log: &ImuLog, index: usize) -> CoreResult<(RunOu
     Ok((outcome, res.history.t))
 }
 
+/// [`run`] with each run's sea phases drawn from its seed (`random_sea_phases`), so that the
+/// runs sample the sea as a random process instead of repeating one realisation; each run then
+/// generates its own truth.
+pub fn run_on_sea(
+    sc: &Scenario,
+    first: usize,
+    count: usize,
+    done: &AtomicUsize,
+    random_sea_phases: bool,
+) -> CoreResult<McResult> {
+    if !random_sea_phases || sc.sea.is_still() {
+        return run(sc, first, count, done);
+    }
+    if count == 0 {
+        return Err(CoreError::invalid("runs", "at least one run"));
+    }
+    let outcomes: Vec<CoreResult<(RunOutcome, Vec<f64>)>> = (first..first + count)
+        .into_par_iter()
+        .map(|i| {
+            let run_sc = sc.with_random_sea_phases(run_seed(sc.seed, i as u64));
+            let r = generate_at_sea(&run_sc.scheme, &run_sc.carrier, &run_sc.truth, &run_sc.sea)
+                .and_then(|log| one_run(&run_sc, &log, i));
+            done.fetch_add(1, Ordering::Relaxed);
+            r
+        })
+        .collect();
+    collect(outcomes, count)
+}
+
+fn collect(outcomes: Vec<CoreResult<(RunOutcome, Vec<f64>)>>, count: usize) -> CoreResult<McResult> {
+    let mut history_t = Vec::new();
+    let mut runs = Vec::with_capacity(count);
+    for (k, r) in outcomes.into_iter().enumerate() {
+        let (outcome, t) = r?;
+        // Every run shares the schedule and the filter rate, so the history times are common.
+        if k == 0 {
+            history_t = t;
+        }
+        runs.push(outcome);
+    }
+    Ok(McResult { history_t, runs })
+}
+
 /// Runs `first .. first + count` of a study, in parallel; `done` counts finished runs (for a
 /// progress display).
 pub fn run(sc: &Scenario, first: usize, count: usize, done: &AtomicUsize) -> CoreResult<McResult> {
@@ -226,15 +288,5 @@ pub fn run(sc: &Scenario, first: usize, count: usize, done: &AtomicUsize) -> Cor
             r
         })
         .collect();
-    let mut history_t = Vec::new();
-    let mut runs = Vec::with_capacity(count);
-    for (k, r) in outcomes.into_iter().enumerate() {
-        let (outcome, t) = r?;
-        // Every run shares the schedule and the filter rate, so the history times are common.
-        if k == 0 {
-            history_t = t;
-        }
-        runs.push(outcome);
-    }
-    Ok(McResult { history_t, runs })
+    collect(outcomes, count)
 }

@@ -12,13 +12,14 @@ use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rotalign_core::align::coarse::{CoarseConfig, CoarseMethod};
+use rotalign_core::align::sway::{Line, SwayModel};
 use rotalign_core::align::{
     align, AlignConfig, AlignResult, AttitudeEstimate, EncoderAid, FineConfig, HeadingPrior, MonitorConfig,
     ProcessNoise, SpecPriors,
 };
 use rotalign_core::earth::Site;
 use rotalign_core::kalman::Block;
-use rotalign_core::montecarlo::{run, Scenario, TurnOnSpread};
+use rotalign_core::montecarlo::{run_on_sea, Scenario, TurnOnSpread};
 use rotalign_core::strapdown::Compensation;
 use rotalign_core::truth::TruthConfig;
 use std::sync::atomic::AtomicUsize;
@@ -50,7 +51,7 @@ const FINE_KEYS: [&str; 22] = [
     "encoder",
     "passes",
 ];
-const FINE_EXTRA: [&str; 3] = ["history_every", "spec", "monitor"];
+const FINE_EXTRA: [&str; 4] = ["history_every", "spec", "monitor", "sway"];
 
 fn string(d: &Bound<'_, PyDict>, key: &str, path: &str, default: &str) -> PyResult<String> {
     match d.get_item(key)? {
@@ -148,6 +149,7 @@ fn fine_from_dict(d: &Bound<'_, PyDict>) -> PyResult<FineConfig> {
             }
         }
     };
+    let sway = sway_from_dict(d, p)?;
     Ok(FineConfig {
         kf_dt: scalar(d, "kf_dt", p, positive, POS, 0.1)?,
         compensation,
@@ -179,7 +181,47 @@ fn fine_from_dict(d: &Bound<'_, PyDict>) -> PyResult<FineConfig> {
         monitor,
         attitude_prior: None,
         log_angle_noise: 0.0,
+        sway,
     })
+}
+
+/// The swaying-base model, `{"lever_sigma": m, "lines": [[sigma_v m/s, period s] x 3] or None}`
+/// (absent or None: a still base).
+fn sway_from_dict(d: &Bound<'_, PyDict>, p: &str) -> PyResult<Option<SwayModel>> {
+    let Some(s) = sub_dict(d, "sway", p)? else { return Ok(None) };
+    let sp = format!("{p}.sway");
+    check_keys(&s, &sp, &["lever_sigma", "lines", "yaw"])?;
+    let def = SwayModel::default();
+    let lever_sigma = scalar(&s, "lever_sigma", &sp, positive, POS, def.lever_sigma)?;
+    let lines = match s.get_item("lines")? {
+        None => None,
+        Some(v) if v.is_none() => None,
+        Some(v) => {
+            let rows: [[f64; 2]; 3] =
+                v.extract().map_err(|_| invalid(&format!("{sp}.lines"), "three [sigma_v, period] pairs"))?;
+            if !rows.iter().flatten().all(|x| x.is_finite() && *x > 0.0) {
+                return Err(invalid(&format!("{sp}.lines"), "positive sigma_v (m/s) and period (s)"));
+            }
+            Some(rows.map(|[sigma_v, period]| Line { sigma_v, period, damping: rotalign_core::align::sway::DAMPING }))
+        }
+    };
+    // The carrier's yaw line [sigma of the yaw angle (rad), period (s)], e.g. the detector's.
+    let yaw = match s.get_item("yaw")? {
+        None => None,
+        Some(v) if v.is_none() => None,
+        Some(v) => {
+            let v: Vec<f64> =
+                v.extract().map_err(|_| invalid(&format!("{sp}.yaw"), "[sigma rad, period s(, damping)]"))?;
+            let (sigma, period) = (v.first().copied().unwrap_or(f64::NAN), v.get(1).copied().unwrap_or(f64::NAN));
+            let damping = v.get(2).copied().unwrap_or(rotalign_core::align::sway::YAW_DAMPING);
+            let ok = |x: f64| x.is_finite() && x > 0.0;
+            if !(v.len() <= 3 && ok(sigma) && ok(period) && ok(damping) && damping < 1.0) {
+                return Err(invalid(&format!("{sp}.yaw"), "a positive sigma (rad), period (s) and damping below 1"));
+            }
+            Some(Line { sigma_v: sigma * std::f64::consts::TAU / period, period, damping })
+        }
+    };
+    Ok(Some(SwayModel { lever_sigma, lines, yaw }))
 }
 
 /// True when the fine dict leaves the heading prior to the coarse stage (`sigma_heading`
@@ -344,7 +386,7 @@ fn estimate_noise<'py>(
 /// `threads` runs the batch on its own pool of that many threads (a Dask worker's share of the
 /// cores); None uses the global pool (all cores).
 #[pyfunction]
-#[pyo3(signature = (scheme, lat, height, heading, pitch, roll, rate_hz, duration, lever_arm, sensor, turn_on, config, seed, first, count, threads=None, sea=None))]
+#[pyo3(signature = (scheme, lat, height, heading, pitch, roll, rate_hz, duration, lever_arm, sensor, turn_on, config, seed, first, count, threads=None, sea=None, random_sea_phases=false))]
 #[allow(clippy::too_many_arguments)]
 fn montecarlo<'py>(
     py: Python<'py>,
@@ -365,6 +407,7 @@ fn montecarlo<'py>(
     count: usize,
     threads: Option<usize>,
     sea: Option<&Bound<'py, PyDict>>,
+    random_sea_phases: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let model = sensor_model_from_dict(sensor)?;
     let sea = sea.map(sea_from_dict).transpose()?.unwrap_or_default();
@@ -389,14 +432,14 @@ fn montecarlo<'py>(
     };
     let done = AtomicUsize::new(0);
     let r = match threads {
-        None => py.detach(|| run(&sc, first, count, &done)),
+        None => py.detach(|| run_on_sea(&sc, first, count, &done, random_sea_phases)),
         Some(0) => return Err(invalid("threads", "an integer >= 1")),
         Some(n) => {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(n)
                 .build()
                 .map_err(|e| input_error(format!("threads: cannot start {n} threads: {e}")))?;
-            py.detach(|| pool.install(|| run(&sc, first, count, &done)))
+            py.detach(|| pool.install(|| run_on_sea(&sc, first, count, &done, random_sea_phases)))
         }
     }
     .map_err(to_py)?;

@@ -32,7 +32,8 @@ use crate::findings::Finding;
 use crate::strapdown::{Compensation, Strapdown};
 use crate::truth::ImuLog;
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
-pub use solve::{q_method, Epoch, Priors};
+pub(crate) use solve::row_covariance;
+pub use solve::{q_method, Epoch, Priors, Solution};
 
 /// Which coarse method.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -101,6 +102,8 @@ pub struct CoarseResult {
     pub accel_bias: Vector3<f64>,
     /// Window requested, s (`duration` is less when the log is shorter).
     pub requested: f64,
+    /// On a swaying base: the lever arm, start velocity and linear-motion lines seen.
+    pub sway: Option<super::sway::CoarseSway>,
 }
 
 impl CoarseResult {
@@ -135,6 +138,19 @@ pub fn coarse_align(
     cfg: &CoarseConfig,
     lever_arm: &Vector3<f64>,
 ) -> CoreResult<CoarseResult> {
+    coarse_align_on_base(log, site, cfg, lever_arm, None)
+}
+
+/// [`coarse_align`] with a base model: `Some` for a swaying base (the inertial method then
+/// solves for the lever arm and the start velocity too, and carries the linear motion in its
+/// rows, module `sway`; needs the encoder angle).
+pub fn coarse_align_on_base(
+    log: &ImuLog,
+    site: &Site,
+    cfg: &CoarseConfig,
+    lever_arm: &Vector3<f64>,
+    sway: Option<&super::sway::SwayModel>,
+) -> CoreResult<CoarseResult> {
     let t0 = log.t_start;
     let end = log.t.partition_point(|&t| t <= t0 + cfg.duration + 1e-9).max(2).min(log.len());
     let window = log.t[end - 1] - t0;
@@ -155,6 +171,16 @@ pub fn coarse_align(
     let spacing = (window / 200.0).max(1.0);
     let mut next_epoch = t0 + 5.0f64.min(0.2 * window);
     let mut prev_rate_z: Option<f64> = None;
+    // On a swaying base: each epoch's lever Jacobian G_k (module `sway`), from the rates at the
+    // sample instant (interval means extrapolated by half a step, like the z rate below).
+    let theta = if sway.is_some() { log.theta.as_deref() } else { None };
+    if sway.is_some() && theta.is_none() {
+        return Err(CoreError::invalid("swaying-base model", "a log with the encoder column 'theta'"));
+    }
+    let (mut g_epochs, mut headings) = (Vec::new(), Vec::new());
+    // (gyro rate, encoder rate): the previous sample's means and the extrapolated current one.
+    type Rates = Option<(Vector3<f64>, f64)>;
+    let (mut prev_means, mut rates_now): (Rates, Rates) = (None, None);
     for k in 0..end {
         let h = log.dt(k);
         let dth = Vector3::from(log.dtheta[k]);
@@ -172,6 +198,13 @@ pub fn coarse_align(
         let rate_z_now = mean_rate_z + prev_rate_z.map_or(0.0, |p| 0.5 * (mean_rate_z - p));
         prev_rate_z = Some(mean_rate_z);
         max_rate = max_rate.max(dth.z.abs() / h);
+        if let Some(th) = theta {
+            let (w_mean, th_mean) =
+                (dth / h, if k > 0 { crate::attitude::wrap_pi(th[k] - th[k - 1]) / h } else { rate_z_now });
+            let (w_prev, th_prev) = prev_means.unwrap_or((w_mean, th_mean));
+            rates_now = Some((w_mean + 0.5 * (w_mean - w_prev), th_mean + 0.5 * (th_mean - th_prev)));
+            prev_means = Some((w_mean, th_mean));
+        }
         let c = sd.c_pn();
         // Azimuth of the IMU relative to its start, for the modulation residual.
         let yaw = c[(1, 0)].atan2(c[(0, 0)]);
@@ -183,6 +216,16 @@ pub fn coarse_align(
             // Axis-point velocity: remove the lever-arm velocity C (ω × r).
             let b = sd.v_n - c * Vector3::new(0.0, 0.0, rate_z_now).cross(lever_arm);
             epochs.push(Epoch { tau, r: gravity_integral(&omega_ie, &f_n, tau), b, a: a_int, d: d_int });
+            if let (Some(th), Some((w, th_rate))) = (theta, rates_now) {
+                g_epochs.push(super::sway::lever_jacobian(&c, &w, th[k], th_rate));
+            } else if theta.is_some() {
+                g_epochs.push(Matrix3::zeros());
+            }
+            if let Some(th) = theta {
+                headings.push(
+                    crate::attitude::heading_pitch_roll_from_dcm(&(c * crate::attitude::rz(th[k]).transpose())).0,
+                );
+            }
             next_epoch += spacing;
         }
     }
@@ -199,6 +242,7 @@ pub fn coarse_align(
         accel_bias_sigma: cfg.accel_bias,
         accel_bias: Vector3::zeros(),
         requested: cfg.duration,
+        sway: None,
     };
     // A turning window also tilts the attitude through the x/y gyros' rotation-rate share.
     let turning = if max_rate > 1.0f64.to_radians() { turning_level_variance(cfg.gyro_misalignment) } else { 0.0 };
@@ -245,7 +289,16 @@ pub fn coarse_align(
                 gyro_bias: cfg.gyro_bias,
                 accel_bias: cfg.accel_bias,
             };
-            let sol = solve::solve(&epochs, &priors, true)?;
+            let (sol, sea) = match sway {
+                Some(model) => {
+                    let (sol, mut sea) =
+                        super::sway::solve_at_sea(&epochs, &g_epochs, &priors, model, window, &headings)?;
+                    // ib0 is the p frame at t0: the start velocity in n through the solution.
+                    sea.velocity_start = sol.c * sea.velocity_start;
+                    (sol, Some(sea))
+                }
+                None => (solve::solve(&epochs, &priors, true)?, None),
+            };
             // C_true = Ĉ exp([δ×]) = exp([Ĉδ×]) Ĉ: φ = −Ĉδ, same covariance shape.
             let p = sol.c * sol.p_delta * sol.c.transpose() + level_add;
             Ok(CoarseResult {
@@ -255,6 +308,7 @@ pub fn coarse_align(
                 phi_covariance: p,
                 phi_accel_cross: -sol.c * sol.delta_accel_cross,
                 accel_bias: sol.accel_bias,
+                sway: sea,
                 ..base
             })
         }

@@ -39,6 +39,8 @@ pub struct Corrections {
     pub gyro_markov: Vector3<f64>,
     /// Lever arm of the accelerometers from the axis, in p, m.
     pub lever_arm: Vector3<f64>,
+    /// Swaying base: the axis point's lever arm from the ship's centre of rotation, in b, m.
+    pub sway_lever: Vector3<f64>,
 }
 
 impl Corrections {
@@ -121,6 +123,28 @@ fn estimated_blocks(cfg: &FineConfig, with_theta: bool) -> CoreResult<Vec<Block>
             add(Block::GyroAxisMisalignment, &mut blocks);
         }
     }
+    if cfg.sway.is_some() {
+        if !with_theta {
+            return Err(CoreError::invalid("swaying-base model", "a log with the encoder column 'theta'"));
+        }
+        // The sway's rates through the gyro cross-misalignments (x/y/z to the other axes) do
+        // not average out (measured: −150″ of heading in calm sea with them considered, 0
+        // estimated), and the sway makes them observable.
+        add(Block::GyroCrossMisalignment, &mut blocks);
+        blocks.push(Block::SwayLeverArm);
+        blocks.push(Block::SwayMotion);
+        match cfg.encoder {
+            // The carrier yaws: the heading-constancy row holds about its mean heading.
+            EncoderAid::Heading { .. } => blocks.push(Block::SwayYaw),
+            EncoderAid::Attitude { .. } => {
+                return Err(CoreError::invalid(
+                    "encoder aid",
+                    "heading or off on a swaying base (the carrier's pitch and roll sway)",
+                ));
+            }
+            EncoderAid::Off => {}
+        }
+    }
     if blocks.contains(&Block::GyroMarkov) && cfg.noise.gyro_markov.is_none() {
         return Err(CoreError::invalid("gyro_markov", "a Gauss-Markov sigma and tau in the tuning"));
     }
@@ -168,6 +192,10 @@ fn initial_sigma(layout: &StateLayout, cfg: &FineConfig) -> Vec<f64> {
             (Block::GyroCrossMisalignment, Some(v)) => v.iter().map(|x| x.max(cfg.sigma_axis_misalignment)).collect(),
             (Block::GyroDrift | Block::AccelDrift, _) => vec![1.0; 3],
             (Block::GyroScaleXY | Block::GyroAsymmetryXY | Block::GyroCrossMisalignment, None) => vec![0.0; b.size()],
+            (Block::SwayLeverArm | Block::SwayMotion | Block::SwayYaw, _) => {
+                let model = cfg.sway.unwrap_or_default();
+                super::sway::initial_sigma(b, &sway_lines(&model), model.lever_sigma)
+            }
             // Clones start fully correlated with φ: filled in after P0 is built.
             (Block::HeadingClone, _) => vec![0.0],
             (Block::AttitudeClone, _) => vec![0.0; 3],
@@ -175,6 +203,14 @@ fn initial_sigma(layout: &StateLayout, cfg: &FineConfig) -> Vec<f64> {
         s[i..i + vals.len()].copy_from_slice(&vals);
     }
     s
+}
+
+/// The oscillators' lines of a sway model (defaults where the coarse stage set none).
+fn sway_lines(model: &super::sway::SwayModel) -> super::sway::Lines {
+    super::sway::Lines {
+        motion: model.lines.unwrap_or(super::sway::DEFAULT_LINES),
+        yaw: model.yaw.unwrap_or(super::sway::DEFAULT_YAW),
+    }
 }
 
 /// Make the clone block an exact copy of φ in P (the carrier reference equals the IMU attitude at
@@ -237,6 +273,7 @@ pub fn new_filter(cfg: &FineConfig, with_theta: bool) -> CoreResult<Kalman> {
         apply_attitude_prior(&mut kf, prior);
     }
     init_clones(&mut kf);
+    super::sway::init_yaw_clone(&mut kf);
     Ok(kf)
 }
 
@@ -249,6 +286,8 @@ struct StepAccumulator {
     /// Σ of squared second differences of the x and y gyro increments, and their count.
     d2_sum: [f64; 2],
     d2_count: usize,
+    /// Σ Ĉ_p^n Δv over the step (swaying base only: the model's specific force), m/s.
+    dv_n_sum: Vector3<f64>,
 }
 
 impl StepAccumulator {
@@ -260,6 +299,7 @@ impl StepAccumulator {
             c_mid: None,
             d2_sum: [0.0; 2],
             d2_count: 0,
+            dv_n_sum: Vector3::zeros(),
         }
     }
 }
@@ -308,6 +348,8 @@ struct Indices {
     lever_arm: Option<usize>,
     heading_clone: Option<usize>,
     attitude_clone: Option<usize>,
+    /// Swaying base: (lever arm to the centre of rotation, linear motion).
+    sway: Option<(usize, usize)>,
 }
 
 impl Indices {
@@ -319,6 +361,7 @@ impl Indices {
             lever_arm: idx(Block::LeverArm),
             heading_clone: idx(Block::HeadingClone),
             attitude_clone: idx(Block::AttitudeClone),
+            sway: idx(Block::SwayLeverArm).zip(idx(Block::SwayMotion)),
         }
     }
 }
@@ -370,8 +413,16 @@ fn axis_velocity(
     (v_n - c_now * omega_p.cross(lever_arm), c_now * skew(&omega_p))
 }
 
-/// Zero velocity at the rotation axis: v_axis = 0, one scalar update per axis. Returns the
-/// innovations and their 1σ (NaN where refused).
+/// The swaying base's share of the axis-point velocity at a filter step: the computed lever
+/// velocity û and its Jacobian (module `sway`).
+struct SwayVelocity {
+    u: Vector3<f64>,
+    h_l: Matrix3<f64>,
+}
+
+/// Zero velocity at the rotation axis: v_axis = 0 (on a swaying base: v_axis − û = the linear
+/// motion, module `sway`), one scalar update per axis. Returns the innovations and their 1σ
+/// (NaN where refused).
 fn zero_velocity_update(
     kf: &mut Kalman,
     ix: &Indices,
@@ -379,13 +430,18 @@ fn zero_velocity_update(
     t: f64,
     v_axis: &Vector3<f64>,
     h_lever: &Matrix3<f64>,
+    sway: Option<&SwayVelocity>,
 ) -> ([f64; 3], [f64; 3]) {
     let mut innov = [f64::NAN; 3];
     let mut sigma = [f64::NAN; 3];
+    let v_axis = sway.map_or(*v_axis, |s| v_axis - s.u);
     for i in 0..3 {
         let mut h_row = vec![(ix.dv + i, 1.0)];
         if let Some(r0) = ix.lever_arm {
             h_row.extend((0..3).map(|j| (r0 + j, h_lever[(i, j)])));
+        }
+        if let (Some((l0, m0)), Some(s)) = (ix.sway, sway) {
+            super::sway::row_terms(i, ix.phi, l0, m0, &s.u, &s.h_l, &mut h_row);
         }
         if let Some((v, sd)) = stream.update(kf, &h_row, v_axis[i], t, ix.dv + i) {
             (innov[i], sigma[i]) = (v, sd);
@@ -429,6 +485,10 @@ fn feedback(
         if kf.layout.is_considered(b) {
             continue;
         }
+        if matches!(b, Block::SwayMotion | Block::SwayYaw) {
+            // The ship's own linear motion, not an error of the strapdown: it stays in the state.
+            continue;
+        }
         let held = if hold_heading && b == Block::Attitude { kf.x[i + 2] } else { 0.0 };
         let x: Vec<f64> = kf.x[i..i + b.size()].iter_mut().map(std::mem::take).collect();
         let v3 = || Vector3::new(x[0], x[1], x[2]);
@@ -442,6 +502,8 @@ fn feedback(
             Block::AccelBias => corr.accel_bias += v3(),
             Block::GyroMarkov => corr.gyro_markov += v3(),
             Block::LeverArm => corr.lever_arm += v3(),
+            Block::SwayLeverArm => corr.sway_lever += v3(),
+            Block::SwayMotion | Block::SwayYaw => {}
             Block::GyroScaleZ => corr.gyro_scale[2] += x[0],
             Block::GyroAsymmetryZ => corr.gyro_asymmetry[2] += x[0],
             Block::GyroAxisMisalignment => {
@@ -539,6 +601,11 @@ pub fn run_pass(
     let hold_heading = kf.sigma(ix.phi + 2) > super::COARSE_SIGMA_LINEAR;
     // Bounded angle noise per sample, rad²: the specified quantisation (q²/12) or the log's own.
     let angle_noise_var = (cfg.spec.gyro_quantization.powi(2) / 12.0).max(cfg.log_angle_noise.powi(2));
+    // Swaying base: the lines of the linear motion, and the previous sample's mean gyro rate and
+    // encoder rate (to extrapolate the carrier's rate to the step's instant, like the z rate).
+    let sway_lines = cfg.sway.as_ref().map(sway_lines);
+    let mut prev_rates: Option<(Vector3<f64>, f64)> = None;
+    let mut rates_now = (Vector3::zeros(), 0.0);
     let order: Box<dyn Iterator<Item = usize>> = if backward { Box::new((0..n).rev()) } else { Box::new(0..n) };
     for (count, k) in order.enumerate() {
         let h = log.dt(k);
@@ -558,6 +625,14 @@ pub fn run_pass(
             carrier_ref = theta.map(|th| sd.c_pn() * rz(th[k]).transpose());
         }
         acc.time += h;
+        if let (Some(_), Some(th)) = (sway_lines, theta) {
+            acc.dv_n_sum += sd.c_pn() * dv;
+            let w_mean = dth / h;
+            let th_mean = if k > 0 { crate::attitude::wrap_pi(th[k] - th[k - 1]) / h } else { w_mean.z };
+            let (w_prev, th_prev) = prev_rates.unwrap_or((w_mean, th_mean));
+            rates_now = (w_mean + 0.5 * (w_mean - w_prev), th_mean + 0.5 * (th_mean - th_prev));
+            prev_rates = Some((w_mean, th_mean));
+        }
         acc.dtheta_sum += dth;
         acc.dtheta_abs_sum += dth.abs();
         if let (Some(p1), Some(p2)) = (prev_dth[0], prev_dth[1]) {
@@ -586,13 +661,16 @@ pub fn run_pass(
         let inputs = StepInputs {
             c_pn_mid: acc.c_mid.unwrap_or(c_now),
             omega_ie_n,
-            f_n,
+            // On a swaying base the specific force is not gravity alone (heave, the lever arm's
+            // accelerations): the model takes the measured one.
+            f_n: if sway_lines.is_some() { acc.dv_n_sum / acc.time } else { f_n },
             omega: acc.dtheta_sum / acc.time,
             omega_abs: acc.dtheta_abs_sum / acc.time,
             gyro_drift: g_mid,
             accel_drift: a_mid,
             dt: direction * acc.time,
             coriolis: cfg.coriolis,
+            sway: sway_lines,
         };
         let (phi_m, q_m) = disc.step(&kf.layout, &inputs, &cfg.noise);
         kf.predict_sparse(phi_m, q_m);
@@ -607,17 +685,41 @@ pub fn run_pass(
             velocity.monitor.mark(t_now);
         }
         let (v_axis, h_lever) = axis_velocity(&c_now, &sd.v_n, rate_z_now, &corr.lever_arm);
-        let innov_v = zero_velocity_update(&mut kf, &ix, &mut velocity, t_now, &v_axis, &h_lever);
         // θ at the step's end: t_k forward, t_{k−1} backward (none at t_start, where the log
         // has no angle: that one step goes without the encoder update).
         let time_index = if backward { k.checked_sub(1) } else { Some(k) };
         let theta_now = time_index.and_then(|i| theta.map(|th| th[i]));
+        let sway_now = match (sway_lines, theta) {
+            (Some(_), Some(th)) => {
+                // At t_start (backward) the angle is not logged: the first one is 1 sample off.
+                let th_at = theta_now.unwrap_or(th[0]);
+                let (u, h_l) = super::sway::lever_velocity(
+                    &c_now,
+                    &rates_now.0,
+                    th_at,
+                    rates_now.1,
+                    &omega_ie_n,
+                    &corr.sway_lever,
+                );
+                Some(SwayVelocity { u, h_l })
+            }
+            _ => None,
+        };
+        let innov_v = zero_velocity_update(&mut kf, &ix, &mut velocity, t_now, &v_axis, &h_lever, sway_now.as_ref());
         let innov_enc = match (theta_now, carrier_ref, cfg.encoder) {
             (_, _, EncoderAid::Off) => (f64::NAN, f64::NAN),
-            (Some(th), Some(r0), _) => {
-                let delta = -rotvec_from_dcm(&(c_now * rz(th).transpose() * r0.transpose()));
-                encoder_update(&mut kf, &ix, &mut encoder, t_now, &delta)
-            }
+            (Some(th), Some(r0), _) => match kf.layout.index(Block::SwayYaw) {
+                None => {
+                    let delta = -rotvec_from_dcm(&(c_now * rz(th).transpose() * r0.transpose()));
+                    encoder_update(&mut kf, &ix, &mut encoder, t_now, &delta)
+                }
+                Some(y) => {
+                    let z = super::sway::encoder_heading_delta(&(c_now * rz(th).transpose()), &r0);
+                    let clone = ix.heading_clone.unwrap_or(ix.phi + 2);
+                    let row = [(ix.phi + 2, 1.0), (clone, -1.0), (y, -1.0)];
+                    encoder.update(&mut kf, &row, z, t_now, clone).unwrap_or((f64::NAN, f64::NAN))
+                }
+            },
             _ => (f64::NAN, f64::NAN),
         };
         feedback(&mut kf, &mut sd, &mut corr, carrier_ref.as_mut(), hold_heading && !is_last);

@@ -25,8 +25,8 @@
 //! Earth-rate share). C_p^n is taken at the middle of the step, because at 18 °/s the IMU turns
 //! 1.8° in 0.1 s. Discretisation: Φ = I + F·Δt + (F·Δt)²/2 and
 //! Q_d = ½(Φ·GQ_cGᵀ·Φᵀ + GQ_cGᵀ)|Δt|. A negative Δt runs the model backwards in time (F → −F),
-//! except for the Gauss–Markov block, whose stationary process is time-reversible and keeps
-//! decaying.
+//! except for the Gauss–Markov block and the swaying base's linear-motion oscillators
+//! (`sway`), whose stationary processes are time-reversible and keep decaying.
 
 use crate::attitude::skew;
 use crate::kalman::{Block, Mat, SparseRows, StateLayout};
@@ -68,6 +68,8 @@ pub struct StepInputs {
     pub dt: f64,
     /// Include the Coriolis block −2[ω_ie×] in the δv row.
     pub coriolis: bool,
+    /// On a swaying base: the linear-motion lines (E, N, U) of the `SwayMotion` block.
+    pub sway: Option<super::sway::Lines>,
 }
 
 fn put3(m: &mut Mat, r0: usize, c0: usize, b: &Matrix3<f64>) {
@@ -150,6 +152,9 @@ pub fn system_matrix(layout: &StateLayout, s: &StepInputs, noise: &ProcessNoise,
             }
         }
     }
+    if let Some(lines) = &s.sway {
+        super::sway::system_entries(layout, lines, f);
+    }
 }
 
 /// Continuous noise covariance G·Q_c·Gᵀ, into `q` (cleared first).
@@ -174,6 +179,9 @@ pub fn noise_matrix(layout: &StateLayout, s: &StepInputs, noise: &ProcessNoise, 
     diag(q, layout.index(Block::AccelBias), noise.accel_bias_walk);
     if let (Some(gm), Some((sigma, tau))) = (layout.index(Block::GyroMarkov), noise.gyro_markov) {
         diag(q, Some(gm), sigma.map(|s| s * (2.0 / tau).sqrt()));
+    }
+    if let Some(lines) = &s.sway {
+        super::sway::noise_entries(layout, lines, q);
     }
 }
 
@@ -216,6 +224,9 @@ impl Discretizer {
             for i in g..g + 3 {
                 self.f.set(i, i, -self.f.get(i, i));
             }
+        }
+        if let (Some(lines), true) = (&s.sway, s.dt < 0.0) {
+            super::sway::reverse_damping(layout, lines, &mut self.f);
         }
         self.phi_sparse.load(&self.f);
         self.phi_sparse.mul_into(&self.f, &mut self.f2);

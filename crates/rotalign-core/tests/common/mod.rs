@@ -44,6 +44,7 @@ pub fn theory_fine() -> FineConfig {
         monitor: MonitorConfig::default(),
         attitude_prior: None,
         log_angle_noise: 0.0,
+        sway: None,
     }
 }
 

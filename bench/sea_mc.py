@@ -1,0 +1,75 @@
+"""Alignment on a moored ship (issue #15's must-show table), 60 runs per sea state and aid.
+
+Paper FOG, improved scheme, 480 s, 39.9 deg N, the IMU's axis point 0.5/2/3 m from the ship's
+centre of rotation; calm, moderate, rough and a 2 deg swing at anchor, the encoder aid asked
+for (``heading``; at anchor the default turns it off, see ``rotalign.base.fit_to_base``) and
+off. Every run draws the sea's phases from its seed (``sea_phases="random"``: the sea as the
+random process the filter's sigma describes; one fixed realisation would repeat one sway error
+in every run). The options are the defaults ``align`` takes for a log it detects as swaying.
+
+Judged: heading RMS against the still-base white-noise bound N/(Omega cos L sqrt T) (1.5x in
+calm, 2.5x in moderate sea), RMS/sigma of heading, pitch and roll at the last sample against
+the two-sided 99 % chi-square band of 60 runs, and the time the run-mean heading sigma first
+reaches 60 arcsec. Too slow for CI (8 x 60 runs with a fresh truth each); run by
+``make bench``. Seed fixed and printed.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from rotalign.align import AlignOptions
+from rotalign.montecarlo import chi_ratio_band, monte_carlo
+
+RUNS = 60
+SEED = 15
+ARM_M = (0.5, 2.0, 3.0)
+#: Allowed heading RMS over the still-base bound per sea state (the issue's acceptance).
+LIMITS = {"calm": 1.5, "moderate": 2.5}
+
+
+def time_to(sigma: np.ndarray, t: np.ndarray, level: float) -> float:
+    """Return the first time (s) the run-mean heading sigma is at or below ``level`` arcsec."""
+    mean = np.sqrt(np.mean(sigma[:, :, 0] ** 2, axis=0))
+    below = np.nonzero(mean <= level)[0]
+    return float(t[below[0]]) if below.size else float("nan")
+
+
+def main() -> None:
+    """Print the table: sea x aid -> heading RMS, sigma, RMS/bound, time to 60", RMS/sigma."""
+    lo, hi = chi_ratio_band(RUNS, 0.99)
+    print(f"sea_mc: N={RUNS} per row, seed={SEED}, 99 % band [{lo:.2f}, {hi:.2f}]")
+    for sea in ("calm", "moderate", "rough", "anchor"):
+        for aid in ("heading", "off"):
+            t0 = time.time()
+            r = monte_carlo(
+                "improved",
+                runs=RUNS,
+                seed=SEED,
+                sea=sea,
+                lever_arm_to_motion_centre_m=ARM_M,
+                options=AlignOptions(encoder=aid),
+                sea_phases="random",
+            )
+            err, sig = r.error_arcsec, r.sigma_arcsec
+            rms = np.sqrt(np.mean(err**2, axis=0))
+            sigma = np.sqrt(np.mean(sig**2, axis=0))
+            ratio = rms / sigma
+            bound = r.noise_bound_arcsec
+            limit = LIMITS.get(sea)
+            rms_ok = "" if limit is None else (" ok" if rms[0] <= limit * bound else " OVER")
+            band = "inside" if np.all((ratio >= lo) & (ratio <= hi)) else "OUTSIDE"
+            used = r.config["options"]["encoder_used"]
+            t60 = time_to(r.history_sigma_arcsec, r.history_t_s, 60.0)
+            print(
+                f"{sea:9s} aid {aid:7s}(used {used:7s}) heading RMS {rms[0]:6.1f}\" "
+                f'sigma {sigma[0]:6.1f}" RMS/bound {rms[0] / bound:4.2f}{rms_ok:5s} '
+                f"to 60\" {t60:5.0f} s  RMS/sigma h/p/r {ratio[0]:.2f}/{ratio[1]:.2f}/"
+                f"{ratio[2]:.2f} {band}  bound {bound:.1f}\"  {time.time() - t0:.0f} s"
+            )
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,523 @@
+//! Alignment on a swaying base (a moored ship): the sway model of the coarse and fine stages.
+//!
+//! The rotation-axis point sits at l (carrier frame b) from the ship's centre of rotation, which
+//! itself moves by the bounded surge/sway/heave x(t). Its velocity relative to the Earth is
+//!
+//! ```text
+//! v = ẋ + C_b^n (ω_nb^b × l) = ẋ + [ω_nb^n×] C_b^n l,   ω_nb^n = C_p^n (ω_ip^p − θ̇ ẑ) − ω_ie^n
+//! ```
+//!
+//! with C_b^n = C_p^n Rz(θ)ᵀ: the gyros and the encoder give the carrier's own rate, so the
+//! angular sway's velocity is known up to the three constants l (estimated: the sway makes them
+//! observable). The linear motion ẋ is modelled per n axis as the velocity of a second-order
+//! Markov displacement ([`Line`]): ẍ = −ω₀²x − 2ζω₀ẋ + w, stationary, so the displacement stays
+//! bounded (a mooring) and the velocity has no power at zero frequency, where the heading lives
+//! (the tilt rate Ω cos L·φ_U accumulates over minutes).
+//!
+//! **Fine filter.** Blocks [`Block::SwayLeverArm`] (δl = l − l̂, fed back) and
+//! [`Block::SwayMotion`] (x, ẋ per E, N, U; kept in the state, never fed back). The zero-velocity
+//! row of axis i becomes z_i = (v̂ − û)_i = δv_i + ẋ_i + (H_l δl)_i − ([û×]φ)_i with
+//! û = [ω̂_nb^n×] Ĉ_b^n l̂ and H_l = [ω̂_nb^n×] Ĉ_b^n (the computed lever velocity turns with the
+//! attitude error: Ĉ = (I − [φ×])C). Backward passes run the oscillator in reversed time: a
+//! stationary Gaussian process is time-reversible, so (x, −ẋ) obeys the same equation, which
+//! in the physical states keeps the damping's sign (see [`reverse_damping`]).
+//!
+//! **Coarse stage.** The inertial-frame epochs b_k = V^{ib0}(τ_k) contain the IMU's own
+//! velocity: b_k = Cᵀ r_k + A_k ∇ + G_k l + c + ẋ(τ_k) with G_k = [ω_ib^{ib0}×] C_b^{ib0}(τ_k)
+//! (known from the gyros and the encoder) and c = −v(0). So l and c join (δ, ∇) as unknowns
+//! with wide priors, ẋ goes into the rows' covariance (its velocity autocovariance, [`Line::
+//! velocity_autocov`]) and the problem is solved by generalised least squares (whitened by the
+//! Cholesky factor of the row covariance, then the same SVD solve), so the covariance is that
+//! of the estimator actually used. The lines are not known beforehand (the detector sees no
+//! horizontal linear motion): a first solve with [`DEFAULT_LINES`] gives residuals whose RMS and
+//! periodogram peak per axis set the lines of a second solve and of the fine filter.
+//!
+//! API: [`Line`], [`SwayModel`], [`CoarseSway`], [`solve_at_sea`], [`lever_jacobian`], and the
+//! fine filter's hooks.
+
+use super::coarse::{Epoch, Priors, Solution};
+use crate::attitude::{quat_from_rotvec, rz, skew};
+use crate::error::{CoreError, CoreResult};
+use crate::kalman::{Block, Mat, StateLayout};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use std::f64::consts::TAU;
+
+/// Damping ratio of the linear-motion model: broad enough (half-power band ≈ ±ζω₀) that one
+/// line per axis covers surge and sway lines a factor 1.5 apart, as a quay's are.
+pub const DAMPING: f64 = 0.5;
+
+/// Damping ratio of the carrier-yaw model: a moored ship's yaw is narrow-band, and the
+/// heading-constancy aid's information (the rotation-axis gyro's asymmetry ramp, its bias) lives
+/// at the lowest frequencies, where a broad model's power would swamp it.
+pub const YAW_DAMPING: f64 = 0.02;
+
+/// Floor of a line's velocity σ, m/s: below it the linear motion is below any log's velocity
+/// noise and the model only has to stay well-conditioned.
+pub const MIN_SIGMA_V: f64 = 1e-3;
+
+/// One axis of the linear-motion model: stationary velocity 1σ and the period of its peak.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Line {
+    /// Velocity 1σ, m/s.
+    pub sigma_v: f64,
+    /// Period of the oscillator, s.
+    pub period: f64,
+    /// Damping ratio ζ.
+    pub damping: f64,
+}
+
+impl Line {
+    /// ω₀, rad/s.
+    pub fn omega0(&self) -> f64 {
+        TAU / self.period
+    }
+    /// Stationary displacement 1σ, m.
+    pub fn sigma_x(&self) -> f64 {
+        self.sigma_v / self.omega0()
+    }
+    /// Driving white-noise intensity q (m²/s³) that makes the process stationary at σ:
+    /// σ_x² = q/(4ζω₀³).
+    pub fn q(&self) -> f64 {
+        4.0 * self.damping * self.omega0() * self.sigma_v * self.sigma_v
+    }
+    /// Autocovariance of the velocity at lag τ, m²/s²: −R_x''(τ) of the damped oscillator,
+    /// σ_v² e^{−ζω₀|τ|}(cos ω_d τ − (ζω₀/ω_d) sin ω_d|τ|); its integral over all lags is zero
+    /// (a bounded displacement).
+    pub fn velocity_autocov(&self, tau: f64) -> f64 {
+        let w0 = self.omega0();
+        let a = self.damping * w0;
+        let wd = w0 * (1.0 - self.damping * self.damping).sqrt();
+        let t = tau.abs();
+        self.sigma_v * self.sigma_v * (-a * t).exp() * ((wd * t).cos() - a / wd * (wd * t).sin())
+    }
+}
+
+/// First guess of the lines (E or x, N or y, U or z) before the log's own residuals set them:
+/// a few cm/s of slow horizontal mooring motion, a heave of decimetres.
+pub const DEFAULT_LINES: [Line; 3] = [
+    Line { sigma_v: 0.05, period: 20.0, damping: DAMPING },
+    Line { sigma_v: 0.05, period: 20.0, damping: DAMPING },
+    Line { sigma_v: 0.3, period: 8.0, damping: DAMPING },
+];
+
+/// The yaw line before the coarse window sets one: 0.3° at 20 s.
+pub const DEFAULT_YAW: Line =
+    Line { sigma_v: 0.3 * std::f64::consts::PI / 180.0 * TAU / 20.0, period: 20.0, damping: YAW_DAMPING };
+
+/// The carrier-yaw line of the whole log from the base detector's yaw channel (period and
+/// amplitude of its dominant line; σ = amplitude/√2), when it found one.
+pub fn yaw_line_of_log(log: &crate::truth::ImuLog) -> Option<Line> {
+    let yaw = crate::base::detect(log).ok()?.yaw?;
+    let ok = yaw.period.is_finite() && yaw.period > 0.0 && yaw.amplitude.is_finite() && yaw.amplitude > 0.0;
+    ok.then(|| {
+        let sigma = (yaw.amplitude / std::f64::consts::SQRT_2).max(1e-5);
+        Line { sigma_v: sigma * TAU / yaw.period, period: yaw.period, damping: YAW_DAMPING }
+    })
+}
+
+/// What the alignment knows of a swaying base.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SwayModel {
+    /// Prior 1σ of each lever-arm component to the centre of rotation, m.
+    pub lever_sigma: f64,
+    /// The linear-motion lines (E, N, U); None: from the coarse stage's residuals.
+    pub lines: Option<[Line; 3]>,
+    /// The carrier's yaw line (for the encoder aid); None: from the coarse window's headings.
+    pub yaw: Option<Line>,
+}
+
+impl Default for SwayModel {
+    fn default() -> Self {
+        Self { lever_sigma: 10.0, lines: None, yaw: None }
+    }
+}
+
+/// The coarse stage's view of the sway, handed to the fine filter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CoarseSway {
+    /// Lever arm to the centre of rotation, b frame, m.
+    pub lever: Vector3<f64>,
+    /// Its 1σ per component, m.
+    pub lever_sigma: Vector3<f64>,
+    /// The IMU's velocity at t_start in n, m/s.
+    pub velocity_start: Vector3<f64>,
+    /// The linear-motion lines (E, N, U) the rows' residuals give.
+    pub lines: [Line; 3],
+    /// The carrier's yaw line the computed headings give.
+    pub yaw: Line,
+}
+
+/// G = [ω_ib^x×]·C_b^x for an attitude C_p^x, the gyro rate ω_ip^p, the encoder angle θ and
+/// rate θ̇ (x: the frame of C; b = p turned back by θ about the axis).
+pub fn lever_jacobian(c_px: &Matrix3<f64>, omega_p: &Vector3<f64>, theta: f64, theta_rate: f64) -> Matrix3<f64> {
+    let carrier_rate = c_px * (omega_p - Vector3::new(0.0, 0.0, theta_rate));
+    skew(&carrier_rate) * c_px * rz(theta).transpose()
+}
+
+/// The sway's velocity covariance between two epochs (ib0 axes: z ≈ up at t0).
+fn sway_block(lines: &[Line; 3], dt: f64) -> Matrix3<f64> {
+    Matrix3::from_diagonal(&Vector3::new(
+        lines[0].velocity_autocov(dt),
+        lines[1].velocity_autocov(dt),
+        lines[2].velocity_autocov(dt),
+    ))
+}
+
+/// Prior 1σ of the constant c = −v(0), m/s (a ship's sway velocity is well under it).
+const SIGMA_C: f64 = 2.0;
+
+struct SeaFit {
+    sol: Solution,
+    lever: Vector3<f64>,
+    lever_sigma: Vector3<f64>,
+    offset: Vector3<f64>,
+    residuals: Vec<Vector3<f64>>,
+}
+
+/// One generalised least-squares solve of (δ, ∇, l, c) with the sway lines in the rows.
+fn gls(
+    epochs: &[Epoch],
+    g: &[Matrix3<f64>],
+    pr: &Priors,
+    lever_sigma: f64,
+    lines: &[Line; 3],
+    c_start: &Matrix3<f64>,
+) -> CoreResult<SeaFit> {
+    let n = epochs.len();
+    let ne = 3 * n;
+    let mut sigma = super::coarse::row_covariance(epochs, pr, false);
+    for j in 0..n {
+        for k in j..n {
+            let blk = sway_block(lines, epochs[j].tau - epochs[k].tau);
+            for a in 0..3 {
+                sigma[(3 * j + a, 3 * k + a)] += blk[(a, a)];
+                if j != k {
+                    sigma[(3 * k + a, 3 * j + a)] += blk[(a, a)];
+                }
+            }
+        }
+    }
+    // A white floor (0.1 mm/s) keeps the factor well-conditioned: a lightly damped oscillator's
+    // covariance is nearly of low rank.
+    for i in 0..ne {
+        sigma[(i, i)] += 1e-8;
+    }
+    let chol =
+        sigma.cholesky().ok_or_else(|| CoreError::data("coarse alignment", "the sway row covariance is singular"))?;
+    let l = chol.l();
+    let with_bias = pr.accel_bias > 0.0;
+    let nx = 12;
+    let rows = ne + 9;
+    let mut c = *c_start;
+    let (mut bias, mut lever, mut offset) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
+    let mut pinv = DMatrix::<f64>::zeros(nx, rows);
+    let mut residuals = vec![Vector3::zeros(); n];
+    let sig_b = if with_bias { pr.accel_bias } else { 1e-9 };
+    for iter in 0..10 {
+        let mut j = DMatrix::<f64>::zeros(ne, nx);
+        let mut e = DVector::<f64>::zeros(ne);
+        for (k, ep) in epochs.iter().enumerate() {
+            let u = c.transpose() * ep.r;
+            let res = ep.b - u - ep.a * bias - g[k] * lever - offset;
+            residuals[k] = res;
+            j.view_mut((3 * k, 0), (3, 3)).copy_from(&skew(&u));
+            j.view_mut((3 * k, 3), (3, 3)).copy_from(&ep.a);
+            j.view_mut((3 * k, 6), (3, 3)).copy_from(&g[k]);
+            j.view_mut((3 * k, 9), (3, 3)).copy_from(&Matrix3::identity());
+            e.rows_mut(3 * k, 3).copy_from(&res);
+        }
+        let jw = l.solve_lower_triangular(&j).ok_or_else(|| CoreError::data("coarse alignment", "whitening failed"))?;
+        let ew = l.solve_lower_triangular(&e).ok_or_else(|| CoreError::data("coarse alignment", "whitening failed"))?;
+        let mut jt = DMatrix::<f64>::zeros(rows, nx);
+        let mut et = DVector::<f64>::zeros(rows);
+        jt.rows_mut(0, ne).copy_from(&jw);
+        et.rows_mut(0, ne).copy_from(&ew);
+        for i in 0..3 {
+            // Priors: ∇ ~ N(0, σ∇²), l ~ N(0, σ_l²), c ~ N(0, σ_c²), each pulling its value to 0.
+            jt[(ne + i, 3 + i)] = 1.0 / sig_b;
+            et[ne + i] = -bias[i] / sig_b;
+            jt[(ne + 3 + i, 6 + i)] = 1.0 / lever_sigma;
+            et[ne + 3 + i] = -lever[i] / lever_sigma;
+            jt[(ne + 6 + i, 9 + i)] = 1.0 / SIGMA_C;
+            et[ne + 6 + i] = -offset[i] / SIGMA_C;
+        }
+        let svd = jt.svd(true, true);
+        pinv = svd
+            .pseudo_inverse(0.0)
+            .map_err(|_| CoreError::data("coarse alignment", "the swaying-base attitude problem is singular"))?;
+        let step = &pinv * et;
+        let delta = Vector3::new(step[0], step[1], step[2]);
+        c *= quat_from_rotvec(&delta).to_rotation_matrix().into_inner();
+        bias += Vector3::new(step[3], step[4], step[5]);
+        lever += Vector3::new(step[6], step[7], step[8]);
+        offset += Vector3::new(step[9], step[10], step[11]);
+        if iter > 0 && delta.norm() < 1e-13 {
+            break;
+        }
+    }
+    // Whitened rows and priors have unit covariance: P = pinv·pinvᵀ, and the ∇ prior row's
+    // error n = −∇/σ∇ gives Cov(x̂ − x, ∇) = −σ∇·pinv[:, ∇ rows] (as in the still solve).
+    let p = &pinv * pinv.transpose();
+    let p_delta = Matrix3::from_fn(|i, k| p[(i, k)]);
+    let delta_accel_cross =
+        if with_bias { Matrix3::from_fn(|i, k| -pr.accel_bias * pinv[(i, ne + k)]) } else { Matrix3::zeros() };
+    let lever_sigma_out = Vector3::new(p[(6, 6)].sqrt(), p[(7, 7)].sqrt(), p[(8, 8)].sqrt());
+    Ok(SeaFit {
+        sol: Solution { c, accel_bias: if with_bias { bias } else { Vector3::zeros() }, p_delta, delta_accel_cross },
+        lever,
+        lever_sigma: lever_sigma_out,
+        offset,
+        residuals,
+    })
+}
+
+/// The lines the residuals give: per axis the RMS (floored) and the periodogram peak (clamped
+/// to 4 s … a third of the window); x and y share the horizontal line.
+fn lines_from_residuals(res: &[Vector3<f64>], spacing: f64, window: f64) -> [Line; 3] {
+    let axis = |i: usize| -> Vec<f64> { res.iter().map(|r| r[i]).collect() };
+    let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt();
+    let (x, y, z) = (axis(0), axis(1), axis(2));
+    let clamp = |p: f64| if p.is_finite() { p.clamp(4.0, (window / 3.0).max(4.0)) } else { 20.0 };
+    let (rx, ry) = (rms(&x), rms(&y));
+    let h_period = clamp(crate::base::dominant_period(if rx >= ry { &x } else { &y }, spacing).0);
+    let h = Line { sigma_v: (0.5 * (rx * rx + ry * ry)).sqrt().max(MIN_SIGMA_V), period: h_period, damping: DAMPING };
+    let v = Line {
+        sigma_v: rms(&z).max(MIN_SIGMA_V),
+        period: clamp(crate::base::dominant_period(&z, spacing).0),
+        damping: DAMPING,
+    };
+    [h, h, v]
+}
+
+/// The inertial-frame coarse attitude on a swaying base: (δ, ∇, l, c) by GLS, twice (default
+/// lines, then the residuals' own). `g[k]` is epoch k's lever Jacobian in ib0. Returns the
+/// solution (as the still solve's) and the sway seen, with the start velocity still in ib0.
+pub fn solve_at_sea(
+    epochs: &[Epoch],
+    g: &[Matrix3<f64>],
+    pr: &Priors,
+    model: &SwayModel,
+    window: f64,
+    headings: &[f64],
+) -> CoreResult<(Solution, CoarseSway)> {
+    if epochs.len() < 10 || g.len() != epochs.len() {
+        return Err(CoreError::invalid("coarse duration", "at least ten epochs on a swaying base"));
+    }
+    let start = super::coarse::q_method(epochs)?;
+    let spacing = if epochs.len() > 2 { epochs[2].tau - epochs[1].tau } else { 1.0 };
+    let first_lines = model.lines.unwrap_or(DEFAULT_LINES);
+    let mut fit = gls(epochs, g, pr, model.lever_sigma, &first_lines, &start)?;
+    let mut lines = first_lines;
+    if model.lines.is_none() {
+        lines = lines_from_residuals(&fit.residuals, spacing, window);
+        fit = gls(epochs, g, pr, model.lever_sigma, &lines, &fit.sol.c)?;
+    }
+    let sway = CoarseSway {
+        lever: fit.lever,
+        lever_sigma: fit.lever_sigma,
+        velocity_start: -fit.offset,
+        lines,
+        yaw: model.yaw.unwrap_or(yaw_line(headings, spacing, window)),
+    };
+    Ok((fit.sol, sway))
+}
+
+/// The lines the alignment used, as diagnostics (SI).
+pub fn push_diagnostics(d: &mut crate::findings::Diagnostics, model: &SwayModel) {
+    if let Some([h, _, v]) = model.lines {
+        d.push(("sway_horizontal_velocity_sigma_mps", h.sigma_v));
+        d.push(("sway_horizontal_period_s", h.period));
+        d.push(("sway_vertical_velocity_sigma_mps", v.sigma_v));
+        d.push(("sway_vertical_period_s", v.period));
+    }
+    if let Some(y) = model.yaw {
+        d.push(("sway_yaw_sigma_rad", y.sigma_x()));
+        d.push(("sway_yaw_period_s", y.period));
+    }
+}
+
+// ---- fine filter hooks ----
+
+/// The lines of the sway's oscillators: linear motion (E, N, U) and, with the encoder aid,
+/// the carrier's yaw.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lines {
+    /// Linear motion per n axis (velocity σ in m/s).
+    pub motion: [Line; 3],
+    /// Carrier yaw (its `sigma_v` is the yaw rate's σ, rad/s).
+    pub yaw: Line,
+}
+
+/// (displacement index, velocity index, line) of every oscillator in the layout.
+fn oscillators(layout: &StateLayout, lines: &Lines) -> Vec<(usize, usize, Line)> {
+    let mut out = Vec::new();
+    if let Some(m) = layout.index(Block::SwayMotion) {
+        out.extend(lines.motion.iter().enumerate().map(|(i, l)| (m + i, m + 3 + i, *l)));
+    }
+    if let Some(y) = layout.index(Block::SwayYaw) {
+        out.push((y, y + 1, lines.yaw));
+    }
+    out
+}
+
+/// The oscillator entries of F: ẋ = v, v̇ = −ω₀²x − 2ζω₀v.
+pub fn system_entries(layout: &StateLayout, lines: &Lines, f: &mut Mat) {
+    for (x, v, line) in oscillators(layout, lines) {
+        let w0 = line.omega0();
+        f.add(x, v, 1.0);
+        f.add(v, x, -w0 * w0);
+        f.add(v, v, -2.0 * line.damping * w0);
+    }
+}
+
+/// The oscillators' driving noise in G·Q_c·Gᵀ.
+pub fn noise_entries(layout: &StateLayout, lines: &Lines, q: &mut Mat) {
+    for (_, v, line) in oscillators(layout, lines) {
+        q.add(v, v, line.q());
+    }
+}
+
+/// For a backward step (F·Δt with Δt < 0): restore the damping's sign, so that the reversed
+/// process stays stationary instead of growing.
+pub fn reverse_damping(layout: &StateLayout, lines: &Lines, f_dt: &mut Mat) {
+    for (_, v, _) in oscillators(layout, lines) {
+        f_dt.set(v, v, -f_dt.get(v, v));
+    }
+}
+
+/// Prior 1σ of the sway blocks (lever: the configured prior — the coarse estimate is only the
+/// linearisation point, its σ would count the coarse window twice; motion: stationary σ).
+pub fn initial_sigma(block: Block, lines: &Lines, lever_sigma: f64) -> Vec<f64> {
+    match block {
+        Block::SwayLeverArm => vec![lever_sigma; 3],
+        Block::SwayMotion => {
+            let mut v: Vec<f64> = lines.motion.iter().map(Line::sigma_x).collect();
+            v.extend(lines.motion.iter().map(|l| l.sigma_v));
+            v
+        }
+        Block::SwayYaw => vec![lines.yaw.sigma_x(), lines.yaw.sigma_v],
+        _ => Vec::new(),
+    }
+}
+
+/// The heading clone on a swaying base stands for φ_U(0) − y(0) (the reference is the carrier's
+/// mean heading, not its instantaneous one): add y(0)'s variance and its correlation with the
+/// yaw state to P0.
+pub fn init_yaw_clone(kf: &mut crate::kalman::Kalman) {
+    let (Some(c), Some(y)) = (kf.layout.index(Block::HeadingClone), kf.layout.index(Block::SwayYaw)) else {
+        return;
+    };
+    let var = kf.p.get(y, y);
+    kf.p.add(c, c, var);
+    kf.p.set(c, y, -var);
+    kf.p.set(y, c, -var);
+}
+
+/// The encoder row on a swaying base: z = H(Ĉ_b(t)) − H(R0) (Euler headings, so that pitch and
+/// roll sway leave it alone) = φ_U − clone − y.
+pub fn encoder_heading_delta(c_bn: &Matrix3<f64>, r0: &Matrix3<f64>) -> f64 {
+    let h = |m: &Matrix3<f64>| crate::attitude::heading_pitch_roll_from_dcm(m).0;
+    crate::attitude::wrap_pi(h(c_bn) - h(r0))
+}
+
+/// The yaw line the computed carrier heading gives over the coarse window: headings at the
+/// epochs, detrended on [1, t] (the Earth's vertical rate in the inertial frame), RMS and
+/// periodogram peak (yaw σ floored at 2″).
+pub fn yaw_line(headings: &[f64], spacing: f64, window: f64) -> Line {
+    let n = headings.len().max(1) as f64;
+    let mut unwrapped = Vec::with_capacity(headings.len());
+    for (k, h) in headings.iter().enumerate() {
+        let prev = if k > 0 { unwrapped[k - 1] } else { *h };
+        unwrapped.push(prev + crate::attitude::wrap_pi(h - prev));
+    }
+    let t: Vec<f64> = (0..headings.len()).map(|k| k as f64).collect();
+    let (mt, my) = (t.iter().sum::<f64>() / n, unwrapped.iter().sum::<f64>() / n);
+    let sxx: f64 = t.iter().map(|x| (x - mt).powi(2)).sum();
+    let sxy: f64 = t.iter().zip(&unwrapped).map(|(x, y)| (x - mt) * (y - my)).sum();
+    let slope = if sxx > 0.0 { sxy / sxx } else { 0.0 };
+    let r: Vec<f64> = t.iter().zip(&unwrapped).map(|(x, y)| y - my - slope * (x - mt)).collect();
+    let sigma = (r.iter().map(|x| x * x).sum::<f64>() / n).sqrt().max(1e-5);
+    let p = crate::base::dominant_period(&r, spacing).0;
+    let period = if p.is_finite() { p.clamp(4.0, (window / 3.0).max(4.0)) } else { 20.0 };
+    Line { sigma_v: sigma * TAU / period, period, damping: YAW_DAMPING }
+}
+
+/// The computed lever velocity û = [ω̂_nb^n×]Ĉ_b^n l̂ and its Jacobian H_l = [ω̂_nb^n×]Ĉ_b^n.
+pub fn lever_velocity(
+    c_pn: &Matrix3<f64>,
+    omega_p: &Vector3<f64>,
+    theta: f64,
+    theta_rate: f64,
+    omega_ie_n: &Vector3<f64>,
+    lever: &Vector3<f64>,
+) -> (Vector3<f64>, Matrix3<f64>) {
+    let w_nb = c_pn * (omega_p - Vector3::new(0.0, 0.0, theta_rate)) - omega_ie_n;
+    let h = skew(&w_nb) * c_pn * rz(theta).transpose();
+    (h * lever, h)
+}
+
+/// The sway terms of velocity row i: ẋ_i, H_l δl, −[û×]φ.
+pub fn row_terms(
+    i: usize,
+    phi: usize,
+    lever_ix: usize,
+    motion_ix: usize,
+    u: &Vector3<f64>,
+    h_l: &Matrix3<f64>,
+    row: &mut Vec<(usize, f64)>,
+) {
+    row.push((motion_ix + 3 + i, 1.0));
+    row.extend((0..3).map(|j| (lever_ix + j, h_l[(i, j)])));
+    let ux = skew(u);
+    row.extend((0..3).map(|j| (phi + j, -ux[(i, j)])));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    // The velocity autocovariance is σ_v² at lag 0 and integrates to zero over all lags (the
+    // displacement is stationary): ∫₀^∞ R_v = 0 for the damped oscillator.
+    #[test]
+    fn velocity_autocov_is_that_of_a_bounded_displacement() {
+        let line = Line { sigma_v: 0.2, period: 12.0, damping: DAMPING };
+        assert!((line.velocity_autocov(0.0) - 0.04).abs() < 1e-15);
+        let h = 1e-3;
+        let integral: f64 = (0..200_000).map(|k| line.velocity_autocov((k as f64 + 0.5) * h) * h).sum();
+        // Midpoint rule error ~ h²·|R''| ≪ 1e-6 of σ_v²·period.
+        assert!(integral.abs() < 1e-6 * 0.04 * 12.0, "{integral}");
+    }
+
+    // q makes the oscillator stationary at σ: the continuous Lyapunov equation F P + P Fᵀ + Q = 0
+    // of [[0, 1], [−ω², −2ζω]] has P = diag(q/(4ζω³), q/(4ζω)).
+    #[test]
+    fn noise_intensity_gives_the_stationary_sigma() {
+        let line = Line { sigma_v: 0.07, period: 9.0, damping: DAMPING };
+        let (w, q) = (line.omega0(), line.q());
+        assert!((q / (4.0 * line.damping * w) - 0.07f64.powi(2)).abs() < 1e-15);
+        assert!((q / (4.0 * line.damping * w.powi(3)) - line.sigma_x().powi(2)).abs() < 1e-15);
+    }
+
+    // The lever velocity of a carrier rolling at rate r about its bow axis with l = 3 m up is
+    // r × l: 3r along the carrier's right axis (ENU: heading 0, right = E), sign by ω × l.
+    #[test]
+    fn lever_velocity_is_omega_cross_l() {
+        let c_pn = Matrix3::identity();
+        let r = 0.05;
+        let (u, _) = lever_velocity(
+            &c_pn,
+            &Vector3::new(0.0, r, 0.0),
+            0.0,
+            0.0,
+            &Vector3::zeros(),
+            &Vector3::new(0.0, 0.0, 3.0),
+        );
+        assert!((u - Vector3::new(3.0 * r, 0.0, 0.0)).norm() < 1e-15);
+        // With the table turned by θ and turning at θ̇, the carrier's rate (and u) is unchanged.
+        let th: f64 = 0.7;
+        let c = rz(th);
+        let w_p = c.transpose() * Vector3::new(0.0, r, 0.0) + Vector3::new(0.0, 0.0, 0.3);
+        let (u2, _) = lever_velocity(&c, &w_p, th, 0.3, &Vector3::zeros(), &Vector3::new(0.0, 0.0, 3.0));
+        assert!((u2 - u).norm() < 1e-15);
+    }
+}
