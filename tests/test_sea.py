@@ -129,7 +129,7 @@ def test_every_sea_state_is_found_on_the_paper_fog(sea: str) -> None:
         assert got.amplitude == pytest.approx(main.amplitude_deg, rel=0.15)
 
 
-def test_default_align_names_the_sway_not_the_installation_or_latitude(
+def test_default_align_uses_the_swaying_base_model_and_is_right_within_sigma(
     tmp_path: Path, cli: Callable[..., Run]
 ) -> None:
     log = tmp_path / "calm.csv"
@@ -153,10 +153,20 @@ def test_default_align_names_the_sway_not_the_installation_or_latitude(
 
     out = json.loads(js.read_text())
     assert out["base"]["model"] == "swaying"
-    codes = [w["code"] for w in out["warnings"]]
-    assert codes[0] == "base_swaying"
-    assert not {"axis_tilt", "latitude_mismatch", "gyro_units"} & set(codes), codes
-    assert "base: swaying (detected:" in run.out + run.err
+    assert out["base"]["handled_by"].startswith("swaying-base model")
+    # The model handles calm sea: no warning at all (none naming a wrong cause, and no
+    # base_swaying: the answer is valid), and the heading, pitch and roll at the last sample
+    # within 3 sigma of the truth (a 0.3 % two-sided chance per angle for an honest sigma).
+    assert out["warnings"] == [], out["warnings"]
+    meta = json.loads(js.read_text())["config"]["log"]
+    assert meta["has_theta"]
+    truth = read_log(log).meta["truth"]["imu_end"]
+    imu = out["imu"]
+    for name in ("heading", "pitch", "roll"):
+        err = (imu[f"{name}_deg"] - truth[f"{name}_deg"] + 180.0) % 360.0 - 180.0
+        assert abs(err) * 3600.0 < 3.0 * imu[f"{name}_sigma_arcsec"], (name, err, imu)
+    line = run.out + run.err
+    assert "base: swaying (detected:" in line and "swaying-base model" in line
     # The advice "--base still only if the motion is not the carrier's", followed: the
     # still-base checks speak again, and the base is recorded as given.
     js2 = tmp_path / "b.json"
@@ -164,6 +174,21 @@ def test_default_align_names_the_sway_not_the_installation_or_latitude(
     out2 = json.loads(js2.read_text())
     assert out2["base"] == {**out2["base"], "model": "still", "source": "given"}
     assert "base_swaying" not in [w["code"] for w in out2["warnings"]]
+
+
+def test_a_swaying_log_without_the_encoder_angle_keeps_the_warning() -> None:
+    # The one case the swaying-base model cannot take: without theta the carrier's rate is not
+    # separable from the table's. The still-base answer then carries base_swaying, which says
+    # so and names the fix, and no still-base check names a wrong cause.
+    from dataclasses import replace
+
+    log = simulate("improved", sensor="paper", seed=5, sea="calm", lever_arm_to_motion_centre_m=ARM)
+    r = align(replace(log, theta=None), lat_deg=39.9, tuning="paper")
+    assert r.base is not None and r.base.swaying and not r.base.handled_by
+    codes = [w.code for w in r.warnings]
+    assert codes[0] == "base_swaying", codes
+    assert "encoder angle" in r.warnings[0].message
+    assert not {"axis_tilt", "latitude_mismatch"} & set(codes), codes
 
 
 def test_a_still_log_is_aligned_exactly_as_before() -> None:

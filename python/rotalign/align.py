@@ -38,8 +38,8 @@ import numpy as np
 
 from rotalign import __version__, _core
 from rotalign import units as u
-from rotalign._errors import ConfigError
-from rotalign.base import BaseMotion, base_warnings, fit_to_base, resolve_base
+from rotalign._errors import ConfigError, RotalignError
+from rotalign.base import GROSS_FAULTS, BaseMotion, base_warnings, fit_to_base, resolve_base
 from rotalign.encoder import EncoderCorrection, correct_encoder
 from rotalign.integrity import IntegrityWarning, check_time_base, from_finding, warning
 from rotalign.io import ImuLog, read_log, validate_log
@@ -742,6 +742,22 @@ def _core_config(
     return {"lat": lat_deg * u.DEG, "height": height_m, "coarse": coarse, "fine": fine}, mode
 
 
+def _sway_run(log: ImuLog, t_start: float, cfg: dict[str, Any]) -> dict[str, Any] | None:
+    """Return the core's swaying-base answer, or None when the log has a gross fault.
+
+    A fault of the log itself (``GROSS_FAULTS``: gyros in deg/s read as rad/s, swapped axes,
+    a broken encoder column) makes the detector see "sway"; the swaying-base model then has no
+    valid answer (its coarse stage may refuse), and the still-base run names the fault.
+    """
+    try:
+        raw = _core.align_arrays(log.t, log.dtheta, log.dv, log.theta, t_start, cfg)
+    except (_core.InputError, RotalignError):
+        return None
+    if any(f["code"] in GROSS_FAULTS for f in raw["findings"]):
+        return None
+    return raw
+
+
 def _estimates(items: list[dict[str, Any]]) -> dict[str, dict[str, list[float]]]:
     out: dict[str, dict[str, list[float]]] = {}
     for e in items:
@@ -837,12 +853,21 @@ def align(
             warning("short_window", coarse_s=opts_used.coarse_s, duration_s=log.duration_s)
         )
     base_motion = resolve_base(log, base)
+    opts_still = opts_used
     base_motion, opts_used, sway = fit_to_base(
         base_motion, opts_used, log.theta is not None, log.duration_s
     )
     cfg, mode = _core_config(lat_deg, height_m, tun, opts_used, log.theta is not None, sway)
     log, applied = correct_encoder(log, encoder_correction or EncoderCorrection(), cfg)
-    raw = _core.align_arrays(log.t, log.dtheta, log.dv, log.theta, t_start, cfg)
+    raw = _sway_run(log, t_start, cfg) if sway is not None else None
+    if raw is None:
+        if sway is not None:
+            # A gross fault of the log (axes, units, time base, the encoder column) poses as
+            # sway: the still-base run's own findings name it (``base_warnings`` keeps them).
+            base_motion = replace(base_motion, handled_by="")
+            opts_used = opts_still
+            cfg, mode = _core_config(lat_deg, height_m, tun, opts_used, log.theta is not None)
+        raw = _core.align_arrays(log.t, log.dtheta, log.dv, log.theta, t_start, cfg)
     carrier = AttitudeResult._from_core(raw["carrier"]) if raw["carrier"] is not None else None
     c = raw["coarse"]
     coarse = {

@@ -306,8 +306,8 @@ def fit_to_base(
     encoder aid the carrier's yaw as states). The aid's three-axis mode is reduced to heading
     (the carrier pitches and rolls). A heading that only swings slowly (``slow_yaw_only``: a
     ship at anchor, periods beyond the log) cannot be told from a heading error by the aid,
-    so with ``encoder="auto"`` the aid is turned off (measured: RMS/sigma of heading 3.8 with
-    it, 0.84 without, 8 runs). Without the encoder angle the carrier's rate cannot be told from
+    so the aid is turned off, even when asked for (measured, 60 runs: RMS/sigma of heading
+    1.35 with it, 1.05 without). Without the encoder angle the carrier's rate cannot be told from
     the table's and the model is not used (``base_warnings`` then warns).
 
     Parameters
@@ -331,7 +331,7 @@ def fit_to_base(
     if not base.swaying or not has_theta:
         return base, options, None
     notes = []
-    if base.slow_yaw_only and options.encoder == "auto":
+    if base.slow_yaw_only and options.encoder != "off":
         notes.append("encoder aid off: a slow swing looks like a heading error to it")
         options = replace(options, encoder="off")
     elif options.encoder == "attitude":
@@ -375,8 +375,15 @@ def base_warnings(base: BaseMotion, warnings: list[IntegrityWarning]) -> list[In
     # gyro_units reads large x/y rates between turns as degrees: a sway gives them too. When
     # the encoder agrees with the z gyro (the detector's yaw channel exists), the gyros are in
     # radians and the sway explains it; without an encoder it stays a gross fault.
-    sway_explains = SWAY_EXPLAINS + (("gyro_units",) if base.yaw is not None else ())
-    gross = GROSS_FAULTS + (("gyro_units",) if base.yaw is None else ())
+    # Without an encoder, pitch or roll lines at a ship's periods (3-60 s, not the table's
+    # turn) say the same: a unit error scales the Earth rate seen through the turn instead.
+    ship_lines = any(
+        line is not None and line.swaying and 3.0 <= line.period_s <= 60.0
+        for line in (base.pitch, base.roll)
+    )
+    units_explained = base.yaw is not None or ship_lines
+    sway_explains = SWAY_EXPLAINS + (("gyro_units",) if units_explained else ())
+    gross = GROSS_FAULTS + (("gyro_units",) if not units_explained else ())
     if any(w.code in gross for w in warnings):
         # The log's axes, units or time base are wrong: no sway can be judged from it.
         return warnings

@@ -311,10 +311,11 @@ def _base_swaying(v: dict[str, float]) -> str:
         lines.append(f"heave {v['heave_amplitude_m']:.2g} m/{v['heave_period_s']:.0f} s")
     seen = f" ({', '.join(lines)})" if lines else ""
     return (
-        f"the base sways{seen}: the fine filter models a still base, so this attitude and its "
-        "sigma are not valid (a moored ship's sway puts them thousands of arcsec off); align "
-        "with the carrier still (calm water, or ashore), as rotalign has no swaying-base filter "
-        "yet; --base still only if the motion is not the carrier's"
+        f"the base sways{seen} and the log has no encoder angle: the swaying-base model needs "
+        "it to tell the carrier's rate from the table's, so this attitude and its sigma come "
+        "from the still-base filter and are not valid (a moored ship's sway puts them "
+        "thousands of arcsec off); log the encoder angle (theta), or align with the carrier "
+        "still; --base still only if the motion is not the carrier's"
     )
 
 

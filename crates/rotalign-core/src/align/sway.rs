@@ -44,12 +44,12 @@ use std::f64::consts::TAU;
 
 /// Damping ratio of the linear-motion model: broad enough (half-power band ≈ ±ζω₀) that one
 /// line per axis covers surge and sway lines a factor 1.5 apart, as a quay's are.
-pub const DAMPING: f64 = 0.5;
+pub const DAMPING: f64 = 0.2;
 
 /// Damping ratio of the carrier-yaw model: a moored ship's yaw is narrow-band, and the
 /// heading-constancy aid's information (the rotation-axis gyro's asymmetry ramp, its bias) lives
 /// at the lowest frequencies, where a broad model's power would swamp it.
-pub const YAW_DAMPING: f64 = 0.02;
+pub const YAW_DAMPING: f64 = 0.01;
 
 /// Floor of a line's velocity σ, m/s: below it the linear motion is below any log's velocity
 /// noise and the model only has to stay well-conditioned.
