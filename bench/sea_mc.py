@@ -64,10 +64,10 @@ def main() -> None:
             used = r.config["options"]["encoder_used"]
             t60 = time_to(r.history_sigma_arcsec, r.history_t_s, 60.0)
             print(
-                f"{sea:9s} aid {aid:7s}(used {used:7s}) heading RMS {rms[0]:6.1f}\" "
+                f'{sea:9s} aid {aid:7s}(used {used:7s}) heading RMS {rms[0]:6.1f}" '
                 f'sigma {sigma[0]:6.1f}" RMS/bound {rms[0] / bound:4.2f}{rms_ok:5s} '
-                f"to 60\" {t60:5.0f} s  RMS/sigma h/p/r {ratio[0]:.2f}/{ratio[1]:.2f}/"
-                f"{ratio[2]:.2f} {band}  bound {bound:.1f}\"  {time.time() - t0:.0f} s"
+                f'to 60" {t60:5.0f} s  RMS/sigma h/p/r {ratio[0]:.2f}/{ratio[1]:.2f}/'
+                f'{ratio[2]:.2f} {band}  bound {bound:.1f}"  {time.time() - t0:.0f} s'
             )
 
 

@@ -191,15 +191,53 @@ def test_a_swaying_log_without_the_encoder_angle_keeps_the_warning() -> None:
     assert not {"axis_tilt", "latitude_mismatch"} & set(codes), codes
 
 
-def test_a_still_log_is_aligned_exactly_as_before() -> None:
-    # The detector only reads the log: the answer with --base auto equals --base still to the
-    # last bit (the issue's "not more than 0.1 sigma" with margin), and no warning is added.
-    log = simulate("improved", sensor="paper", seed=14, duration_s=240.0)
-    auto = align(log, lat_deg=39.9, tuning="paper")
-    still = align(log, lat_deg=39.9, tuning="paper", base="still")
+@pytest.mark.parametrize("sensor", ["mems", "paper", "rlg"])
+def test_a_still_log_is_aligned_exactly_as_before(sensor: str) -> None:
+    # The detector only reads the log and a still base takes no sway state: the answer with
+    # --base auto equals --base still to the last bit on every grade (the issue's "not more
+    # than 0.1 sigma" with margin), and no warning is added.
+    log = simulate("improved", sensor=sensor, seed=14, duration_s=240.0)
+    auto = align(log, lat_deg=39.9, tuning=sensor)
+    still = align(log, lat_deg=39.9, tuning=sensor, base="still")
     assert auto.base is not None and auto.base.model == "still"
     assert auto.imu.to_dict() == still.imu.to_dict()
     assert [w.code for w in auto.warnings] == [w.code for w in still.warnings]
+
+
+@pytest.mark.parametrize(
+    ("sea", "aid", "limit"), [("calm", "heading", 1.5), ("rough", "off", None)]
+)
+def test_sea_monte_carlo_subset_is_honest_and_near_the_bound(
+    sea: str, aid: str, limit: float | None
+) -> None:
+    # A cheap subset of bench/sea_mc.py (60 runs per row there): 16 runs, the sea's phases
+    # drawn per run. RMS/sigma of heading, pitch and roll inside the two-sided 99 % chi-square
+    # band of 16 runs ([0.56, 1.46]); in calm sea with the aid the heading RMS below 1.5x the
+    # still-base bound times the band's upper edge (a true RMS at the limit exceeds that with
+    # 0.5 %; the bench measures 1.15x on 60 runs). Rough sea without the aid is the hardest
+    # honesty case (the largest linear motion, no yaw information).
+    from rotalign.align import AlignOptions
+    from rotalign.montecarlo import chi_ratio_band, monte_carlo
+
+    runs = 16
+    mc = monte_carlo(
+        "improved",
+        runs=runs,
+        seed=15,
+        sensor="paper",
+        sea=sea,
+        lever_arm_to_motion_centre_m=ARM,
+        options=AlignOptions(encoder=aid),
+        sea_phases="random",
+    )
+    assert mc.config["base"] == "swaying"
+    lo, hi = chi_ratio_band(runs)
+    rms = np.sqrt(np.mean(mc.error_arcsec**2, axis=0))
+    sigma = np.sqrt(np.mean(mc.sigma_arcsec**2, axis=0))
+    for ratio in rms / sigma:
+        assert lo <= ratio <= hi, (rms, sigma, lo, hi)
+    if limit is not None:
+        assert rms[0] <= limit * mc.noise_bound_arcsec * hi, (rms, mc.noise_bound_arcsec)
 
 
 def test_the_recorded_rlg_vehicle_log_reads_still() -> None:

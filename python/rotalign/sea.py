@@ -91,11 +91,13 @@ class SeaSpec(_Model):
 
     def slow_yaw_only(self) -> bool:
         """Return True when only the heading swings, slower than a minute (a ship at anchor)."""
-        others = (*self.pitch, *self.roll, *self.surge, *self.sway, *self.heave)
+        angles = (*self.pitch, *self.roll)
+        lines = (*self.surge, *self.sway, *self.heave)
         return (
             any(w.amplitude_deg > 0 for w in self.yaw)
             and all(w.period_s >= 60.0 for w in self.yaw if w.amplitude_deg > 0)
-            and not any(w.to_core()[0] > 0 for w in others)
+            and not any(w.amplitude_deg > 0 for w in angles)
+            and not any(w.amplitude_m > 0 for w in lines)
         )
 
     @property
