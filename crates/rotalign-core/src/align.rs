@@ -17,6 +17,7 @@ pub mod coarse;
 pub mod fine;
 pub mod model;
 pub mod monitor;
+pub mod wide;
 
 use crate::attitude::{heading_pitch_roll_from_dcm, quat_from_rotvec, rz};
 use crate::earth::Site;
@@ -167,10 +168,12 @@ pub const COARSE_PRIOR_SCALE: f64 = 3.0;
 /// and `coarse_sigma_large` is raised.
 pub const COARSE_SIGMA_LINEAR: f64 = 0.1 / 3.0;
 
-/// Largest coarse heading σ the alignment starts from at all, rad (30°): beyond it the coarse
-/// heading is not even small-angle at 1σ, iterating the linear filter has no basin to converge
-/// in, and the alignment is refused (a longer window is the fix).
-pub const COARSE_SIGMA_REFUSE: f64 = std::f64::consts::PI / 6.0;
+/// Largest coarse heading σ the linear fine filter starts from, rad (20°); beyond it the
+/// Gaussian sum of [`wide`] searches the whole circle. The iterated linear filter is honest on a
+/// tactical MEMS at 45° (coarse σ 17.7°, heading RMS/σ 1.18 over 60 runs) and not at 60° (25°:
+/// RMS/σ 1.65, 5.7σ off in 30 runs): the neglected sin ψ − ψ and 1 − cos ψ of the Earth-rate
+/// coupling grow as ψ²/6 and ψ/2.
+pub const COARSE_SIGMA_WIDE: f64 = std::f64::consts::PI / 9.0;
 
 /// An attitude with 1σ.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -356,7 +359,8 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     // its symptoms (and would name the wrong fix).
     let data_fault = !findings.is_empty();
     let coarse = coarse_align(log, &cfg.site, &cfg.coarse, &cfg.fine.lever_arm)?;
-    let (mut fine_cfg, handover_findings) = handover(cfg, &coarse)?;
+    let (mut fine_cfg, handover_findings, mode) = handover(cfg, &coarse)?;
+    let mut wide_answer = None;
     findings.extend(handover_findings);
     let noise = crate::noise::estimate(log);
     if let Some(ne) = &noise {
@@ -373,7 +377,6 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     let max_step_z = log.dtheta.iter().fold(0.0_f64, |m, d| m.max(d[2].abs()));
     fine_cfg.compensation = fine_cfg.compensation.for_log(max_step_z);
     let cfg = &AlignConfig { fine: fine_cfg, ..cfg.clone() };
-    let with_theta = log.theta.is_some();
     // Initial velocity of the accelerometer point: C (ω × r) with the first sample's rate.
     let omega0 = Vector3::new(0.0, 0.0, log.dtheta[0][2] / log.dt(0));
     let corrections = Corrections { lever_arm: cfg.fine.lever_arm, ..Corrections::default() };
@@ -381,25 +384,32 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     if max_step_z > crate::strapdown::TURNTABLE_MAX_STEP {
         findings.push(Finding::new("coning", vec![("max_rotation_per_sample_rad", max_step_z)]));
     }
-    let mut start = PassStart { c_pn: c0, v_n: c0 * omega0.cross(&cfg.fine.lever_arm), corrections };
-    let mut last = None;
-    for pass in 0..cfg.fine.passes {
-        let backward = pass % 2 == 1;
-        let kf = new_filter(&cfg.fine, with_theta)?;
-        let end = run_pass(log, &cfg.site, &cfg.fine, &start, backward, kf)?;
-        start = PassStart { c_pn: end.c_pn, v_n: end.v_n, corrections: end.corrections };
-        last = Some(end);
-    }
-    let end = last.ok_or_else(|| CoreError::invalid("passes", "at least one pass"))?;
+    let start = PassStart { c_pn: c0, v_n: c0 * omega0.cross(&cfg.fine.lever_arm), corrections };
+    let end = match mode {
+        Handover::Linear => run_passes(log, cfg, &start, 0)?,
+        Handover::Wide => {
+            let w = wide::align_wide(log, cfg, &coarse, &start)?;
+            diagnostics.extend(w.diagnostics.iter().copied());
+            wide_answer = w.answer;
+            w.end
+        }
+    };
     let p_phi = phi_covariance(&end.kf);
     let quant_var = quantization_heading_variance(cfg, log);
-    let imu = estimate_of(&end.c_pn, &p_phi, quant_var);
+    let mut imu = estimate_of(&end.c_pn, &p_phi, quant_var);
     let enc_var = match cfg.fine.encoder {
         EncoderAid::Heading { sigma } | EncoderAid::Attitude { sigma } => sigma * sigma,
         EncoderAid::Off => 0.0,
     };
-    let carrier = end.theta_end.map(|th| estimate_of(&(end.c_pn * rz(th).transpose()), &p_phi, enc_var + quant_var));
-    let estimates = collect_estimates(&end.kf, &end.corrections);
+    let mut carrier =
+        end.theta_end.map(|th| estimate_of(&(end.c_pn * rz(th).transpose()), &p_phi, enc_var + quant_var));
+    let mut estimates = collect_estimates(&end.kf, &end.corrections);
+    let mut p_phi = p_phi;
+    if let Some(w) = &wide_answer {
+        // The Gaussian sum's answer replaces the one component's (docs/alignment.md, "A heading
+        // beyond the linear filter's range").
+        w.apply(&mut imu, carrier.as_mut(), &mut p_phi, &mut estimates, quant_var, enc_var);
+    }
     let considered =
         end.kf.layout.blocks().iter().filter(|(b, _)| end.kf.layout.is_considered(*b)).map(|(b, _)| b.name()).collect();
     if !data_fault {
@@ -427,9 +437,36 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     })
 }
 
+/// Passes `first .. cfg.fine.passes` (even: forward, odd: backward), each from the previous
+/// one's end with the prior P0 again; the last pass's end.
+fn run_passes(log: &ImuLog, cfg: &AlignConfig, start: &PassStart, first: usize) -> CoreResult<fine::PassEnd> {
+    let with_theta = log.theta.is_some();
+    let mut start = *start;
+    let mut last = None;
+    for pass in first..cfg.fine.passes {
+        let backward = pass % 2 == 1;
+        let kf = new_filter(&cfg.fine, with_theta)?;
+        let end = run_pass(log, &cfg.site, &cfg.fine, &start, backward, kf)?;
+        start = PassStart { c_pn: end.c_pn, v_n: end.v_n, corrections: end.corrections };
+        last = Some(end);
+    }
+    last.ok_or_else(|| CoreError::invalid("passes", "at least one pass"))
+}
+
+/// Which formulation the fine stage uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Handover {
+    /// The linear fine filter from the coarse attitude (iterated beyond [`COARSE_SIGMA_LINEAR`]).
+    Linear,
+    /// Beyond [`COARSE_SIGMA_WIDE`]: the Gaussian sum of [`wide`].
+    Wide,
+}
+
 /// The fine configuration actually run: its heading prior from the coarse σ (unless given) and,
-/// when that σ is beyond the linear limit, at least three passes; plus the coarse findings.
-fn handover(cfg: &AlignConfig, coarse: &CoarseResult) -> CoreResult<(FineConfig, Vec<Finding>)> {
+/// when that σ is beyond the linear limit, at least three passes; plus the coarse findings, and
+/// the formulation (beyond [`COARSE_SIGMA_WIDE`] the Gaussian sum of [`wide`]).
+fn handover(cfg: &AlignConfig, coarse: &CoarseResult) -> CoreResult<(FineConfig, Vec<Finding>, Handover)> {
+    let mut mode = Handover::Linear;
     let mut fine = cfg.fine.clone();
     let mut findings = coarse.findings();
     if cfg.heading_prior == HeadingPrior::Given && cfg.initial_c_pn.is_none() && coarse.sigma_heading.is_finite() {
@@ -450,16 +487,16 @@ fn handover(cfg: &AlignConfig, coarse: &CoarseResult) -> CoreResult<(FineConfig,
         }
     }
     if cfg.heading_prior == HeadingPrior::FromCoarse && cfg.initial_c_pn.is_none() {
-        if coarse.sigma_heading.is_nan() || coarse.sigma_heading > COARSE_SIGMA_REFUSE {
+        if coarse.sigma_heading > COARSE_SIGMA_WIDE {
+            mode = Handover::Wide;
+        } else if coarse.sigma_heading.is_nan() {
             return Err(CoreError::data(
                 "coarse alignment",
                 format!(
-                    "heading 1-sigma {:.0} deg after a {:.0} s window at latitude {:.2} deg is beyond the \
-                     {:.0} deg the fine filter can start from; use a longer log or coarse window",
-                    coarse.sigma_heading.to_degrees(),
+                    "no heading 1-sigma after a {:.0} s window at latitude {:.2} deg (non-finite data?); use a \
+                     longer log or coarse window",
                     coarse.duration,
                     cfg.site.lat.to_degrees(),
-                    COARSE_SIGMA_REFUSE.to_degrees()
                 ),
             ));
         }
@@ -486,7 +523,7 @@ fn handover(cfg: &AlignConfig, coarse: &CoarseResult) -> CoreResult<(FineConfig,
             ));
         }
     }
-    Ok((fine, findings))
+    Ok((fine, findings, mode))
 }
 
 fn push_noise_diagnostics(d: &mut Diagnostics, ne: &crate::noise::NoiseEstimate) {

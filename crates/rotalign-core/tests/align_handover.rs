@@ -1,7 +1,7 @@
 //! Hand-over from the coarse stage to the fine filter (issue #7): the fine filter's initial
 //! heading σ is the coarse stage's own, so the final heading is consistent with its σ from the
 //! equator to 89.5°; a coarse σ beyond the linear limit iterates the fine pass and raises
-//! `coarse_sigma_large`; one beyond any small-angle start is refused.
+//! `coarse_sigma_large`; one beyond the linear range takes the Gaussian sum of `align::wide`.
 //!
 //! Monte Carlo truth = the filter's model (white ARW/VRW, turn-on biases of the priors), so the
 //! final RMS/σ lies in the two-sided 99% χ² band of the runs (`common::chi_ratio_band`) and no
@@ -66,20 +66,27 @@ fn short_ideal_log_iterates_and_raises_coarse_sigma_large() {
     assert!(z.abs() < 3.0, "heading error {:.1}\" = {z:.2}σ", wrap_pi(h - ht) / ARCSEC);
 }
 
-/// A coarse σ beyond 30° (89.5° latitude, 10 s window) is refused with a message naming it;
-/// an explicit prior takes the responsibility and runs.
+/// A coarse σ beyond the linear range (89.5° latitude, 10 s window: 325°) is no longer refused:
+/// the Gaussian sum searches the circle. On this exact FOG log the 20 s still carry heading
+/// information (Ω cos L = 0.13 °/h against a 0.02 °/h bias prior), so the answer is wide and its
+/// σ covers the error; an explicit prior takes the responsibility and runs the linear filter.
+/// (A log whose data leave the heading flat is refused: `tests/align_wide.rs`.)
 #[test]
-fn hopeless_coarse_sigma_is_refused_unless_the_prior_is_given() {
+fn hopeless_coarse_sigma_takes_the_wide_path_unless_the_prior_is_given() {
     let s = scheme(SchemeKind::Improved);
     let car = carrier(89.5, 0.0);
     let log = truth(&s, &car, 20.0, 100.0);
     let mut cfg = theory_align(89.5);
     cfg.coarse.duration = 10.0;
     cfg.heading_prior = HeadingPrior::FromCoarse;
-    let msg = align(&log, &cfg).unwrap_err().to_string();
-    assert!(msg.contains("coarse") && msg.contains("longer"), "{msg}");
+    let res = align(&log, &cfg).unwrap();
+    assert!(res.diagnostics.iter().any(|(n, _)| *n == "wide_heading_components"));
+    let c = res.carrier.expect("carrier");
+    let z = wrap_pi(c.heading) / c.sigma[0];
+    assert!(z.abs() < 3.0, "carrier heading {:.1}° = {z:.2}σ", c.heading.to_degrees());
     cfg.heading_prior = HeadingPrior::Given;
-    assert!(align(&log, &cfg).is_ok());
+    let res = align(&log, &cfg).unwrap();
+    assert!(res.diagnostics.iter().all(|(n, _)| !n.starts_with("wide_")));
 }
 
 /// The reported σ stays honest when the coarse σ is beyond the linear limit and the fine pass is
