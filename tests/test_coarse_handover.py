@@ -1,6 +1,7 @@
 """Issue #7, the coarse stage and its hand-over, through the CLI: the three logs that came out
 confidently wrong (20 s ideal log; a 10 s coarse window on a two-position log; 89.5 deg N) now
-give a carrier heading within 3 sigma of the truth, and a hopeless coarse sigma is refused.
+give a carrier heading within 3 sigma of the truth; a coarse sigma beyond the linear filter's
+range gets the wide (Gaussian-sum) answer, and a heading the data leave flat is refused.
 
 Each check is one run at a fixed seed: for an honest sigma |error|/sigma < 3 fails with
 probability 0.27 % per run (the Monte Carlo consistency is tested in the cargo tests
@@ -64,17 +65,35 @@ def test_ideal_log_is_far_inside_its_sigma(cli: Callable[..., Run], tmp_path: Pa
     assert abs(r["err"]) < 0.01 * r["sigma"], r
 
 
-def test_hopeless_coarse_sigma_is_refused(cli: Callable[..., Run], tmp_path: Path) -> None:
-    # 89.5 deg N, a 20 s log (10 s coarse window): the coarse heading sigma is beyond 30 deg.
+def test_coarse_sigma_beyond_the_linear_range_gets_a_wide_answer(
+    cli: Callable[..., Run], tmp_path: Path
+) -> None:
+    # 89.5 deg N, a 20 s log (10 s coarse window): the coarse heading sigma is far beyond the
+    # linear filter's 20 deg. It was refused; the Gaussian sum over the whole circle now answers
+    # (the FOG's 0.02 deg/h bias against 0.13 deg/h of horizontal Earth rate leaves the heading
+    # determined to tens of degrees), the JSON and the terminal say so, and the sigma covers
+    # the error (one run at a fixed seed: 0.27 % for an honest sigma).
+    sim = ["--duration-s", "20", "--lat-deg", "89.5"]
+    r = _heading_z(cli, tmp_path, sim, ["--lat-deg", "89.5"])
+    assert abs(r["err"]) < 3.0 * r["sigma"], r
+    d = json.loads((tmp_path / "out.json").read_text())
+    assert d["diagnostics"]["wide_heading_components"] == 12
+    run = cli("align", tmp_path / "log.npz", "--lat-deg", "89.5")
+    assert "Gaussian sum of 12 fine filters" in run.out and "what the data allow" in run.out
+
+
+def test_flat_heading_is_refused(cli: Callable[..., Run], tmp_path: Path) -> None:
+    # A still MEMS (3 deg/h) at 89.5 deg N for 20 s: the Earth rate's horizontal share is 2 % of
+    # the bias, every heading fits the data alike, and the alignment is refused with the fix.
     log, out = tmp_path / "log.npz", tmp_path / "out.json"
-    assert cli("simulate", "--duration-s", "20", "--lat-deg", "89.5", "--out", log).rc == 0
-    run = cli("align", log, "--lat-deg", "89.5", "--json", out)
-    assert_user_error(run, "coarse alignment", "heading 1-sigma", "longer log")
+    sim = ["--sensor", "mems", "--scheme", "static", "--duration-s", "20", "--lat-deg", "89.5"]
+    assert cli("simulate", *sim, "--out", log).rc == 0
+    run = cli("align", log, "--sensor", "mems", "--lat-deg", "89.5", "--json", out)
+    assert_user_error(run, "coarse alignment", "heading 1-sigma", "not determined", "longer log")
     assert not out.exists()
     # An explicit prior takes the responsibility and runs.
-    assert (
-        cli("align", log, "--lat-deg", "89.5", "--heading-prior-deg", "10", "--json", out).rc == 0
-    )
+    prior = ["--heading-prior-deg", "10", "--json", out]
+    assert cli("align", log, "--sensor", "mems", "--lat-deg", "89.5", *prior).rc == 0
 
 
 def test_prior_tighter_than_the_coarse_sigma_is_said_and_widened(

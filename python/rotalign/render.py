@@ -12,6 +12,7 @@ print_montecarlo(result, console)
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any
 
 from rich.table import Table
@@ -89,6 +90,9 @@ def print_alignment(
     if considered:
         # Terms in every sigma without being estimated: the user sees what the sigma covers.
         console.print(f"considered in the 1-sigma (not estimated): {', '.join(considered)}")
+    wide_note = wide_heading_note(result.diagnostics)
+    if wide_note:
+        console.print(wide_note)
     if truth is not None:
         for frame in ("imu", "carrier"):
             if frame in truth:
@@ -160,3 +164,25 @@ def print_montecarlo(result: McResult, console: Console) -> None:
         f"white-noise heading bound N/(Omega cos L sqrt(T)) of the simulated gyro: "
         f'{fmt.arcsec(s["noise_bound_arcsec"])}"'
     )
+
+
+def wide_heading_note(diagnostics: dict[str, float]) -> str | None:
+    """Return the terminal line saying the wide-heading formulation was used, or None.
+
+    Parameters
+    ----------
+    diagnostics : dict of str to float
+        The result's diagnostics; ``wide_heading_*`` are set when the coarse heading 1-sigma was
+        beyond the linear filter's range (``wide_heading_mixture_sigma_rad`` in rad).
+    """
+    n = diagnostics.get("wide_heading_components")
+    if n is None:
+        return None
+    sigma_deg = math.degrees(diagnostics.get("wide_heading_mixture_sigma_rad", math.nan))
+    head = (
+        f"wide heading: the coarse 1-sigma is beyond the linear filter's range, so a Gaussian sum "
+        f"of {int(n)} fine filters searched the whole circle (mixture 1-sigma {sigma_deg:.1f} deg)"
+    )
+    if diagnostics.get("wide_heading_refined") == 1.0:
+        return head + "; the linear filter refined its mean"
+    return head + f"; an answer of +/-{sigma_deg:.0f} deg is what the data allow"
