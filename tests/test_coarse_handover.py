@@ -115,3 +115,21 @@ def test_prior_tighter_than_the_coarse_sigma_is_said_and_widened(
     free = _heading_z(cli, tmp_path, sim, ["--lat-deg", "39.9"])
     assert json.loads((tmp_path / "out.json").read_text())["warnings"] == []
     assert free["err"] == pytest.approx(tight["err"], abs=1e-3 * free["sigma"])
+
+
+@pytest.mark.parametrize("sensor", ["paper", "rlg", "mems"])
+def test_two_position_with_the_move_after_the_coarse_window_is_answered(
+    cli: Callable[..., Run], tmp_path: Path, sensor: str
+) -> None:
+    # Issue #14 Build 5: a two-position log at 70 deg N whose 60 s coarse window ends before the
+    # move (at 240 s) was refused on the MEMS: the window alone is a still one, and its heading
+    # sigma is the bias's eps/(Omega cos L) = 37 deg. The Gaussian sum hands the fine filter,
+    # which sees the move, a start inside its range: answered within 3 sigma (one fixed-seed
+    # run per grade, 0.27 % each for an honest sigma), the MEMS with the wide path said.
+    sim = ["--sensor", sensor, "--scheme", "two-position", "--lat-deg", "70", "--seed", "3"]
+    sim += ["--imu-rate-hz", "50"]
+    r = _heading_z(cli, tmp_path, sim, ["--sensor", sensor, "--lat-deg", "70"])
+    assert r["coarse"]["duration_s"] < 240.0
+    assert abs(r["err"]) < 3.0 * r["sigma"], r
+    d = json.loads((tmp_path / "out.json").read_text())
+    assert ("wide_heading_components" in d["diagnostics"]) == (sensor == "mems")
