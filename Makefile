@@ -37,6 +37,7 @@ test: $(VENV)/.ext
 	cargo test --release --workspace
 	cargo clippy --all-targets -- -D warnings
 	cargo fmt --all --check
+	RUSTDOCFLAGS="-D warnings" cargo doc -p rotalign-core --no-deps -q
 	$(BIN)/ruff check $(PY_DIRS)
 	$(BIN)/ruff format --check $(PY_DIRS)
 	$(BIN)/mypy
@@ -45,6 +46,7 @@ test: $(VENV)/.ext
 lint: $(VENV)/.deps
 	cargo clippy --all-targets -- -D warnings
 	cargo fmt --all --check
+	RUSTDOCFLAGS="-D warnings" cargo doc -p rotalign-core --no-deps -q
 	$(BIN)/ruff check $(PY_DIRS)
 	$(BIN)/ruff format --check $(PY_DIRS)
 	$(BIN)/mypy

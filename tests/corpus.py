@@ -46,7 +46,8 @@ from typing import Literal
 import numpy as np
 
 from rotalign.cli import main
-from rotalign.io import ImuLog, read_log, write_log
+from rotalign.io import ImuLog, write_log
+from rotalign.readers import read_log
 
 Kind = Literal["mistake", "hard", "clean"]
 Transform = Callable[[ImuLog, np.random.Generator], ImuLog]

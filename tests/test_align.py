@@ -11,7 +11,8 @@ import pytest
 
 from conftest import DATA
 from rotalign.align import AlignOptions, Tuning, align
-from rotalign.io import ImuLog, read_log, write_log
+from rotalign.io import ImuLog, write_log
+from rotalign.readers import read_log
 from rotalign.sim import simulate
 
 PSINS = DATA / "psins-rotating-480s"

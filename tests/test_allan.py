@@ -32,7 +32,8 @@ from rotalign.align import Tuning
 from rotalign.allan import BIAS_INSTABILITY_FACTOR, adev, fit_noise, still_segments
 from rotalign.allan_report import AllanResult, identify, render_figure
 from rotalign.config import SensorSpec, load_sensor
-from rotalign.io import ImuLog, read_log, write_log
+from rotalign.io import ImuLog, write_log
+from rotalign.readers import read_log
 from rotalign.sim import simulate
 
 K_SIGMA = 4.0

@@ -82,7 +82,7 @@ def _codes(result: dict[str, Any]) -> set[str]:
 def _align(cli: Any, case: Case, tmp_path: Path) -> tuple[Run, Path, dict[str, Any]]:
     log = generate(case, tmp_path)
     out = tmp_path / f"{case.name}.json"
-    from rotalign.io import read_log
+    from rotalign.readers import read_log
 
     truth = read_log(log).meta["truth"]
     return cli(*case.align_args(log, out)), out, truth
@@ -160,7 +160,7 @@ def test_corpus_is_the_must_show() -> None:
 def test_generated_logs_carry_the_fault(tmp_path: Path) -> None:
     # The corpus really contains what it says: an odd sample count, the burst, a 20 s log, the
     # time base in ms, the flipped gyro and the FRD axes (mean specific force along -z).
-    from rotalign.io import read_log
+    from rotalign.readers import read_log
 
     by = {c.name: c for c in CASES}
     assert len(read_log(generate(by["odd_samples"], tmp_path))) % 2 == 1

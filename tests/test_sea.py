@@ -18,7 +18,7 @@ import pytest
 from conftest import DATA, Run, assert_user_error
 from rotalign.align import align
 from rotalign.base import detect_base
-from rotalign.io import read_log
+from rotalign.readers import read_log
 from rotalign.sea import SEA_PRESETS, load_sea
 from rotalign.sim import simulate
 

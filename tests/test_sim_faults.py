@@ -16,7 +16,8 @@ import pytest
 
 from conftest import assert_user_error, no_files_left
 from rotalign import units as u
-from rotalign.io import ImuLog, read_log
+from rotalign.io import ImuLog
+from rotalign.readers import read_log
 from rotalign.sim import EncoderErrors, simulate
 
 KW: dict[str, Any] = {"duration_s": 60.0, "rate_hz": 100.0, "sensor": "paper", "seed": 4}

@@ -44,7 +44,7 @@ _LAZY = {
     "SensorSpec": "rotalign.config",
     "load_sensor": "rotalign.config",
     "ImuLog": "rotalign.io",
-    "read_log": "rotalign.io",
+    "read_log": "rotalign.readers",
     "validate_log": "rotalign.io",
     "write_log": "rotalign.io",
     "read_input": "rotalign.readers",

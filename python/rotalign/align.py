@@ -42,7 +42,8 @@ from rotalign._errors import ConfigError
 from rotalign.base import BaseMotion, base_warnings, fit_to_base, resolve_base
 from rotalign.encoder import EncoderCorrection, correct_encoder
 from rotalign.integrity import IntegrityWarning, check_time_base, from_finding, warning
-from rotalign.io import ImuLog, read_log, validate_log
+from rotalign.io import ImuLog, validate_log
+from rotalign.readers import read_log
 from rotalign.schema import SCHEMA_VERSION
 
 if TYPE_CHECKING:

@@ -1173,7 +1173,7 @@ def allan(
             f"--fit-tau-min-s/--fit-tau-max-s: expected 0 <= min < max, got {fit_tau_min_s:g}, "
             f"{fit_tau_max_s:g}"
         )
-    from rotalign.io import read_log
+    from rotalign.readers import read_log
 
     data = read_log(log)  # every format: CSV, NPZ, HDF5, KF-GINS, PSINS .imu/.mat
     # NaN, too short, non-increasing t and gaps (which would break the cluster times).

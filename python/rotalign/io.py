@@ -16,8 +16,6 @@ API
 ---
 ImuLog
     Frozen dataclass of the arrays plus ``meta`` (dict), ``source`` and ``first_line``.
-read_log(path, **options)
-    Read any supported format (``rotalign.readers``); CSV text is streamed into the core.
 read_native(path, source)
     Read rotalign's ``.npz`` layout.
 atomic_write(path, writer)
@@ -53,7 +51,6 @@ __all__ = [
     "ImuLog",
     "atomic_write",
     "meta_from_comments",
-    "read_log",
     "read_native",
     "validate_log",
     "write_log",
@@ -209,31 +206,6 @@ def read_native(path: Path, source: str) -> ImuLog:
         meta=meta,
         source=source,
     )
-
-
-def read_log(path: str | os.PathLike[str], **options: Any) -> ImuLog:
-    """Read an IMU log of any supported format into rotalign's layout.
-
-    Parameters
-    ----------
-    path : str or path-like
-        ``.csv`` (header ``t,dthx,dthy,dthz,dvx,dvy,dvz[,theta]`` or the PSINS alias
-        ``t,wx,wy,wz,vx,vy,vz``; other columns skipped), the same gzip-compressed as
-        ``.csv.gz``, ``.npz`` (arrays named as the CSV columns, plus an optional JSON
-        ``meta``), HDF5, KF-GINS text, PSINS ``.imu`` or ``.mat`` (``docs/formats.md``).
-    **options
-        Keyword arguments of ``rotalign.readers.read_input`` (``fmt``, ``columns``,
-        ``time_units``, ``axes``, ``gyro_units``, ``accel_units``, ``max_gap_samples``,
-        ``start_s``, ``end_s``).
-
-    Returns
-    -------
-    ImuLog
-        The samples, with ``meta`` from the file's metadata.
-    """
-    from rotalign.readers import read_input
-
-    return read_input(path, segments=False, **options).log
 
 
 def _npz_bytes_to(fh: Any, log: ImuLog, meta: dict[str, Any]) -> None:

@@ -97,7 +97,9 @@ pub struct EncoderFit {
     /// Rows whose residual steps by one sample's turn against the rate: records lost (the gyro
     /// missed an increment the encoder saw) and repeated, and the first such instant, s.
     pub records_lost: f64,
+    /// Rows whose residual steps back by one sample's turn: a record repeated.
     pub records_repeated: f64,
+    /// First instant of such a step, s (NaN when none).
     pub first_step_s: f64,
     /// Middle of the log's last still stretch (the table at rest for longer than twice the
     /// hold), s from the log's start; None when it never rests.

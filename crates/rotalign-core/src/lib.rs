@@ -24,6 +24,8 @@
 //! * [`noise`] — the log's own white and bounded noise terms, each with a 1σ
 //! * [`logfmt`] — the IMU log CSV text format (parse and write bytes; no file I/O)
 
+#![deny(missing_docs)]
+
 pub mod align;
 pub mod allan;
 pub mod attitude;

@@ -121,7 +121,7 @@ impl Default for TextFormat {
 /// A parsed log with its metadata.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ParsedLog {
-    /// The samples; `t_start` is t[0] − (t[1] − t[0]) (a regular log's first interval). `t` is
+    /// The samples; `t_start` is `t[0] − (t[1] − t[0])` (a regular log's first interval). `t` is
     /// empty when the format has no time column.
     pub log: ImuLog,
     /// Number of sample rows.

@@ -1,7 +1,7 @@
 //! A moored ship's motion and the exact IMU increments on it (the IMU still turns on its axis).
 //!
 //! Carrier motion: PSINS Euler angles C_b^n(t) = Rz(y₀ + y(t))·Rx(p₀ + p(t))·Ry(r₀ + r(t)) about
-//! the mean attitude, and the motion centre displaced by d^n(t) = Rz(y₀)·[sway, surge, heave](t)
+//! the mean attitude, and the motion centre displaced by d^n(t) = Rz(y₀)·\[sway, surge, heave\](t)
 //! (sway along the ship's right, surge along its bow, heave up, in the mean heading's frame).
 //! Each of the six is a sum of sinusoids a·sin(2πt/T + φ) ([`Harmonic`]); a slow swing at anchor
 //! is a yaw harmonic with a long period.

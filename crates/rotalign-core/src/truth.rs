@@ -108,7 +108,7 @@ pub struct ImuLog {
     pub dv: Vec<[f64; 3]>,
     /// Encoder angle θ at t, rad.
     pub theta: Option<Vec<f64>>,
-    /// Start time of the first interval, s (t[0] − Δt for regular logs).
+    /// Start time of the first interval, s (`t[0] − Δt` for regular logs).
     pub t_start: f64,
 }
 

@@ -8,6 +8,8 @@ API
 ---
 detect_format(path)
     The format of a file from its name and first bytes.
+read_log(path, **options)
+    The log alone, with no segment search (``read_input(...).log``); also ``rotalign.read_log``.
 read_input(path, *, fmt=None, columns=None, time_units="s", axes=None, gyro_units=None,
 accel_units=None, max_gap_samples=0, start_s=None, end_s=None)
     Read, convert to rotalign's layout, fill short gaps, cut the window and find the still,
@@ -21,6 +23,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from rotalign._errors import ConfigError, LogError
 from rotalign.io import ImuLog, read_native, write_log
@@ -38,6 +41,7 @@ __all__ = [
     "io_warnings",
     "parse_axes",
     "parse_columns",
+    "read_log",
     "read_input",
     "write_output",
 ]
@@ -283,3 +287,26 @@ def write_output(
 
         write_hdf5(p, log)
     return warnings
+
+
+def read_log(path: str | os.PathLike[str], **options: Any) -> ImuLog:
+    """Read an IMU log of any supported format into rotalign's layout.
+
+    Parameters
+    ----------
+    path : str or path-like
+        ``.csv`` (header ``t,dthx,dthy,dthz,dvx,dvy,dvz[,theta]`` or the PSINS alias
+        ``t,wx,wy,wz,vx,vy,vz``; other columns skipped), the same gzip-compressed as
+        ``.csv.gz``, ``.npz`` (arrays named as the CSV columns, plus an optional JSON
+        ``meta``), HDF5, KF-GINS text, PSINS ``.imu`` or ``.mat`` (``docs/formats.md``).
+    **options
+        Keyword arguments of ``read_input`` (``fmt``, ``columns``,
+        ``time_units``, ``axes``, ``gyro_units``, ``accel_units``, ``max_gap_samples``,
+        ``start_s``, ``end_s``).
+
+    Returns
+    -------
+    ImuLog
+        The samples, with ``meta`` from the file's metadata.
+    """
+    return read_input(path, segments=False, **options).log

@@ -9,7 +9,7 @@
 //! gravity-free frame ([`Strapdown::inertial`]), so the turntable motion is handled by the gyros
 //! themselves with the same coning/sculling as the navigation solution; V^{i0}(t) =
 //! ∫C_n^{i0}(τ) f^n dτ is analytic. The constant C_{ib0}^{i0} = C_p^n(t0) is solved over epochs
-//! every second (at most 200 epochs) by [`solve`]: a q-method start refined by Gauss–Newton on
+//! every second (at most 200 epochs) by `solve`: a q-method start refined by Gauss–Newton on
 //! (δ, ∇) whose steps are SVD least-squares solves of the stacked Jacobian (never the normal
 //! equations, which square the 1/(Ω cos L τ) conditioning and lose the heading on short windows).
 //! The accelerometer bias enters V^{ib0} as A(t)·∇ with A(t) = ∫C_p^{ib0} dt and is estimated
@@ -18,7 +18,7 @@
 //!
 //! **Error estimate.** The covariance of this estimator to first order: the solution is linear
 //! in the epoch errors at convergence, and those are modelled from the priors (ARW, VRW, gyro and
-//! accelerometer bias), see [`solve`]. Heading σ therefore follows the modulation of the scheme
+//! accelerometer bias), see `solve`. Heading σ therefore follows the modulation of the scheme
 //! (the gyro bias enters through ∫∫C_p^{ib0}) and the latitude (the heading rows scale as cos L).
 //! The analytic method keeps the classical estimate: σ_ψ² = (N_g²/T + 12N_a²/(g²T³))/(Ω cos L)²
 //! + (ε/(Ω cos L))² + (tan L·∇/g)², level ∇/g.
