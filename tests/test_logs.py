@@ -76,7 +76,8 @@ def test_duplicated_timestamp(tmp_path: Path) -> None:
         validate_log(log)
     # Row 20 sits on line 1 (comment) + 1 (header) + 21.
     assert str(e.value) == (
-        f"{p} line 23: duplicated timestamp t = 0.2 s (expected strictly increasing t)"
+        f"{p} line 23: duplicated timestamp t = 0.2 s (expected strictly increasing t; "
+        "a repeated record, or too few digits in the time column?)"
     )
 
 
@@ -87,7 +88,7 @@ def test_non_monotonic_timestamp(tmp_path: Path) -> None:
     with pytest.raises(LogError) as e:
         validate_log(read_log(p))
     assert str(e.value) == (
-        f"{p} line 103: t = 0.5 s is before the previous sample's t = 1.0 s "
+        f"{p} line 103: t = 0.5 s is before the previous sample's t = 1 s "
         "(expected strictly increasing t)"
     )
 

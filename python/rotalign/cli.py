@@ -825,10 +825,13 @@ def align(
     # The reader's notes join the integrity warnings, except the still/turning spans: a
     # description of every log, not a warning (they go into the JSON as "segments").
     segments = [w.values for w in read.warnings if w.code == "segments"]
+    # An axis map with a sensor axis down reverses θ; say so only when the encoder's sense
+    # disagrees with the z gyro, where it is the likely cause (otherwise the reversal was right).
+    sense_wrong = any(w.code == "encoder_sense" for w in result.warnings)
     result.warnings.extend(
         from_reader(w.code, w.message, w.values)
         for w in read.warnings + site_warn
-        if w.code != "segments"
+        if w.code != "segments" and (w.code != "theta_reversed" or sense_wrong)
     )
     axes = from_axis_map(read.axes)
     extras = result_extras(result, data, log, axes, fmt=read.fmt, **units)

@@ -36,21 +36,8 @@ __all__ = ["ACCEL_UNITS", "GYRO_UNITS", "IMU_FRAMES", "convert_log"]
 
 IMU_FRAMES: tuple[str, ...] = tuple(SHORTHANDS)
 
-#: Gyro sample units: (is a rate, SI value of one unit).
-GYRO_UNITS: dict[str, tuple[bool, float]] = {
-    "rad": (False, 1.0),
-    "deg": (False, u.DEG),
-    "rad/s": (True, 1.0),
-    "deg/s": (True, u.DEG_PER_S),
-    "deg/h": (True, u.DEG_PER_HOUR),
-}
-#: Accelerometer sample units: (is a rate, SI value of one unit).
-ACCEL_UNITS: dict[str, tuple[bool, float]] = {
-    "m/s": (False, 1.0),
-    "g*s": (False, u.STANDARD_GRAVITY),
-    "m/s2": (True, 1.0),
-    "g": (True, u.STANDARD_GRAVITY),
-}
+GYRO_UNITS = u.GYRO_UNITS
+ACCEL_UNITS = u.ACCEL_UNITS
 
 
 def _increments(samples: np.ndarray, t: np.ndarray, is_rate: bool) -> np.ndarray:

@@ -62,10 +62,12 @@ def _encoder_sense(v: dict[str, float]) -> str:
 
 def _encoder_units(v: dict[str, float]) -> str:
     r = abs(v.get("ratio", math.nan))
-    unit = "degrees" if r > 1.0 else "radians where degrees were declared"
+    # Degrees read as radians make the angle 57.3 times the gyro's; radians read as degrees 1/57.3.
+    # (NaN, a ratio not computed, reads as the common case: degrees.)
+    unit, option = ("radians where degrees were declared", "rad") if r < 1.0 else ("degrees", "deg")
     return (
         f"the encoder angle is {r:.6g} times the z-gyro angle: encoder in {unit}? "
-        "use --theta-units deg (or rad)"
+        f"use --theta-units {option}"
     )
 
 

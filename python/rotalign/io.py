@@ -15,7 +15,10 @@ theta  theta     rad   encoder angle at t (optional)
 API
 ---
 ImuLog
-    Frozen dataclass of the arrays plus ``meta`` (dict), ``source`` and ``first_line``.
+    Frozen dataclass of the arrays plus ``meta`` (dict), ``source``, ``first_line`` and
+    ``declared`` (how the reader was told the samples' units, for messages).
+DeclaredUnits
+    The gyro and accelerometer columns and units a log was read with.
 read_native(path, source)
     Read rotalign's ``.npz`` layout.
 atomic_write(path, writer)
@@ -43,11 +46,14 @@ from typing import Any, BinaryIO
 import numpy as np
 
 from rotalign import _core
+from rotalign import units as u
 from rotalign._errors import LogError
+from rotalign.fmt import sig
 
 __all__ = [
     "COLUMNS",
     "UNITS",
+    "DeclaredUnits",
     "ImuLog",
     "atomic_write",
     "meta_from_comments",
@@ -71,6 +77,24 @@ _META_LINE = re.compile(r"^([A-Za-z_][\w.-]*) = (.*)$")
 _NPZ_EPOCH = (1980, 1, 1, 0, 0, 0)
 
 
+@dataclass(frozen=True)
+class DeclaredUnits:
+    """The columns and units a log's samples were read with, so that a refusal can say them.
+
+    Attributes
+    ----------
+    gyro_columns, accel_columns : str
+        ``dthx..dthz`` / ``dvx..dvz`` (increments) or ``wx..wz`` / ``fx..fz`` (rates).
+    gyro_units, accel_units : str
+        A key of ``rotalign.units.GYRO_UNITS`` / ``ACCEL_UNITS``.
+    """
+
+    gyro_columns: str = "dthx..dthz"
+    gyro_units: str = "rad"
+    accel_columns: str = "dvx..dvz"
+    accel_units: str = "m/s"
+
+
 @dataclass(frozen=True, eq=False)
 class ImuLog:
     """IMU samples: increments over (t[k-1], t[k]] in the IMU frame (right-front-up), SI.
@@ -91,6 +115,8 @@ class ImuLog:
         Where the log came from (a file name), for messages.
     first_line : int or None
         Line number of sample 0 in a text file (None for binary formats).
+    declared : DeclaredUnits
+        The columns and units the samples were read with (rotalign's own layout by default).
     """
 
     t: np.ndarray
@@ -100,6 +126,7 @@ class ImuLog:
     meta: dict[str, Any] = field(default_factory=dict)
     source: str = ""
     first_line: int | None = None
+    declared: DeclaredUnits = field(default_factory=DeclaredUnits)
 
     def __post_init__(self) -> None:
         """Check shapes and coerce the arrays to contiguous float64."""
@@ -303,6 +330,52 @@ def write_log(
     return atomic_write(p, writer)
 
 
+def _other_unit(
+    table: dict[str, tuple[bool, float]], declared: str, si_value: float, lo: float, hi: float
+) -> str | None:
+    """Return the unit of the declared kind (rate or increment) putting ``si_value`` in range.
+
+    ``si_value`` is what the samples give when read in ``declared``; read in another unit of
+    the same kind they give ``si_value / scale(declared) * scale(other)``.
+    """
+    is_rate, scale = table.get(declared, (False, 1.0))
+    for name, (rate, other) in table.items():
+        if name != declared and rate == is_rate and lo <= si_value / scale * other <= hi:
+            return name
+    return None
+
+
+def _units_advice(
+    table: dict[str, tuple[bool, float]],
+    declared: str,
+    columns: str,
+    option: str,
+    si_value: float,
+    plausible: tuple[float, float],
+    shown: Callable[[float], str],
+) -> str:
+    """Say how the columns were read and, when another unit of their kind fits, which."""
+    better = _other_unit(table, declared, si_value, *plausible)
+    read_as = f"the {columns} columns were read as {declared}"
+    if better is None:
+        return f"{read_as}; check the columns (--columns) and {option}"
+    is_rate, scale = table[declared]
+    value = si_value / scale * table[better][1]
+    return f"{read_as}; in {better} they give {shown(value)}: use {option} {better}"
+
+
+def _time_resolution_hint(t: np.ndarray, repeated: bool) -> str:
+    """Explain equal or backward time stamps that come from the file, not the logger."""
+    if np.array_equal(t.astype(np.float32).astype(float), t):
+        k = int(np.argmax(np.abs(t)))
+        step = float(np.spacing(np.float32(t[k])))
+        return (
+            f"; every t is a float32 value (resolution {sig(step, 3)} s at t = {sig(t[k], 6)} s):"
+            " store the time column as float64 or print it with more digits"
+        )
+    return "; a repeated record, or too few digits in the time column?" if repeated else ""
+
+
 def validate_log(
     log: ImuLog,
     source: str | None = None,
@@ -390,46 +463,70 @@ def validate_log(
     if nonpos.size:
         k = int(nonpos[0]) + 1
         t, tp = float(log.t[k]), float(log.t[k - 1])
+        hint = _time_resolution_hint(log.t, repeated=t == tp)
         if t == tp:
             raise LogError(
-                f"{log.where(k)}: duplicated timestamp t = {t!r} s (expected strictly increasing t)"
+                f"{log.where(k)}: duplicated timestamp t = {sig(t, 15)} s (expected strictly "
+                f"increasing t{hint})"
             )
         raise LogError(
-            f"{log.where(k)}: t = {t!r} s is before the previous sample's t = {tp!r} "
-            f"s (expected strictly increasing t)"
+            f"{log.where(k)}: t = {sig(t, 15)} s is before the previous sample's t = "
+            f"{sig(tp, 15)} s (expected strictly increasing t{hint})"
         )
     med = float(np.median(dt))
     gaps = np.flatnonzero(dt > gap_factor * med)
     if gaps.size:
         k = int(gaps[0]) + 1
         raise LogError(
-            f"{log.where(k)}: gap of {dt[k - 1]:.6g} s before t = {float(log.t[k])!r} s "
+            f"{log.where(k)}: gap of {dt[k - 1]:.6g} s before t = {sig(float(log.t[k]), 15)} s "
             f"(expected intervals of about {med:.6g} s, at most {gap_factor:g}x that)"
         )
     h = np.concatenate([[med], dt])
     rate = np.sqrt(np.einsum("ij,ij->i", log.dtheta, log.dtheta)) / h
     k = int(np.argmax(rate))
     if np.degrees(rate[k]) > max_rate_dps:
+        d = log.declared
+        advice = _units_advice(
+            u.GYRO_UNITS,
+            d.gyro_units,
+            d.gyro_columns,
+            "--gyro-units",
+            float(rate[k]),
+            (0.0, max_rate_dps * u.DEG_PER_S),
+            lambda w: f"{sig(w / u.DEG_PER_S, 3)} deg/s",
+        )
         raise LogError(
             f"{log.where(k)}: |omega| = {np.degrees(rate[k]):.6g} deg/s (expected at "
-            f"most {max_rate_dps:g} deg/s for a turntable; are dthx..dthz angle "
-            f"increments in rad?)"
+            f"most {max_rate_dps:g} deg/s for a turntable): {advice}"
         )
     if still:
         g0 = _core.STANDARD_GRAVITY
         f = np.sqrt(np.einsum("ij,ij->i", log.dv, log.dv)) / h
         k = int(np.argmax(f))
+        lo, hi = f_mean_range_mps2
+        mean_f = float(np.mean(f))
+        d = log.declared
+
+        def accel_advice() -> str:
+            # The mean over the log says the unit; one sample's spike does not.
+            return _units_advice(
+                u.ACCEL_UNITS,
+                d.accel_units,
+                d.accel_columns,
+                "--accel-units",
+                mean_f,
+                (lo, hi),
+                lambda x: f"a mean |f| of {sig(x, 4)} m/s^2",
+            )
+
         if f[k] > max_f_g * g0:
             raise LogError(
                 f"{log.where(k)}: |f| = {f[k]:.6g} m/s^2 = {f[k] / g0:.3g} g "
-                f"(expected at most {max_f_g:g} g on a still carrier; are dvx..dvz "
-                f"velocity increments in m/s?)"
+                f"(expected at most {max_f_g:g} g on a still carrier): {accel_advice()}"
             )
-        lo, hi = f_mean_range_mps2
-        mean_f = float(np.mean(f))
         if not lo <= mean_f <= hi:
             raise LogError(
                 f"{src}: mean |f| = {mean_f:.6g} m/s^2 (expected {lo:g}-{hi:g} m/s^2 "
-                f"on a still carrier; are dvx..dvz velocity increments in m/s?)"
+                f"on a still carrier): {accel_advice()}"
             )
     return log

@@ -17,6 +17,9 @@ MICRO_G_PER_SQRT_HOUR      micro-g/sqrt(h)                m/s^2/sqrt(s)
 PPM                        parts per million              1
 ========================== ============================== ===================
 
+``GYRO_UNITS`` and ``ACCEL_UNITS`` name the units a log's samples may come in (``--gyro-units``,
+``--accel-units``): each maps to (is a rate, SI value of one unit).
+
 Also ``STANDARD_GRAVITY`` (m/s^2, the base of the micro-g), ``OMEGA_IE`` (WGS-84 Earth rate,
 rad/s) and the paper's turntable ``PAPER_INERTIA_KGM2`` and ``PAPER_TORQUE_NM``.
 """
@@ -141,3 +144,20 @@ def arcsec_to_rad(x: ArrayLike) -> np.ndarray:
         Angle in rad.
     """
     return np.asarray(x, dtype=float) * ARCSEC
+
+
+#: Gyro sample units: (is a rate, SI value of one unit).
+GYRO_UNITS: dict[str, tuple[bool, float]] = {
+    "rad": (False, 1.0),
+    "deg": (False, DEG),
+    "rad/s": (True, 1.0),
+    "deg/s": (True, DEG_PER_S),
+    "deg/h": (True, DEG_PER_HOUR),
+}
+#: Accelerometer sample units: (is a rate, SI value of one unit).
+ACCEL_UNITS: dict[str, tuple[bool, float]] = {
+    "m/s": (False, 1.0),
+    "g*s": (False, STANDARD_GRAVITY),
+    "m/s2": (True, 1.0),
+    "g": (True, STANDARD_GRAVITY),
+}

@@ -21,15 +21,16 @@ write_output(path, log, fmt=None)
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 from rotalign._errors import ConfigError, LogError
-from rotalign.io import ImuLog, read_native, write_log
+from rotalign.io import DeclaredUnits, ImuLog, read_native, write_log
 from rotalign.readers.axes import AxisMap, parse_axes
 from rotalign.readers.columns import ColumnMap, parse_columns
 from rotalign.readers.warnings import IoWarning, io_warnings
+from rotalign.units import ACCEL_UNITS, GYRO_UNITS
 
 __all__ = [
     "FORMATS",
@@ -159,8 +160,6 @@ def _read_raw(
 def _resolve_units(
     columns: ColumnMap | None, gyro_units: str | None, accel_units: str | None
 ) -> tuple[str, str]:
-    from rotalign.convert import ACCEL_UNITS, GYRO_UNITS
-
     g_rate = columns is not None and columns.gyro_rate
     a_rate = columns is not None and columns.accel_rate
     g = gyro_units or ("rad/s" if g_rate else "rad")
@@ -235,6 +234,29 @@ def read_input(
     warnings += filled
     log = select_window(log, start_s, end_s)
     log = convert_log(log, imu_frame=axis_map, gyro_units=g, accel_units=a)
+    if axis_map.theta_sign < 0 and log.theta is not None:
+        # The encoder turns with the table about up; a down sensor axis makes rotalign read
+        # the angle as counted about it, which a user may not have meant.
+        warnings.append(
+            IoWarning(
+                "theta_reversed",
+                f"{source}: --imu-axes {axis_map.spec} puts a sensor axis down, so the encoder "
+                "angle is read as counted about it and reversed to count counter-clockwise "
+                "about up; if your encoder already counts counter-clockwise seen from above, "
+                "add --theta-sign -1",
+                {"axes": axis_map.spec},
+            )
+        )
+    rates = (cmap is not None and cmap.gyro_rate, cmap is not None and cmap.accel_rate)
+    log = replace(
+        log,
+        declared=DeclaredUnits(
+            gyro_columns="wx..wz" if rates[0] else "dthx..dthz",
+            gyro_units=g,
+            accel_columns="fx..fz" if rates[1] else "dvx..dvz",
+            accel_units=a,
+        ),
+    )
     if segments:
         from rotalign.readers.segments import find_segments
 

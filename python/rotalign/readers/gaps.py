@@ -13,6 +13,7 @@ from dataclasses import replace
 import numpy as np
 
 from rotalign._errors import ConfigError
+from rotalign.fmt import sig
 from rotalign.io import ImuLog
 from rotalign.readers.warnings import IoWarning
 
@@ -71,7 +72,7 @@ def fill_gaps(log: ImuLog, max_gap_samples: int) -> tuple[ImuLog, list[IoWarning
         "gap_filled",
         f"{log.source or 'log'}: filled {gaps} gap(s) of up to {max_gap_samples} sample(s), "
         f"{samples} sample(s) in all, by splitting the next increment (first at "
-        f"{log.where(first)}, t = {float(log.t[first])!r} s)",
+        f"{log.where(first)}, t = {sig(float(log.t[first]), 15)} s)",
         {"gaps": gaps, "samples": samples, "first_t_s": float(log.t[first])},
     )
     out = replace(

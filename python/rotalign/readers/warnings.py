@@ -3,7 +3,7 @@
 Codes: ``gap_filled`` (short gaps filled), ``header_defaults`` (site or attitude taken from
 the file's header), ``ignored_columns`` (columns skipped), ``disturbance`` (bursts of motion
 on a still carrier), ``segments`` (still and turning spans), ``dropped`` (what a target format
-cannot store).
+cannot store), ``theta_reversed`` (an axis map with a sensor axis down reverses the encoder angle).
 """
 
 from __future__ import annotations
