@@ -140,3 +140,41 @@ def test_a_down_z_axis_names_the_encoder_reversal_only_when_the_sense_disagrees(
     )
     quiet = cli("align", cw, *LAT, *axes)
     assert quiet.rc == 0 and "warning" not in quiet.err, quiet.err
+
+
+def _axis_warning(r: Run) -> str:
+    assert r.rc == 0, r.err
+    return next(line for line in r.err_lines if "axis_not_up" in line)
+
+
+def test_axis_not_up_names_the_mapping_that_disagrees_and_each_advice_works(
+    cli: Callable[..., Run], tmp_path: Path
+) -> None:
+    log = _log()
+    assert log.theta is not None
+    header = "t,dthx,dthy,dthz,dvx,dvy,dvz,theta"
+
+    def write(name: str, dtheta: np.ndarray, dv: np.ndarray, theta: np.ndarray) -> Path:
+        return _write(tmp_path / name, header, np.column_stack([log.t, dtheta, dv, theta]))
+
+    # FRD read as RFU: both triads see z down and the table turning about z: the FRD shorthand.
+    frd = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
+    path = write("frd.csv", log.dtheta @ frd.T, log.dv @ frd.T, -log.theta)
+    message = _axis_warning(cli("align", path, *LAT))
+    assert message.endswith("use --imu-frame frd") and "--accel-axes" not in message
+    followed = cli("align", path, *LAT, "--imu-frame", "frd")
+    assert followed.rc == 0 and "axis_not_up" not in followed.err, followed.err
+    # Only the accelerometers in other axes (x=R, y=U, z=B): the gyros still turn about z,
+    # so the accelerometer mapping is named, not FRD.
+    accel = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])
+    path = write("accel.csv", log.dtheta, log.dv @ accel.T, log.theta)
+    message = _axis_warning(cli("align", path, *LAT))
+    assert "--accel-axes" in message and "frd" not in message
+    followed = cli("align", path, *LAT, "--accel-axes", "x=R,y=U,z=B")
+    assert followed.rc == 0 and "axis_not_up" not in followed.err, followed.err
+    # Both triads with their up axis on x (axes cycled): neither sees z, the up axis is named.
+    path = write("cycled.csv", log.dtheta[:, [2, 0, 1]], log.dv[:, [2, 0, 1]], log.theta)
+    message = _axis_warning(cli("align", path, *LAT))
+    assert message.endswith("map it to U with --imu-axes")
+    followed = cli("align", path, *LAT, "--imu-axes", "x=U,y=R,z=F")
+    assert followed.rc == 0 and "axis_not_up" not in followed.err, followed.err

@@ -82,7 +82,7 @@ FIXES = {
     "imu_axes_mismatch": "--accel-axes",
     "gyro_units": "--gyro-units",
     "gravity_magnitude": "--accel-units",
-    "axis_not_up": "--imu-frame",
+    "axis_not_up": "--imu-axes",
     "time_base": "--time-units",
     "not_turning": "bias-limited",
     "bias_outside_prior": "--sensor",

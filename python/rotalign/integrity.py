@@ -176,11 +176,29 @@ def _gravity(v: dict[str, float]) -> str:
 
 
 def _axis(v: dict[str, float]) -> str:
-    return (
+    up, turn = v.get("up_tilt_rad", math.nan), v.get("turn_axis_tilt_rad", math.nan)
+    seen = (
         f"gravity is {_deg(v, 'up_tilt_rad')} from the IMU's +z axis and the turning "
-        f"{_deg(v, 'turn_axis_tilt_rad')} from z: wrong IMU frame or axes (FRD read as RFU, "
-        "turning axis not z)? use --imu-frame/--imu-axes"
+        f"{_deg(v, 'turn_axis_tilt_rad')} from z"
     )
+    near = math.radians(30.0)  # the check's own limit (checks.rs MAX_AXIS_TILT)
+    # Which of the two disagrees with z says which mapping is wrong (NaN: neither is known).
+    if turn <= near and up >= math.pi - near:
+        cause = "the IMU's z axis points down (FRD read as RFU)? use --imu-frame frd"
+    elif turn <= near:
+        cause = (
+            "the table turns about z but gravity is not along it: the accelerometers mounted "
+            "in other axes than the gyros? map them with --accel-axes"
+        )
+    elif up <= near:
+        cause = (
+            "gravity is along z but the table turns about another axis: the gyros mounted in "
+            "other axes than the accelerometers? map the gyros with --imu-axes and the "
+            "accelerometers with --accel-axes"
+        )
+    else:
+        cause = "the IMU's up axis is another sensor axis? map it to U with --imu-axes"
+    return f"{seen}: {cause}"
 
 
 def _time_base(v: dict[str, float]) -> str:
