@@ -8,6 +8,8 @@ API
 ---
 detect_format(path)
     The format of a file from its name and first bytes.
+read_log(path, **options)
+    The log alone, with no segment search (``read_input(...).log``); also ``rotalign.read_log``.
 read_input(path, *, fmt=None, columns=None, time_units="s", axes=None, gyro_units=None,
 accel_units=None, max_gap_samples=0, start_s=None, end_s=None)
     Read, convert to rotalign's layout, fill short gaps, cut the window and find the still,
@@ -19,14 +21,16 @@ write_output(path, log, fmt=None)
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Any
 
 from rotalign._errors import ConfigError, LogError
-from rotalign.io import ImuLog, read_native, write_log
+from rotalign.io import DeclaredUnits, ImuLog, read_native, write_log
 from rotalign.readers.axes import AxisMap, parse_axes
 from rotalign.readers.columns import ColumnMap, parse_columns
 from rotalign.readers.warnings import IoWarning, io_warnings
+from rotalign.units import ACCEL_UNITS, GYRO_UNITS
 
 __all__ = [
     "FORMATS",
@@ -38,6 +42,7 @@ __all__ = [
     "io_warnings",
     "parse_axes",
     "parse_columns",
+    "read_log",
     "read_input",
     "write_output",
 ]
@@ -155,8 +160,6 @@ def _read_raw(
 def _resolve_units(
     columns: ColumnMap | None, gyro_units: str | None, accel_units: str | None
 ) -> tuple[str, str]:
-    from rotalign.convert import ACCEL_UNITS, GYRO_UNITS
-
     g_rate = columns is not None and columns.gyro_rate
     a_rate = columns is not None and columns.accel_rate
     g = gyro_units or ("rad/s" if g_rate else "rad")
@@ -231,6 +234,29 @@ def read_input(
     warnings += filled
     log = select_window(log, start_s, end_s)
     log = convert_log(log, imu_frame=axis_map, gyro_units=g, accel_units=a)
+    if axis_map.theta_sign < 0 and log.theta is not None:
+        # The encoder turns with the table about up; a down sensor axis makes rotalign read
+        # the angle as counted about it, which a user may not have meant.
+        warnings.append(
+            IoWarning(
+                "theta_reversed",
+                f"{source}: --imu-axes {axis_map.spec} puts a sensor axis down, so the encoder "
+                "angle is read as counted about it and reversed to count counter-clockwise "
+                "about up; if your encoder already counts counter-clockwise seen from above, "
+                "add --theta-sign -1",
+                {"axes": axis_map.spec},
+            )
+        )
+    rates = (cmap is not None and cmap.gyro_rate, cmap is not None and cmap.accel_rate)
+    log = replace(
+        log,
+        declared=DeclaredUnits(
+            gyro_columns="wx..wz" if rates[0] else "dthx..dthz",
+            gyro_units=g,
+            accel_columns="fx..fz" if rates[1] else "dvx..dvz",
+            accel_units=a,
+        ),
+    )
     if segments:
         from rotalign.readers.segments import find_segments
 
@@ -283,3 +309,26 @@ def write_output(
 
         write_hdf5(p, log)
     return warnings
+
+
+def read_log(path: str | os.PathLike[str], **options: Any) -> ImuLog:
+    """Read an IMU log of any supported format into rotalign's layout.
+
+    Parameters
+    ----------
+    path : str or path-like
+        ``.csv`` (header ``t,dthx,dthy,dthz,dvx,dvy,dvz[,theta]`` or the PSINS alias
+        ``t,wx,wy,wz,vx,vy,vz``; other columns skipped), the same gzip-compressed as
+        ``.csv.gz``, ``.npz`` (arrays named as the CSV columns, plus an optional JSON
+        ``meta``), HDF5, KF-GINS text, PSINS ``.imu`` or ``.mat`` (``docs/formats.md``).
+    **options
+        Keyword arguments of ``read_input`` (``fmt``, ``columns``,
+        ``time_units``, ``axes``, ``gyro_units``, ``accel_units``, ``max_gap_samples``,
+        ``start_s``, ``end_s``).
+
+    Returns
+    -------
+    ImuLog
+        The samples, with ``meta`` from the file's metadata.
+    """
+    return read_input(path, segments=False, **options).log
