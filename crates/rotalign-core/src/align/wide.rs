@@ -394,11 +394,13 @@ impl WideAnswer {
 mod tests {
     use super::*;
 
-    /// Weights from log-likelihoods: a difference of ln 3 is a 3:1 ratio, whatever the offset.
+    /// Weights from log-likelihoods: a difference of ln 3 is a 3:1 ratio, whatever the offset
+    /// (−1e6, where exp alone underflows; ln 3 is stored there to an ulp of 1e6, 1.2e-10, so the
+    /// ratio to ~4e-10).
     #[test]
     fn weights_are_likelihood_ratios() {
         let w = weights(&[-1e6, -1e6 + 3f64.ln(), -1e6 - 800.0]);
-        assert!((w[1] / w[0] - 3.0).abs() < 1e-12, "{w:?}");
+        assert!((w[1] / w[0] - 3.0).abs() < 1e-9, "{w:?}");
         assert!(w[2] < 1e-300 && (w.iter().sum::<f64>() - 1.0).abs() < 1e-15);
     }
 
