@@ -86,6 +86,7 @@ FIXES = {
     "time_base": "--time-units",
     "not_turning": "bias-limited",
     "bias_outside_prior": "--sensor",
+    "bias_not_stationary": "gyro.warmup",
     "coarse_sigma_large": "--coarse-s",
     "heading_prior_tight": "--heading-prior-deg",
     "tuning_mismatch": "--tune auto",

@@ -217,6 +217,7 @@ SWAY_EXPLAINS: tuple[str, ...] = (
     "encoder_scale",
     "encoder_latency",
     "bias_outside_prior",
+    "bias_not_stationary",
     "disturbance",
     "coarse_sigma_large",
 )

@@ -212,6 +212,21 @@ def _bias(v: dict[str, float]) -> str:
     )
 
 
+def _bias_not_stationary(v: dict[str, float]) -> str:
+    d = v.get("heading_difference_rad", math.nan) / u.ARCSEC
+    s = v.get("sigma_rad", math.nan) / u.ARCSEC
+    b = v.get("east_gyro_bias_change_radps", math.nan) / _DPH
+    half = v.get("half_s", math.nan)
+    return (
+        f"the gyro bias was not constant over the log: the headings of its two {half:.0f} s "
+        f"halves differ by {d:.0f} arcsec (+- {s:.0f}, {abs(d / s):.1f} sigma): the east gyro "
+        f"bias of the first half exceeds the second's by {b:.3g} deg/h, a warm-up or drift the "
+        "tuning does not model, so the heading may be off beyond its sigma; give the sensor's "
+        "warm-up to the tuning (a --sensor file with gyro.warmup), or log after the IMU has "
+        "warmed up (drop the start with --start-s)"
+    )
+
+
 def _coarse(v: dict[str, float]) -> str:
     s = v.get("sigma_heading_rad", math.nan)
     return (
@@ -341,6 +356,7 @@ CODES: dict[str, Any] = {
     "time_base": _time_base,
     "not_turning": _not_turning,
     "bias_outside_prior": _bias,
+    "bias_not_stationary": _bias_not_stationary,
     "coarse_sigma_large": _coarse,
     "heading_prior_tight": _heading_prior_tight,
     "tuning_mismatch": _tuning_mismatch,

@@ -347,6 +347,17 @@ fn validate(cfg: &FineConfig) -> CoreResult<()> {
 
 /// Align: coarse on the first seconds, then the fine filter over the whole log.
 pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
+    align_checked(log, cfg, true)
+}
+
+/// [`align`] without the bias-stationarity check: the check's own runs on the log's halves
+/// ([`crate::checks::bias_stationarity`]).
+pub fn align_sub_window(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
+    align_checked(log, cfg, false)
+}
+
+fn align_checked(log: &ImuLog, cfg: &AlignConfig, stationarity: bool) -> CoreResult<AlignResult> {
+    let given = cfg;
     validate(&cfg.fine)?;
     if log.len() < 10 {
         return Err(CoreError::data("log", "too short: at least 10 samples are needed"));
@@ -405,6 +416,20 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     if !data_fault {
         findings.extend(end.findings.iter().cloned());
         findings.extend(crate::checks::after_fine(log, &estimates, cfg));
+        let still = diagnostics.iter().any(|&(n, v)| n == "turned_rad" && v < crate::checks::MIN_TURN);
+        // Its σ is the tuning's noise: under a tuning the log contradicts (`tuning_mismatch`,
+        // which names the fix) the test would judge the tuning, not the bias.
+        let tuned = !findings.iter().any(|f| f.code == "tuning_mismatch");
+        if stationarity && still && tuned {
+            if let Some((finding, diag)) = crate::checks::bias_stationarity(log, given) {
+                if let Some(f) = finding {
+                    // The warm-up is the cause; the odd biases the filter ends with its symptom.
+                    findings.retain(|x| x.code != "bias_outside_prior");
+                    findings.push(f);
+                }
+                diagnostics.extend(diag);
+            }
+        }
     }
     diagnostics.push(("zero_velocity_mean_nis", end.mean_nis.0));
     if !end.mean_nis.1.is_nan() {

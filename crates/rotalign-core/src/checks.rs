@@ -1018,3 +1018,89 @@ pub fn after_fine(log: &ImuLog, estimates: &[Estimate], cfg: &AlignConfig) -> Ve
     }
     out
 }
+
+/// Gate of the bias-stationarity test, in σ of the halves' heading difference: 3.5σ is a false
+/// alarm in 2,100 on clean data with an honest σ, and still one in 280 if the noise-only σ were
+/// 20 % low (the static Monte Carlo's heading RMS/σ reaches 1.2).
+pub const STATIONARITY_GATE: f64 = 3.5;
+
+/// The log from sample `a` to `b` (exclusive), its first interval kept.
+fn sub_log(log: &ImuLog, a: usize, b: usize) -> ImuLog {
+    ImuLog {
+        t: log.t[a..b].to_vec(),
+        dtheta: log.dtheta[a..b].to_vec(),
+        dv: log.dv[a..b].to_vec(),
+        theta: log.theta.as_ref().map(|th| th[a..b].to_vec()),
+        t_start: if a == 0 { log.t_start } else { log.t[a - 1] },
+    }
+}
+
+/// Bias stationarity of a static log: the two halves aligned apart, each with the biases known
+/// at the whole log's start.
+///
+/// On a still IMU the heading is bias-limited: a constant east gyro bias b_E turns it by
+/// b_E/(Ω cos L), an accelerometer bias by tan L·∇_E/g, in both halves alike. Each half is
+/// aligned by [`crate::align::align_sub_window`] with the bias priors set to what may change
+/// since the log's start (the tuning's bias random walk over that time; 0 for the first half),
+/// so each half's heading carries the common bias and a σ of its own noise only. The halves'
+/// data are disjoint, so under a constant bias d = h₁ − h₂ has σ_d² = σ₁² + σ₂²: the bias
+/// cancels and the test has the noise's power, not the bias prior's. A warm-up or drift the
+/// tuning does not model changes the mean east bias between the halves by Δb = −d·Ω cos L
+/// (first half less second, reported: a still IMU's heading error is −b_E/(Ω cos L)). Specification terms the tuning carries (a specified warm-up, considered) widen
+/// σ₁ and σ₂ and act on both halves alike, so σ_d then overstates the difference's σ.
+///
+/// Runs only on a still IMU (a turning one estimates its x/y biases, and its heading is not
+/// bias-limited) with halves at least twice the coarse window. Returns the finding (|d| above
+/// [`STATIONARITY_GATE`]·σ_d) and the statistics; None when not run or a half does not align.
+pub fn bias_stationarity(log: &ImuLog, cfg: &AlignConfig) -> Option<(Option<Finding>, Diagnostics)> {
+    let n = log.len();
+    let t0 = log.t_start;
+    let duration = log.t.last()? - t0;
+    if n < 40 || duration < 4.0 * cfg.coarse.duration {
+        return None;
+    }
+    let mid = log.t.partition_point(|&t| t - t0 < 0.5 * duration);
+    let mut heads = Vec::with_capacity(2);
+    for (a, b) in [(0, mid), (mid, n)] {
+        let part = sub_log(log, a, b);
+        let since = part.t_start - t0;
+        let mut sub = cfg.clone();
+        let walk = |q: [f64; 3]| q.map(|x| x * since.sqrt());
+        sub.fine.sigma_gyro_bias = walk(cfg.fine.noise.gyro_bias_walk);
+        sub.fine.sigma_accel_bias = walk(cfg.fine.noise.accel_bias_walk);
+        // One pass and no history: only the end attitude and its σ are used.
+        sub.fine.passes = 1;
+        sub.fine.history_every = f64::INFINITY;
+        if sub.initial_c_pn.is_some() {
+            // A known start attitude holds for the first half only.
+            sub.initial_c_pn = None;
+            sub.heading_prior = crate::align::HeadingPrior::FromCoarse;
+        }
+        let r = crate::align::align_sub_window(&part, &sub).ok()?;
+        heads.push((r.imu.heading, r.imu.sigma[0]));
+    }
+    let d = crate::attitude::wrap_pi(heads[0].0 - heads[1].0);
+    let sigma = heads[0].1.hypot(heads[1].1);
+    let omega_h = OMEGA_IE * cfg.site.lat.cos();
+    let z = d / sigma;
+    let diag: Diagnostics = vec![
+        ("stationarity_heading_difference_rad", d),
+        ("stationarity_heading_difference_sigma_rad", sigma),
+        ("stationarity_east_gyro_bias_change_radps", -d * omega_h),
+        ("stationarity_z", z),
+    ];
+    let finding = (z.abs() > STATIONARITY_GATE && sigma.is_finite()).then(|| {
+        Finding::new(
+            "bias_not_stationary",
+            vec![
+                ("heading_difference_rad", d),
+                ("sigma_rad", sigma),
+                ("z", z),
+                ("east_gyro_bias_change_radps", -d * omega_h),
+                ("half_s", 0.5 * duration),
+                ("gate", STATIONARITY_GATE),
+            ],
+        )
+    });
+    Some((finding, diag))
+}
