@@ -398,6 +398,11 @@ fn align_checked(log: &ImuLog, cfg: &AlignConfig, stationarity: bool) -> CoreRes
     let start = PassStart { c_pn: c0, v_n: c0 * omega0.cross(&cfg.fine.lever_arm), corrections };
     let end = match mode {
         Handover::Linear => run_passes(log, cfg, &start, 0)?,
+        // A sub-window of the stationarity check is not worth a search of the circle: a half
+        // whose heading is that wide has no power to show a change of the bias.
+        Handover::Wide if !stationarity => {
+            return Err(CoreError::data("sub-window", "heading beyond the linear filter's range"));
+        }
         Handover::Wide => {
             let w = wide::align_wide(log, cfg, &coarse, &start)?;
             diagnostics.extend(w.diagnostics.iter().copied());
