@@ -90,6 +90,7 @@ fn config(site: Site) -> AlignConfig {
             monitor: MonitorConfig::default(),
             attitude_prior: None,
             log_angle_noise: 0.0,
+            sway: None,
         },
         initial_c_pn: None,
         heading_prior: HeadingPrior::FromCoarse,
