@@ -23,6 +23,7 @@
 //! The analytic method keeps the classical estimate: σ_ψ² = (N_g²/T + 12N_a²/(g²T³))/(Ω cos L)²
 //! + (ε/(Ω cos L))² + (tan L·∇/g)², level ∇/g.
 
+mod sea;
 mod solve;
 
 use crate::attitude::quat_from_rotvec;
@@ -32,7 +33,6 @@ use crate::findings::Finding;
 use crate::strapdown::{Compensation, Strapdown};
 use crate::truth::ImuLog;
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
-pub(crate) use solve::row_covariance;
 pub use solve::{q_method, Epoch, Priors, Solution};
 
 /// Which coarse method.
@@ -217,7 +217,7 @@ pub fn coarse_align_on_base(
             let b = sd.v_n - c * Vector3::new(0.0, 0.0, rate_z_now).cross(lever_arm);
             epochs.push(Epoch { tau, r: gravity_integral(&omega_ie, &f_n, tau), b, a: a_int, d: d_int });
             if let (Some(th), Some((w, th_rate))) = (theta, rates_now) {
-                g_epochs.push(super::sway::lever_jacobian(&c, &w, th[k], th_rate));
+                g_epochs.push(sea::lever_jacobian(&c, &w, th[k], th_rate));
             } else if theta.is_some() {
                 g_epochs.push(Matrix3::zeros());
             }
@@ -291,8 +291,7 @@ pub fn coarse_align_on_base(
             };
             let (sol, sea) = match sway {
                 Some(model) => {
-                    let (sol, mut sea) =
-                        super::sway::solve_at_sea(&epochs, &g_epochs, &priors, model, window, &headings)?;
+                    let (sol, mut sea) = sea::solve_at_sea(&epochs, &g_epochs, &priors, model, window, &headings)?;
                     // ib0 is the p frame at t0: the start velocity in n through the solution.
                     sea.velocity_start = sol.c * sea.velocity_start;
                     (sol, Some(sea))

@@ -98,7 +98,7 @@ pub fn q_method(epochs: &[Epoch]) -> CoreResult<Matrix3<f64>> {
 }
 
 /// Row covariance of the stacked epochs (3N × 3N), from the priors.
-pub(crate) fn row_covariance(epochs: &[Epoch], pr: &Priors, bias_in_rows: bool) -> DMatrix<f64> {
+pub(super) fn row_covariance(epochs: &[Epoch], pr: &Priors, bias_in_rows: bool) -> DMatrix<f64> {
     let n = epochs.len();
     // Specific force in ib0: the last epoch's mean (it turns only with the Earth, ≤ 1e-2 rad).
     let last = &epochs[n - 1];
