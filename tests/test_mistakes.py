@@ -43,15 +43,19 @@ def _advice(message: str, triad: str) -> list[str]:
     return shlex.split(message.split("gyros ")[1].split(" (")[0])
 
 
+@pytest.mark.parametrize("scheme", ["improved", "two-position"])
 @pytest.mark.parametrize("triad", ["accelerometers", "gyros"])
 def test_triads_that_disagree_on_x_y_are_named_and_the_advice_works(
-    cli: Callable[..., Run], tmp_path: Path, triad: str
+    cli: Callable[..., Run], tmp_path: Path, triad: str, scheme: str
 ) -> None:
     # Carrier pitched 0.8 deg, heading 0: the tilt lies along the Earth rate's horizontal part,
-    # so negating x, y of one triad moves omega.u by 2 Omega cos L sin 0.8 deg (1.6 deg of
-    # latitude, 7 sigma of the check's 0.23 deg); today 179 deg / -1,960" off with sigma 48".
+    # so negating x, y of one triad moves omega.u by 2 Omega cos L sin 0.8 deg: the latitude
+    # by 2 cos^2 L sin 0.8 deg = 0.8 deg at 45 deg, 5.5 sigma of the two-position check's
+    # 0.146 deg (its vertical share by GLS, the x/y share fitted with the Earth rate; before,
+    # 0.57 deg: no detection) and 8 sigma of the improved scheme's (the 0.1 deg floor). Today
+    # 179 deg / -1,960" off with sigma 48".
     log: ImuLog = simulate(
-        "improved", lat_deg=LAT, duration_s=480.0, sensor="paper", seed=21, pitch_deg=0.8
+        scheme, lat_deg=LAT, duration_s=480.0, sensor="paper", seed=21, pitch_deg=0.8
     )
     if triad == "gyros":
         bad = replace(log, dtheta=log.dtheta @ FLIP_XY)

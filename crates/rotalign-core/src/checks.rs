@@ -233,6 +233,35 @@ fn record_steps(residuals: &[f64], epochs: &[(f64, f64, f64)], h: f64, floor: f6
     (lost, repeated, first)
 }
 
+/// The Cholesky factor L of a tridiagonal covariance (diagonal d_k, constant off-diagonal e):
+/// L is lower bidiagonal, so whitening (L⁻¹·x) is one pass.
+struct Whitening {
+    /// (l_kk, l_k,k−1) per row.
+    factor: Vec<(f64, f64)>,
+}
+
+impl Whitening {
+    fn new(diagonal: impl Iterator<Item = f64>, off: f64) -> Self {
+        let mut factor: Vec<(f64, f64)> = Vec::new();
+        for d in diagonal {
+            let sub = factor.last().map_or(0.0, |&(l, _)| off / l);
+            // Positive definite (d ≥ 2|e|): the pivot stays above |e|; the floor guards round-off.
+            factor.push(((d - sub * sub).max(f64::MIN_POSITIVE).sqrt(), sub));
+        }
+        Self { factor }
+    }
+
+    /// L⁻¹ applied to every column of the rows.
+    fn apply(&self, rows: &[[f64; ROW]]) -> Vec<[f64; ROW]> {
+        let mut out: Vec<[f64; ROW]> = Vec::with_capacity(rows.len());
+        for (r, &(l, sub)) in rows.iter().zip(&self.factor) {
+            let prev = out.last().copied().unwrap_or([0.0; ROW]);
+            out.push(std::array::from_fn(|j| (r[j] - sub * prev[j]) / l));
+        }
+        out
+    }
+}
+
 /// Prior 1σ of the latency column (s·τ), s: a latency beyond a second is a different time base.
 const LATENCY_PRIOR_S: f64 = 1.0;
 
@@ -310,7 +339,12 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
         EncoderAid::Heading { sigma } | EncoderAid::Attitude { sigma } => sigma,
         EncoderAid::Off => DEFAULT_ENCODER_SIGMA,
     };
-    let floor = (2.0 * sigma_enc.powi(2) + cfg.fine.noise.gyro_white[2].powi(2) * step as f64 * h_med).sqrt();
+    // Angle noise (the encoder's reading, the z gyro's angle quantisation) is white in the angle,
+    // so in the increments it is MA(1): each reading enters two neighbouring rows with opposite
+    // signs. The ARW is white per increment.
+    let angle_var = sigma_enc.powi(2) + cfg.fine.spec.gyro_quantization.powi(2) / 12.0;
+    let arw_var = |dt: f64| cfg.fine.noise.gyro_white[2].powi(2) * dt;
+    let floor = (2.0 * angle_var + arw_var(step as f64 * h_med)).sqrt();
     // Priors of the nuisance columns: a latency within a second; a vertical share within the
     // whole Earth rate plus the z-gyro bias (the site's value is off by at most Ω·(carrier tilt),
     // but a wrong latitude must not be pulled back to the given one); the asymmetry the tuning
@@ -321,7 +355,16 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
         OMEGA_IE + BAND * cfg.fine.sigma_gyro_bias[2],
         cfg.fine.sigma_gyro_asymmetry_z,
     ];
-    let (fit, residuals) = least_squares(&rows, floor, &prior)?;
+    // Generalised least squares: the rows whitened by that covariance (the fit's unit noise is
+    // then 1, its floor), the residuals coloured back for the record steps. Treating the MA(1)
+    // share as independent would give the vertical share from the increments' scatter, √N
+    // times too wide (0.57° of latitude on a 480 s two-position log).
+    let whitening = Whitening::new(rows.iter().map(|r| 2.0 * angle_var + arw_var(r[2])), -angle_var);
+    let (fit, _) = least_squares(&whitening.apply(&rows), 1.0, &prior)?;
+    // The record steps from the ordinary fit's residuals: a lost record is one row's outlier
+    // there, while whitening (nearly an integration for the MA(1) share) turns it into a step
+    // that the Earth-share column partly takes.
+    let (_, residuals) = least_squares(&rows, floor, &prior)?;
     let steps = record_steps(&residuals, &epochs, h_med, floor);
     let (gyro_range, encoder_range) = (psi_max - psi_min, th_max - th_min);
     let Some((s, s_sigma, _)) = fit[0] else {
@@ -393,6 +436,11 @@ struct Sums {
     /// Σ(cos, sin)(angle)·Δψ: the turned-back z increments, for the x/y gyros' share of the
     /// turning (misalignment to the z rate, a tilted table axis).
     z_back: [f64; 2],
+    /// Σ e^{iα}·h·(Δψ, h, Δθ_x + iΔθ_y) as (re, im) pairs: the joint fit of the horizontal
+    /// Earth rate, the share and the bias ([`turn_share_joint`]).
+    eh_z: [f64; 2],
+    eh_h: [f64; 2],
+    eh_w: [f64; 2],
     /// Σ Δθ_x Δψ, Σ Δθ_y Δψ, Σ Δψ²: that share's regression.
     xz_yz_zz: [f64; 3],
     /// Σ Δθ_x h, Σ Δθ_y h, Σ Δψ h, Σ h²: its bias column (a constant x/y rate is not a share of
@@ -425,6 +473,9 @@ struct EndWindow {
     /// Σ f², Σ f_back² per axis: the scatter of the window's mean.
     f_sq: Vector3<f64>,
     f_back_sq: Vector3<f64>,
+    /// Σ of the cumulative turned-back z increments Σe^{iα}Δψ (re, im): the window's mean, for
+    /// the x/y share of the turning between the windows.
+    z_back: [f64; 2],
     /// Σ(cos, sin)(angle)·h: the modulation residual of the window (the turned-back
     /// accelerometer bias does not cancel between the two ends of a turning log).
     modulation: [f64; 2],
@@ -458,6 +509,9 @@ fn sums(log: &ImuLog, earth_z: f64, h_med: f64) -> Sums {
         f_back: [0.0; 2],
         modulation: [0.0; 2],
         z_back: [0.0; 2],
+        eh_z: [0.0; 2],
+        eh_h: [0.0; 2],
+        eh_w: [0.0; 2],
         xz_yz_zz: [0.0; 3],
         xt_yt_zt_tt: [0.0; 4],
         omega_p: Vector3::zeros(),
@@ -492,6 +546,12 @@ fn sums(log: &ImuLog, earth_z: f64, h_med: f64) -> Sums {
         s.w_back[1] += sn * dth.x + cs * dth.y;
         s.z_back[0] += cs * dth.z;
         s.z_back[1] += sn * dth.z;
+        s.eh_z[0] += cs * h * dth.z;
+        s.eh_z[1] += sn * h * dth.z;
+        s.eh_h[0] += cs * h * h;
+        s.eh_h[1] += sn * h * h;
+        s.eh_w[0] += h * (cs * dth.x - sn * dth.y);
+        s.eh_w[1] += h * (sn * dth.x + cs * dth.y);
         s.xz_yz_zz[0] += dth.x * dth.z;
         s.xz_yz_zz[1] += dth.y * dth.z;
         s.xz_yz_zz[2] += dth.z * dth.z;
@@ -531,6 +591,8 @@ fn sums(log: &ImuLog, earth_z: f64, h_med: f64) -> Sums {
             let f = dv / h;
             let f_back = Vector3::new(cs * f.x - sn * f.y, sn * f.x + cs * f.y, f.z);
             w.add(s.time, cum, cum_back, f, f_back);
+            w.z_back[0] += s.z_back[0];
+            w.z_back[1] += s.z_back[1];
             w.modulation[0] += cs * h;
             w.modulation[1] += sn * h;
             w.duration += h;
@@ -570,6 +632,33 @@ fn turn_share(s: &Sums) -> TurnShare {
         sigma: (tt / det).sqrt(),
         earth_weight: weight,
     }
+}
+
+/// The x/y gyros' share of the turning fitted jointly with the horizontal Earth rate that turns
+/// through them and their bias: Δθ_x + iΔθ_y = e^{−iα}·W·h + m·Δψ + β·h (α the carrier-fixed
+/// angle, W the Earth rate in the carrier frame). Fitted alone, the share takes the Earth rate's
+/// leak (up to 2|W|h/ΣΔψ² over a 180° move, the bound the latitude σ carried before); jointly,
+/// its σ is the noise's only. Returns the share m as (x, y) and its σ per unit of per-sample
+/// noise angle ((G⁻¹)_mm of the complex normal matrix), None when the columns are degenerate
+/// (a constant rate, or a still IMU).
+fn turn_share_joint(s: &Sums) -> Option<(f64, f64, f64)> {
+    use nalgebra::{Complex, Matrix3 as M3, Vector3 as V3};
+    let c = |p: [f64; 2]| Complex::new(p[0], p[1]);
+    let re = |x: f64| Complex::new(x, 0.0);
+    let [xz, yz, zz] = s.xz_yz_zz;
+    let [xt, yt, zt, tt] = s.xt_yt_zt_tt;
+    // Columns: e^{−iα}h, Δψ, h. G_jl = Σ conj(c_j)·c_l, r_j = Σ conj(c_j)·z.
+    let (ez, eh) = (c(s.eh_z), c(s.eh_h));
+    let g = M3::new(re(tt), ez, eh, ez.conj(), re(zz), re(zt), eh.conj(), re(zt), re(tt));
+    let r = V3::new(c(s.eh_w), Complex::new(xz, yz), Complex::new(xt, yt));
+    let inv = g.try_inverse()?;
+    let x = inv * r;
+    let var = inv[(1, 1)].re;
+    // A nearly singular G (a constant rate: Δψ ∝ h) leaves the share unknown.
+    if !(var.is_finite() && var > 0.0) || var * zz > 1e6 {
+        return None;
+    }
+    Some((x[1].re, x[1].im, var.sqrt()))
 }
 
 /// The mean Earth rate with the base's own net rotation removed, and the 1σ of that removal,
@@ -637,6 +726,7 @@ fn latitude(cfg: &AlignConfig, s: &Sums, vertical: Option<(f64, f64)>, still: bo
     // at most 2|w|h (|Σ e^{iθ} Δθ| ≤ 2 over any path): M is known to 2|w|h/ΣΔψ², and w to that
     // times |Σ e^{i·angle} Δψ|/T.
     let mut correction_sigma = 0.0;
+    let mut misalignment_known = false;
     let fine = &cfg.fine;
     let (w, f, rotation_sigma): (Vector3<f64>, Vector3<f64>, f64) = if still {
         let f = s.f_p / t;
@@ -644,10 +734,30 @@ fn latitude(cfg: &AlignConfig, s: &Sums, vertical: Option<(f64, f64)>, still: bo
         (w, f, sig)
     } else {
         let zz = s.xz_yz_zz[2].max(f64::MIN_POSITIVE);
-        let (mx, my) = (s.xz_yz_zz[0] / zz, s.xz_yz_zz[1] / zz);
-        let (c, sn) = (s.z_back[0], s.z_back[1]);
-        let w_raw = s.w_back[0].hypot(s.w_back[1]) / t;
-        correction_sigma = c.hypot(sn) * 2.0 * w_raw * (t / s.samples) / zz / t;
+        // The share's turned-back sum over what w is measured on: between the end windows'
+        // mean instants when w comes from them (scaled to the log's length t, as w's sum).
+        let [a, b] = &s.ends;
+        let span = b.time / b.n.max(1.0) - a.time / a.n.max(1.0);
+        let between = |j: usize| (b.z_back[j] / b.n.max(1.0) - a.z_back[j] / a.n.max(1.0)) * t / span;
+        let windows = a.n >= 2.0 && b.n >= 2.0 && span > 0.0;
+        let (c, sn) = if windows { (between(0), between(1)) } else { (s.z_back[0], s.z_back[1]) };
+        let (mx, my) = match turn_share_joint(s) {
+            Some((mx, my, sigma)) => {
+                // The share's own noise (ARW and quantisation per sample) through the turned-back
+                // Δψ sum; the specified misalignment is then estimated, not bounded.
+                let arw = fine.noise.gyro_white[0].max(fine.noise.gyro_white[1]);
+                let h = t / s.samples;
+                let per_sample = (arw * h.sqrt()).hypot(fine.spec.gyro_quantization / 6f64.sqrt());
+                correction_sigma = c.hypot(sn) * sigma * per_sample / t;
+                misalignment_known = true;
+                (mx, my)
+            }
+            None => {
+                let w_raw = s.w_back[0].hypot(s.w_back[1]) / t;
+                correction_sigma = c.hypot(sn) * 2.0 * w_raw * (t / s.samples) / zz / t;
+                (s.xz_yz_zz[0] / zz, s.xz_yz_zz[1] / zz)
+            }
+        };
         let f = Vector3::new(s.f_back[0] / t, s.f_back[1] / t, s.f_p.z / t);
         let whole = Vector3::new(s.w_back[0] / t, s.w_back[1] / t, 0.0);
         let (w_gyro, sig) = net_rotation_removed(s, fine, f, false).unwrap_or((whole, 0.0));
@@ -660,7 +770,7 @@ fn latitude(cfg: &AlignConfig, s: &Sums, vertical: Option<(f64, f64)>, still: bo
     let bias = fine.sigma_gyro_bias;
     let residual = if still { 1.0 } else { s.modulation[0].hypot(s.modulation[1]) / t };
     let horizontal_bias = bias[0].max(bias[1]) * residual;
-    let misalignment = if still { 0.0 } else { 2.0 * fine.sigma_axis_misalignment / t };
+    let misalignment = if still || misalignment_known { 0.0 } else { 2.0 * fine.sigma_axis_misalignment / t };
     let sigma_h = (arw[0].max(arw[1]).powi(2) / t
         + horizontal_bias.powi(2)
         + misalignment.powi(2)
@@ -942,6 +1052,8 @@ fn encoder_findings(e: &EncoderFit, findings: &mut Vec<Finding>, diag: &mut Diag
     diag.push(("encoder_ratio_sigma", e.ratio_sigma));
     diag.push(("encoder_latency_s", e.latency));
     diag.push(("encoder_latency_sigma_s", e.latency_sigma));
+    diag.push(("encoder_earth_z_radps", e.earth_z));
+    diag.push(("encoder_earth_z_sigma_radps", e.earth_z_sigma));
     let ratio = ("ratio", e.ratio);
     let ratio_sigma = ("ratio_sigma", e.ratio_sigma);
     let mag = e.ratio.abs();
@@ -954,13 +1066,15 @@ fn encoder_findings(e: &EncoderFit, findings: &mut Vec<Finding>, diag: &mut Diag
     if e.ratio < 0.0 {
         findings.push(Finding::new("encoder_sense", vec![ratio, ratio_sigma]));
     }
+    // Lost or repeated records: the encoder scale and latency findings would be their symptom
+    // (each record steps ψ − θ by a sample's turn, which the fit's ratio partly takes).
+    let records = e.records_lost + e.records_repeated > 0.0;
     if units {
         findings.push(Finding::new("encoder_units", vec![ratio, ratio_sigma]));
-    } else if (mag - 1.0).abs() > BAND * e.ratio_sigma {
+    } else if (mag - 1.0).abs() > BAND * e.ratio_sigma && !records {
         findings.push(Finding::new("encoder_scale", vec![ratio, ratio_sigma]));
     }
-    // Lost or repeated records: the encoder scale and latency findings would be their symptom.
-    if e.records_lost + e.records_repeated > 0.0 {
+    if records {
         findings.push(Finding::new(
             "records_lost",
             vec![("lost", e.records_lost), ("repeated", e.records_repeated), ("first_s", e.first_step_s)],
