@@ -48,9 +48,11 @@ def test_default_tuning_on_an_rlg_log_names_the_option_and_the_advice_works(
     cli: Callable[..., Run], tmp_path: Path
 ) -> None:
     # Issue #14: a clean RLG log with the default (FOG) tuning raised innovation_velocity and
-    # disturbance ("base not still"); the real cause is the ARW, 0.003 against the tuning's
-    # 0.001 deg/sqrt(h). The warning must say so and name the fix; following it (--tune auto)
-    # must leave no tuning warning and an answer within 3 sigma.
+    # disturbance ("base not still"); the real cause is the tuning, 0.001 deg/sqrt(h) against
+    # the RLG's 0.003 and its 2" pulse. The pulse train (the angle moves 0.2" a sample) is not
+    # white noise (the cluster line's misfit), so --tune auto, which would book it as ARW, is
+    # not offered: the warning names the sensor file. Following it (--sensor rlg) must leave no
+    # tuning warning and an answer within 3 sigma.
     log, out = tmp_path / "rlg.npz", tmp_path / "out.json"
     sim = ["--sensor", "rlg", "--scheme", "two-position", "--seed", "6", "--heading-deg", "30"]
     assert cli("simulate", *sim, "--out", log).rc == 0
@@ -60,14 +62,14 @@ def test_default_tuning_on_an_rlg_log_names_the_option_and_the_advice_works(
     codes = {w["code"] for w in d["warnings"]}
     assert "tuning_mismatch" in codes, d["warnings"]
     msg = next(w["message"] for w in d["warnings"] if w["code"] == "tuning_mismatch")
-    assert "--arw-dpsh" in msg and "--tune auto" in msg, msg
-    r = cli("align", log, "--lat-deg", "39.9", "--tune", "auto", "--json", out)
+    assert "--sensor" in msg and "not white noise" in msg, msg
+    assert "use --tune auto" not in msg and "--arw-dpsh" not in msg, msg
+    r = cli("align", log, "--lat-deg", "39.9", "--sensor", "rlg", "--json", out)
     assert r.rc == 0, r.err
     d = json.loads(out.read_text())
     assert not {w["code"] for w in d["warnings"]} & {"tuning_mismatch", "innovation_velocity"}, d[
         "warnings"
     ]
-    assert "log's own noise" in d["config"]["tuning"]["name"]
     c = d["carrier"]
     err = ((c["heading_deg"] - 30.0 + 180.0) % 360.0 - 180.0) * 3600.0
     assert abs(err) < 3.0 * c["heading_sigma_arcsec"], (err, c)

@@ -270,30 +270,70 @@ def _tuning_mismatch(v: dict[str, float]) -> str:
     # The advised density is the larger of the log's white estimate and its one-sample scatter
     # (the scale the check judges), so following it silences the check.
     parts = []
+    # A gyro whose noise is not white plus round-off (an undithered pulse counter, a rocking
+    # vehicle: the cluster line's misfit) has no ARW to tune by: --tune auto and the
+    # --arw-dpsh advice would book the pulses or the vibration as attitude random walk and
+    # widen sigma for nothing (the real PSINS RLG log: 2,254" against 324"). Only the sensor's
+    # own file (its pulse as quantization_arcsec) is advised there.
+    gyro_white = v.get("log_gyro_white_fits", 1.0) > 0.0
+    accel_white = v.get("log_accel_white_fits", 1.0) > 0.0
+    white = gyro_white and accel_white
     if v.get("gyro_mismatch", 1.0) > 0.0:
         k = u.DEG_PER_SQRT_HOUR
         g = v.get("log_gyro_white_rad_per_sqrt_s", math.nan) / k
         gs = v.get("log_gyro_white_sigma_rad_per_sqrt_s", math.nan) / k
         advice = max(g, v.get("log_gyro_scatter_rad_per_sqrt_s", math.nan) / k)
         t = v.get("tuning_gyro_white_rad_per_sqrt_s", math.nan) / k
-        parts.append(
-            f"gyro white noise {g:.3g} +- {gs:.2g} deg/sqrt(h) against the tuning's {t:.3g} "
-            f"(use --arw-dpsh {advice:.3g})"
-        )
+        if gyro_white:
+            parts.append(
+                f"gyro white noise {g:.3g} +- {gs:.2g} deg/sqrt(h) against the tuning's {t:.3g} "
+                f"(use --arw-dpsh {advice:.3g})"
+            )
+        else:
+            scatter = v.get("log_gyro_scatter_rad_per_sqrt_s", math.nan) / k
+            misfit = v.get("log_gyro_misfit", math.nan)
+            parts.append(
+                f"gyro scatter {scatter:.3g} deg/sqrt(h) against the tuning's {t:.3g}, and not "
+                f"white noise (cluster misfit chi2/dof {misfit:.3g}: a pulse counter's "
+                "quantisation or a vibration)"
+            )
     if v.get("accel_mismatch", 0.0) > 0.0:
         k = u.MICRO_G_PER_SQRT_HZ
         a = v.get("log_accel_white_m_per_s_per_sqrt_s", math.nan) / k
         a_s = v.get("log_accel_white_sigma_m_per_s_per_sqrt_s", math.nan) / k
         advice = max(a, v.get("log_accel_scatter_m_per_s_per_sqrt_s", math.nan) / k)
         t = v.get("tuning_accel_white_m_per_s_per_sqrt_s", math.nan) / k
-        parts.append(
-            f"accelerometer white noise {a:.3g} +- {a_s:.2g} ug/sqrt(Hz) against the tuning's "
-            f"{t:.3g} (use --vrw-ugrthz {advice:.3g})"
-        )
-    return (
-        "the log's own " + "; ".join(parts) + ": the tuning is for a quieter sensor, so the "
-        "sigma is too small and the monitors cry wolf; give its --sensor file or use --tune auto"
-    )
+        if accel_white:
+            parts.append(
+                f"accelerometer white noise {a:.3g} +- {a_s:.2g} ug/sqrt(Hz) against the "
+                f"tuning's {t:.3g} (use --vrw-ugrthz {advice:.3g})"
+            )
+        else:
+            scatter = v.get("log_accel_scatter_m_per_s_per_sqrt_s", math.nan) / k
+            misfit = v.get("log_accel_misfit", math.nan)
+            parts.append(
+                f"accelerometer scatter {scatter:.3g} ug/sqrt(Hz) against the tuning's {t:.3g}, "
+                f"and not white noise (cluster misfit chi2/dof {misfit:.3g}: a vibration)"
+            )
+    if white:
+        fix = "give its --sensor file or use --tune auto"
+    else:
+        # --tune auto would take what is not white noise for an ARW/VRW and widen sigma for
+        # nothing; a vibration the accelerometers see is the base's, not the sensor's.
+        fixes = []
+        if v.get("gyro_mismatch", 1.0) > 0.0:
+            fixes.append(
+                "give its --sensor file (the gyro's pulse as quantization_arcsec)"
+                if not gyro_white
+                else "give its --sensor file"
+            )
+        if v.get("accel_mismatch", 0.0) > 0.0 and not accel_white:
+            fixes.append("the accelerometers see the base vibrate: align with the carrier still")
+        fix = "; ".join(fixes) + " (not --tune auto: it would book this as white noise)"
+    # A vibration alone is the base's motion, not a quieter sensor's tuning.
+    sensor = white or v.get("gyro_mismatch", 1.0) > 0.0
+    lead = "the tuning is for a quieter sensor, so the sigma" if sensor else "the sigma"
+    return f"the log's own {'; '.join(parts)}: {lead} is too small and the monitors cry wolf; {fix}"
 
 
 def _coning(v: dict[str, float]) -> str:

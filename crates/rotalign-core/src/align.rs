@@ -592,6 +592,12 @@ fn tuning_mismatch(ne: &crate::noise::NoiseEstimate, fine: &FineConfig) -> Optio
                 ("log_accel_white_m_per_s_per_sqrt_s", ne.accel_white.value),
                 ("log_accel_white_sigma_m_per_s_per_sqrt_s", ne.accel_white.sigma),
                 ("tuning_accel_white_m_per_s_per_sqrt_s", accel),
+                // 0: the log's gyro noise is not white plus round-off (a pulse train, a
+                // vibration), so its white estimate is no ARW to tune by.
+                ("log_gyro_white_fits", f64::from(u8::from(ne.gyro_white_fits()))),
+                ("log_gyro_misfit", ne.gyro_misfit.value),
+                ("log_accel_white_fits", f64::from(u8::from(ne.accel_white_fits()))),
+                ("log_accel_misfit", ne.accel_misfit.value),
             ],
         )
     })

@@ -60,6 +60,11 @@ pub struct NoiseEstimate {
     pub gyro_scatter: Term,
     /// The accelerometers' scatter at one sample as a density, m/s/√s.
     pub accel_scatter: Term,
+    /// The x/y gyros' misfit of the white-plus-round-off line V(m) = 6N²hm + 20σ_a², χ²/dof
+    /// (about 1 when the model holds; see [`white_and_angle`]).
+    pub gyro_misfit: Term,
+    /// The accelerometers' misfit of the same line (a vehicle's vibration bends it).
+    pub accel_misfit: Term,
     /// Mean sample interval h, s.
     pub sample_interval: f64,
 }
@@ -115,18 +120,27 @@ fn still_rate_masks(z: &[f64]) -> Vec<Vec<bool>> {
 /// V(m) = a·m + b through cluster sizes 1, 4, 16 … (the second differences `masks` keeps, at
 /// least [`MIN_CLUSTERS`] of them; each size's sums are those of the previous one added in
 /// fours), weights (n/m)/V(m)² (a mean square of n/m values has a variance ∝ V²/(n/m));
-/// N² = a/(6h), σ_a² = b/20, clipped at 0.
-fn white_and_angle(x: &[f64], h: f64, masks: &[Vec<bool>]) -> Option<(f64, f64)> {
+/// N² = a/(6h), σ_a² = b/20, clipped at 0; and the line's misfit χ²/dof (below).
+///
+/// The misfit tells whether the log's noise is the model's at all: each V(m) has a relative σ
+/// of about 2/√(n/m) (module tests), so χ² = Σ (n/m)(V − a·m − b)²/(4V²) over levels − 2 degrees
+/// of freedom is about 1 for white noise plus i.i.d. round-off. A pulse train whose angle moves
+/// less than a pulse per sample (an undithered RLG: white-like below the pulse interval, flat
+/// above it) or a band-limited vibration (V rising steeply up to its period) bend V(m) away
+/// from any line: χ²/dof of hundreds. There the slope is not an ARW (0 dof: 0, nothing to tell).
+fn white_and_angle(x: &[f64], h: f64, masks: &[Vec<bool>]) -> Option<(f64, f64, f64)> {
     let n = x.len();
     let (mut sw, mut swm, mut swmm, mut swv, mut swmv) = (0.0, 0.0, 0.0, 0.0, 0.0);
     let mut sums = x.to_vec();
     let mut m = 1usize;
     let (mut levels, mut silent) = (0, 0);
+    let mut points: Vec<(f64, f64, f64)> = Vec::new();
     for keep in masks {
         let Some(v) = robust_variance(&second_differences(&sums), keep) else { break };
         silent += usize::from(v == 0.0);
         if v > 0.0 {
             let (mf, w) = (m as f64, (n / m) as f64 / (v * v));
+            points.push((mf, v, w));
             sw += w;
             swm += w * mf;
             swmm += w * mf * mf;
@@ -140,7 +154,7 @@ fn white_and_angle(x: &[f64], h: f64, masks: &[Vec<bool>]) -> Option<(f64, f64)>
     if levels == 0 && silent > 0 {
         // Not one pulse in the block (a pulse counter whose axis sees almost no rate): the
         // noise is below the resolution, read as none.
-        return Some((0.0, 0.0));
+        return Some((0.0, 0.0, 0.0));
     }
     let det = sw * swmm - swm * swm;
     if levels < 2 || det <= 0.0 {
@@ -148,7 +162,9 @@ fn white_and_angle(x: &[f64], h: f64, masks: &[Vec<bool>]) -> Option<(f64, f64)>
     }
     let a = (sw * swmv - swm * swv) / det;
     let b = (swmm * swv - swm * swmv) / det;
-    Some(((a / (6.0 * h)).max(0.0).sqrt(), (b / 20.0).max(0.0).sqrt()))
+    let chi2: f64 = points.iter().map(|&(mf, v, w)| w * (v - a * mf - b).powi(2) / 4.0).sum();
+    let misfit = if levels > 2 { chi2 / (levels - 2) as f64 } else { 0.0 };
+    Some(((a / (6.0 * h)).max(0.0).sqrt(), (b / 20.0).max(0.0).sqrt(), misfit))
 }
 
 fn mean_sigma(v: &[f64]) -> Term {
@@ -172,13 +188,19 @@ pub fn estimate(log: &ImuLog) -> Option<NoiseEstimate> {
         return None;
     }
     let (mut gw, mut ga, mut aw, mut av) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    let (mut gs, mut asc) = (Vec::new(), Vec::new());
+    let (mut gs, mut asc, mut gm, mut am) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for b in 0..BLOCKS {
         let r = b * block..(b + 1) * block;
         let axis = |data: &[[f64; 3]], i: usize| -> Vec<f64> { data[r.clone()].iter().map(|d| d[i]).collect() };
         let masks = still_rate_masks(&axis(&log.dtheta, 2));
-        let gyro: Vec<(f64, f64)> = (0..2).filter_map(|i| white_and_angle(&axis(&log.dtheta, i), h, &masks)).collect();
-        let accel: Vec<(f64, f64)> = (0..3).filter_map(|i| white_and_angle(&axis(&log.dv, i), h, &masks)).collect();
+        let gyro3: Vec<(f64, f64, f64)> =
+            (0..2).filter_map(|i| white_and_angle(&axis(&log.dtheta, i), h, &masks)).collect();
+        let accel3: Vec<(f64, f64, f64)> =
+            (0..3).filter_map(|i| white_and_angle(&axis(&log.dv, i), h, &masks)).collect();
+        gm.push(gyro3.iter().map(|p| p.2).sum::<f64>() / gyro3.len().max(1) as f64);
+        am.push(accel3.iter().map(|p| p.2).sum::<f64>() / accel3.len().max(1) as f64);
+        let gyro: Vec<(f64, f64)> = gyro3.iter().map(|p| (p.0, p.1)).collect();
+        let accel: Vec<(f64, f64)> = accel3.iter().map(|p| (p.0, p.1)).collect();
         if gyro.len() < 2 || accel.len() < 3 {
             return None;
         }
@@ -207,9 +229,28 @@ pub fn estimate(log: &ImuLog) -> Option<NoiseEstimate> {
         accel_white: mean_sigma(&aw),
         accel_velocity: mean_sigma(&av),
         gyro_scatter: mean_sigma(&gs),
+        gyro_misfit: mean_sigma(&gm),
+        accel_misfit: mean_sigma(&am),
         accel_scatter: mean_sigma(&asc),
         sample_interval: h,
     })
+}
+
+/// Largest gyro misfit χ²/dof for which the log's gyro noise counts as white plus round-off
+/// (white logs give about 1; a pulse train or a vibration hundreds): beyond it the white
+/// estimate is not an ARW, and `--tune auto`, which takes it as one, is not offered.
+pub const MISFIT_GATE: f64 = 10.0;
+
+impl NoiseEstimate {
+    /// True when the gyro noise is the model's (white plus round-off): [`MISFIT_GATE`].
+    pub fn gyro_white_fits(&self) -> bool {
+        self.gyro_misfit.value <= MISFIT_GATE
+    }
+
+    /// The same for the accelerometers.
+    pub fn accel_white_fits(&self) -> bool {
+        self.accel_misfit.value <= MISFIT_GATE
+    }
 }
 
 /// Factor by which the log's noise density must exceed the tuning's for the tuning to be said
@@ -258,8 +299,10 @@ mod tests {
     fn white_noise_is_recovered() {
         let h = 0.01;
         let x = series(80_000, h, 1e-6, 0.0, 1);
-        let (n, a) = white_and_angle(&x, h, &still_rate_masks(&x)).unwrap();
+        let (n, a, misfit) = white_and_angle(&x, h, &still_rate_masks(&x)).unwrap();
         assert!((n / 1e-6 - 1.0).abs() < 0.1, "{n}");
+        // The model holds: χ²/dof about 1 (below the gate with room).
+        assert!(misfit < 0.5 * MISFIT_GATE, "{misfit}");
         // The angle term is a small fraction of the white share 6N²h at one sample.
         assert!(20.0 * a * a < 0.2 * 6.0 * 1e-12 * h, "{a}");
     }
@@ -273,8 +316,26 @@ mod tests {
         let h = 0.01;
         let q = 0.1 * crate::units::ARCSEC;
         let x = series(80_000, h, 5e-6, q, 2);
-        let (n, a) = white_and_angle(&x, h, &still_rate_masks(&x)).unwrap();
+        let (n, a, misfit) = white_and_angle(&x, h, &still_rate_masks(&x)).unwrap();
         assert!((a / (q / 12f64.sqrt()) - 1.0).abs() < 0.15, "{a}");
+        assert!(misfit < 0.5 * MISFIT_GATE, "{misfit}");
         assert!((n / 5e-6 - 1.0).abs() < 0.1, "{n}");
+    }
+
+    // Not the model: an undithered pulse counter (2" pulses, the angle moving 0.2" a sample, so
+    // a pulse every ten samples and the round-off a sawtooth, not i.i.d.) and a band-limited
+    // vibration (a 2 Hz, 5" rocking on white noise): V(m) bends away from any line.
+    #[test]
+    fn a_pulse_train_and_a_vibration_are_not_white() {
+        let h = 0.01;
+        let pulses = series(80_000, h, 1e-9, 2.0 * crate::units::ARCSEC, 3);
+        let (_, _, misfit) = white_and_angle(&pulses, h, &still_rate_masks(&pulses)).unwrap();
+        assert!(misfit > MISFIT_GATE, "{misfit}");
+        let white = series(80_001, h, 1e-6, 0.0, 4);
+        let amp = 5.0 * crate::units::ARCSEC;
+        let angle = |k: usize| amp * (std::f64::consts::TAU * 2.0 * k as f64 * h).sin();
+        let rocking: Vec<f64> = (0..80_000).map(|k| white[k] + angle(k + 1) - angle(k)).collect();
+        let (_, _, misfit) = white_and_angle(&rocking, h, &still_rate_masks(&rocking)).unwrap();
+        assert!(misfit > MISFIT_GATE, "{misfit}");
     }
 }

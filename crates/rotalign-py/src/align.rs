@@ -312,7 +312,8 @@ fn align_arrays<'py>(
 }
 
 /// The log's own noise terms (SI, `rotalign_core::noise`): {"gyro_white", "gyro_angle",
-/// "accel_white", "accel_velocity", "gyro_scatter", "accel_scatter"} each [value, 1σ]; None
+/// "accel_white", "accel_velocity", "gyro_scatter", "accel_scatter", "gyro_misfit", "accel_misfit"} each
+/// [value, 1σ]; None
 /// for a log too short to tell.
 #[pyfunction]
 #[pyo3(signature = (t, dtheta, dv, t_start))]
@@ -333,6 +334,8 @@ fn estimate_noise<'py>(
         ("accel_velocity", e.accel_velocity),
         ("gyro_scatter", e.gyro_scatter),
         ("accel_scatter", e.accel_scatter),
+        ("gyro_misfit", e.gyro_misfit),
+        ("accel_misfit", e.accel_misfit),
     ] {
         d.set_item(name, vec![term.value, term.sigma])?;
     }
