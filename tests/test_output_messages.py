@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+import math
 import re
 from pathlib import Path
 
@@ -59,8 +61,11 @@ def test_latitude_89_9_is_accepted_and_its_heading_is_weakly_observable(cli, tmp
     # deg (the Fisher information 440^2 times smaller): at 89.9 deg the heading sigma must stay
     # at a given 0.5 deg (1800") prior, while at 39.9 deg 60 s already halve it. Left to the
     # coarse stage, whose own heading sigma at 89.9 deg is far beyond what a linearised fine
-    # filter can start from, the alignment is refused with that reason, not with a range error.
+    # filter can start from, the Gaussian sum over the whole circle answers, with a sigma no
+    # smaller than the white-noise bound N/(Omega cos L sqrt(T)) (17 deg for the default
+    # 0.001 deg/sqrt(h) over 60 s at 89.9 deg), and the error inside 3 of those sigma.
     from rotalign.align import AlignOptions
+    from rotalign.units import DEG_PER_SQRT_HOUR, OMEGA_IE
 
     sig = {}
     for lat in (39.9, 89.9):
@@ -72,8 +77,21 @@ def test_latitude_89_9_is_accepted_and_its_heading_is_weakly_observable(cli, tmp
         sig[lat] = rotalign.align(out, lat_deg=lat, options=opts).imu.heading_sigma_arcsec
     assert sig[89.9] > 0.95 * 1800.0
     assert sig[39.9] < 0.5 * 1800.0
-    line = assert_user_error(cli("align", tmp_path / "l89.9.csv", "--lat-deg", "89.9"))
-    assert "latitude 89.90 deg" in line and "longer log" in line
+    out = tmp_path / "wide.json"
+    r = cli("align", tmp_path / "l89.9.csv", "--lat-deg", "89.9", "--json", out)
+    assert r.rc == 0, r.err
+    assert "what the data allow" in r.out
+    result = json.loads(out.read_text())
+    bound_arcsec = (
+        math.degrees(
+            0.001 * DEG_PER_SQRT_HOUR / (OMEGA_IE * math.cos(math.radians(89.9)) * math.sqrt(60.0))
+        )
+        * 3600.0
+    )
+    sigma = result["imu"]["heading_sigma_arcsec"]
+    assert sigma >= 0.9 * bound_arcsec, (sigma, bound_arcsec)
+    err = result["truth"]["imu"]["heading"]["error_arcsec"]
+    assert abs(err) <= 3.0 * sigma, (err, sigma)
     line = assert_user_error(cli("simulate", "--lat-deg", "90", "--out", tmp_path / "p.csv"))
     assert "--lat-deg: expected a latitude strictly between -90 and 90" in line
 
