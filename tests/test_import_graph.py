@@ -1,9 +1,8 @@
 """The import graphs of the package and the core stay free of new circles.
 
-``tools/import_graph.py`` draws both graphs from the sources. Two circles are known and listed
-here to be removed (the core's align ↔ checks, the package's align ↔ montecarlo ↔ views); the
-test fails on any other circle, and also when a listed one is gone, so that the list only
-shrinks. A planted circle checks that the finder sees one at all.
+``tools/import_graph.py`` draws both graphs from the sources. One circle is known and listed
+here to be removed (the core's align ↔ checks; the package has none left); the test fails on
+any other circle, and also when a listed one is gone, so that the list only shrinks. A planted circle checks that the finder sees one at all.
 """
 
 from __future__ import annotations
@@ -14,7 +13,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 
-KNOWN_PYTHON = {frozenset({"rotalign.align", "rotalign.montecarlo", "rotalign.views"})}
+KNOWN_PYTHON: set[frozenset[str]] = set()
 KNOWN_RUST = {frozenset({"align", "checks"})}
 
 

@@ -15,15 +15,87 @@ history_dataframe(history), montecarlo_dataframe(mc)
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from collections.abc import Sequence
+from typing import Any, Protocol
 
 import numpy as np
 
 from rotalign import fmt
 
-if TYPE_CHECKING:
-    from rotalign.align import AlignHistory, AlignResult, AttitudeResult
-    from rotalign.montecarlo import McResult
+# The views read results through these shapes, not the result classes: align and montecarlo
+# import the views, so the views must not import them back (no import circle).
+
+
+class AttitudeResult(Protocol):
+    """An attitude with 1-sigma (``rotalign.align.AttitudeResult``)."""
+
+    @property
+    def heading_deg(self) -> float: ...
+    @property
+    def heading_sigma_arcsec(self) -> float: ...
+    @property
+    def pitch_deg(self) -> float: ...
+    @property
+    def pitch_sigma_arcsec(self) -> float: ...
+    @property
+    def roll_deg(self) -> float: ...
+    @property
+    def roll_sigma_arcsec(self) -> float: ...
+
+
+class AlignHistory(Protocol):
+    """The filter history (``rotalign.align.AlignHistory``)."""
+
+    @property
+    def t_s(self) -> np.ndarray: ...
+
+    @property
+    def COLUMNS(self) -> tuple[str, ...]: ...  # noqa: N802 - the class's constant, read only
+
+    def table(self) -> np.ndarray:
+        """Return the history as one array in the order of ``COLUMNS``."""
+        ...
+
+
+class AlignResult(Protocol):
+    """An alignment result (``rotalign.align.AlignResult``)."""
+
+    @property
+    def t_end_s(self) -> float: ...
+    @property
+    def imu(self) -> AttitudeResult: ...
+    @property
+    def carrier(self) -> AttitudeResult | None: ...
+    @property
+    def estimates(self) -> dict[str, Any]: ...
+    @property
+    def history(self) -> AlignHistory: ...
+    @property
+    def warnings(self) -> Sequence[Any]: ...
+
+
+class McResult(Protocol):
+    """A Monte Carlo result (``rotalign.montecarlo.McResult``)."""
+
+    @property
+    def runs(self) -> int: ...
+    @property
+    def config(self) -> dict[str, Any]: ...
+    @property
+    def noise_bound_arcsec(self) -> float: ...
+    @property
+    def seeds(self) -> np.ndarray: ...
+    @property
+    def error_arcsec(self) -> np.ndarray: ...
+    @property
+    def sigma_arcsec(self) -> np.ndarray: ...
+    @property
+    def carrier_error_arcsec(self) -> np.ndarray | None: ...
+
+    def summary(self) -> dict[str, Any]:
+        """Return the per-angle summary (``rms_arcsec``, ``sigma_arcsec``, ...)."""
+        ...
+
 
 __all__ = [
     "align_result_repr",
