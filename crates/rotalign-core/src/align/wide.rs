@@ -7,7 +7,7 @@
 //! attitude turned to the heading ĥ + 2πi/N with a heading prior σ_c = π/N (half the spacing:
 //! the sum of the priors is flat round the circle to 1.4 %, 2·exp(−2π²σ_c²/Δ²)), each one inside
 //! the range where the iterated linear filter is honest (σ ≤ 20°), its level prior the coarse
-//! one turned with it ([`component_prior`]). The whole circle, not the
+//! one turned with it (`component_prior`). The whole circle, not the
 //! coarse distribution, is the prior: the coarse window is part of the log every component reads
 //! again, so weighting by the coarse density as well would count it twice.
 //!
