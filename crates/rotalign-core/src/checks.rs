@@ -654,8 +654,9 @@ fn turn_share_joint(s: &Sums) -> Option<(f64, f64, f64)> {
     let inv = g.try_inverse()?;
     let x = inv * r;
     let var = inv[(1, 1)].re;
-    // A nearly singular G (a constant rate: Δψ ∝ h) leaves the share unknown.
-    if !(var.is_finite() && var > 0.0) || var * zz > 1e6 {
+    // A nearly collinear G (a constant rate, Δψ ∝ h, whose share rests on the spin-up alone)
+    // leaves the share to the bound: its variance inflation (G⁻¹)_mm·ΣΔψ² at most 10.
+    if !(var.is_finite() && var > 0.0) || var * zz > 10.0 {
         return None;
     }
     Some((x[1].re, x[1].im, var.sqrt()))
@@ -740,8 +741,11 @@ fn latitude(cfg: &AlignConfig, s: &Sums, vertical: Option<(f64, f64)>, still: bo
         let span = b.time / b.n.max(1.0) - a.time / a.n.max(1.0);
         let between = |j: usize| (b.z_back[j] / b.n.max(1.0) - a.z_back[j] / a.n.max(1.0)) * t / span;
         let windows = a.n >= 2.0 && b.n >= 2.0 && span > 0.0;
-        let (c, sn) = if windows { (between(0), between(1)) } else { (s.z_back[0], s.z_back[1]) };
-        let (mx, my) = match turn_share_joint(s) {
+        let joint = turn_share_joint(s);
+        // Without the joint fit (a constant rate: the raw share takes the bias as ε/θ̇) the
+        // whole log's sum and the bound 2M/T stay, as they were measured on clean logs.
+        let (c, sn) = if windows && joint.is_some() { (between(0), between(1)) } else { (s.z_back[0], s.z_back[1]) };
+        let (mx, my) = match joint {
             Some((mx, my, sigma)) => {
                 // The share's own noise (ARW and quantisation per sample) through the turned-back
                 // Δψ sum; the specified misalignment is then estimated, not bounded.
