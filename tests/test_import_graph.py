@@ -2,7 +2,8 @@
 
 ``tools/import_graph.py`` draws both graphs from the sources. One circle is known and listed
 here to be removed (the core's align ↔ checks; the package has none left); the test fails on
-any other circle, and also when a listed one is gone, so that the list only shrinks. A planted circle checks that the finder sees one at all.
+any other circle, and also when a listed one is gone, so that the list only shrinks. A
+planted circle checks that the finder sees one at all.
 """
 
 from __future__ import annotations

@@ -61,7 +61,7 @@ pub struct NoiseEstimate {
     /// The accelerometers' scatter at one sample as a density, m/s/√s.
     pub accel_scatter: Term,
     /// The x/y gyros' misfit of the white-plus-round-off line V(m) = 6N²hm + 20σ_a², χ²/dof
-    /// (about 1 when the model holds; see [`white_and_angle`]).
+    /// (about 1 when the model holds; see `white_and_angle`).
     pub gyro_misfit: Term,
     /// The accelerometers' misfit of the same line (a vehicle's vibration bends it).
     pub accel_misfit: Term,
