@@ -19,7 +19,7 @@ import pytest
 
 from rotalign import _core
 from rotalign import units as u
-from rotalign.align import AlignOptions, Tuning, _core_config
+from rotalign.align import AlignOptions, Tuning, core_config
 from rotalign.encoder import EncoderCorrection, correct_encoder
 from rotalign.integrity import from_finding
 from rotalign.io import ImuLog
@@ -31,7 +31,7 @@ OMEGA = 7.292115e-5  # Earth rate, rad/s (WGS-84)
 def checks(log: ImuLog, lat_deg: float, sensor: str) -> dict[str, Any]:
     """Return the findings and diagnostics of the checks for ``log`` tuned by ``sensor``."""
     opts = AlignOptions().fitted_to(log.duration_s)[0]
-    cfg, _ = _core_config(lat_deg, 50.0, Tuning.from_sensor(sensor), opts, log.theta is not None)
+    cfg, _ = core_config(lat_deg, 50.0, Tuning.from_sensor(sensor), opts, log.theta is not None)
     t_start = float(log.t[0] - (log.t[1] - log.t[0]))
     return _core.integrity_checks(log.t, log.dtheta, log.dv, log.theta, t_start, cfg)
 
@@ -154,6 +154,6 @@ def test_an_encoder_in_counts_is_reported_as_counts_and_the_advice_works() -> No
     scale = float(message.split("--theta-scale ")[1].split()[0])
     assert scale == pytest.approx(1.0 / counts, rel=rel + 1e-7)
     opts = AlignOptions()
-    cfg, _ = _core_config(45.0, 50.0, Tuning.from_sensor("paper"), opts, True)
+    cfg, _ = core_config(45.0, 50.0, Tuning.from_sensor("paper"), opts, True)
     fixed, _ = correct_encoder(log, EncoderCorrection(scale=scale), cfg)
     assert codes(checks(fixed, 45.0, "paper")) == []

@@ -17,6 +17,8 @@ AlignResult
     arcsec), ``estimates`` (sensor errors in user units with 1-sigma), ``coarse``,
     ``history`` (``AlignHistory`` arrays), ``config``, ``warnings``; ``.to_dict()`` is the
     result JSON of ``rotalign align``.
+core_config(lat_deg, height_m, tuning, options, has_theta, sway=None)
+    The core's configuration for a tuning and options (also used by ``rotalign.montecarlo``).
 
 Conventions: headings clockwise from true north in [0, 360) deg; errors are estimate minus
 truth, and a heading error is +phi_U (docs/theory.md §0). The carrier attitude is
@@ -660,7 +662,7 @@ class AlignResult:
         return d
 
 
-def _core_config(
+def core_config(
     lat_deg: float,
     height_m: float,
     tuning: Tuning,
@@ -670,7 +672,26 @@ def _core_config(
 ) -> tuple[dict[str, Any], str]:
     """Return the binding's SI configuration dict and the encoder mode used.
 
-    ``sway``: the swaying-base model (``rotalign.base.fit_to_base``), None on a still base.
+    The one translation of a tuning and options into the core's configuration, shared by
+    ``align`` and ``rotalign.montecarlo``.
+
+    Parameters
+    ----------
+    lat_deg, height_m : float
+        Site: geodetic latitude, deg; height above WGS-84, m.
+    tuning : Tuning
+        The filter's noise model and priors (datasheet units).
+    options : AlignOptions
+        Filter options.
+    has_theta : bool
+        Whether the log has the encoder column (``encoder="auto"`` then means heading aid).
+    sway : dict, optional
+        The swaying-base model (``rotalign.base.fit_to_base``); None on a still base.
+
+    Returns
+    -------
+    tuple of (dict, str)
+        The configuration (SI) and the encoder mode used (``off``, ``heading``, ``attitude``).
     """
     dph, ug = u.DEG_PER_HOUR, u.MICRO_G
     mode = options.encoder
@@ -858,7 +879,7 @@ def align(
     base_motion, opts_used, sway = fit_to_base(
         base_motion, opts_used, log.theta is not None, log.duration_s
     )
-    cfg, mode = _core_config(lat_deg, height_m, tun, opts_used, log.theta is not None, sway)
+    cfg, mode = core_config(lat_deg, height_m, tun, opts_used, log.theta is not None, sway)
     log, applied = correct_encoder(log, encoder_correction or EncoderCorrection(), cfg)
     raw = _sway_run(log, t_start, cfg) if sway is not None else None
     if raw is None:
@@ -867,7 +888,7 @@ def align(
             # sway: the still-base run's own findings name it (``base_warnings`` keeps them).
             base_motion = replace(base_motion, handled_by="")
             opts_used = opts_still
-            cfg, mode = _core_config(lat_deg, height_m, tun, opts_used, log.theta is not None)
+            cfg, mode = core_config(lat_deg, height_m, tun, opts_used, log.theta is not None)
         raw = _core.align_arrays(log.t, log.dtheta, log.dv, log.theta, t_start, cfg)
     carrier = AttitudeResult._from_core(raw["carrier"]) if raw["carrier"] is not None else None
     c = raw["coarse"]

@@ -64,7 +64,7 @@ FIELD_OPTIONS: dict[str, str] = {
     "gyro_markov": "--states",
 }
 
-# Sections of the binding's configuration dict (``rotalign.align._core_config``).
+# Sections of the binding's configuration dict (``rotalign.align.core_config``).
 _CORE_SECTIONS = ("fine", "coarse", "align", "fine.encoder")
 
 # A message that starts with a bare (possibly dotted) identifier and a colon names a field; a

@@ -31,7 +31,7 @@ import numpy as np
 from rotalign import _core
 from rotalign import units as u
 from rotalign._errors import ConfigError
-from rotalign.align import AlignOptions, Tuning, _core_config
+from rotalign.align import AlignOptions, Tuning, core_config
 from rotalign.base import BaseMotion, SwayLine, fit_to_base
 from rotalign.config import SchemeSpec, SensorSpec, load_sensor
 from rotalign.schema import SCHEMA_VERSION
@@ -422,7 +422,7 @@ def monte_carlo(
         )
         motion = replace(motion, source="detected") if slow else motion
         _, opts, sway = fit_to_base(motion, opts, True, duration_s)
-    cfg, mode = _core_config(lat_deg, height_m, tun, opts, has_theta=True, sway=sway)
+    cfg, mode = core_config(lat_deg, height_m, tun, opts, has_theta=True, sway=sway)
     turn_on = {
         "gyro_bias": [turn_on_gyro_dph * u.DEG_PER_HOUR] * 3,
         "accel_bias": [turn_on_accel_ug * u.MICRO_G] * 3,
