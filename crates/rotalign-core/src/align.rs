@@ -364,12 +364,24 @@ pub fn align_sub_window(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResu
 }
 
 fn align_checked(log: &ImuLog, cfg: &AlignConfig, stationarity: bool) -> CoreResult<AlignResult> {
-    let given = cfg;
     validate(&cfg.fine)?;
     if log.len() < 10 {
         return Err(CoreError::data("log", "too short: at least 10 samples are needed"));
     }
+    // A quantised encoder's reading error is bounded but repeats from update to update: the
+    // aid's σ is raised to its floor (crate::lsb), for the checks and the filter alike.
+    let lsb = log.theta.as_deref().and_then(crate::lsb::encoder_lsb);
+    let floored = lsb.map(|q| AlignConfig {
+        fine: FineConfig { encoder: with_lsb_floor(cfg.fine.encoder, q), ..cfg.fine.clone() },
+        ..cfg.clone()
+    });
+    let unfloored_encoder = cfg.fine.encoder;
+    let cfg = floored.as_ref().unwrap_or(cfg);
+    let given = cfg;
     let (mut findings, mut diagnostics) = crate::checks::before_alignment(log, cfg);
+    if let Some(q) = lsb {
+        diagnostics.push(("encoder_lsb_rad", q));
+    }
     // A data finding already names the cause; the filter's monitors and odd biases would only be
     // its symptoms (and would name the wrong fix).
     let data_fault = !findings.is_empty();
@@ -434,10 +446,13 @@ fn align_checked(log: &ImuLog, cfg: &AlignConfig, stationarity: bool) -> CoreRes
     let p_phi = phi_covariance(&end.kf);
     let quant_var = quantization_heading_variance(cfg, log);
     let mut imu = estimate_of(&end.c_pn, &p_phi, quant_var);
-    let enc_var = match cfg.fine.encoder {
+    // The carrier heading takes θ at the last sample: its reading error once, the given reading
+    // σ (not the aid's raised floor, which is for the repeated updates) and, for a quantised
+    // column, the round-off of that one reading, uniform over a step: q²/12, aid on or off.
+    let enc_var = match unfloored_encoder {
         EncoderAid::Heading { sigma } | EncoderAid::Attitude { sigma } => sigma * sigma,
         EncoderAid::Off => 0.0,
-    };
+    } + lsb.map_or(0.0, |q| q * q / 12.0);
     let mut carrier =
         end.theta_end.map(|th| estimate_of(&(end.c_pn * rz(th).transpose()), &p_phi, enc_var + quant_var));
     let mut estimates = collect_estimates(&end.kf, &end.corrections);
@@ -519,6 +534,17 @@ enum Handover {
 /// The fine configuration actually run: its heading prior from the coarse σ (unless given) and,
 /// when that σ is beyond the linear limit, at least three passes; plus the coarse findings, and
 /// the formulation (beyond [`COARSE_SIGMA_WIDE`] the Gaussian sum of [`wide`]).
+/// The encoder aid with its σ raised to the floor of a column read in steps of `lsb` (rad).
+fn with_lsb_floor(aid: EncoderAid, lsb: f64) -> EncoderAid {
+    match aid {
+        EncoderAid::Heading { sigma } => EncoderAid::Heading { sigma: crate::lsb::quantised_encoder_sigma(sigma, lsb) },
+        EncoderAid::Attitude { sigma } => {
+            EncoderAid::Attitude { sigma: crate::lsb::quantised_encoder_sigma(sigma, lsb) }
+        }
+        EncoderAid::Off => EncoderAid::Off,
+    }
+}
+
 fn handover(cfg: &AlignConfig, coarse: &CoarseResult) -> CoreResult<(FineConfig, Vec<Finding>, Handover)> {
     let mut mode = Handover::Linear;
     let mut fine = cfg.fine.clone();

@@ -339,6 +339,9 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
         EncoderAid::Heading { sigma } | EncoderAid::Attitude { sigma } => sigma,
         EncoderAid::Off => DEFAULT_ENCODER_SIGMA,
     };
+    // A quantised column's reading error, bounded but repeating (crate::lsb), with the aid off too.
+    let sigma_enc =
+        crate::lsb::encoder_lsb(&theta).map_or(sigma_enc, |q| crate::lsb::quantised_encoder_sigma(sigma_enc, q));
     // Angle noise (the encoder's reading, the z gyro's angle quantisation) is white in the angle,
     // so in the increments it is MA(1): each reading enters two neighbouring rows with opposite
     // signs. The ARW is white per increment.

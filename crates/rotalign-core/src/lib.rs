@@ -12,6 +12,7 @@
 //! * [`sea`] — a moored ship's sway and the exact increments on it
 //! * [`sensor`] — the gyro/accelerometer error model, seeded streams
 //! * [`encoder`] — the encoder's error set of a simulated log (sense, scale, latency, LSB, offset)
+//! * [`lsb`] — the step of a quantised encoder column, and the aid's noise floor for it
 //! * [`modulation`] — period and window averages of each error term, predicted effects
 //! * [`strapdown`] — attitude and velocity update with coning/sculling
 //! * [`kalman`] — the error-state filter with named state blocks
@@ -37,6 +38,7 @@ pub mod error;
 pub mod findings;
 pub mod kalman;
 pub mod logfmt;
+pub mod lsb;
 pub mod modulation;
 pub mod montecarlo;
 pub mod noise;
