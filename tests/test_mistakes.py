@@ -110,7 +110,7 @@ def test_gyros_in_degrees_read_as_radians_name_gyro_units_first(
 def test_the_terminal_says_what_no_data_can_reveal(cli: Callable[..., Run], tmp_path: Path) -> None:
     # The IMU's yaw on its plate, a mapping turned about z and the encoder's zero leave every
     # sensor consistent: a 2 deg yaw on the plate is a 2 deg carrier heading error that no check
-    # sees, so the output says so on every run (README, "What the terminal output says").
+    # sees, so the output says so on every run (docs/guide.md, "What the terminal output says").
     log = simulate("improved", lat_deg=LAT, duration_s=120.0, sensor="paper", seed=23)
     path = tmp_path / "clean.csv"
     write_log(path, log)

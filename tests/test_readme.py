@@ -1,11 +1,11 @@
-"""Every shell command in the README runs as written (from a scratch directory).
+"""Every shell command in the README and the user guide runs as written (in a scratch directory).
 
 The commands are the code lines (indented code blocks and non-Python fences) that start with
 ``rotalign``, ``make``, ``pip`` or ``mkdir``, with backslash continuations joined, run in README
-order (later ones read what earlier ones wrote) in a temporary directory that links the
-repository's ``tests``, ``docs`` and ``examples`` so relative paths resolve. Skipped, each for
-a stated reason: ``make test`` and ``make demo`` (they run this suite, and the paper report,
-which take minutes), ``make wheel`` and the wheel's pip install (``test_wheel.py`` does
+order, then the guide's (later ones read what earlier ones wrote) in a temporary directory that
+links the repository's ``tests``, ``docs`` and ``examples`` so relative paths resolve. Skipped,
+each for a stated reason: ``make test`` and ``make demo`` (they run this suite, and the paper
+report, which take minutes), ``make wheel`` and the wheel's pip install (``test_wheel.py`` does
 exactly that), and synopsis lines with ``[optional]`` parts, which are not commands.
 """
 
@@ -30,11 +30,27 @@ SKIP = {
 _COMMAND = re.compile(r"^ {4,}(rotalign|make|pip|mkdir)(?: |$)")
 
 
+DOCUMENTS = ("README.md", "docs/guide.md")
+
+
 def readme_commands() -> list[str]:
-    """Return the README's shell commands in order, continuations joined."""
+    """Return the shell commands of the README, then of the guide, continuations joined."""
+    return [c for doc in DOCUMENTS for c in _commands(ROOT / doc)]
+
+
+def test_the_readme_is_a_door() -> None:
+    # The README says what rotalign is, how to install it, the two commands and a first run;
+    # the reference lives in docs/guide.md and docs/cli.md.
+    text = (ROOT / "README.md").read_text()
+    assert len(text.splitlines()) < 200
+    for target in ("docs/guide.md", "docs/cli.md", "docs/alignment.md", "docs/formats.md"):
+        assert f"]({target})" in text and (ROOT / target).is_file(), target
+
+
+def _commands(path: Path) -> list[str]:
     commands: list[str] = []
     fence: str | None = None
-    lines = (ROOT / "README.md").read_text().splitlines()
+    lines = path.read_text().splitlines()
     i = 0
     while i < len(lines):
         line = lines[i]
@@ -93,5 +109,5 @@ def test_every_readme_command_runs(tmp_path: Path) -> None:
 
 def test_skipped_commands_have_reasons() -> None:
     skipped = {c: _skip_reason(c) for c in readme_commands() if _skip_reason(c)}
-    assert "make test    # cargo test, clippy, rustfmt, ruff, mypy, pytest" in skipped
+    assert any(c.startswith("make test ") for c in skipped)
     assert all(skipped.values())

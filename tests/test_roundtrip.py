@@ -66,7 +66,7 @@ def test_psins_alias_header_reads_the_psins_excerpt() -> None:
     assert np.array_equal(log.dv, ref[:, 4:7])
     assert log.theta is None
     # Physics of the excerpt: 100 Hz, and a still carrier at 39.9 N, 50 m sees |f| = g =
-    # 9.80146 m/s^2 (the README's PSINS gravity); accel bias 20 ug and 1 ug/sqrt(Hz) noise
+    # 9.80146 m/s^2 (PSINS's gravity); accel bias 20 ug and 1 ug/sqrt(Hz) noise
     # move the 2 s mean by < 1e-3 m/s^2.
     assert np.allclose(np.diff(log.t), 0.01, rtol=0, atol=1e-12)
     f = np.linalg.norm(log.dv, axis=1) / 0.01

@@ -243,7 +243,7 @@ def test_sea_monte_carlo_subset_is_honest_and_near_the_bound(
 def test_the_recorded_rlg_vehicle_log_reads_still() -> None:
     # PSINS's ring-laser log of a still vehicle with disturbance bursts (people boarding):
     # bursts are not sway, and the robust scale ignores them (its first 480 s do show a
-    # 0.01 deg / 3 s rocking above the RLG's noise; see the README's "On a ship").
+    # 0.01 deg / 3 s rocking above the RLG's noise; see docs/guide.md, "On a ship").
     log = read_log(DATA / "psins-lasergyro" / "lasergyro.imu")
     assert detect_base(log).model == "still"
     assert np.isfinite(log.dtheta).all()
@@ -292,7 +292,7 @@ def test_a_swing_at_anchor_is_aligned_with_an_honest_sigma() -> None:
     # The gyros follow a slow yaw exactly; only the encoder aid (a constant carrier heading)
     # breaks. Default options detect the swing and turn the aid off: no warning, and the
     # answer within its sigma. 12 runs: RMS/sigma of heading, pitch, roll inside the two-sided
-    # 99 % chi-square band of N = 12 ([0.53, 1.53]); with the aid on it is ~15 (README).
+    # 99 % chi-square band of N = 12 ([0.53, 1.53]); with the aid on it is ~15 (docs/guide.md).
     from rotalign.align import AlignOptions
     from rotalign.montecarlo import chi_ratio_band, monte_carlo
 

@@ -633,7 +633,7 @@ class AlignResult:
         return align_result_repr(self)
 
     def to_dict(self) -> dict[str, Any]:
-        """Return the result JSON (README, "The result JSON"; ``rotalign schema align``).
+        """Return the result JSON (docs/guide.md, "The result JSON"; ``rotalign schema align``).
 
         Keys: ``imu``, ``carrier`` (when known), ``t_end_s``, ``theta_end_deg``, ``estimates``,
         ``coarse``, ``config``, ``warnings`` (``[{code, message, ...values}]``),
