@@ -8,6 +8,7 @@ run must get past that refusal (the advice is tested by following it).
 
 from __future__ import annotations
 
+import json
 import shlex
 from collections.abc import Callable
 from functools import cache
@@ -178,3 +179,32 @@ def test_axis_not_up_names_the_mapping_that_disagrees_and_each_advice_works(
     assert message.endswith("map it to U with --imu-axes")
     followed = cli("align", path, *LAT, "--imu-axes", "x=U,y=R,z=F")
     assert followed.rc == 0 and "axis_not_up" not in followed.err, followed.err
+
+
+def test_the_truth_is_judged_at_the_window_end_not_at_the_log_end(
+    cli: Callable[..., Run], tmp_path: Path
+) -> None:
+    # The simulator records the truth at the log's last sample. A window that ends earlier
+    # (--end-s) turns the IMU by another angle there: judged against the last sample it read
+    # as an error of the turn in between (tens of degrees), a false "error against the truth".
+    # On a still carrier the carrier attitude holds at any time and theta gives the IMU's.
+    path = tmp_path / "sim.csv"
+    assert cli("simulate", "--sensor", "paper", "--duration-s", "240", "--out", path).rc == 0
+    out = tmp_path / "cut.json"
+    r = cli("align", path, *LAT, "--sensor", "paper", "--end-s", "150.005", "--json", out)
+    assert r.rc == 0, r.err
+    truth = json.loads(out.read_text())["truth"]
+    for frame in ("imu", "carrier"):
+        # One seed at 4 sigma (a miss has probability 6e-5 for an honest sigma).
+        assert abs(truth[frame]["heading"]["error_over_sigma"]) < 4.0, truth[frame]
+    # On a swaying carrier the attitude at the window's end is not recorded: no truth block.
+    sea = tmp_path / "sea.csv"
+    assert (
+        cli(
+            "simulate", "--sensor", "paper", "--sea", "calm", "--duration-s", "240", "--out", sea
+        ).rc
+        == 0
+    )
+    out = tmp_path / "sea.json"
+    assert cli("align", sea, *LAT, "--sensor", "paper", "--end-s", "200", "--json", out).rc == 0
+    assert "truth" not in json.loads(out.read_text())

@@ -180,3 +180,38 @@ def test_lost_or_repeated_records_are_found_and_the_advice_works(
     truth = log.meta["truth"]["carrier"]["heading_deg"]
     err = ((d2["carrier"]["heading_deg"] - truth + 180.0) % 360.0 - 180.0) * 3600.0
     assert abs(err) <= 5.0 * d2["carrier"]["heading_sigma_arcsec"], err
+
+
+@pytest.mark.parametrize("scheme", ["continuous", "improved"])
+@pytest.mark.parametrize("run", [1, 5, 50])
+def test_a_run_of_lost_records_is_counted_and_the_advice_works(
+    cli: Callable[..., Run], tmp_path: Path, scheme: str, run: int
+) -> None:
+    # A run of m records lost at 240 s under counter time stamps: one row of the encoder fit
+    # steps by m samples' turn (m x 0.18 deg at 18 deg/s, 100 Hz). Before, only a single-sample
+    # step was counted: 50 lost on the improved scheme put the carrier heading 14,270" off at
+    # sigma 121" with no warning at all. Whole multiples of one sample's turn give the count.
+    log = simulate(scheme, lat_deg=LAT, duration_s=480.0, sensor="paper", seed=5)
+    assert log.theta is not None
+    keep = np.ones(len(log), dtype=bool)
+    keep[24_000 : 24_000 + run] = False
+    bad = replace(
+        log,
+        t=log.t[: int(keep.sum())],
+        dtheta=log.dtheta[keep],
+        dv=log.dv[keep],
+        theta=log.theta[keep],
+    )
+    path = tmp_path / "lost.csv"
+    write_log(path, bad)
+    _, d = _run(cli, path, tmp_path / "a.json")
+    found = next((w for w in d["warnings"] if w["code"] == "records_lost"), None)
+    assert found is not None, [w["code"] for w in d["warnings"]]
+    assert (found["lost"], found["repeated"]) == (run, 0)
+    assert abs(found["first_s"] - log.t[24_000]) <= 0.02, found["first_s"]
+    end = found["message"].split("--end-s ")[1].split()[0]
+    _, d2 = _run(cli, path, tmp_path / "b.json", "--end-s", end)
+    assert [w for w in d2["warnings"] if w["code"] != "short_window"] == [], d2["warnings"]
+    truth = log.meta["truth"]["carrier"]["heading_deg"]
+    err = ((d2["carrier"]["heading_deg"] - truth + 180.0) % 360.0 - 180.0) * 3600.0
+    assert abs(err) <= 5.0 * d2["carrier"]["heading_sigma_arcsec"], err

@@ -105,8 +105,9 @@ def _records_lost(v: dict[str, float]) -> str:
     lost, rep = v.get("lost", 0.0), v.get("repeated", 0.0)
     first = v.get("first_s", math.nan)
     end = f"--end-s {max(first - 1.0, 0.0):.6g} (before the first)" if math.isfinite(first) else ""
+    instants = v.get("instants", lost + rep)
     return (
-        f"the z gyro against the encoder steps by one sample's turn at {lost + rep:.0f} "
+        f"the z gyro against the encoder steps by whole samples' turns at {instants:.0f} "
         f"instant(s), first at {first:.6g} s: {lost:.0f} record(s) lost and {rep:.0f} repeated "
         "(time stamps made from a counter hide them; each shifts the gyro against the encoder "
         "and the carrier heading by that turn): re-export the log with its real time stamps, "

@@ -141,6 +141,15 @@ def truth_errors(
         return None
     out: dict[str, Any] = {"source": "simulation metadata (carrier attitude, encoder angle)"}
     imu_end = ((meta or {}).get("truth") or {}).get("imu_end")
+    # The recorded truth is at the log's last sample: a window that ends earlier (--end-s) is
+    # judged on what holds at any time (a still carrier's attitude), never on that last sample.
+    t_end = float(result.t_end_s)
+    at_last = isinstance(imu_end, dict) and abs(float(imu_end.get("t_s", t_end)) - t_end) <= 1e-6
+    swaying = bool((meta or {}).get("sea"))
+    if not at_last and isinstance(imu_end, dict):
+        if swaying:
+            return None  # the sway's attitude at the window's end is not recorded
+        imu_end = None
     if isinstance(imu_end, dict):
         # The simulator's own IMU attitude at the last sample: the installation tilt and the
         # true table angle included (the logged angle may carry encoder errors).
@@ -152,7 +161,7 @@ def truth_errors(
     if result.carrier is not None:
         # On a swaying carrier the truth is the instantaneous attitude at the last sample.
         end = ((meta or {}).get("truth") or {}).get("carrier_end")
-        if isinstance(end, dict) and (meta or {}).get("sea"):
+        if isinstance(end, dict) and swaying:
             carrier_truth = tuple(float(end[k]) for k in ("heading_deg", "pitch_deg", "roll_deg"))  # type: ignore[assignment]
         out["carrier"] = _errors(result.carrier, carrier_truth)
     return out

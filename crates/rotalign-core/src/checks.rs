@@ -101,6 +101,8 @@ pub struct EncoderFit {
     pub records_repeated: f64,
     /// First instant of such a step, s (NaN when none).
     pub first_step_s: f64,
+    /// Rows that step (a run of lost records is one row).
+    pub record_step_rows: f64,
     /// Middle of the log's last still stretch (the table at rest for longer than twice the
     /// hold), s from the log's start; None when it never rests.
     pub last_still_s: Option<f64>,
@@ -205,32 +207,35 @@ pub fn encoder_fit(log: &ImuLog, cfg: &AlignConfig) -> Option<EncoderFit> {
 
 /// Lost and repeated records from the fit's residuals. A record lost under counter time stamps
 /// takes one gyro increment θ̇·h out of ψ while the encoder, read a sample later, has it: the
-/// row's residual steps by −θ̇·h (repeated: +θ̇·h). A row counts when its residual is beyond 5σ
-/// of the rows' robust scatter (and of the noise floor) and within ±50 % of one sample's turn
-/// at the row's largest rate, of either sign. Returns (lost, repeated, first instant s).
-fn record_steps(residuals: &[f64], epochs: &[(f64, f64, f64)], h: f64, floor: f64) -> (f64, f64, f64) {
+/// row's residual steps by −θ̇·h (repeated: +θ̇·h), and a run of m lost records by −m·θ̇·h. A
+/// row counts when its residual is beyond 5σ of the rows' robust scatter (and of the noise
+/// floor) and at least half of one sample's turn at the row's largest rate, of either sign, as
+/// m = round(|r|/θ̇h) records (at least one). Returns (lost, repeated, first instant s, rows).
+fn record_steps(residuals: &[f64], epochs: &[(f64, f64, f64)], h: f64, floor: f64) -> (f64, f64, f64, f64) {
     if residuals.len() < 8 || residuals.len() != epochs.len() {
-        return (0.0, 0.0, f64::NAN);
+        return (0.0, 0.0, f64::NAN, 0.0);
     }
     let mut abs: Vec<f64> = residuals.iter().map(|r| r.abs()).collect();
     let mid = abs.len() / 2;
     let mad = *abs.select_nth_unstable_by(mid, f64::total_cmp).1;
     let band = BAND * (1.4826 * mad).max(floor);
-    let (mut lost, mut repeated, mut first) = (0.0, 0.0, f64::NAN);
+    let (mut lost, mut repeated, mut first, mut rows) = (0.0, 0.0, f64::NAN, 0.0);
     for (&r, &(t, mean_rate, peak)) in residuals.iter().zip(epochs) {
         let one = peak * h;
-        if r.abs() > band && (r.abs() - one).abs() < 0.5 * one {
+        if r.abs() > band && r.abs() >= 0.5 * one && one > 0.0 {
+            let m = (r.abs() / one).round().max(1.0);
             if r * mean_rate < 0.0 {
-                lost += 1.0;
+                lost += m;
             } else {
-                repeated += 1.0;
+                repeated += m;
             }
+            rows += 1.0;
             if first.is_nan() {
                 first = t;
             }
         }
     }
-    (lost, repeated, first)
+    (lost, repeated, first, rows)
 }
 
 /// The Cholesky factor L of a tridiagonal covariance (diagonal d_k, constant off-diagonal e):
@@ -387,6 +392,7 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
             records_lost: 0.0,
             records_repeated: 0.0,
             first_step_s: f64::NAN,
+            record_step_rows: 0.0,
             last_still_s,
         });
     };
@@ -423,6 +429,7 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
         records_lost: steps.0,
         records_repeated: steps.1,
         first_step_s: steps.2,
+        record_step_rows: steps.3,
         last_still_s,
     })
 }
@@ -1075,7 +1082,8 @@ fn encoder_findings(e: &EncoderFit, findings: &mut Vec<Finding>, diag: &mut Diag
     }
     // Lost or repeated records: the encoder scale and latency findings would be their symptom
     // (each record steps ψ − θ by a sample's turn, which the fit's ratio partly takes).
-    let records = e.records_lost + e.records_repeated > 0.0;
+    // A held column steps by whole samples' turns at every new reading: its own finding below.
+    let records = e.records_lost + e.records_repeated > 0.0 && e.hold_samples < 2.0;
     if units {
         findings.push(Finding::new("encoder_units", vec![ratio, ratio_sigma]));
     } else if (mag - 1.0).abs() > BAND * e.ratio_sigma && !records {
@@ -1084,7 +1092,12 @@ fn encoder_findings(e: &EncoderFit, findings: &mut Vec<Finding>, diag: &mut Diag
     if records {
         findings.push(Finding::new(
             "records_lost",
-            vec![("lost", e.records_lost), ("repeated", e.records_repeated), ("first_s", e.first_step_s)],
+            vec![
+                ("lost", e.records_lost),
+                ("repeated", e.records_repeated),
+                ("first_s", e.first_step_s),
+                ("instants", e.record_step_rows),
+            ],
         ));
         return;
     }
