@@ -208,6 +208,8 @@ def test_a_run_of_lost_records_is_counted_and_the_advice_works(
     found = next((w for w in d["warnings"] if w["code"] == "records_lost"), None)
     assert found is not None, [w["code"] for w in d["warnings"]]
     assert (found["lost"], found["repeated"]) == (run, 0)
+    # One cause, one warning: the latitude the missing turn corrupts is not reported beside it.
+    assert [w["code"] for w in d["warnings"]] == ["records_lost"]
     assert abs(found["first_s"] - log.t[24_000]) <= 0.02, found["first_s"]
     end = found["message"].split("--end-s ")[1].split()[0]
     _, d2 = _run(cli, path, tmp_path / "b.json", "--end-s", end)

@@ -1028,7 +1028,10 @@ pub fn before_alignment(log: &ImuLog, cfg: &AlignConfig) -> (Vec<Finding>, Diagn
         }
     }
 
-    // Latitude (meaningless when the axes or the gyro units are wrong: that finding names it).
+    // Latitude (meaningless when the axes or the gyro units are wrong: that finding names it;
+    // after lost records the fit's vertical share carries the missing turn, so a latitude
+    // finding would be their symptom: the statistics are still reported).
+    let records = findings.iter().any(|f| f.code == "records_lost");
     if !axis_bad && !gyro_units {
         if let Some(l) = latitude(cfg, &s, vertical, still) {
             diag.push(("lat_estimate_rad", l.estimate));
@@ -1042,6 +1045,7 @@ pub fn before_alignment(log: &ImuLog, cfg: &AlignConfig) -> (Vec<Finding>, Diagn
             match l.flipped {
                 // The flip explains what the given latitude does not (within 3σ): the triads
                 // disagree on their x/y axes, the cause a heading 180° off would have.
+                _ if records => {}
                 Some((lat_f, z_f)) if l.z.abs() > BAND && z_f < 3.0 => {
                     let mut v = values;
                     v.push(("lat_flipped_rad", lat_f));
