@@ -332,16 +332,17 @@ def write_log(
 
 def _other_unit(
     table: dict[str, tuple[bool, float]], declared: str, si_value: float, lo: float, hi: float
-) -> str | None:
-    """Return the unit of the declared kind (rate or increment) putting ``si_value`` in range.
+) -> tuple[str, float] | None:
+    """Return the unit of the declared kind (rate or increment) putting the samples in range.
 
     ``si_value`` is what the samples give when read in ``declared``; read in another unit of
-    the same kind they give ``si_value / scale(declared) * scale(other)``.
+    the same kind they give ``si_value / scale(declared) * scale(other)``, returned with it.
     """
     is_rate, scale = table.get(declared, (False, 1.0))
     for name, (rate, other) in table.items():
-        if name != declared and rate == is_rate and lo <= si_value / scale * other <= hi:
-            return name
+        value = si_value / scale * other
+        if name != declared and rate == is_rate and lo <= value <= hi:
+            return name, value
     return None
 
 
@@ -359,9 +360,8 @@ def _units_advice(
     read_as = f"the {columns} columns were read as {declared}"
     if better is None:
         return f"{read_as}; check the columns (--columns) and {option}"
-    is_rate, scale = table[declared]
-    value = si_value / scale * table[better][1]
-    return f"{read_as}; in {better} they give {shown(value)}: use {option} {better}"
+    unit, value = better
+    return f"{read_as}; in {unit} they give {shown(value)}: use {option} {unit}"
 
 
 def _time_resolution_hint(t: np.ndarray, repeated: bool) -> str:
