@@ -20,6 +20,7 @@ from rotalign.cli.common import (
     json_option,
     scheme_options,
     scheme_spec,
+    sensor_option,
     site_options,
 )
 from rotalign.output import table_to_stderr
@@ -38,12 +39,7 @@ __all__ = ["analyze"]
 )
 @site_options
 @attitude_options
-@click.option(
-    "--sensor",
-    default="paper",
-    show_default=True,
-    help="Sensor errors: 'paper' (the paper's set), 'ideal' or a TOML/JSON sensor file.",
-)
+@sensor_option("paper")
 @json_option
 def analyze(
     scheme: str,

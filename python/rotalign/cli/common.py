@@ -33,6 +33,7 @@ __all__ = [
     "scheme_options",
     "scheme_spec",
     "sea_options",
+    "sensor_option",
     "site_options",
 ]
 
@@ -166,6 +167,17 @@ log_options = _stack(
         "--imu-rate-hz", type=FINITE, default=100.0, show_default=True, help="IMU output rate, Hz."
     ),
 )
+
+
+def sensor_option(default: str) -> Callable[[F], F]:
+    """Return ``--sensor`` (a preset or a sensor file) with ``default``."""
+    return click.option(
+        "--sensor",
+        default=default,
+        show_default=True,
+        help="Sensor errors: 'ideal', 'paper' (the paper's set), 'mems' (tactical MEMS), "
+        "'rlg' (navigation RLG) or a TOML/JSON sensor file.",
+    )
 
 
 def _checked_output(ctx: click.Context, param: click.Parameter, value: Path | None) -> Any:

@@ -25,6 +25,7 @@ from rotalign.cli.common import (
     scheme_options,
     scheme_spec,
     sea_options,
+    sensor_option,
     site_options,
 )
 from rotalign.output import table_to_stderr
@@ -41,12 +42,7 @@ __all__ = ["montecarlo"]
 @log_options
 @site_options
 @attitude_options
-@click.option(
-    "--sensor",
-    default="paper",
-    show_default=True,
-    help="Simulated sensor errors: 'paper', 'ideal' or a sensor file.",
-)
+@sensor_option("paper")
 @click.option(
     "--tune",
     default=None,

@@ -19,19 +19,12 @@ from rotalign.cli.common import (
     scheme_options,
     scheme_spec,
     sea_options,
+    sensor_option,
     site_options,
 )
 from rotalign.io import write_log
 
 __all__ = ["simulate"]
-
-sensor_option = click.option(
-    "--sensor",
-    default="ideal",
-    show_default=True,
-    help="Sensor errors: 'ideal', 'paper' (the paper's set), 'mems' (tactical MEMS), "
-    "'rlg' (navigation RLG) or a TOML/JSON sensor file.",
-)
 
 
 def _checked_log_out(ctx: click.Context, param: click.Parameter, value: Path | None) -> Any:
@@ -144,7 +137,7 @@ def _command_line(scheme: str, opts: dict[str, Any], fixed: dict[str, Any]) -> s
 @log_options
 @site_options
 @attitude_options
-@sensor_option
+@sensor_option("ideal")
 @click.option(
     "--seed",
     type=click.IntRange(0, 2**64 - 1),
