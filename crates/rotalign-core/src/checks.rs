@@ -94,10 +94,10 @@ pub struct EncoderFit {
     pub hold_samples: f64,
     /// How stale the last reading may be: |θ̇| at the end times the hold, rad.
     pub stale_end: f64,
-    /// Rows whose residual steps by one sample's turn against the rate: records lost (the gyro
-    /// missed an increment the encoder saw) and repeated, and the first such instant, s.
+    /// Records lost (the gyro missed increments the encoder saw): the rows whose residual steps
+    /// against the rate by m whole samples' turns, m each.
     pub records_lost: f64,
-    /// Rows whose residual steps back by one sample's turn: a record repeated.
+    /// Records repeated: the rows whose residual steps with the rate by m samples' turns, m each.
     pub records_repeated: f64,
     /// First instant of such a step, s (NaN when none).
     pub first_step_s: f64,
