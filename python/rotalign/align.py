@@ -363,8 +363,11 @@ class AlignOptions:
         Initial heading 1-sigma of the fine filter, deg; None (default) = three times the
         coarse stage's own 1-sigma (the fine filter reads the coarse window again, so a 1-sigma
         prior would count it twice), whatever the window and latitude.
-    velocity_noise_mps : float
-        Zero-velocity measurement 1-sigma per update, m/s (1 mm/s on a turntable).
+    velocity_noise_mps : float or None
+        Zero-velocity measurement 1-sigma per update, m/s; None (default): the base's own
+        micro-motion, read from the log (the accelerometers' bounded velocity noise, its
+        estimate + 3 sigma, at least 1 um/s; 1 mm/s on a swaying base or a log too short to
+        tell).
     compensation : str
         Attitude algorithm: ``"auto"`` (the turntable algorithm, exact for a steady rotation
         about z, when the IMU turns more than 0.02 rad per sample, else one-plus-previous),
@@ -388,7 +391,7 @@ class AlignOptions:
     level_prior_arcsec: float = 60.0
     heading_prior_deg: float | None = None
     velocity_prior_mps: float = 0.1
-    velocity_noise_mps: float = 0.001
+    velocity_noise_mps: float | None = None
     compensation: str = "auto"
     coriolis: bool = True
     history_every_s: float = 1.0
@@ -398,6 +401,8 @@ class AlignOptions:
         """Check every field, naming it."""
         for name in ("kf_dt_s", "coarse_s", "encoder_sigma_arcsec", "velocity_noise_mps"):
             v = getattr(self, name)
+            if v is None and name == "velocity_noise_mps":
+                continue
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise ConfigError(f"{name}: expected a finite number > 0, got {v!r}")
         optional = ("heading_prior_deg",)
@@ -731,7 +736,8 @@ def core_config(
             x * u.DEG_PER_HOUR_PER_SQRT_HOUR for x in tuning.gyro_rrw_dph_per_sqrt_h
         ],
         "accel_bias_walk": [x * u.MICRO_G_PER_SQRT_HOUR for x in tuning.accel_rw_ug_per_sqrt_h],
-        "velocity_noise": options.velocity_noise_mps,
+        # 0: none given, the core takes the base's own from the log.
+        "velocity_noise": options.velocity_noise_mps or 0.0,
         "optional": states,
         "lever_arm": list(tuning.lever_arm_m),
         "encoder": {"mode": mode, "sigma": options.encoder_sigma_arcsec * u.ARCSEC},

@@ -78,7 +78,8 @@ pub struct FineConfig {
     pub sigma_lever_arm: f64,
     /// Process noise.
     pub noise: ProcessNoise,
-    /// Zero-velocity measurement 1σ per update, m/s.
+    /// Zero-velocity measurement 1σ per update, m/s; 0: the base's own, from the log
+    /// ([`fine::zero_velocity_sigma`], resolved by [`align`]).
     pub velocity_noise: f64,
     /// Optional state blocks beyond φ, δv, ε, ∇.
     pub optional: Vec<Block>,
@@ -320,7 +321,10 @@ pub struct AlignResult {
 
 fn validate(cfg: &FineConfig) -> CoreResult<()> {
     positive("kf step", cfg.kf_dt)?;
-    positive("velocity noise", cfg.velocity_noise)?;
+    // 0: none given, the log's own (fine::zero_velocity_sigma).
+    if !(cfg.velocity_noise >= 0.0 && cfg.velocity_noise.is_finite()) {
+        return Err(CoreError::invalid("velocity noise", "a finite value >= 0 (0: from the log)"));
+    }
     if cfg.passes == 0 || cfg.passes.is_multiple_of(2) {
         return Err(CoreError::invalid("passes", "an odd number of passes (1, 3, 5, ...)"));
     }
@@ -410,6 +414,12 @@ fn align_checked(log: &ImuLog, cfg: &AlignConfig, stationarity: bool) -> CoreRes
         // (it makes the monitors and the latitude check cry wolf), not a symptom.
         findings.extend(tuning_mismatch(ne, &fine_cfg));
     }
+    if fine_cfg.velocity_noise == 0.0 {
+        // None given: the base's own bounded velocity noise (fine::zero_velocity_sigma).
+        fine_cfg.velocity_noise =
+            fine::zero_velocity_sigma(noise.as_ref().map(|ne| &ne.accel_velocity), fine_cfg.sway.is_some());
+    }
+    diagnostics.push(("zero_velocity_sigma_mps", fine_cfg.velocity_noise));
     // The attitude algorithm for this log's rotation per sample (`Auto` resolved once).
     let max_step_z = log.dtheta.iter().fold(0.0_f64, |m, d| m.max(d[2].abs()));
     fine_cfg.compensation = fine_cfg.compensation.for_log(max_step_z);

@@ -32,6 +32,9 @@ use crate::truth::ImuLog;
 pub const BLOCKS: usize = 8;
 /// Fewest clusters a cluster size must have to enter the fit.
 pub const MIN_CLUSTERS: usize = 64;
+/// A second difference's square below this share of its sums' mean square is rounding residue
+/// (1e3·ε², ε the f64 epsilon), not noise.
+const RESIDUE: f64 = 5e-29;
 /// Squares above this many times their 90th percentile are outliers (corners, bursts).
 const OUTLIER_FACTOR: f64 = 10.0;
 
@@ -69,6 +72,11 @@ pub struct NoiseEstimate {
     pub sample_interval: f64,
 }
 
+/// Mean square of a series (0 for none).
+fn mean_square(x: &[f64]) -> f64 {
+    x.iter().map(|v| v * v).sum::<f64>() / x.len().max(1) as f64
+}
+
 /// Second differences of consecutive cluster sums.
 fn second_differences(sums: &[f64]) -> Vec<f64> {
     sums.windows(3).map(|w| w[2] - 2.0 * w[1] + w[0]).collect()
@@ -78,9 +86,16 @@ fn second_differences(sums: &[f64]) -> Vec<f64> {
 /// square after dropping the values above [`OUTLIER_FACTOR`] × their 90th percentile (a
 /// Gaussian's square exceeds 27× its 90th percentile, χ²₁ 2.71, with probability 2e-7, so the
 /// bulk is kept whole; quantised increments, whose squares are a few discrete values, keep
-/// their mean).
-fn robust_variance(d2: &[f64], keep: &[bool]) -> Option<f64> {
-    let mut sq: Vec<f64> = d2.iter().zip(keep).filter(|(_, k)| **k).map(|(v, _)| v * v).collect();
+/// their mean). Squares below [`RESIDUE`] × `scale` (the mean square of the summed values) are
+/// the round-off of pulses that cancel exactly, not noise, and count as zero: a pulse counter's
+/// cluster sums that hold the same pulses left ~1e-44 rad² against ~1e-10 for one pulse, and
+/// that residue as the 90th percentile made every real pulse an outlier; the level's V then
+/// read 1e-44, as a weight 1/V² it cancelled the line's determinant, and the whole log's noise
+/// estimate was lost (an RLG, still, at 50 Hz and 0°N).
+fn robust_variance(d2: &[f64], keep: &[bool], scale: f64) -> Option<f64> {
+    let zero = RESIDUE * scale;
+    let square = |v: &f64| if v * v <= zero { 0.0 } else { v * v };
+    let mut sq: Vec<f64> = d2.iter().zip(keep).filter(|(_, k)| **k).map(|(v, _)| square(v)).collect();
     if sq.len() < MIN_CLUSTERS {
         return None;
     }
@@ -136,7 +151,7 @@ fn white_and_angle(x: &[f64], h: f64, masks: &[Vec<bool>]) -> Option<(f64, f64, 
     let (mut levels, mut silent) = (0, 0);
     let mut points: Vec<(f64, f64, f64)> = Vec::new();
     for keep in masks {
-        let Some(v) = robust_variance(&second_differences(&sums), keep) else { break };
+        let Some(v) = robust_variance(&second_differences(&sums), keep, mean_square(&sums)) else { break };
         silent += usize::from(v == 0.0);
         if v > 0.0 {
             let (mf, w) = (m as f64, (n / m) as f64 / (v * v));
@@ -212,7 +227,8 @@ pub fn estimate(log: &ImuLog) -> Option<NoiseEstimate> {
             let k = axes.len() as f64;
             let mut sum = 0.0;
             for i in axes {
-                sum += robust_variance(&second_differences(&axis(data, i)), masks.first()?)?;
+                let x = axis(data, i);
+                sum += robust_variance(&second_differences(&x), masks.first()?, mean_square(&x))?;
             }
             Some((sum / k / (6.0 * h)).sqrt())
         };
@@ -320,6 +336,19 @@ mod tests {
         assert!((a / (q / 12f64.sqrt()) - 1.0).abs() < 0.15, "{a}");
         assert!(misfit < 0.5 * MISFIT_GATE, "{misfit}");
         assert!((n / 5e-6 - 1.0).abs() < 0.1, "{n}");
+    }
+
+    // A pulse counter's cluster sums: most second differences cancel but for the round-off of
+    // the sums (1e-21 rad against sums of 2e-5 rad), one in twelve is a pulse (q = 9.7e-6
+    // rad). The residue is no noise: the variance is the pulses' share, q²/12, not the
+    // residue's (which as the 90th percentile made the pulses outliers: V = 1e-42).
+    #[test]
+    fn round_off_residue_is_no_noise() {
+        let q = 2.0 * crate::units::ARCSEC;
+        let d2: Vec<f64> = (0..1200).map(|k| if k % 12 == 0 { q } else { 1e-21 * (k % 5) as f64 }).collect();
+        let keep = vec![true; d2.len()];
+        let v = robust_variance(&d2, &keep, (2.0 * q) * (2.0 * q)).unwrap();
+        assert!((v / (q * q / 12.0) - 1.0).abs() < 1e-9, "{v}");
     }
 
     // Not the model: an undithered pulse counter (2" pulses, the angle moving 0.2" a sample, so

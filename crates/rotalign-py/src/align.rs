@@ -171,7 +171,8 @@ fn fine_from_dict(d: &Bound<'_, PyDict>) -> PyResult<FineConfig> {
             accel_bias_walk: nn3("accel_bias_walk")?,
             gyro_markov,
         },
-        velocity_noise: scalar(d, "velocity_noise", p, positive, POS, 0.001)?,
+        // 0: from the log (the core resolves it).
+        velocity_noise: scalar(d, "velocity_noise", p, non_negative, NON_NEG, 0.0)?,
         optional,
         lever_arm: triple(d, "lever_arm", p, crate::dictargs::finite, crate::dictargs::FINITE)?.into(),
         encoder,

@@ -349,9 +349,9 @@ filter_options = _stack(
     click.option(
         "--sigma-v-mps",
         type=FINITE,
-        default=0.001,
-        show_default=True,
-        help="Zero-velocity measurement 1-sigma per update, m/s (1 mm/s: turntable).",
+        default=None,
+        help="Zero-velocity measurement 1-sigma per update, m/s [default: the base's own "
+        "micro-motion, read from the log].",
     ),
 )
 

@@ -9,7 +9,7 @@
 //! measurement sees), then the specification's remaining terms as considered (Schmidt) blocks.
 
 use super::model::{Discretizer, StepInputs};
-use super::monitor::Monitor;
+use super::monitor::{family_gate, Monitor};
 use super::{EncoderAid, FineConfig, History};
 use crate::attitude::{quat_from_rotvec, rotvec_from_dcm, rz, skew};
 use crate::earth::Site;
@@ -401,6 +401,38 @@ impl Stream {
     }
 }
 
+/// Least zero-velocity measurement 1σ taken from a log, m/s: a numerical floor far below any
+/// accelerometer's one-step velocity noise (a navigation-grade 10 µg/√Hz gives 31 µm/s over a
+/// 0.1 s step), so it leaves the innovation variance to the accelerometer noise.
+pub const VELOCITY_NOISE_FLOOR: f64 = 1e-6;
+/// Zero-velocity 1σ on a swaying base (m/s): the sway model's linear motion holds the ship's
+/// velocity, this what its second-order lines do not (tuned with it, docs/alignment.md).
+pub const SWAY_VELOCITY_NOISE: f64 = 1e-3;
+/// Zero-velocity 1σ when the log cannot tell (too short for [`crate::noise::estimate`]), m/s:
+/// the turntable value the filter was first tuned with, which overbounds every grade.
+pub const FALLBACK_VELOCITY_NOISE: f64 = 1e-3;
+
+/// The zero-velocity measurement 1σ (m/s) when none is given.
+///
+/// On a still base the innovation of v = 0 at the axis is the strapdown's velocity error,
+/// which the state carries (the accelerometer white noise integrated over the step, VRW²·Δt,
+/// and the tilt and bias terms), plus what does not accumulate: the base's own micro-motion
+/// and the accelerometers' round-off, a velocity noise bounded at every sample. That bounded
+/// part is the measurement's noise, and the log's accelerometer increments show it as the
+/// intercept of their cluster line ([`crate::noise`], `accel_velocity`); its estimate + 3σ is
+/// taken, at least [`VELOCITY_NOISE_FLOOR`]. The turntable's 1 mm/s that was used before
+/// overbounded a still base 30-fold (a 31 µm/s step noise: mean NIS 0.015 on a FOG, so a
+/// disturbance tripped the monitor only at a 60× rise); the real PSINS RLG log, whose vehicle
+/// vibrates, gives about 1 mm/s this way.
+pub fn zero_velocity_sigma(bounded: Option<&crate::noise::Term>, swaying: bool) -> f64 {
+    if swaying {
+        return SWAY_VELOCITY_NOISE;
+    }
+    bounded
+        .filter(|b| b.value.is_finite() && b.sigma.is_finite())
+        .map_or(FALLBACK_VELOCITY_NOISE, |b| (b.value + 3.0 * b.sigma).max(VELOCITY_NOISE_FLOOR))
+}
+
 /// Velocity of the rotation-axis point, v̂ − C_p^n (ω × r̂), and its Jacobian C[ω×] with
 /// respect to the lever arm.
 fn axis_velocity(
@@ -571,14 +603,27 @@ pub fn run_pass(
         EncoderAid::Off => 0.0,
     };
     let mon = &cfg.monitor;
+    // Each stream's gate holds the family-wise false-alarm probability over its updates.
+    let steps_expected = log.t.last().map_or(0.0, |t| (t - log.t_start) / cfg.kf_dt);
+    let encoder_rows = if matches!(cfg.encoder, EncoderAid::Attitude { .. }) { 3.0 } else { 1.0 };
     let mut velocity = Stream {
         r: cfg.velocity_noise * cfg.velocity_noise,
-        monitor: Monitor::new("innovation_velocity", Some("disturbance"), mon.window_s, mon.gate),
+        monitor: Monitor::new(
+            "innovation_velocity",
+            Some("disturbance"),
+            mon.window_s,
+            family_gate(mon.gate, 3.0 * steps_expected),
+        ),
         absorb_in_velocity: true,
     };
     let mut encoder = Stream {
         r: sigma_enc * sigma_enc,
-        monitor: Monitor::new("innovation_encoder", None, mon.window_s, mon.gate),
+        monitor: Monitor::new(
+            "innovation_encoder",
+            None,
+            mon.window_s,
+            family_gate(mon.gate, encoder_rows * steps_expected),
+        ),
         absorb_in_velocity: false,
     };
     let mut disc = Discretizer::new(kf.layout.len());

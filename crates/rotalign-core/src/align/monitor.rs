@@ -13,8 +13,12 @@
 //! [`BURST_JOIN_S`] form a burst interval. Down-weighted updates are left out of the window
 //! NIS (they are reported as bursts instead), unless they cover so much of the log that the
 //! stream as a whole is suspect ([`SUSPECT_FRACTION`]).
+//!
+//! A burst is itself a finding, so the per-update gate is also a test: on a consistent stream
+//! the chance that any of its n updates exceeds the gate must stay within [`FAMILY_ALPHA`]
+//! ([`family_gate`]), or a long clean log raises `disturbance` by chance alone.
 
-use crate::findings::{chi2_upper, Finding};
+use crate::findings::{chi2_upper, normal_quantile, Finding};
 
 /// Family-wise probability that a clean log raises a window finding.
 pub const FAMILY_ALPHA: f64 = 1e-3;
@@ -22,6 +26,19 @@ pub const FAMILY_ALPHA: f64 = 1e-3;
 pub const BURST_JOIN_S: f64 = 1.0;
 /// Share of down-weighted updates above which the whole stream is reported as inconsistent.
 pub const SUSPECT_FRACTION: f64 = 0.05;
+
+/// The per-update NIS gate of a stream of `updates` scalar updates: the configured gate, raised
+/// to the χ²₁ quantile at [`FAMILY_ALPHA`]/n (Bonferroni: ν/√s is a standard normal on a
+/// consistent stream, so P(ν²/s > z²) = 2(1 − Φ(z)) per update). With a consistent
+/// zero-velocity model (NIS about 1) and the fixed 25 a 1,800 s log of 54,000 updates would
+/// show one update beyond it with a chance of 3 %.
+pub fn family_gate(configured: f64, updates: f64) -> f64 {
+    if !(updates >= 1.0) {
+        return configured;
+    }
+    let z = normal_quantile(1.0 - 0.5 * FAMILY_ALPHA / updates);
+    configured.max(z * z)
+}
 
 /// One closed window: start and end time (s), NIS sum and degrees of freedom.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -174,6 +191,17 @@ impl Monitor {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    // The gate is the χ²₁ quantile at α/n: z² with 2(1 − Φ(z)) = α/n. α/n = 1e-3/54,000
+    // = 1.85e-8 gives z = 5.627 (normal table, A&S 26.2.23 inverted to 1e-4), 31.66; a short
+    // stream keeps the configured gate (χ²₁ at 1e-3/100 is 15.1 < 25).
+    #[test]
+    fn the_gate_holds_the_family_alpha() {
+        let g = family_gate(25.0, 54_000.0);
+        assert!((g.sqrt() - 5.627).abs() < 0.005, "{g}");
+        assert_eq!(family_gate(25.0, 100.0), 25.0);
+        assert_eq!(family_gate(25.0, 0.0), 25.0);
+    }
 
     // NIS values of a consistent stream (here exactly 1 per update, the expectation) raise
     // nothing; a window of NIS 4 per update over 100 updates is far above the χ²₁₀₀ bound
