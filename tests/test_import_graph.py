@@ -15,7 +15,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 KNOWN_PYTHON: set[frozenset[str]] = set()
-KNOWN_RUST = {frozenset({"align", "checks"})}
+KNOWN_RUST: set[frozenset[str]] = set()
 
 
 def _tool():  # noqa: ANN202 - a module object

@@ -16,12 +16,13 @@
 mod common;
 
 use nalgebra::Vector3;
-use rotalign_core::align::{align, AlignConfig, EncoderAid};
+use rotalign_core::align::{AlignConfig, EncoderAid};
 use rotalign_core::attitude::dcm_from_heading_pitch_roll;
 use rotalign_core::checks::before_alignment;
 use rotalign_core::earth::Site;
 use rotalign_core::kalman::Block;
 use rotalign_core::montecarlo::{run, Scenario};
+use rotalign_core::pipeline::align;
 use rotalign_core::scheme::{Scheme, SchemeKind, SchemeParams};
 use rotalign_core::sensor::{apply, SensorModel};
 use rotalign_core::truth::{generate, Carrier, ImuLog, TruthConfig};

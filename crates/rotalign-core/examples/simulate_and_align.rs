@@ -16,10 +16,11 @@
 use nalgebra::Vector3;
 use rotalign_core::align::coarse::{CoarseConfig, CoarseMethod};
 use rotalign_core::align::{
-    align, AlignConfig, EncoderAid, FineConfig, HeadingPrior, MonitorConfig, ProcessNoise, SpecPriors,
+    AlignConfig, EncoderAid, FineConfig, HeadingPrior, MonitorConfig, ProcessNoise, SpecPriors,
 };
 use rotalign_core::attitude::dcm_from_heading_pitch_roll;
 use rotalign_core::earth::{Site, OMEGA_IE};
+use rotalign_core::pipeline::align;
 use rotalign_core::scheme::{Scheme, SchemeKind, SchemeParams};
 use rotalign_core::sensor::{apply, SensorModel};
 use rotalign_core::strapdown::Compensation;

@@ -4,9 +4,11 @@
 //! Sub-modules: [`coarse`] (the two coarse methods and their error estimate), [`model`] (F, Q
 //! of the stationary error model and their discretisation), [`fine`] (one filter pass).
 //!
-//! API: [`AlignConfig`] = [`coarse::CoarseConfig`] + [`FineConfig`] + site; [`align`] runs the
-//! lot on an [`ImuLog`] and returns an [`AlignResult`] (final attitude of the IMU and, when the
-//! log has θ, of the carrier, each with 1σ; estimated sensor errors with 1σ; the history).
+//! API: [`run_filter`] runs the coarse and fine stages on an [`ImuLog`] with an [`AlignConfig`]
+//! (defined in [`crate::config`], re-exported here) and returns an [`AlignResult`] (final
+//! attitude of the IMU and, when the log has θ, of the carrier, each with 1σ; estimated sensor
+//! errors with 1σ; the history) with the monitors' findings. Users call
+//! [`crate::pipeline::align`], which runs the data checks around it.
 //!
 //! Multi-pass (docs/theory.md §2.6): passes = 1, 3, 5 … run forward, backward, forward … over the
 //! stored data; each pass starts from the previous one's attitude and sensor-error estimates
@@ -21,149 +23,17 @@ pub mod sway;
 pub mod wide;
 
 use crate::attitude::{heading_pitch_roll_from_dcm, quat_from_rotvec, rz};
-use crate::earth::Site;
+pub use crate::config::{
+    AlignConfig, AttitudePrior, DriftProfile, EncoderAid, Estimate, FineConfig, HeadingPrior, MonitorConfig,
+    ProcessNoise, SpecPriors, COARSE_PRIOR_SCALE,
+};
 use crate::error::{positive, CoreError, CoreResult};
 use crate::findings::{Diagnostics, Finding};
 use crate::kalman::{Block, Kalman};
-use crate::strapdown::Compensation;
 use crate::truth::ImuLog;
-use coarse::{CoarseConfig, CoarseResult};
+use coarse::CoarseResult;
 use fine::{new_filter, run_pass, Corrections, PassStart};
-pub use model::{DriftProfile, ProcessNoise, SpecPriors};
 use nalgebra::{Matrix3, Vector3};
-
-/// Encoder aiding of the fine filter (docs/theory.md §2.4).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum EncoderAid {
-    /// No encoder measurement.
-    Off,
-    /// Heading constancy of the carrier: φ_U − φ_U(0), with the encoder error 1σ (rad).
-    Heading {
-        /// Encoder-measurement 1σ, rad.
-        sigma: f64,
-    },
-    /// Constancy of the whole carrier attitude: φ − φ(0).
-    Attitude {
-        /// Encoder-measurement 1σ, rad.
-        sigma: f64,
-    },
-}
-
-/// Fine-alignment settings, SI.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FineConfig {
-    /// Kalman step, s (decoupled from the IMU rate).
-    pub kf_dt: f64,
-    /// Coning/sculling compensation of the strapdown.
-    pub compensation: Compensation,
-    /// Keep the Coriolis block of the δv equation.
-    pub coriolis: bool,
-    /// Initial 1σ of the level angles, rad.
-    pub sigma_level: f64,
-    /// Initial 1σ of the heading, rad.
-    pub sigma_heading: f64,
-    /// Initial 1σ of each velocity component, m/s.
-    pub sigma_velocity: f64,
-    /// Initial 1σ of the gyro biases (turn-on repeatability), rad/s.
-    pub sigma_gyro_bias: [f64; 3],
-    /// Initial 1σ of the accelerometer biases, m/s².
-    pub sigma_accel_bias: [f64; 3],
-    /// Initial 1σ of δK_z (optional block).
-    pub sigma_gyro_scale_z: f64,
-    /// Initial 1σ of δK_a,z (optional block).
-    pub sigma_gyro_asymmetry_z: f64,
-    /// Initial 1σ of M_xz, M_yz, rad (optional block).
-    pub sigma_axis_misalignment: f64,
-    /// Initial 1σ of each lever-arm component, m (optional block).
-    pub sigma_lever_arm: f64,
-    /// Process noise.
-    pub noise: ProcessNoise,
-    /// Zero-velocity measurement 1σ per update, m/s.
-    pub velocity_noise: f64,
-    /// Optional state blocks beyond φ, δv, ε, ∇.
-    pub optional: Vec<Block>,
-    /// Known lever arm of the accelerometers from the axis (compensated), p frame, m.
-    pub lever_arm: Vector3<f64>,
-    /// Encoder aiding.
-    pub encoder: EncoderAid,
-    /// Number of passes (odd).
-    pub passes: usize,
-    /// Interval between history records, s (0 = every filter step).
-    pub history_every: f64,
-    /// The sensor specification's further terms (scale factors, asymmetries, misalignments,
-    /// drift profiles): estimated when in `optional`, otherwise considered so that σ covers them.
-    pub spec: SpecPriors,
-    /// Innovation monitoring.
-    pub monitor: MonitorConfig,
-    /// The coarse stage's joint covariance of (φ, ∇), set by the hand-over (None: the
-    /// diagonal priors above).
-    pub attitude_prior: Option<AttitudePrior>,
-    /// The log's own bounded gyro angle noise per sample (dither, vibration, quantisation),
-    /// rad, 1σ; set by [`align`] from [`crate::noise::estimate`] (0: none known).
-    pub log_angle_noise: f64,
-    /// A swaying base's model (None: a still base). Needs the encoder angle; the coarse stage
-    /// then solves for the lever arm and sets the linear-motion lines (module [`sway`]).
-    pub sway: Option<sway::SwayModel>,
-}
-
-/// A full initial covariance of the attitude error and its correlation with the accelerometer
-/// bias (from the coarse stage).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct AttitudePrior {
-    /// Covariance of φ (E, N, U), rad².
-    pub phi: Matrix3<f64>,
-    /// Cov(φ, ∇) (∇ in the p frame), rad·m/s², for an accelerometer-bias 1σ of `accel_sigma`.
-    pub phi_accel: Matrix3<f64>,
-    /// The bias 1σ `phi_accel` assumes, m/s²; the filter's own ∇ prior rescales it.
-    pub accel_sigma: f64,
-}
-
-/// Innovation-monitor settings of the fine filter.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MonitorConfig {
-    /// Window of the NIS test, s.
-    pub window_s: f64,
-    /// Per-update NIS above which an update is down-weighted (25: a 5σ innovation).
-    pub gate: f64,
-}
-
-impl Default for MonitorConfig {
-    fn default() -> Self {
-        Self { window_s: 10.0, gate: 25.0 }
-    }
-}
-
-/// Everything alignment needs besides the data.
-#[derive(Clone, Debug, PartialEq)]
-pub struct AlignConfig {
-    /// Where the carrier stands.
-    pub site: Site,
-    /// Coarse stage.
-    pub coarse: CoarseConfig,
-    /// Fine stage.
-    pub fine: FineConfig,
-    /// A known C_p^n at the start of the log; when given, the coarse stage only reports.
-    pub initial_c_pn: Option<Matrix3<f64>>,
-    /// Where the fine filter's initial heading σ comes from.
-    pub heading_prior: HeadingPrior,
-}
-
-/// Source of the fine filter's initial heading 1σ.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum HeadingPrior {
-    /// `FineConfig::sigma_heading` as given (an explicit prior).
-    Given,
-    /// From the coarse stage's own σ_heading, times [`COARSE_PRIOR_SCALE`] (the default of the
-    /// CLI and Python API); ignored when `initial_c_pn` is given.
-    FromCoarse,
-}
-
-/// The fine filter's heading prior is this many coarse σ. The coarse window is part of the log
-/// the fine filter reads again, so the coarse σ is not independent information: as a prior at
-/// 1σ it would count the coarse window twice (−10% on the final σ of a 480 s log with a 60 s
-/// window, below the white-noise bound). At 3σ the prior still covers the coarse error, and the
-/// twice-counted share is 1/9 of the coarse information (≤ 1.5% on σ).
-pub const COARSE_PRIOR_SCALE: f64 = 3.0;
 
 /// Largest coarse heading σ a single linearised fine pass is started from, rad. A 3σ start
 /// error ψ makes the neglected second-order terms of the small-angle φ model (1 − cos ψ against
@@ -192,17 +62,6 @@ pub struct AttitudeEstimate {
     pub roll: f64,
     /// 1σ of heading, pitch, roll, rad.
     pub sigma: [f64; 3],
-}
-
-/// One estimated sensor-error block with 1σ (SI; names as [`Block::name`]).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Estimate {
-    /// Block name.
-    pub name: &'static str,
-    /// Values.
-    pub value: Vec<f64>,
-    /// 1σ.
-    pub sigma: Vec<f64>,
 }
 
 /// The filter history, one row per record (columns as arrays).
@@ -352,39 +211,61 @@ fn validate(cfg: &FineConfig) -> CoreResult<()> {
     Ok(())
 }
 
-/// Align: coarse on the first seconds, then the fine filter over the whole log.
-pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
-    align_checked(log, cfg, true)
+/// Whether the filter stage searches the whole circle when the coarse heading is beyond the
+/// linear filter's range.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Search {
+    /// Above [`COARSE_SIGMA_WIDE`] the Gaussian sum of [`wide`] answers.
+    Circle,
+    /// The linear filter only; above its range the run is refused. For the sub-windows of a
+    /// check: a half whose heading is that wide has no power to show a change of the bias.
+    LinearOnly,
 }
 
-/// [`align`] without the bias-stationarity check: the check's own runs on the log's halves
-/// ([`crate::checks::bias_stationarity`]).
-pub fn align_sub_window(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
-    align_checked(log, cfg, false)
+/// What the filter stage hands back to [`crate::pipeline`].
+#[derive(Clone, Debug)]
+pub struct FilterRun {
+    /// The answer. Its findings are the filter stage's own (hand-over, tuning, coning); its
+    /// diagnostics the stage's statistics.
+    pub result: AlignResult,
+    /// The innovation monitors' findings, kept apart: they are only symptoms when a data check
+    /// already names a cause.
+    pub monitor_findings: Vec<Finding>,
+    /// The configuration as run: the encoder floor and the hand-over applied.
+    pub config: AlignConfig,
 }
 
-fn align_checked(log: &ImuLog, cfg: &AlignConfig, stationarity: bool) -> CoreResult<AlignResult> {
+/// The step of a quantised encoder column (rad) and the configuration with the aid's σ raised
+/// to its floor (crate::lsb): the reading error is bounded but repeats from update to update.
+/// None when θ is absent or not quantised. The checks and the filter read the same floor.
+pub fn encoder_floor(log: &ImuLog, cfg: &AlignConfig) -> Option<(f64, AlignConfig)> {
+    let q = log.theta.as_deref().and_then(crate::lsb::encoder_lsb)?;
+    let fine = FineConfig { encoder: with_lsb_floor(cfg.fine.encoder, q), ..cfg.fine.clone() };
+    Some((q, AlignConfig { fine, ..cfg.clone() }))
+}
+
+/// Refuse a configuration or a log the filter cannot run on, before anything reads them.
+pub fn check_inputs(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<()> {
     validate(&cfg.fine)?;
     if log.len() < 10 {
         return Err(CoreError::data("log", "too short: at least 10 samples are needed"));
     }
-    // A quantised encoder's reading error is bounded but repeats from update to update: the
-    // aid's σ is raised to its floor (crate::lsb), for the checks and the filter alike.
-    let lsb = log.theta.as_deref().and_then(crate::lsb::encoder_lsb);
-    let floored = lsb.map(|q| AlignConfig {
-        fine: FineConfig { encoder: with_lsb_floor(cfg.fine.encoder, q), ..cfg.fine.clone() },
-        ..cfg.clone()
-    });
+    Ok(())
+}
+
+/// The filter stage: coarse on the first seconds, then the fine filter over the whole log
+/// (no data checks: [`crate::pipeline::align`] runs them around it).
+pub fn run_filter(log: &ImuLog, cfg: &AlignConfig, search: Search) -> CoreResult<FilterRun> {
+    check_inputs(log, cfg)?;
+    let floored = encoder_floor(log, cfg);
+    let lsb = floored.as_ref().map(|(q, _)| *q);
     let unfloored_encoder = cfg.fine.encoder;
-    let cfg = floored.as_ref().unwrap_or(cfg);
-    let given = cfg;
-    let (mut findings, mut diagnostics) = crate::checks::before_alignment(log, cfg);
+    let cfg = floored.as_ref().map_or(cfg, |(_, c)| c);
+    let mut findings = Vec::new();
+    let mut diagnostics = Diagnostics::new();
     if let Some(q) = lsb {
         diagnostics.push(("encoder_lsb_rad", q));
     }
-    // A data finding already names the cause; the filter's monitors and odd biases would only be
-    // its symptoms (and would name the wrong fix).
-    let data_fault = !findings.is_empty();
     let coarse =
         coarse::coarse_align_on_base(log, &cfg.site, &cfg.coarse, &cfg.fine.lever_arm, cfg.fine.sway.as_ref())?;
     let (mut fine_cfg, handover_findings, mode) = handover(cfg, &coarse)?;
@@ -433,7 +314,7 @@ fn align_checked(log: &ImuLog, cfg: &AlignConfig, stationarity: bool) -> CoreRes
         Handover::Linear => run_passes(log, cfg, &start, 0)?,
         // A sub-window of the stationarity check is not worth a search of the circle: a half
         // whose heading is that wide has no power to show a change of the bias.
-        Handover::Wide if !stationarity => {
+        Handover::Wide if search == Search::LinearOnly => {
             return Err(CoreError::data("sub-window", "heading beyond the linear filter's range"));
         }
         Handover::Wide => {
@@ -464,24 +345,6 @@ fn align_checked(log: &ImuLog, cfg: &AlignConfig, stationarity: bool) -> CoreRes
     }
     let considered =
         end.kf.layout.blocks().iter().filter(|(b, _)| end.kf.layout.is_considered(*b)).map(|(b, _)| b.name()).collect();
-    if !data_fault {
-        findings.extend(end.findings.iter().cloned());
-        findings.extend(crate::checks::after_fine(log, &estimates, cfg));
-        let still = diagnostics.iter().any(|&(n, v)| n == "turned_rad" && v < crate::checks::MIN_TURN);
-        // Its σ is the tuning's noise: under a tuning the log contradicts (`tuning_mismatch`,
-        // which names the fix) the test would judge the tuning, not the bias.
-        let tuned = !findings.iter().any(|f| f.code == "tuning_mismatch");
-        if stationarity && still && tuned {
-            if let Some((finding, diag)) = crate::checks::bias_stationarity(log, given) {
-                if let Some(f) = finding {
-                    // The warm-up is the cause; the odd biases the filter ends with its symptom.
-                    findings.retain(|x| x.code != "bias_outside_prior");
-                    findings.push(f);
-                }
-                diagnostics.extend(diag);
-            }
-        }
-    }
     diagnostics.push(("zero_velocity_mean_nis", end.mean_nis.0));
     if !end.mean_nis.1.is_nan() {
         diagnostics.push(("encoder_mean_nis", end.mean_nis.1));
@@ -490,7 +353,7 @@ fn align_checked(log: &ImuLog, cfg: &AlignConfig, stationarity: bool) -> CoreRes
     if let Some(model) = &cfg.fine.sway {
         sway::push_diagnostics(&mut diagnostics, model);
     }
-    Ok(AlignResult {
+    let result = AlignResult {
         imu,
         carrier,
         phi_covariance: p_phi,
@@ -503,7 +366,8 @@ fn align_checked(log: &ImuLog, cfg: &AlignConfig, stationarity: bool) -> CoreRes
         findings,
         diagnostics,
         considered,
-    })
+    };
+    Ok(FilterRun { result, monitor_findings: end.findings, config: cfg.clone() })
 }
 
 /// Passes `first .. cfg.fine.passes` (even: forward, odd: backward), each from the previous
@@ -531,9 +395,6 @@ enum Handover {
     Wide,
 }
 
-/// The fine configuration actually run: its heading prior from the coarse σ (unless given) and,
-/// when that σ is beyond the linear limit, at least three passes; plus the coarse findings, and
-/// the formulation (beyond [`COARSE_SIGMA_WIDE`] the Gaussian sum of [`wide`]).
 /// The encoder aid with its σ raised to the floor of a column read in steps of `lsb` (rad).
 fn with_lsb_floor(aid: EncoderAid, lsb: f64) -> EncoderAid {
     match aid {
@@ -545,6 +406,9 @@ fn with_lsb_floor(aid: EncoderAid, lsb: f64) -> EncoderAid {
     }
 }
 
+/// The fine configuration actually run: its heading prior from the coarse σ (unless given) and,
+/// when that σ is beyond the linear limit, at least three passes; plus the coarse findings, and
+/// the formulation (beyond [`COARSE_SIGMA_WIDE`] the Gaussian sum of [`wide`]).
 fn handover(cfg: &AlignConfig, coarse: &CoarseResult) -> CoreResult<(FineConfig, Vec<Finding>, Handover)> {
     let mut mode = Handover::Linear;
     let mut fine = cfg.fine.clone();

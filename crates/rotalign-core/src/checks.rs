@@ -41,7 +41,7 @@
 //! After the fine filter, [`after_fine`] flags estimated biases beyond 5σ of their prior.
 //! Every band is 5σ (a false alarm in 1.7 million per check on clean data).
 
-use crate::align::{AlignConfig, EncoderAid, Estimate};
+use crate::config::{AlignConfig, EncoderAid, Estimate, FineConfig, HeadingPrior};
 use crate::earth::{Site, OMEGA_IE};
 use crate::findings::{Diagnostics, Finding};
 use crate::truth::ImuLog;
@@ -682,12 +682,7 @@ fn turn_share_joint(s: &Sums) -> Option<(f64, f64, f64)> {
 /// the windows' accelerometer scatter (never below the tuning's VRW) and, turning, the
 /// accelerometer bias left by each window's modulation residual, over the windows' spacing.
 /// The rotation about the vertical is invisible to the accelerometers and stays in w.
-fn net_rotation_removed(
-    s: &Sums,
-    fine: &crate::align::FineConfig,
-    f_mean: Vector3<f64>,
-    still: bool,
-) -> Option<(Vector3<f64>, f64)> {
+fn net_rotation_removed(s: &Sums, fine: &FineConfig, f_mean: Vector3<f64>, still: bool) -> Option<(Vector3<f64>, f64)> {
     let [a, b] = &s.ends;
     let span = b.time / b.n.max(1.0) - a.time / a.n.max(1.0);
     let g2 = f_mean.norm_squared();
@@ -1175,12 +1170,13 @@ fn sub_log(log: &ImuLog, a: usize, b: usize) -> ImuLog {
     }
 }
 
-/// Bias stationarity of a static log: the two halves aligned apart, each with the biases known
-/// at the whole log's start.
+/// Bias stationarity of a static log, first half: the two halves to align apart, each with the
+/// biases known at the whole log's start, and the configuration to align each with.
 ///
 /// On a still IMU the heading is bias-limited: a constant east gyro bias b_E turns it by
 /// b_E/(Ω cos L), an accelerometer bias by tan L·∇_E/g, in both halves alike. Each half is
-/// aligned by [`crate::align::align_sub_window`] with the bias priors set to what may change
+/// aligned by the filter stage alone
+/// ([`crate::align::run_filter`], run by [`crate::pipeline`]) with the bias priors set to what may change
 /// since the log's start (the tuning's bias random walk over that time; 0 for the first half),
 /// so each half's heading carries the common bias and a σ of its own noise only. The halves'
 /// data are disjoint, so under a constant bias d = h₁ − h₂ has σ_d² = σ₁² + σ₂²: the bias
@@ -1190,9 +1186,9 @@ fn sub_log(log: &ImuLog, a: usize, b: usize) -> ImuLog {
 /// σ₁ and σ₂ and act on both halves alike, so σ_d then overstates the difference's σ.
 ///
 /// Runs only on a still IMU (a turning one estimates its x/y biases, and its heading is not
-/// bias-limited) with halves at least twice the coarse window. Returns the finding (|d| above
-/// [`STATIONARITY_GATE`]·σ_d) and the statistics; None when not run or a half does not align.
-pub fn bias_stationarity(log: &ImuLog, cfg: &AlignConfig) -> Option<(Option<Finding>, Diagnostics)> {
+/// bias-limited) with halves at least twice the coarse window: None when the log is too short.
+/// [`stationarity_verdict`] judges the halves' headings.
+pub fn stationarity_halves(log: &ImuLog, cfg: &AlignConfig) -> Option<[(ImuLog, AlignConfig); 2]> {
     let n = log.len();
     let t0 = log.t_start;
     let duration = log.t.last()? - t0;
@@ -1200,8 +1196,7 @@ pub fn bias_stationarity(log: &ImuLog, cfg: &AlignConfig) -> Option<(Option<Find
         return None;
     }
     let mid = log.t.partition_point(|&t| t - t0 < 0.5 * duration);
-    let mut heads = Vec::with_capacity(2);
-    for (a, b) in [(0, mid), (mid, n)] {
+    let half = |a: usize, b: usize| {
         let part = sub_log(log, a, b);
         let since = part.t_start - t0;
         let mut sub = cfg.clone();
@@ -1214,11 +1209,18 @@ pub fn bias_stationarity(log: &ImuLog, cfg: &AlignConfig) -> Option<(Option<Find
         if sub.initial_c_pn.is_some() {
             // A known start attitude holds for the first half only.
             sub.initial_c_pn = None;
-            sub.heading_prior = crate::align::HeadingPrior::FromCoarse;
+            sub.heading_prior = HeadingPrior::FromCoarse;
         }
-        let r = crate::align::align_sub_window(&part, &sub).ok()?;
-        heads.push((r.imu.heading, r.imu.sigma[0]));
-    }
+        (part, sub)
+    };
+    Some([half(0, mid), half(mid, n)])
+}
+
+/// Bias stationarity of a static log, second half: the halves' headings and σ (rad), from
+/// [`stationarity_halves`], compared. Returns the finding (|d| above [`STATIONARITY_GATE`]·σ_d)
+/// and the statistics.
+pub fn stationarity_verdict(log: &ImuLog, cfg: &AlignConfig, heads: [(f64, f64); 2]) -> (Option<Finding>, Diagnostics) {
+    let duration = log.t.last().map_or(0.0, |t| t - log.t_start);
     let d = crate::attitude::wrap_pi(heads[0].0 - heads[1].0);
     let sigma = heads[0].1.hypot(heads[1].1);
     let omega_h = OMEGA_IE * cfg.site.lat.cos();
@@ -1242,5 +1244,5 @@ pub fn bias_stationarity(log: &ImuLog, cfg: &AlignConfig) -> Option<(Option<Find
             ],
         )
     });
-    Some((finding, diag))
+    (finding, diag)
 }

@@ -16,9 +16,11 @@
 //! * [`modulation`] — period and window averages of each error term, predicted effects
 //! * [`strapdown`] — attitude and velocity update with coning/sculling
 //! * [`kalman`] — the error-state filter with named state blocks
+//! * [`config`] — what an alignment is told (the configuration types) and its estimate record
 //! * [`align`] — coarse (analytic, inertial-frame) and fine alignment, multi-pass
 //! * [`base`] — is the base still or swaying (from the log, the IMU's own turn removed)
 //! * [`checks`] — data-integrity checks of a log (time base, gravity, axes, encoder, latitude)
+//! * [`pipeline`] — the alignment as a user runs it: checks, filter, checks on its answer
 //! * [`findings`] — integrity findings (checks, innovation monitors) as numbers
 //! * [`montecarlo`] — parallel seeded simulate+align runs
 //! * [`allan`] — overlapping Allan deviation (noise identification and tests)
@@ -32,6 +34,7 @@ pub mod allan;
 pub mod attitude;
 pub mod base;
 pub mod checks;
+pub mod config;
 pub mod earth;
 pub mod encoder;
 pub mod error;
@@ -42,6 +45,7 @@ pub mod lsb;
 pub mod modulation;
 pub mod montecarlo;
 pub mod noise;
+pub mod pipeline;
 pub mod quadrature;
 pub mod scheme;
 pub mod sea;

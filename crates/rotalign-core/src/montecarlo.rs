@@ -14,9 +14,10 @@
 //! API: [`Scenario`], [`TurnOnSpread`], [`RunOutcome`], [`McResult`] (with [`McResult::rms`] and
 //! [`McResult::mean_sigma`]), [`run`], [`run_seed`].
 
-use crate::align::{align, AlignConfig};
 use crate::attitude::{heading_pitch_roll_from_dcm, wrap_pi};
+use crate::config::AlignConfig;
 use crate::error::{CoreError, CoreResult};
+use crate::pipeline::align;
 use crate::scheme::Scheme;
 use crate::sea::{generate_at_sea, kinematics, SeaState};
 use crate::sensor::{apply, SensorModel};

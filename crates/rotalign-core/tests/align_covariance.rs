@@ -10,8 +10,9 @@
 
 mod common;
 use common::*;
-use rotalign_core::align::{align, AlignResult, EncoderAid};
+use rotalign_core::align::{AlignResult, EncoderAid};
 use rotalign_core::earth::OMEGA_IE;
+use rotalign_core::pipeline::align;
 use rotalign_core::scheme::SchemeKind;
 use rotalign_core::units::*;
 

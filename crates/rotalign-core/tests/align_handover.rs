@@ -10,10 +10,11 @@
 
 mod common;
 use common::*;
-use rotalign_core::align::{align, HeadingPrior, COARSE_SIGMA_LINEAR};
+use rotalign_core::align::{HeadingPrior, COARSE_SIGMA_LINEAR};
 use rotalign_core::attitude::{heading_pitch_roll_from_dcm, wrap_pi};
 use rotalign_core::earth::Site;
 use rotalign_core::montecarlo::run;
+use rotalign_core::pipeline::align;
 use rotalign_core::scheme::SchemeKind;
 use rotalign_core::truth::true_attitude_pn;
 use rotalign_core::units::*;

@@ -5,9 +5,10 @@
 mod common;
 use common::*;
 use nalgebra::Vector3;
-use rotalign_core::align::{align, AlignConfig, AlignResult, EncoderAid, SpecPriors};
+use rotalign_core::align::{AlignConfig, AlignResult, EncoderAid, SpecPriors};
 use rotalign_core::attitude::{dcm_from_heading_pitch_roll, phi_from_dcms};
 use rotalign_core::kalman::{Block, Kalman, StateLayout};
+use rotalign_core::pipeline::align;
 use rotalign_core::scheme::SchemeKind;
 use rotalign_core::sensor::{apply, Misalignment, SensorModel};
 use rotalign_core::strapdown::{Compensation, Strapdown};

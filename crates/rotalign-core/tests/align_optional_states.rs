@@ -3,9 +3,10 @@
 mod common;
 use common::*;
 use nalgebra::Vector3;
-use rotalign_core::align::{align, EncoderAid};
+use rotalign_core::align::EncoderAid;
 use rotalign_core::attitude::phi_from_dcms;
 use rotalign_core::kalman::Block;
+use rotalign_core::pipeline::align;
 use rotalign_core::scheme::SchemeKind;
 use rotalign_core::sensor::{apply, GaussMarkov, SensorModel};
 use rotalign_core::truth::{generate, true_attitude_pn, TruthConfig};

@@ -7,9 +7,10 @@
 mod common;
 use common::*;
 use nalgebra::Vector3;
-use rotalign_core::align::{align, EncoderAid};
+use rotalign_core::align::EncoderAid;
 use rotalign_core::attitude::{dcm_from_heading_pitch_roll, wrap_pi};
 use rotalign_core::earth::Site;
+use rotalign_core::pipeline::align;
 use rotalign_core::scheme::{Scheme, SchemeKind, SchemeParams};
 use rotalign_core::sensor::{apply, SensorModel};
 use rotalign_core::truth::{generate, true_attitude_pn, Carrier, TruthConfig};

@@ -9,9 +9,10 @@
 mod common;
 use common::*;
 use nalgebra::Vector3;
-use rotalign_core::align::{align, AlignConfig, EncoderAid};
+use rotalign_core::align::{AlignConfig, EncoderAid};
 use rotalign_core::attitude::{dcm_from_heading_pitch_roll, phi_from_dcms};
 use rotalign_core::earth::OMEGA_IE;
+use rotalign_core::pipeline::align;
 use rotalign_core::scheme::SchemeKind;
 use rotalign_core::truth::{generate, true_attitude_pn, Carrier, ImuLog, TruthConfig};
 use rotalign_core::units::*;

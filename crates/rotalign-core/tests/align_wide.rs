@@ -10,10 +10,11 @@
 mod common;
 use common::*;
 use nalgebra::Vector3;
-use rotalign_core::align::{align, AlignConfig, HeadingPrior, COARSE_SIGMA_WIDE};
+use rotalign_core::align::{AlignConfig, HeadingPrior, COARSE_SIGMA_WIDE};
 use rotalign_core::attitude::wrap_pi;
 use rotalign_core::earth::{Site, OMEGA_IE};
 use rotalign_core::montecarlo::{run, McResult, Scenario, TurnOnSpread};
+use rotalign_core::pipeline::align;
 use rotalign_core::scheme::SchemeKind;
 use rotalign_core::sensor::SensorModel;
 use rotalign_core::truth::TruthConfig;

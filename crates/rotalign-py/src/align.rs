@@ -14,12 +14,13 @@ use pyo3::types::{PyDict, PyList};
 use rotalign_core::align::coarse::{CoarseConfig, CoarseMethod};
 use rotalign_core::align::sway::{Line, SwayModel};
 use rotalign_core::align::{
-    align, AlignConfig, AlignResult, AttitudeEstimate, EncoderAid, FineConfig, HeadingPrior, MonitorConfig,
-    ProcessNoise, SpecPriors,
+    AlignConfig, AlignResult, AttitudeEstimate, EncoderAid, FineConfig, HeadingPrior, MonitorConfig, ProcessNoise,
+    SpecPriors,
 };
 use rotalign_core::earth::Site;
 use rotalign_core::kalman::Block;
 use rotalign_core::montecarlo::{run_on_sea, Scenario, TurnOnSpread};
+use rotalign_core::pipeline::align;
 use rotalign_core::strapdown::Compensation;
 use rotalign_core::truth::TruthConfig;
 use std::sync::atomic::AtomicUsize;

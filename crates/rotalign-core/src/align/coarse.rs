@@ -27,6 +27,7 @@ mod sea;
 mod solve;
 
 use crate::attitude::quat_from_rotvec;
+pub use crate::config::{CoarseConfig, CoarseMethod};
 use crate::earth::Site;
 use crate::error::{CoreError, CoreResult};
 use crate::findings::Finding;
@@ -34,46 +35,6 @@ use crate::strapdown::{Compensation, Strapdown};
 use crate::truth::ImuLog;
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 pub use solve::{q_method, Epoch, Priors, Solution};
-
-/// Which coarse method.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum CoarseMethod {
-    /// Double-vector TRIAD on means (still IMU only).
-    Analytic,
-    /// Inertial-frame (i0) Wahba solution; works while turning.
-    Inertial,
-}
-
-impl CoarseMethod {
-    /// Parse "analytic" / "inertial".
-    pub fn parse(name: &str) -> CoreResult<Self> {
-        match name {
-            "analytic" | "static" => Ok(Self::Analytic),
-            "inertial" | "i0" => Ok(Self::Inertial),
-            _ => Err(CoreError::invalid("coarse method", format!("analytic or inertial, got '{name}'"))),
-        }
-    }
-}
-
-/// Coarse-alignment settings and the priors its error estimate uses.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CoarseConfig {
-    /// Method.
-    pub method: CoarseMethod,
-    /// Window length from the start of the log, s.
-    pub duration: f64,
-    /// Gyro ARW used for the error estimate, rad/√s.
-    pub gyro_white: f64,
-    /// Accelerometer VRW used for the error estimate, m/s/√s.
-    pub accel_white: f64,
-    /// Gyro bias 1σ (each axis; the horizontal ones matter), rad/s.
-    pub gyro_bias: f64,
-    /// Accelerometer bias 1σ, m/s².
-    pub accel_bias: f64,
-    /// 1σ of the x/y gyros' sensitivity to the rotation rate (M_xz, M_yz), rad: while the IMU
-    /// turns it tilts the attitude by up to 2|M| (see [`turning_level_variance`]).
-    pub gyro_misalignment: f64,
-}
 
 /// Coarse alignment result.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -29,23 +29,9 @@
 //! (`sway`), whose stationary processes are time-reversible and keep decaying.
 
 use crate::attitude::skew;
+pub use crate::config::{DriftProfile, ProcessNoise, SpecPriors};
 use crate::kalman::{Block, Mat, SparseRows, StateLayout};
 use nalgebra::{Matrix3, Vector3};
-
-/// Noise intensities of the model (continuous, SI).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ProcessNoise {
-    /// Gyro white noise (ARW) per axis, rad/√s.
-    pub gyro_white: [f64; 3],
-    /// Accelerometer white noise (VRW) per axis, m/s/√s.
-    pub accel_white: [f64; 3],
-    /// Gyro bias random walk per axis, rad/s/√s.
-    pub gyro_bias_walk: [f64; 3],
-    /// Accelerometer bias random walk per axis, m/s²/√s.
-    pub accel_bias_walk: [f64; 3],
-    /// Gauss–Markov gyro bias (σ per axis rad/s, τ s), if modelled.
-    pub gyro_markov: Option<([f64; 3], f64)>,
-}
 
 /// What the model needs to know about one filter step.
 #[derive(Clone, Copy, Debug)]
@@ -274,124 +260,5 @@ impl Discretizer {
             *q = (*q + qc) * half_dt;
         }
         (&self.phi_sparse, &self.qd)
-    }
-}
-
-/// A specified time-varying bias profile p(t) per axis (SI: rad/s or m/s²), the sum of the
-/// specification's drift, ramp and warm-up terms; t is the log's time from its start.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct DriftProfile {
-    /// Linear drift a1 per axis (per s).
-    pub linear: [f64; 3],
-    /// Quadratic drift a2 per axis (per s²).
-    pub quadratic: [f64; 3],
-    /// Ramp from 0 to `delta` over `duration`, then held.
-    pub ramp: Option<crate::sensor::Ramp>,
-    /// Warm-up delta·exp(−t/τ).
-    pub warmup: Option<crate::sensor::Warmup>,
-}
-
-impl DriftProfile {
-    /// p(t) per axis.
-    pub fn value(&self, t: f64) -> Vector3<f64> {
-        let mut p = Vector3::new(
-            self.linear[0] * t + self.quadratic[0] * t * t,
-            self.linear[1] * t + self.quadratic[1] * t * t,
-            self.linear[2] * t + self.quadratic[2] * t * t,
-        );
-        if let Some(r) = &self.ramp {
-            let share = (t / r.duration).clamp(0.0, 1.0);
-            p += Vector3::from(r.delta) * share;
-        }
-        if let Some(w) = &self.warmup {
-            p += Vector3::from(w.delta) * (-t.max(0.0) / w.tau).exp();
-        }
-        p
-    }
-
-    /// True when the profile is zero at every time.
-    pub fn is_zero(&self) -> bool {
-        let zero3 = |v: &[f64; 3]| v.iter().all(|x| *x == 0.0);
-        zero3(&self.linear)
-            && zero3(&self.quadratic)
-            && self.ramp.is_none_or(|r| zero3(&r.delta))
-            && self.warmup.is_none_or(|w| zero3(&w.delta))
-    }
-}
-
-/// The sensor-specification terms beyond noise and constant biases, 1σ (SI): each enters the
-/// filter as an estimated block when asked for, otherwise as a considered block when non-zero,
-/// so that the reported σ covers it (all zero: the filter knows of none).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct SpecPriors {
-    /// Gyro symmetric scale-factor errors δK per axis.
-    pub gyro_scale: [f64; 3],
-    /// Gyro asymmetries δK_a per axis.
-    pub gyro_asymmetry: [f64; 3],
-    /// Gyro misalignments [xy, xz, yx, yz, zx, zy], rad (gyro i's sensitivity to rate j).
-    pub gyro_misalignment: [f64; 6],
-    /// Specified time-varying gyro bias (amplitude states of prior 1).
-    pub gyro_drift: Option<DriftProfile>,
-    /// Specified time-varying accelerometer bias.
-    pub accel_drift: Option<DriftProfile>,
-    /// Gyro angle quantisation step Q, rad (enters the heading σ, not the state).
-    pub gyro_quantization: f64,
-}
-
-impl SpecPriors {
-    /// 1σ of a block's states from the specification, if the block is one of its terms.
-    pub fn sigma(&self, block: Block) -> Option<Vec<f64>> {
-        let g = &self.gyro_scale;
-        let a = &self.gyro_asymmetry;
-        let m = &self.gyro_misalignment;
-        let drift = |d: &Option<DriftProfile>| d.filter(|p| !p.is_zero()).map(|_| vec![1.0; 3]);
-        match block {
-            Block::GyroScaleXY => Some(vec![g[0], g[1]]),
-            Block::GyroScaleZ => Some(vec![g[2]]),
-            Block::GyroAsymmetryXY => Some(vec![a[0], a[1]]),
-            Block::GyroAsymmetryZ => Some(vec![a[2]]),
-            Block::GyroAxisMisalignment => Some(vec![m[1], m[3]]),
-            Block::GyroCrossMisalignment => Some(vec![m[0], m[2], m[4], m[5]]),
-            Block::GyroDrift => drift(&self.gyro_drift),
-            Block::AccelDrift => drift(&self.accel_drift),
-            _ => None,
-        }
-    }
-
-    /// The blocks of the specification that are non-zero, in a fixed order.
-    pub fn blocks(&self) -> Vec<Block> {
-        const ORDER: [Block; 8] = [
-            Block::GyroScaleZ,
-            Block::GyroAsymmetryZ,
-            Block::GyroAxisMisalignment,
-            Block::GyroScaleXY,
-            Block::GyroAsymmetryXY,
-            Block::GyroCrossMisalignment,
-            Block::GyroDrift,
-            Block::AccelDrift,
-        ];
-        ORDER.into_iter().filter(|&b| self.sigma(b).is_some_and(|s| s.iter().any(|x| *x != 0.0))).collect()
-    }
-}
-
-impl SpecPriors {
-    /// The terms of a sensor specification read as 1σ (a specified value is the size of an
-    /// error whose sign and exact value are unknown, as the constant biases are).
-    pub fn from_sensor(gyro: &crate::sensor::TriadErrors, accel: &crate::sensor::TriadErrors) -> Self {
-        let abs3 = |v: [f64; 3]| v.map(f64::abs);
-        let m = &gyro.misalignment;
-        let profile = |t: &crate::sensor::TriadErrors| {
-            let p =
-                DriftProfile { linear: t.drift_linear, quadratic: t.drift_quadratic, ramp: t.ramp, warmup: t.warmup };
-            (!p.is_zero()).then_some(p)
-        };
-        Self {
-            gyro_scale: abs3(gyro.scale_factor),
-            gyro_asymmetry: abs3(gyro.asymmetry),
-            gyro_misalignment: [m.xy, m.xz, m.yx, m.yz, m.zx, m.zy].map(f64::abs),
-            gyro_drift: profile(gyro),
-            accel_drift: profile(accel),
-            gyro_quantization: gyro.quantization.abs(),
-        }
     }
 }

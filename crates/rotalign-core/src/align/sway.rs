@@ -37,6 +37,7 @@
 //! API: [`Line`], [`Lines`], [`SwayModel`], [`CoarseSway`], and the fine filter's hooks.
 
 use crate::attitude::{rz, skew};
+pub use crate::config::{Line, SwayModel};
 use crate::kalman::{Block, Mat, StateLayout};
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::TAU;
@@ -53,43 +54,6 @@ pub const YAW_DAMPING: f64 = 0.01;
 /// Floor of a line's velocity σ, m/s: below it the linear motion is below any log's velocity
 /// noise and the model only has to stay well-conditioned.
 pub const MIN_SIGMA_V: f64 = 1e-3;
-
-/// One axis of the linear-motion model: stationary velocity 1σ and the period of its peak.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Line {
-    /// Velocity 1σ, m/s.
-    pub sigma_v: f64,
-    /// Period of the oscillator, s.
-    pub period: f64,
-    /// Damping ratio ζ.
-    pub damping: f64,
-}
-
-impl Line {
-    /// ω₀, rad/s.
-    pub fn omega0(&self) -> f64 {
-        TAU / self.period
-    }
-    /// Stationary displacement 1σ, m.
-    pub fn sigma_x(&self) -> f64 {
-        self.sigma_v / self.omega0()
-    }
-    /// Driving white-noise intensity q (m²/s³) that makes the process stationary at σ:
-    /// σ_x² = q/(4ζω₀³).
-    pub fn q(&self) -> f64 {
-        4.0 * self.damping * self.omega0() * self.sigma_v * self.sigma_v
-    }
-    /// Autocovariance of the velocity at lag τ, m²/s²: −R_x''(τ) of the damped oscillator,
-    /// σ_v² e^{−ζω₀|τ|}(cos ω_d τ − (ζω₀/ω_d) sin ω_d|τ|); its integral over all lags is zero
-    /// (a bounded displacement).
-    pub fn velocity_autocov(&self, tau: f64) -> f64 {
-        let w0 = self.omega0();
-        let a = self.damping * w0;
-        let wd = w0 * (1.0 - self.damping * self.damping).sqrt();
-        let t = tau.abs();
-        self.sigma_v * self.sigma_v * (-a * t).exp() * ((wd * t).cos() - a / wd * (wd * t).sin())
-    }
-}
 
 /// First guess of the lines (E or x, N or y, U or z) before the log's own residuals set them:
 /// a few cm/s of slow horizontal mooring motion, a heave of decimetres.
@@ -112,23 +76,6 @@ pub fn yaw_line_of_log(log: &crate::truth::ImuLog) -> Option<Line> {
         let sigma = (yaw.amplitude / std::f64::consts::SQRT_2).max(1e-5);
         Line { sigma_v: sigma * TAU / yaw.period, period: yaw.period, damping: YAW_DAMPING }
     })
-}
-
-/// What the alignment knows of a swaying base.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SwayModel {
-    /// Prior 1σ of each lever-arm component to the centre of rotation, m.
-    pub lever_sigma: f64,
-    /// The linear-motion lines (E, N, U); None: from the coarse stage's residuals.
-    pub lines: Option<[Line; 3]>,
-    /// The carrier's yaw line (for the encoder aid); None: from the coarse window's headings.
-    pub yaw: Option<Line>,
-}
-
-impl Default for SwayModel {
-    fn default() -> Self {
-        Self { lever_sigma: 10.0, lines: None, yaw: None }
-    }
 }
 
 /// The coarse stage's view of the sway, handed to the fine filter.

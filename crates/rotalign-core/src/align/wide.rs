@@ -71,7 +71,7 @@ pub struct WideAnswer {
     estimates: Vec<Estimate>,
 }
 
-/// What the wide formulation leaves for [`super::align`].
+/// What the wide formulation leaves for [`super::run_filter`].
 pub struct WideOutcome {
     /// The pass whose history, findings and filter the result reports (the refined pass, or the
     /// heaviest component re-run with the configured history interval).

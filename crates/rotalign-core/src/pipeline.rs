@@ -1,0 +1,71 @@
+//! The alignment as a user runs it: the data checks, the filter stage, and the checks on its
+//! answer, in that order. The one module above both [`crate::align`] (the filter) and
+//! [`crate::checks`] (the checks), which read their configuration from [`crate::config`] and
+//! never call each other.
+//!
+//! 1. [`crate::checks::before_alignment`] on the log (time base, gravity, axes, encoder,
+//!    latitude, records), with the encoder aid's floor of a quantised column applied;
+//! 2. [`crate::align::run_filter`]: coarse and fine stages, the hand-over between them, the
+//!    filter's own findings, and the innovation monitors' findings kept apart;
+//! 3. when no data finding names a cause: the monitors' findings, the estimates checked against
+//!    their priors ([`crate::checks::after_fine`]) and, on a still log with a tuning it does not
+//!    contradict, bias stationarity: the filter run on each half
+//!    ([`crate::checks::stationarity_halves`]) and the halves' headings compared
+//!    ([`crate::checks::stationarity_verdict`]).
+
+use crate::align::{run_filter, AlignResult, Search};
+use crate::checks;
+use crate::config::AlignConfig;
+use crate::error::CoreResult;
+use crate::truth::ImuLog;
+
+/// Align a log: checks, coarse and fine stages, and the checks on the answer.
+pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
+    crate::align::check_inputs(log, cfg)?;
+    let floored = crate::align::encoder_floor(log, cfg);
+    let checked = floored.as_ref().map_or(cfg, |(_, c)| c);
+    let (mut findings, mut diagnostics) = checks::before_alignment(log, checked);
+    // A data finding already names the cause; the filter's monitors and odd biases would only be
+    // its symptoms (and would name the wrong fix).
+    let data_fault = !findings.is_empty();
+    let run = run_filter(log, cfg, Search::Circle)?;
+    let mut result = run.result;
+    findings.append(&mut result.findings);
+    diagnostics.append(&mut result.diagnostics);
+    if !data_fault {
+        findings.extend(run.monitor_findings);
+        findings.extend(checks::after_fine(log, &result.estimates, &run.config));
+        let still = diagnostics.iter().any(|&(n, v)| n == "turned_rad" && v < checks::MIN_TURN);
+        // Its σ is the tuning's noise: under a tuning the log contradicts (`tuning_mismatch`,
+        // which names the fix) the test would judge the tuning, not the bias.
+        let tuned = !findings.iter().any(|f| f.code == "tuning_mismatch");
+        if still && tuned {
+            if let Some((finding, diag)) = bias_stationarity(log, checked) {
+                if let Some(f) = finding {
+                    // The warm-up is the cause; the odd biases the filter ends with its symptom.
+                    findings.retain(|x| x.code != "bias_outside_prior");
+                    findings.push(f);
+                }
+                diagnostics.extend(diag);
+            }
+        }
+    }
+    result.findings = findings;
+    result.diagnostics = diagnostics;
+    Ok(result)
+}
+
+/// The stationarity test: each half aligned by the filter stage alone, then judged by the
+/// checks. None when the log is too short or a half does not align.
+fn bias_stationarity(
+    log: &ImuLog,
+    cfg: &AlignConfig,
+) -> Option<(Option<crate::findings::Finding>, crate::findings::Diagnostics)> {
+    let halves = checks::stationarity_halves(log, cfg)?;
+    let mut heads = [(0.0, 0.0); 2];
+    for (head, (part, sub)) in heads.iter_mut().zip(&halves) {
+        let r = run_filter(part, sub, Search::LinearOnly).ok()?.result;
+        *head = (r.imu.heading, r.imu.sigma[0]);
+    }
+    Some(checks::stationarity_verdict(log, cfg, heads))
+}
