@@ -9,8 +9,8 @@
 mod common;
 
 use common::*;
-use rotalign_core::align::align;
-use rotalign_core::align::AlignConfig;
+use rotalign_core::config::AlignConfig;
+use rotalign_core::pipeline::align;
 use rotalign_core::scheme::SchemeKind;
 use rotalign_core::sensor::{apply, SensorModel};
 use rotalign_core::truth::ImuLog;
