@@ -376,7 +376,15 @@ pub fn run_filter(log: &ImuLog, cfg: &AlignConfig, search: Search) -> CoreResult
         diagnostics,
         considered,
     };
-    Ok(FilterRun { result, monitor_findings: end.findings, config: cfg.clone() })
+    let mut monitor_findings = end.findings;
+    if result.findings.iter().any(|f| f.code == "tuning_mismatch") {
+        // The zero-velocity stream is judged by the tuning's noise (the accelerometers' VRW in
+        // its innovation variance, the gyros' ARW in the excess test that marks its bursts):
+        // under a tuning the log contradicts, its findings are that warning's symptoms ("the
+        // monitors cry wolf"), not a base that moved.
+        monitor_findings.retain(|f| !matches!(f.code, "innovation_velocity" | "disturbance"));
+    }
+    Ok(FilterRun { result, monitor_findings, config: cfg.clone() })
 }
 
 /// Passes `first .. cfg.fine.passes` (even: forward, odd: backward), each from the previous
