@@ -106,9 +106,21 @@ def _records_lost(v: dict[str, float]) -> str:
     first = v.get("first_s", math.nan)
     end = f"--end-s {max(first - 1.0, 0.0):.6g} (before the first)" if math.isfinite(first) else ""
     instants = v.get("instants", lost + rep)
+    # A gap over the start or end of a turntable ramp: the rate inside it is not known, so the
+    # count is the range the rates around it allow (from rest: at least, since records lost at
+    # rest carry no turn).
+    if v.get("lost_unbounded", 0.0) > 0.0:
+        count = f"at least {lost:.0f} record(s) lost (a gap from rest: those at rest carry no turn)"
+    elif v.get("lost_max", lost) > lost:
+        count = (
+            f"{lost:.0f} to {v['lost_max']:.0f} records lost (the gap holds a change of the "
+            "table's acceleration, so its rate is known only within that range)"
+        )
+    else:
+        count = f"{lost:.0f} record(s) lost"
     return (
         f"the z gyro against the encoder steps by whole samples' turns at {instants:.0f} "
-        f"instant(s), first at {first:.6g} s: {lost:.0f} record(s) lost and {rep:.0f} repeated "
+        f"instant(s), first at {first:.6g} s: {count} and {rep:.0f} repeated "
         "(time stamps made from a counter hide them; each shifts the gyro against the encoder "
         "and the carrier heading by that turn): re-export the log with its real time stamps, "
         f"or use {end or '--start-s/--end-s around them'}"
@@ -345,9 +357,16 @@ def _coning(v: dict[str, float]) -> str:
 
 
 def _innovation_velocity(v: dict[str, float]) -> str:
+    # On a still base the innovation is the accelerometer noise of one filter step (the
+    # tuning's VRW) and the base's micro-motion (sigma_v, read from the log): mean NIS 1.
+    k, n = v.get("windows_flagged", math.nan), v.get("windows", math.nan)
+    where = f" in {k:.0f} of {n:.0f} windows" if math.isfinite(k) and math.isfinite(n) else ""
+    nis = v.get("mean_nis", math.nan)
+    level = f" (mean NIS {nis:.3g}, 1 on a still base)" if math.isfinite(nis) else ""
     return (
-        "zero-velocity innovations are outside their chi-square band: the base is not still, "
-        "or sigma_v is too small? use --sigma-v-mps"
+        f"zero-velocity innovations are outside their chi-square band{where}{level}: the base "
+        "moved there (intervals listed), or, throughout, the accelerometers or the base are "
+        "noisier than the tuning's VRW and sigma_v say (use --vrw-ugrthz or --sigma-v-mps)"
     )
 
 
