@@ -9,8 +9,9 @@ in every run). The options are the defaults ``align`` takes for a log it detects
 
 Judged: heading RMS against the still-base white-noise bound N/(Omega cos L sqrt T) (1.5x in
 calm, 2.5x in moderate sea), RMS/sigma of heading, pitch and roll at the last sample against
-the two-sided 99 % chi-square band of 60 runs, and the time the run-mean heading sigma first
-reaches 60 arcsec. Too slow for CI (8 x 60 runs with a fresh truth each); run by
+the two-sided 99 % chi-square band of 60 runs, the time the run-mean heading sigma first
+reaches 60 arcsec, and the coarse stage's RMS/sigma (its attitude at the log's start against
+its own sigma, same band). Too slow for CI (8 x 60 runs with a fresh truth each); run by
 ``make bench``. Seed fixed and printed.
 """
 
@@ -63,11 +64,16 @@ def main() -> None:
             band = "inside" if np.all((ratio >= lo) & (ratio <= hi)) else "OUTSIDE"
             used = r.config["options"]["encoder_used"]
             t60 = time_to(r.history_sigma_arcsec, r.history_t_s, 60.0)
+            c_rms = np.sqrt(np.mean(r.coarse_error_arcsec**2, axis=0))
+            c_ratio = c_rms / np.sqrt(np.mean(r.coarse_sigma_arcsec**2, axis=0))
+            c_band = "inside" if np.all((c_ratio >= lo) & (c_ratio <= hi)) else "OUTSIDE"
             print(
                 f'{sea:9s} aid {aid:7s}(used {used:7s}) heading RMS {rms[0]:6.1f}" '
                 f'sigma {sigma[0]:6.1f}" RMS/bound {rms[0] / bound:4.2f}{rms_ok:5s} '
                 f'to 60" {t60:5.0f} s  RMS/sigma h/p/r {ratio[0]:.2f}/{ratio[1]:.2f}/'
-                f'{ratio[2]:.2f} {band}  bound {bound:.1f}"  {time.time() - t0:.0f} s'
+                f'{ratio[2]:.2f} {band}  coarse RMS {c_rms[0]:5.0f}" RMS/sigma h/p/r '
+                f"{c_ratio[0]:.2f}/{c_ratio[1]:.2f}/{c_ratio[2]:.2f} {c_band}  "
+                f'bound {bound:.1f}"  {time.time() - t0:.0f} s'
             )
 
 

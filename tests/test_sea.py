@@ -240,6 +240,40 @@ def test_sea_monte_carlo_subset_is_honest_and_near_the_bound(
         assert rms[0] <= limit * mc.noise_bound_arcsec * hi, (rms, mc.noise_bound_arcsec)
 
 
+def test_rough_sea_heading_does_not_depend_on_the_xy_scale_anisotropy() -> None:
+    # The x/y gyro scale factors' anisotropy (s_x - s_y)/2 turns the sway rate at twice the
+    # table angle; the rough sea's rolls (9 s, 12 s) beat with 2-theta's 10 s on the improved
+    # scheme (18 deg/s) and rectify it into a drift. The sway makes it observable and the
+    # filter estimates it, so two sensors that differ only in it (5 ppm and -20 ppm, the same
+    # seeds: the same noise and sea) must give nearly the same heading. Considered instead of
+    # estimated, the pair differs by the full sensitivity, about 9 arcsec per ppm here (over
+    # 1 sigma for the 25 ppm apart); estimated, only the posterior's share remains. Gate: the
+    # paired difference's RMS below a quarter of the heading sigma.
+    from rotalign.align import AlignOptions
+    from rotalign.config import load_sensor
+    from rotalign.montecarlo import monte_carlo
+
+    paper = load_sensor("paper")
+
+    def heading(scale_ppm: list[float]) -> tuple[np.ndarray, float]:
+        gyro = paper.gyro.model_copy(update={"scale_factor_ppm": scale_ppm})
+        mc = monte_carlo(
+            "improved",
+            runs=6,
+            seed=15,
+            sea="rough",
+            sensor=paper.model_copy(update={"gyro": gyro}),
+            tuning="paper",
+            lever_arm_to_motion_centre_m=ARM,
+            options=AlignOptions(encoder="off"),
+            sea_phases="random",
+        )
+        return mc.error_arcsec[:, 0], float(np.sqrt(np.mean(mc.sigma_arcsec[:, 0] ** 2)))
+
+    (a, sigma), (b, _) = heading([20.0, 10.0, 15.0]), heading([-5.0, 35.0, 15.0])
+    assert np.sqrt(np.mean((a - b) ** 2)) < 0.25 * sigma, (a - b, sigma)
+
+
 def test_the_recorded_rlg_vehicle_log_reads_still() -> None:
     # PSINS's ring-laser log of a still vehicle with disturbance bursts (people boarding):
     # bursts are not sway, and the robust scale ignores them (its first 480 s do show a

@@ -122,6 +122,8 @@ class McResult:
         (N, 3) final carrier error, arcsec (logs with theta).
     coarse_error_arcsec : numpy.ndarray
         (N, 3) coarse-stage error at the start of the log, arcsec.
+    coarse_sigma_arcsec : numpy.ndarray
+        (N, 3) the coarse stage's 1-sigma (heading, level, level), arcsec.
     history_t_s : numpy.ndarray
         (m,) history times, s.
     history_error_arcsec, history_sigma_arcsec : numpy.ndarray
@@ -138,6 +140,7 @@ class McResult:
     sigma_arcsec: np.ndarray
     carrier_error_arcsec: np.ndarray | None
     coarse_error_arcsec: np.ndarray
+    coarse_sigma_arcsec: np.ndarray
     history_t_s: np.ndarray
     history_error_arcsec: np.ndarray
     history_sigma_arcsec: np.ndarray
@@ -496,6 +499,8 @@ def monte_carlo(
         sigma_arcsec=cat("imu_sigma") / arc,
         carrier_error_arcsec=carrier,
         coarse_error_arcsec=cat("coarse_error") / arc,
+        # The core gives (level, heading): one level sigma serves pitch and roll.
+        coarse_sigma_arcsec=cat("coarse_sigma")[:, [1, 0, 0]] / arc,
         history_t_s=np.asarray(parts[0]["history_t"]),
         history_error_arcsec=cat("history_error") / arc,
         history_sigma_arcsec=cat("history_sigma") / arc,

@@ -131,6 +131,12 @@ fn estimated_blocks(cfg: &FineConfig, with_theta: bool) -> CoreResult<Vec<Block>
         // not average out (measured: −150″ of heading in calm sea with them considered, 0
         // estimated), and the sway makes them observable.
         add(Block::GyroCrossMisalignment, &mut blocks);
+        // So do the x/y scale factors' anisotropy (s_x − s_y)/2: it turns the sway rate at
+        // twice the table angle, and a sway line beating with 2θ̇ (rough sea's 9 s and 12 s
+        // rolls against the 10 s of 2θ at 18 °/s) rectifies into a drift. Considered, it put
+        // σ 20 % above the error (rough sea, RMS/σ 0.76: the paper's 5 ppm against the 11 ppm
+        // the prior allows); estimated, the error no longer depends on it.
+        add(Block::GyroScaleXY, &mut blocks);
         blocks.push(Block::SwayLeverArm);
         blocks.push(Block::SwayMotion);
         match cfg.encoder {
