@@ -7,6 +7,12 @@ off. Every run draws the sea's phases from its seed (``sea_phases="random"``: th
 random process the filter's sigma describes; one fixed realisation would repeat one sway error
 in every run). The options are the defaults ``align`` takes for a log it detects as swaying.
 
+A second table checks the coarse stage's sigma at sea: the paper sensor's gyro cross-couplings
+are one fixed set (all +10 arcsec), a constant of the instrument that repeats in every run, so
+RMS/sigma over those runs does not test the sigma the coarse stage gives for them. There every
+run draws its six couplings from the tuning's prior (N(0, 10 arcsec), seeded), one run per
+draw.
+
 Judged: heading RMS against the still-base white-noise bound N/(Omega cos L sqrt T) (1.5x in
 calm, 2.5x in moderate sea), RMS/sigma of heading, pitch and roll at the last sample against
 the two-sided 99 % chi-square band of 60 runs, the time the run-mean heading sigma first
@@ -22,7 +28,7 @@ import time
 import numpy as np
 
 from rotalign.align import AlignOptions
-from rotalign.montecarlo import chi_ratio_band, monte_carlo
+from rotalign.montecarlo import chi_ratio_band, monte_carlo, with_drawn_couplings
 
 RUNS = 60
 SEED = 15
@@ -36,6 +42,41 @@ def time_to(sigma: np.ndarray, t: np.ndarray, level: float) -> float:
     mean = np.sqrt(np.mean(sigma[:, :, 0] ** 2, axis=0))
     below = np.nonzero(mean <= level)[0]
     return float(t[below[0]]) if below.size else float("nan")
+
+
+#: The gyro cross-couplings' prior 1-sigma the paper tuning gives, arcsec.
+COUPLING_SIGMA_ARCSEC = 10.0
+
+
+def coarse_table(runs: int) -> None:
+    """Print the coarse stage's RMS/sigma per sea state with the couplings drawn per run."""
+    lo, hi = chi_ratio_band(runs, 0.99)
+    print(f"coarse at sea, couplings drawn: N={runs}, seed={SEED}, band [{lo:.2f}, {hi:.2f}]")
+    for sea in ("calm", "moderate", "rough", "anchor"):
+        rng = np.random.default_rng(SEED)
+        err, sig = [], []
+        for i in range(runs):
+            r = monte_carlo(
+                "improved",
+                runs=1,
+                first=i,
+                seed=SEED,
+                sensor=with_drawn_couplings("paper", COUPLING_SIGMA_ARCSEC, rng),
+                tuning="paper",
+                sea=sea,
+                lever_arm_to_motion_centre_m=ARM_M,
+                options=AlignOptions(encoder="off"),
+                sea_phases="random",
+            )
+            err.append(r.coarse_error_arcsec[0])
+            sig.append(r.coarse_sigma_arcsec[0])
+        rms = np.sqrt(np.mean(np.square(err), axis=0))
+        ratio = rms / np.sqrt(np.mean(np.square(sig), axis=0))
+        band = "inside" if np.all((ratio >= lo) & (ratio <= hi)) else "OUTSIDE"
+        print(
+            f'{sea:9s} coarse RMS h/p/r {rms[0]:6.0f}" {rms[1]:4.1f}" {rms[2]:4.1f}"  '
+            f"RMS/sigma {ratio[0]:.2f}/{ratio[1]:.2f}/{ratio[2]:.2f} {band}"
+        )
 
 
 def main() -> None:
@@ -79,3 +120,4 @@ def main() -> None:
 
 if __name__ == "__main__":
     main()
+    coarse_table(RUNS)

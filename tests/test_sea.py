@@ -274,6 +274,41 @@ def test_rough_sea_heading_does_not_depend_on_the_xy_scale_anisotropy() -> None:
     assert np.sqrt(np.mean((a - b) ** 2)) < 0.25 * sigma, (a - b, sigma)
 
 
+def test_coarse_stage_sigma_holds_at_sea_with_the_couplings_drawn_per_unit() -> None:
+    # The coarse stage at sea solves for the six gyro cross-couplings with the tuning's prior
+    # (10 arcsec): the sway's rates through them rectify into a drift the still model reads as
+    # heading. A coupling is a constant of the instrument, so each run is one unit with its own
+    # couplings drawn from that prior (and its own sea phases and noise), and the coarse
+    # attitude at the log's start against the coarse sigma must give RMS/sigma of heading,
+    # pitch and roll inside the two-sided 99 % chi-square band of 16 runs ([0.56, 1.46]; one
+    # level sigma for pitch and roll). The couplings' share of the velocity is checked against
+    # the strapdown in the core (coarse::sea tests). 240 s logs: the coarse window is 120 s.
+    from rotalign.align import AlignOptions
+    from rotalign.montecarlo import chi_ratio_band, monte_carlo, with_drawn_couplings
+
+    runs, rng = 16, np.random.default_rng(15)
+    err, sig = [], []
+    for i in range(runs):
+        mc = monte_carlo(
+            "improved",
+            runs=1,
+            first=i,
+            seed=15,
+            duration_s=240.0,
+            sensor=with_drawn_couplings("paper", 10.0, rng),
+            tuning="paper",
+            sea="calm",
+            lever_arm_to_motion_centre_m=ARM,
+            options=AlignOptions(encoder="off"),
+            sea_phases="random",
+        )
+        err.append(mc.coarse_error_arcsec[0])
+        sig.append(mc.coarse_sigma_arcsec[0])
+    lo, hi = chi_ratio_band(runs)
+    ratio = np.sqrt(np.mean(np.square(err), axis=0) / np.mean(np.square(sig), axis=0))
+    assert np.all((ratio >= lo) & (ratio <= hi)), (ratio, lo, hi)
+
+
 def test_the_recorded_rlg_vehicle_log_reads_still() -> None:
     # PSINS's ring-laser log of a still vehicle with disturbance bursts (people boarding):
     # bursts are not sway, and the robust scale ignores them (its first 480 s do show a

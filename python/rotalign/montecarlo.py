@@ -13,6 +13,8 @@ chi_ratio_band(n, confidence)
     The chi-square band of RMS/sigma for n independent normal errors.
 widened_by_turn_on(tuning, gyro_dph, accel_ug)
     A sensor-derived tuning with its bias priors widened by the turn-on spread (RSS).
+with_drawn_couplings(sensor, sigma_arcsec, rng)
+    A sensor with its six gyro cross-couplings drawn from N(0, sigma) (one unit of a batch).
 
 Errors are estimate minus truth; heading clockwise positive (= +phi_U).
 """
@@ -45,6 +47,7 @@ __all__ = [
     "monte_carlo",
     "noise_bound_arcsec",
     "widened_by_turn_on",
+    "with_drawn_couplings",
 ]
 
 
@@ -301,6 +304,35 @@ def biases_as_turn_on(sensor: SensorSpec | str) -> tuple[SensorSpec, float, floa
         }
     )
     return spec, g.bias_dph[0], a.bias_ug[0]
+
+
+def with_drawn_couplings(
+    sensor: SensorSpec | str | Path, sigma_arcsec: float, rng: np.random.Generator
+) -> SensorSpec:
+    """Return the sensor with its six gyro cross-couplings drawn from N(0, sigma).
+
+    A coupling is a constant of the instrument: the runs of one ``monte_carlo`` call repeat it,
+    so their RMS/sigma does not test the sigma given for it. One call per drawn unit does.
+
+    Parameters
+    ----------
+    sensor : SensorSpec or str or pathlib.Path
+        The sensor (its other errors are kept).
+    sigma_arcsec : float
+        1-sigma of each coupling (xy, xz, yx, yz, zx, zy), arcsec.
+    rng : numpy.random.Generator
+        The seeded stream to draw from.
+
+    Returns
+    -------
+    SensorSpec
+        The sensor with the drawn couplings.
+    """
+    d = load_sensor(sensor).model_dump()
+    d["gyro"]["misalignment_arcsec"] = {
+        k: float(rng.normal(0.0, sigma_arcsec)) for k in ("xy", "xz", "yx", "yz", "zx", "zy")
+    }
+    return SensorSpec.model_validate(d)
 
 
 def monte_carlo(

@@ -177,7 +177,8 @@ pub fn coarse_align_on_base(
     if sway.is_some() && theta.is_none() {
         return Err(CoreError::invalid("swaying-base model", "a log with the encoder column 'theta'"));
     }
-    let (mut g_epochs, mut headings) = (Vec::new(), Vec::new());
+    let (mut g_epochs, mut headings, mut m_epochs) = (Vec::new(), Vec::new(), Vec::new());
+    let mut couplings = sea::CouplingIntegrals::default();
     // (gyro rate, encoder rate): the previous sample's means and the extrapolated current one.
     type Rates = Option<(Vector3<f64>, f64)>;
     let (mut prev_means, mut rates_now): (Rates, Rates) = (None, None);
@@ -188,7 +189,11 @@ pub fn coarse_align_on_base(
         // A(t) = ∫C_p^{ib0} dt (midpoint rule: C changes by ≤ 0.2° per sample at 18 °/s) and
         // D(t) = ∫A dt (trapezoid), the gyro-bias sensitivity of the error estimate.
         let a_prev = a_int;
-        a_int += quat_mid(&sd.q_pn(), &dth) * h;
+        let c_mid = quat_mid(&sd.q_pn(), &dth);
+        a_int += c_mid * h;
+        if theta.is_some() {
+            couplings.step(&c_mid, &dth, &dv);
+        }
         d_int += (a_prev + a_int) * (0.5 * h);
         sd.update(&dth, &dv, h);
         sum_w += dth;
@@ -222,6 +227,7 @@ pub fn coarse_align_on_base(
                 g_epochs.push(Matrix3::zeros());
             }
             if let Some(th) = theta {
+                m_epochs.push(couplings.columns());
                 headings.push(
                     crate::attitude::heading_pitch_roll_from_dcm(&(c * crate::attitude::rz(th[k]).transpose())).0,
                 );
@@ -245,7 +251,12 @@ pub fn coarse_align_on_base(
         sway: None,
     };
     // A turning window also tilts the attitude through the x/y gyros' rotation-rate share.
-    let turning = if max_rate > 1.0f64.to_radians() { turning_level_variance(cfg.gyro_misalignment) } else { 0.0 };
+    // (At sea the couplings are unknowns of the solve, which then carries this too.)
+    let turning = if max_rate > 1.0f64.to_radians() && sway.is_none() {
+        turning_level_variance(cfg.gyro_misalignment)
+    } else {
+        0.0
+    };
     let level_add = Matrix3::from_diagonal(&Vector3::new(turning, turning, 0.0));
     match cfg.method {
         CoarseMethod::Analytic => {
@@ -291,7 +302,16 @@ pub fn coarse_align_on_base(
             };
             let (sol, sea) = match sway {
                 Some(model) => {
-                    let (sol, mut sea) = sea::solve_at_sea(&epochs, &g_epochs, &priors, model, window, &headings)?;
+                    let (sol, mut sea) = sea::solve_at_sea(
+                        &epochs,
+                        &g_epochs,
+                        &m_epochs,
+                        &priors,
+                        cfg.gyro_misalignment,
+                        model,
+                        window,
+                        &headings,
+                    )?;
                     // ib0 is the p frame at t0: the start velocity in n through the solution.
                     sea.velocity_start = sol.c * sea.velocity_start;
                     (sol, Some(sea))
