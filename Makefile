@@ -41,7 +41,7 @@ test: $(VENV)/.ext
 	$(BIN)/ruff check $(PY_DIRS)
 	$(BIN)/ruff format --check $(PY_DIRS)
 	$(BIN)/mypy
-	$(BIN)/pytest -q
+	$(BIN)/pytest -q -n auto --dist loadfile
 
 lint: $(VENV)/.deps
 	cargo clippy --all-targets -- -D warnings

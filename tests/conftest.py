@@ -12,6 +12,15 @@ from rotalign.cli import main
 
 DATA = Path(__file__).parent / "data"
 
+# `make test` runs pytest-xdist with whole files per worker (`--dist loadfile`), handed out in
+# collection order: the longest files go first, so that none of them runs alone at the end.
+_LONGEST_FIRST = ("test_wheel.py", "test_paper.py", "test_readme.py", "test_paper_browser.py")
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    rank = {name: i for i, name in enumerate(_LONGEST_FIRST)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))  # stable: files stay whole
+
 
 @dataclass
 class Run:

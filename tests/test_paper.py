@@ -8,6 +8,8 @@ scheme) is built once for the module through the command line.
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 import math
 import re
@@ -36,14 +38,24 @@ Z999 = 3.29
 
 
 @pytest.fixture(scope="module")
-def built(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict[str, Any], str]:
+def built_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict[str, Any], str, str]:
+    """The module's one report, built through the command line, with what it printed."""
     from rotalign.cli import main
 
     out = tmp_path_factory.mktemp("paper") / "report"
-    rc = main(["paper", "--out", str(out), "--runs", str(RUNS), "--seed", str(SEED), "--quick"])
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        rc = main(["paper", "--out", str(out), "--runs", str(RUNS), "--seed", str(SEED), "--quick"])
     assert rc == 0
     summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
-    return out, summary, (out / "index.html").read_text(encoding="utf-8")
+    return out, summary, (out / "index.html").read_text(encoding="utf-8"), printed.getvalue()
+
+
+@pytest.fixture(scope="module")
+def built(
+    built_run: tuple[Path, dict[str, Any], str, str],
+) -> tuple[Path, dict[str, Any], str]:
+    return built_run[:3]
 
 
 def res(summary: dict[str, Any], key: str) -> dict[str, Any]:
@@ -305,10 +317,12 @@ def test_failure_leaves_no_report(tmp_path: Path, monkeypatch: pytest.MonkeyPatc
 
 
 def test_failure_keeps_the_earlier_report(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # The first section fails: the test above already fails one half-way through (section d),
+    # so this one need not pay for the sections before the failure.
     out = tmp_path / "report"
     out.mkdir()
     (out / "index.html").write_text("earlier report\n")
-    monkeypatch.setattr(report_mod.versus, "run", lambda ctx, s: 1 / 0)
+    monkeypatch.setattr(report_mod.modulation, "run", lambda ctx: 1 / 0)
     with pytest.raises(ZeroDivisionError):
         build_report(PaperConfig.quick_config(runs=2), out)
     assert [p.name for p in tmp_path.iterdir()] == ["report"]
@@ -334,10 +348,10 @@ def test_cli_refuses_bad_counts(tmp_path: Path, cli: Any) -> None:
     assert [p.name for p in tmp_path.iterdir()] == ["file"]
 
 
-def test_cli_final_line_names_the_report(tmp_path: Path, cli: Any) -> None:
-    run = cli("paper", "--out", tmp_path / "r", "--runs", "2", "--quick")
-    assert run.rc == 0, run.err
-    assert run.out.strip().splitlines()[-1] == f"report: {tmp_path / 'r' / 'index.html'}"
+def test_cli_final_line_names_the_report(built_run: tuple[Path, dict[str, Any], str, str]) -> None:
+    # The module's report was built through the command line: its last stdout line.
+    out, _, _, printed = built_run
+    assert printed.strip().splitlines()[-1] == f"report: {out / 'index.html'}"
 
 
 def _cos2_closed_form(rate_dps: float, dwell_s: float) -> tuple[float, float]:
