@@ -10,6 +10,9 @@
 //!   bench/align_cli.py);
 //! * 1,000-run Monte Carlo of the improved scheme (simulate + align, 480 s, 100 Hz) on all
 //!   cores — budget 30 s on this 2-core machine.
+//!
+//! `cargo bench --bench align_bench -- WORD…` runs only the rows whose name contains one of
+//! the words (e.g. `28`, `2 h`, `Monte`), for profiling one row (`perf record` on the binary).
 
 // The §7 configuration is the tests' (one definition).
 #[path = "../tests/common/mod.rs"]
@@ -44,6 +47,13 @@ fn sensor() -> SensorModel {
     m
 }
 
+/// Whether a row runs: no filter words given (cargo passes `--bench` itself), or one of them is
+/// in its name.
+fn wanted(name: &str) -> bool {
+    let words: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
+    words.is_empty() || words.iter().any(|w| name.contains(w.as_str()))
+}
+
 fn report(name: &str, t: Duration, samples: usize, budget: Duration) {
     println!(
         "{name:<58} median {:>9.3} ms  {:>7.2} M samples/s  ratio to budget {:.2} (budget {:.0} ms)",
@@ -68,6 +78,13 @@ fn time_align(log: &ImuLog, cfg: &AlignConfig, reps: usize) -> Duration {
     )
 }
 
+/// Time and report one alignment row, when wanted.
+fn align_row(name: &str, log: &ImuLog, cfg: &AlignConfig, reps: usize, budget_ms: u64) {
+    if wanted(name) {
+        report(name, time_align(log, cfg, reps), log.len(), Duration::from_millis(budget_ms));
+    }
+}
+
 fn main() {
     let site = Site::new(39.9 * DEG, 50.0).expect("site");
     let carrier = Carrier { site, c_bn: dcm_from_heading_pitch_roll(30.0 * DEG, 0.0, 0.0) };
@@ -77,26 +94,26 @@ fn main() {
     apply(&sensor(), 7, &mut log).expect("sensor");
     let cfg = common::theory_align(39.9);
     println!("rotalign-core alignment benchmarks (single thread unless noted)");
-    report("align 480 s @100 Hz, 12 states @10 Hz", time_align(&log, &cfg, 21), log.len(), Duration::from_millis(20));
-    let checks = median(
-        (0..21)
-            .map(|_| {
-                let t = Instant::now();
-                std::hint::black_box(before_alignment(&log, &cfg));
-                t.elapsed()
-            })
-            .collect(),
-    );
-    report("integrity checks alone, 480 s @100 Hz", checks, log.len(), Duration::from_millis(7));
+    align_row("align 480 s @100 Hz, 12 states @10 Hz", &log, &cfg, 21, 20);
+    let checks_row = "integrity checks alone, 480 s @100 Hz";
+    let checks = wanted(checks_row).then(|| {
+        median(
+            (0..21)
+                .map(|_| {
+                    let t = Instant::now();
+                    std::hint::black_box(before_alignment(&log, &cfg));
+                    t.elapsed()
+                })
+                .collect(),
+        )
+    });
+    if let Some(t) = checks {
+        report(checks_row, t, log.len(), Duration::from_millis(7));
+    }
     let mut rich = cfg.clone();
     rich.fine.encoder = EncoderAid::Heading { sigma: 2.0 * ARCSEC };
     rich.fine.optional = vec![Block::GyroScaleZ, Block::GyroAsymmetryZ, Block::GyroAxisMisalignment];
-    report(
-        "align 480 s @100 Hz, 16 states + encoder clone @10 Hz",
-        time_align(&log, &rich, 21),
-        log.len(),
-        Duration::from_millis(20),
-    );
+    align_row("align 480 s @100 Hz, 16 states + encoder clone @10 Hz", &log, &rich, 21, 20);
     // The paper's sensor file as tuning: its scale factors, asymmetries, misalignments and ramp
     // are considered states (honest σ), the encoder brings the rotation-axis states.
     let mut paper = cfg.clone();
@@ -108,30 +125,22 @@ fn main() {
     spec.gyro.ramp = Some(rotalign_core::sensor::Ramp { delta: [0.005 * DEG_PER_HOUR; 3], duration: 200.0 });
     paper.fine.spec = rotalign_core::align::SpecPriors::from_sensor(&spec.gyro, &spec.accel);
     paper.fine.encoder = EncoderAid::Heading { sigma: 2.0 * ARCSEC };
-    report(
-        "align 480 s @100 Hz, paper spec considered + encoder (28 states)",
-        time_align(&log, &paper, 11),
-        log.len(),
-        Duration::from_millis(40),
-    );
+    align_row("align 480 s @100 Hz, paper spec considered + encoder (28 states)", &log, &paper, 11, 40);
     let mut three = cfg.clone();
     three.fine.passes = 3;
-    report(
-        "align 480 s @100 Hz, 12 states, 3 passes",
-        time_align(&log, &three, 11),
-        log.len(),
-        Duration::from_millis(60),
-    );
+    align_row("align 480 s @100 Hz, 12 states, 3 passes", &log, &three, 11, 60);
 
-    let long_cfg = TruthConfig::new(100.0, 7200.0, Vector3::zeros()).expect("truth");
-    let mut long_log = generate(&scheme, &carrier, &long_cfg);
-    apply(&sensor(), 8, &mut long_log).expect("sensor");
-    report(
-        "align 2 h @100 Hz (720,000 samples), core only",
-        time_align(&long_log, &cfg, 5),
-        long_log.len(),
-        Duration::from_millis(720),
-    );
+    let long_row = "align 2 h @100 Hz (720,000 samples), core only";
+    if wanted(long_row) {
+        let long_cfg = TruthConfig::new(100.0, 7200.0, Vector3::zeros()).expect("truth");
+        let mut long_log = generate(&scheme, &carrier, &long_cfg);
+        apply(&sensor(), 8, &mut long_log).expect("sensor");
+        align_row(long_row, &long_log, &cfg, 5, 720);
+    }
+    let mc_row = "Monte Carlo 1000 runs improved, simulate + align 480 s";
+    if !wanted(mc_row) {
+        return;
+    }
 
     let sc = Scenario {
         scheme,
@@ -151,7 +160,7 @@ fn main() {
     let threads = rayon::current_num_threads();
     println!(
         "{:<58} total {:>9.2} s   {:>7.1} runs/s on {threads} threads  ratio to budget {:.2} (budget 30 s)",
-        "Monte Carlo 1000 runs improved, simulate + align 480 s",
+        mc_row,
         el.as_secs_f64(),
         runs as f64 / el.as_secs_f64(),
         el.as_secs_f64() / 30.0

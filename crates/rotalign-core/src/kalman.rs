@@ -17,11 +17,12 @@
 //! from the measurements altogether; the ignoring filter learns it, since those terms are
 //! nearly orthogonal to the heading signature, and its σ still covers them honestly.
 //!
-//! Numerics: time update P ← Φ P Φᵀ + Q_d; measurement update one scalar at a time (R is
-//! diagonal) in Joseph form, P ← (I − k h)P(I − k h)ᵀ + k r kᵀ, written as
-//! P − k aᵀ − a kᵀ + s k kᵀ with a = P hᵀ and s = h P hᵀ + r (O(n²), valid for any gain), then
-//! symmetrised; the diagonal is floored at zero variance and a non-positive innovation variance
-//! is refused, so P stays symmetric positive definite.
+//! Numerics: time update P ← Φ P Φᵀ + Q_d over the rows of Φ that move a state (the others
+//! are the identity's); measurement update one scalar at a time (R is diagonal) in Joseph
+//! form, P ← (I − k h)P(I − k h)ᵀ + k r kᵀ, written as P − k aᵀ − a kᵀ + s k kᵀ with a = P hᵀ
+//! and s = h P hᵀ + r (O(n²), valid for any gain), in a form symmetric to the bit; the
+//! diagonal is floored at zero variance and a non-positive innovation variance is refused, so P
+//! stays symmetric positive definite.
 //!
 //! API: [`Block`], [`StateLayout`], [`Kalman::new`], [`Kalman::predict`],
 //! [`Kalman::update_scalar`], [`Kalman::sigma`].
@@ -322,6 +323,35 @@ impl SparseRows {
         self.row_start.push(self.cols.len());
     }
 
+    /// Empty, for n rows to be pushed.
+    pub fn clear(&mut self, n: usize) {
+        self.n = n;
+        self.row_start.clear();
+        self.cols.clear();
+        self.vals.clear();
+        self.row_start.push(0);
+    }
+
+    /// Append the next row from its (column, value) pairs in column order.
+    pub fn push_row(&mut self, entries: &[(usize, f64)]) {
+        for &(j, v) in entries {
+            self.cols.push(j);
+            self.vals.push(v);
+        }
+        self.row_start.push(self.cols.len());
+    }
+
+    /// Append the next row's non-zeros from a dense row.
+    pub fn push_dense_row(&mut self, row: &[f64]) {
+        for (j, &v) in row.iter().enumerate() {
+            if v != 0.0 {
+                self.cols.push(j);
+                self.vals.push(v);
+            }
+        }
+        self.row_start.push(self.cols.len());
+    }
+
     /// out = S·b for a dense b.
     pub fn mul_into(&self, b: &Mat, out: &mut Mat) {
         let n = self.n;
@@ -344,13 +374,18 @@ impl SparseRows {
         }
     }
 
-    /// Φ·M·Φᵀ for symmetric M into `out`, with two n×n scratch buffers. Both products are
-    /// row-axpy loops over the non-zeros of Φ (contiguous inner loops that vectorise):
-    /// A = Φ·M, then Φ·Aᵀ = (A·Φᵀ)ᵀ, which is the result because it is symmetric.
-    pub fn sandwich(&self, m: &Mat, scratch: &mut Mat, scratch_t: &mut Mat, out: &mut Mat) {
-        self.mul_into(m, scratch);
-        scratch.transpose_into(scratch_t);
-        self.mul_into(scratch_t, out);
+    /// Row i's non-zeros: (columns, values), in column order.
+    #[inline]
+    pub fn row(&self, i: usize) -> (&[usize], &[f64]) {
+        let r = self.row_start[i]..self.row_start[i + 1];
+        (&self.cols[r.clone()], &self.vals[r])
+    }
+
+    /// Whether row i is the identity's (a single 1 on the diagonal): a state that does not move.
+    #[inline]
+    pub fn is_unit_row(&self, i: usize) -> bool {
+        let (c, v) = self.row(i);
+        c.len() == 1 && c[0] == i && v[0] == 1.0
     }
 }
 
@@ -373,12 +408,17 @@ pub struct Kalman {
     /// Covariance.
     pub p: Mat,
     scratch: Mat,
-    scratch_t: Mat,
-    p_next: Mat,
     gain: Vec<f64>,
     pht: Vec<f64>,
     estimated: Vec<bool>,
     considered: Vec<usize>,
+    /// √s·k of the last update.
+    scaled_gain: Vec<f64>,
+    /// The states whose row of the last Φ moves them (not the identity's row).
+    moving: Vec<usize>,
+    /// The estimated states are 0..n_estimated (the considered ones follow), or n_estimated
+    /// is n when the layout mixes them.
+    n_estimated: usize,
 }
 
 impl Kalman {
@@ -397,6 +437,8 @@ impl Kalman {
         }
         let estimated = layout.estimated_mask();
         let considered = (0..n).filter(|&i| !estimated[i] && sigma0[i] > 0.0).collect();
+        let first_considered = estimated.iter().position(|e| !e).unwrap_or(n);
+        let n_estimated = if estimated[first_considered..].iter().any(|e| *e) { n } else { first_considered };
         Ok(Self {
             layout,
             estimated,
@@ -404,10 +446,11 @@ impl Kalman {
             x: vec![0.0; n],
             p,
             scratch: Mat::zeros(n),
-            scratch_t: Mat::zeros(n),
-            p_next: Mat::zeros(n),
             gain: vec![0.0; n],
             pht: vec![0.0; n],
+            scaled_gain: vec![0.0; n],
+            moving: Vec::with_capacity(n),
+            n_estimated,
         })
     }
 
@@ -419,18 +462,54 @@ impl Kalman {
     }
 
     /// Time update with Φ given by its non-zeros.
+    ///
+    /// Only the rows of Φ that move a state are multiplied. Most states do not move (biases,
+    /// scale factors, the considered blocks: Φ's row is the identity's), so with D the moving
+    /// states and S the others, P_SS stays (plus Q_d), P_DS becomes A = Φ_D·P (which is
+    /// Φ_DD·P_DS + Φ_DS·P_SS: the cross-covariance of a considered block without multiplying
+    /// its constant covariance more than once), and P_DD = A·Φ_Dᵀ. P is kept exactly symmetric
+    /// (the lower triangle mirrored), which the measurement update relies on.
     pub fn predict_sparse(&mut self, phi: &SparseRows, q: &Mat) {
         let mut x = std::mem::take(&mut self.gain);
         x.resize(self.x.len(), 0.0);
         phi.mul_vec(&self.x, &mut x);
         std::mem::swap(&mut self.x, &mut x);
         self.gain = x;
-        phi.sandwich(&self.p, &mut self.scratch, &mut self.scratch_t, &mut self.p_next);
-        for (pv, qv) in self.p_next.data.iter_mut().zip(&q.data) {
+        let n = self.x.len();
+        self.moving.clear();
+        self.moving.extend((0..n).filter(|&i| !phi.is_unit_row(i)));
+        let (p, a) = (&mut self.p.data, &mut self.scratch.data);
+        // A = Φ_D·P, one row per moving state (rows 0..|D| of `scratch`).
+        for (r, &i) in self.moving.iter().enumerate() {
+            let row = &mut a[r * n..(r + 1) * n];
+            row.iter_mut().for_each(|o| *o = 0.0);
+            let (cols, vals) = phi.row(i);
+            for (&k, &v) in cols.iter().zip(vals) {
+                for (o, pv) in row.iter_mut().zip(&p[k * n..(k + 1) * n]) {
+                    *o += v * pv;
+                }
+            }
+        }
+        // P_DS (and its mirror P_SD) = A; then P_DD = A·Φ_Dᵀ, upper triangle mirrored.
+        for (r, &i) in self.moving.iter().enumerate() {
+            let row = &a[r * n..(r + 1) * n];
+            p[i * n..(i + 1) * n].copy_from_slice(row);
+            for (j, v) in row.iter().enumerate() {
+                p[j * n + i] = *v;
+            }
+        }
+        for (r, &i) in self.moving.iter().enumerate() {
+            let row = &a[r * n..(r + 1) * n];
+            for &j in &self.moving[r..] {
+                let (cols, vals) = phi.row(j);
+                let v = cols.iter().zip(vals).fold(0.0, |s, (&k, &c)| s + c * row[k]);
+                p[i * n + j] = v;
+                p[j * n + i] = v;
+            }
+        }
+        for (pv, qv) in p.iter_mut().zip(&q.data) {
             *pv += qv;
         }
-        self.p_next.symmetrize();
-        std::mem::swap(&mut self.p, &mut self.p_next);
     }
 
     /// The innovation of a scalar measurement without updating: z − h·x̂ and h P hᵀ + r (the
@@ -459,8 +538,12 @@ impl Kalman {
     /// variance of the nominal model, for monitoring) and whether it was down-weighted.
     pub fn update_robust(&mut self, h: &[(usize, f64)], z: f64, r: f64, gate: f64) -> Option<(Innovation, bool)> {
         let n = self.x.len();
-        for i in 0..n {
-            self.pht[i] = h.iter().map(|&(j, c)| self.p.get(i, j) * c).sum();
+        // P hᵀ from P's rows (P is symmetric): contiguous, unlike its columns.
+        self.pht.iter_mut().for_each(|v| *v = 0.0);
+        for &(j, c) in h {
+            for (v, pv) in self.pht.iter_mut().zip(&self.p.data[j * n..(j + 1) * n]) {
+                *v += pv * c;
+            }
         }
         let hph = h.iter().map(|&(j, c)| c * self.pht[j]).sum::<f64>();
         let s_true = hph + r;
@@ -470,13 +553,11 @@ impl Kalman {
         // The filter's own P hᵀ and h P hᵀ (Schur complement of the considered block, module
         // notes); the gain is built on them.
         let mut hph_f = hph;
-        for (i, g) in self.gain.iter_mut().enumerate() {
-            *g = self.pht[i];
-        }
+        self.gain.copy_from_slice(&self.pht);
         for &c in &self.considered {
             let w = self.pht[c] / self.p.get(c, c);
-            for i in 0..n {
-                self.gain[i] -= self.p.get(i, c) * w;
+            for (g, pv) in self.gain.iter_mut().zip(&self.p.data[c * n..(c + 1) * n]) {
+                *g -= pv * w;
             }
             hph_f -= self.pht[c] * w;
         }
@@ -490,22 +571,29 @@ impl Kalman {
         if !(s_f.is_finite() && s_f > 0.0) {
             return None;
         }
+        let root_s = s.max(0.0).sqrt();
         for i in 0..n {
             self.gain[i] = if self.estimated[i] { self.gain[i] / s_f } else { 0.0 };
             self.x[i] += self.gain[i] * innovation;
+            self.scaled_gain[i] = root_s * self.gain[i];
         }
-        let (k, a) = (&self.gain, &self.pht);
+        // Joseph form P − k aᵀ − a kᵀ + s k kᵀ written as P + u uᵀ − (k aᵀ + a kᵀ), u = √s·k:
+        // each term is symmetric to the bit, so P stays symmetric without a pass over its
+        // transpose. Between two states of zero gain (the considered block) the update is
+        // zero: those rows are updated only in the estimated columns.
+        let (k, a, u) = (&self.gain, &self.pht, &self.scaled_gain);
+        let n_est = self.n_estimated;
         for i in 0..n {
-            let row = &mut self.p.data[i * n..(i + 1) * n];
-            let (ki, ai) = (k[i], a[i]);
-            for j in 0..n {
-                row[j] += -ki * a[j] - ai * k[j] + s * ki * k[j];
+            let (ki, ai, ui) = (k[i], a[i], u[i]);
+            let m = if i < n_est { n } else { n_est };
+            let row = &mut self.p.data[i * n..i * n + m];
+            for (((pv, kj), aj), uj) in row.iter_mut().zip(&k[..m]).zip(&a[..m]).zip(&u[..m]) {
+                *pv += ui * uj - (ki * aj + ai * kj);
             }
         }
-        self.p.symmetrize();
         for i in 0..n {
-            if self.p.get(i, i) < 0.0 {
-                self.p.set(i, i, 0.0);
+            if self.p.data[i * n + i] < 0.0 {
+                self.p.data[i * n + i] = 0.0;
             }
         }
         Some((Innovation { value: innovation, variance: s_true }, down_weighted))
@@ -532,6 +620,109 @@ mod tests {
         assert!(l.index(Block::LeverArm).is_none());
         assert!(StateLayout::new(&[Block::Attitude, Block::Attitude]).is_err());
         assert!(Block::parse_optional("warp").unwrap_err().to_string().contains("gyro_scale_z"));
+    }
+
+    /// Dense reference products for the structured time and measurement updates.
+    fn dense_mul(a: &Mat, b: &Mat) -> Mat {
+        let n = a.n();
+        let mut out = Mat::zeros(n);
+        for i in 0..n {
+            for j in 0..n {
+                out.set(i, j, (0..n).map(|k| a.get(i, k) * b.get(k, j)).sum());
+            }
+        }
+        out
+    }
+
+    // The structured time update (only Φ's moving rows multiplied) and the symmetric Joseph
+    // update against their textbook dense forms, Φ P Φᵀ + Q and (I − k h) P (I − k h)ᵀ + k r kᵀ
+    // with the considered state's gain zeroed: equal to rounding (1e-12 relative on entries of
+    // order 1), and P exactly symmetric after each.
+    #[test]
+    #[allow(clippy::needless_range_loop)] // matrix indices read as the formulas
+    fn structured_updates_match_dense_forms() {
+        let l = StateLayout::with_considered(
+            &[Block::Attitude, Block::Velocity, Block::GyroBias],
+            &[Block::GyroScaleZ, Block::GyroAsymmetryZ],
+        )
+        .unwrap();
+        let n = l.len();
+        let sigma: Vec<f64> = (0..n).map(|i| 0.5 + 0.1 * i as f64).collect();
+        let mut kf = Kalman::new(l, &sigma).unwrap();
+        // A correlated P0 (positive definite: diagonally dominant), P_cc diagonal as the
+        // filter keeps it.
+        let c0 = kf.layout.index(Block::GyroScaleZ).unwrap();
+        for i in 0..n {
+            for j in (0..i).filter(|&j| j < c0) {
+                let v = 0.01 * ((i * 7 + j * 3) % 5) as f64;
+                kf.p.set(i, j, v);
+                kf.p.set(j, i, v);
+            }
+        }
+        // Φ: φ and δv rows move (dense-ish), every other row is the identity's.
+        let mut phi = Mat::identity(n);
+        for i in 0..6 {
+            for j in 0..n {
+                if (i + j) % 3 != 0 {
+                    phi.add(i, j, 0.05 * (1.0 + (i * j % 4) as f64));
+                }
+            }
+        }
+        let mut q = Mat::zeros(n);
+        for i in 0..6 {
+            q.set(i, i, 1e-3 * (1 + i) as f64);
+        }
+        q.set(0, 1, 2e-4);
+        q.set(1, 0, 2e-4);
+        let mut phi_t = Mat::zeros(n);
+        phi.transpose_into(&mut phi_t);
+        let mut expect = dense_mul(&dense_mul(&phi, &kf.p), &phi_t);
+        for (e, qv) in expect.data_mut().iter_mut().zip(q.data()) {
+            *e += qv;
+        }
+        kf.predict(&phi, &q);
+        let close =
+            |a: &Mat, b: &Mat| a.data().iter().zip(b.data()).all(|(x, y)| (x - y).abs() <= 1e-12 * (1.0 + y.abs()));
+        let symmetric = |m: &Mat| (0..n).all(|i| (0..n).all(|j| m.get(i, j) == m.get(j, i)));
+        assert!(close(&kf.p, &expect));
+        assert!(symmetric(&kf.p));
+        // Measurement of φ_U + 0.5·δv_E with r = 0.3: the dense Joseph form with the gain of the
+        // filter that ignores the considered states (its Schur complement), zero on them.
+        let h = [(2, 1.0), (3, 0.5)];
+        let r = 0.3;
+        let hv: Vec<f64> = (0..n).map(|i| h.iter().filter(|(j, _)| *j == i).map(|(_, c)| *c).sum()).collect();
+        let p0 = kf.p.clone();
+        let pht: Vec<f64> = (0..n).map(|i| (0..n).map(|j| p0.get(i, j) * hv[j]).sum()).collect();
+        // With P_cc diagonal and no cross terms between the considered states, the Schur
+        // complement's P_f hᵀ subtracts each considered state's share on its own.
+        let mut pf_ht = pht.clone();
+        let mut hpfh: f64 = (0..n).map(|i| hv[i] * pht[i]).sum();
+        for c in c0..n {
+            let w = pht[c] / p0.get(c, c);
+            for (i, v) in pf_ht.iter_mut().enumerate() {
+                *v -= p0.get(i, c) * w;
+            }
+            hpfh -= pht[c] * w;
+        }
+        let k: Vec<f64> = (0..n).map(|i| if i < c0 { pf_ht[i] / (hpfh + r) } else { 0.0 }).collect();
+        let mut ikh = Mat::identity(n);
+        for i in 0..n {
+            for j in 0..n {
+                ikh.add(i, j, -k[i] * hv[j]);
+            }
+        }
+        let mut ikh_t = Mat::zeros(n);
+        ikh.transpose_into(&mut ikh_t);
+        let mut joseph = dense_mul(&dense_mul(&ikh, &p0), &ikh_t);
+        for i in 0..n {
+            for j in 0..n {
+                joseph.add(i, j, k[i] * r * k[j]);
+            }
+        }
+        kf.update_scalar(&h, 0.01, r).unwrap();
+        assert!(close(&kf.p, &joseph));
+        assert!(symmetric(&kf.p));
+        assert!((c0..n).all(|c| kf.p.get(c, c) == p0.get(c, c)), "the considered covariance never changes");
     }
 
     // A scalar random constant observed N times with noise r: the posterior variance is the

@@ -186,14 +186,23 @@ pub fn noise_matrix(layout: &StateLayout, s: &StepInputs, noise: &ProcessNoise, 
 }
 
 /// Buffers of one discretisation, reused from step to step (no allocation in the loop).
+///
+/// Only the states with dynamics are worked on: F's non-zero rows are φ, δv and the few
+/// Markov blocks, every other row of Φ is the identity's, and Q_c is block-diagonal with few
+/// non-zero blocks, so Φ·Q_c·Φᵀ touches only the rows of Φ that reach those blocks.
 #[derive(Clone, Debug)]
 pub struct Discretizer {
     f: Mat,
-    f2: Mat,
-    phi: Mat,
     qc: Mat,
-    scratch: Mat,
     qd: Mat,
+    /// F's rows that hold a non-zero.
+    rows: Vec<usize>,
+    /// One row of Φ, dense.
+    row: Vec<f64>,
+    /// For one noise block: the rows of Φ reaching it, and their k entries in it, and W = Φ·Q.
+    reach: Vec<usize>,
+    phi_block: Vec<f64>,
+    w: Vec<f64>,
     /// Φ of the last step, by its non-zeros.
     pub phi_sparse: SparseRows,
 }
@@ -203,11 +212,13 @@ impl Discretizer {
     pub fn new(n: usize) -> Self {
         Self {
             f: Mat::zeros(n),
-            f2: Mat::zeros(n),
-            phi: Mat::zeros(n),
             qc: Mat::zeros(n),
-            scratch: Mat::zeros(n),
             qd: Mat::zeros(n),
+            rows: Vec::with_capacity(n),
+            row: vec![0.0; n],
+            reach: Vec::with_capacity(n),
+            phi_block: Vec::new(),
+            w: Vec::new(),
             phi_sparse: SparseRows::default(),
         }
     }
@@ -228,43 +239,85 @@ impl Discretizer {
         if let (Some(lines), true) = (&s.sway, s.dt < 0.0) {
             super::sway::reverse_damping(layout, lines, &mut self.f);
         }
-        self.phi_sparse.load(&self.f);
-        self.phi_sparse.mul_into(&self.f, &mut self.f2);
-        for ((p, fv), f2v) in self.phi.data_mut().iter_mut().zip(self.f.data()).zip(self.f2.data()) {
-            *p = fv + 0.5 * f2v;
-        }
+        // Φ = I + FΔt + (FΔt)²/2, row by row; (F²)_i = Σ_k F_ik F_k sums only F's non-zero rows.
+        let f = self.f.data();
+        self.rows.clear();
+        // A bitwise OR of the magnitudes (vectorises, unlike a branch per element).
+        let nonzero = |row: &[f64]| row.iter().fold(0u64, |acc, v| acc | (v.to_bits() << 1)) != 0;
+        self.rows.extend((0..n).filter(|&i| nonzero(&f[i * n..(i + 1) * n])));
+        self.phi_sparse.clear(n);
         for i in 0..n {
-            self.phi.add(i, i, 1.0);
+            if self.rows.binary_search(&i).is_err() {
+                self.phi_sparse.push_row(&[(i, 1.0)]);
+                continue;
+            }
+            let fi = &f[i * n..(i + 1) * n];
+            self.row.iter_mut().for_each(|x| *x = 0.0);
+            for &k in &self.rows {
+                let fik = fi[k];
+                if fik == 0.0 {
+                    continue;
+                }
+                for (o, fv) in self.row.iter_mut().zip(&f[k * n..(k + 1) * n]) {
+                    *o += fik * fv;
+                }
+            }
+            for (o, fv) in self.row.iter_mut().zip(fi) {
+                *o = fv + 0.5 * *o;
+            }
+            self.row[i] += 1.0;
+            self.phi_sparse.push_dense_row(&self.row);
         }
-        self.phi_sparse.load(&self.phi);
         noise_matrix(layout, s, noise, &mut self.qc);
-        // Φ·Q_c·Φᵀ block by block: Q_c is non-zero only in a few diagonal blocks (φ, δv, bias
-        // walks, Gauss–Markov), so Σ_b Φ[:,b]·Q_bb·Φ[:,b]ᵀ costs a fraction of a full product.
+        // Φ·Q_c·Φᵀ block by block: Σ_b Φ[:,b]·Q_bb·Φ[:,b]ᵀ over the few non-zero blocks of Q_c,
+        // each over the rows of Φ that reach the block.
         self.qd.clear();
         for &(block, start) in layout.blocks() {
             let k = block.size();
-            let q_is_zero = (start..start + k).all(|a| (start..start + k).all(|b| self.qc.get(a, b) == 0.0));
-            if q_is_zero {
+            let cols = start..start + k;
+            if cols.clone().all(|a| cols.clone().all(|b| self.qc.get(a, b) == 0.0)) {
                 continue;
             }
-            // W = Φ[:, b]·Q_bb (n×k), kept in the first k columns of `scratch`.
-            for i in 0..n {
-                for b in 0..k {
-                    let w: f64 = (0..k).map(|a| self.phi.get(i, start + a) * self.qc.get(start + a, start + b)).sum();
-                    self.scratch.set(i, b, w);
+            // Q_c's block exactly symmetric (a rotated diagonal C·D·Cᵀ is so only to rounding),
+            // so that Q_d and P are.
+            for a in cols.clone() {
+                for b in a + 1..start + k {
+                    let m = 0.5 * (self.qc.get(a, b) + self.qc.get(b, a));
+                    self.qc.set(a, b, m);
+                    self.qc.set(b, a, m);
                 }
             }
+            self.reach.clear();
+            self.phi_block.clear();
             for i in 0..n {
-                if (0..k).all(|b| self.scratch.get(i, b) == 0.0) {
+                let (c, v) = self.phi_sparse.row(i);
+                if !c.iter().any(|j| cols.contains(j)) {
                     continue;
                 }
-                for j in i..n {
-                    let v: f64 = (0..k).map(|b| self.scratch.get(i, b) * self.phi.get(j, start + b)).sum();
-                    if v != 0.0 {
-                        self.qd.add(i, j, v);
-                        if j != i {
-                            self.qd.add(j, i, v);
-                        }
+                self.reach.push(i);
+                let base = self.phi_block.len();
+                self.phi_block.resize(base + k, 0.0);
+                for (j, x) in c.iter().zip(v).filter(|(j, _)| cols.contains(j)) {
+                    self.phi_block[base + j - start] = *x;
+                }
+            }
+            // W = Φ[reach, b]·Q_bb.
+            let m = self.reach.len();
+            self.w.clear();
+            for r in 0..m {
+                for b in 0..k {
+                    let w: f64 = (0..k).map(|a| self.phi_block[r * k + a] * self.qc.get(start + a, start + b)).sum();
+                    self.w.push(w);
+                }
+            }
+            for r in 0..m {
+                let wi = &self.w[r * k..(r + 1) * k];
+                for c in r..m {
+                    let v: f64 = (0..k).map(|b| wi[b] * self.phi_block[c * k + b]).sum();
+                    let (i, j) = (self.reach[r], self.reach[c]);
+                    self.qd.add(i, j, v);
+                    if j != i {
+                        self.qd.add(j, i, v);
                     }
                 }
             }
