@@ -480,8 +480,10 @@ fn feedback(
     mut carrier_ref: Option<&mut Matrix3<f64>>,
     hold_heading: bool,
 ) {
-    let blocks: Vec<(Block, usize)> = kf.layout.blocks().to_vec();
-    for (b, i) in blocks {
+    // Called every filter step: the blocks are read by index and each block's estimate is
+    // taken into a fixed array (no allocation in the loop).
+    for bi in 0..kf.layout.blocks().len() {
+        let (b, i) = kf.layout.blocks()[bi];
         if kf.layout.is_considered(b) {
             continue;
         }
@@ -490,7 +492,11 @@ fn feedback(
             continue;
         }
         let held = if hold_heading && b == Block::Attitude { kf.x[i + 2] } else { 0.0 };
-        let x: Vec<f64> = kf.x[i..i + b.size()].iter_mut().map(std::mem::take).collect();
+        let mut x = [0.0; 6];
+        debug_assert!(b.size() <= x.len(), "a block of at most 6 states");
+        for (xj, s) in x.iter_mut().zip(&mut kf.x[i..i + b.size()]) {
+            *xj = std::mem::take(s);
+        }
         let v3 = || Vector3::new(x[0], x[1], x[2]);
         match b {
             Block::Attitude => {
