@@ -12,6 +12,7 @@ a heading near 0 on short windows whatever the truth, so a carrier heading of 0 
 from __future__ import annotations
 
 import json
+import re
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -80,6 +81,33 @@ def test_coarse_sigma_beyond_the_linear_range_gets_a_wide_answer(
     assert d["diagnostics"]["wide_heading_components"] == 12
     run = cli("align", tmp_path / "log.npz", "--lat-deg", "89.5")
     assert "Gaussian sum of 12 fine filters" in run.out and "what the data allow" in run.out
+    # The warning says the circle was searched; the coarse window no longer matters, so it does
+    # not advise --coarse-s, and a linearised sigma beyond half a turn is not printed as an angle.
+    assert "coarse_sigma_large" in run.err and "whole circle was searched" in run.err
+    assert "--coarse-s" not in run.err
+    assert re.search(r"1-sigma \((beyond 180|\d{1,3}(\.\d+)?) deg\)", run.err), run.err
+
+
+def test_wide_answer_advice_a_scheme_that_turns_narrows_it(
+    cli: Callable[..., Run], tmp_path: Path
+) -> None:
+    # A still tactical MEMS (3 deg/h) at 70 deg N: its heading is bias-limited to
+    # b/(Omega cos L) ~ 35 deg, beyond the linear range, and the warning advises a scheme that
+    # turns. Followed (the two-position scheme, same sensor and seed), the x/y biases cancel
+    # between the two azimuths and sigma falls to a few degrees (the wide-path Monte Carlo of
+    # docs/alignment.md: 40.5 -> 4.6 deg RMS); 3x is a margin far below that ratio, which the
+    # sensor's spec sets rather than the run's noise.
+    sigmas = {}
+    for scheme in ("static", "two-position"):
+        log, out = tmp_path / f"{scheme}.npz", tmp_path / f"{scheme}.json"
+        sim = ["--sensor", "mems", "--scheme", scheme, "--lat-deg", "70", "--seed", "3"]
+        assert cli("simulate", *sim, "--out", log).rc == 0
+        run = cli("align", log, "--sensor", "mems", "--lat-deg", "70", "--json", out)
+        assert run.rc == 0, run.err
+        if scheme == "static":
+            assert "a scheme that turns" in run.err, run.err
+        sigmas[scheme] = json.loads(out.read_text())["carrier"]["heading_sigma_arcsec"]
+    assert sigmas["two-position"] < sigmas["static"] / 3.0, sigmas
 
 
 def test_flat_heading_is_refused(cli: Callable[..., Run], tmp_path: Path) -> None:
@@ -90,6 +118,9 @@ def test_flat_heading_is_refused(cli: Callable[..., Run], tmp_path: Path) -> Non
     assert cli("simulate", *sim, "--out", log).rc == 0
     run = cli("align", log, "--sensor", "mems", "--lat-deg", "89.5", "--json", out)
     assert_user_error(run, "coarse alignment", "heading 1-sigma", "not determined", "longer log")
+    # The coarse window leaves the heading open here: its linearised sigma (thousands of
+    # degrees) is said as that, not printed as an angle.
+    assert "beyond 180 deg" in run.err and not re.search(r"\d{4,} deg", run.err), run.err
     assert not out.exists()
     # An explicit prior takes the responsibility and runs.
     prior = ["--heading-prior-deg", "10", "--json", out]

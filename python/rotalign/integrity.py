@@ -250,8 +250,20 @@ def _bias_not_stationary(v: dict[str, float]) -> str:
 
 def _coarse(v: dict[str, float]) -> str:
     s = v.get("sigma_heading_rad", math.nan)
+    # Beyond half a turn a linearised sigma is no angle: it says only that the window left the
+    # heading open.
+    sigma = f"{s / _DEG:.3g} deg" if s <= math.pi else "beyond 180 deg"
+    if v.get("whole_circle", 0.0) > 0.0:
+        # The Gaussian sum searched the whole circle: the coarse window's length no longer
+        # matters, and the answer's sigma is what the log allows.
+        return (
+            f"the coarse heading 1-sigma ({sigma}) is beyond the linearised fine filter's range: "
+            "the whole circle was searched (a Gaussian sum of the filter) and the answer's sigma "
+            "is what this log allows; a scheme that turns (the x/y gyro biases then cancel), "
+            "a longer log while it turns, or a better gyro narrows it"
+        )
     return (
-        f"the coarse heading 1-sigma ({s / _DEG:.3g} deg) is too large for the linearised fine "
+        f"the coarse heading 1-sigma ({sigma}) is too large for the linearised fine "
         "filter: log too short or latitude too high? use a longer log or --coarse-s"
     )
 

@@ -463,6 +463,9 @@ fn handover(cfg: &AlignConfig, coarse: &CoarseResult) -> CoreResult<(FineConfig,
                     ("limit_rad", COARSE_SIGMA_LINEAR),
                     ("coarse_window_s", coarse.duration),
                     ("passes", fine.passes as f64),
+                    // 1: the Gaussian sum searches the whole circle, and the coarse window's
+                    // length no longer matters (the advice differs).
+                    ("whole_circle", f64::from(u8::from(mode == Handover::Wide))),
                 ],
             ));
         }

@@ -83,6 +83,16 @@ pub struct WideOutcome {
 }
 
 /// Log-likelihood of a pass's data from its recorded model innovations (NaN entries: no update).
+/// The coarse heading 1σ as a user reads it: beyond half a turn the linearised σ is no angle
+/// (a 2,197° σ says only that the window left the heading open).
+pub fn coarse_sigma_text(sigma: f64) -> String {
+    if sigma > PI {
+        "beyond 180 deg (the coarse window leaves it open)".to_string()
+    } else {
+        format!("{:.0} deg", sigma.to_degrees())
+    }
+}
+
 fn log_likelihood(end: &PassEnd) -> f64 {
     let h = &end.history;
     let mut s = 0.0;
@@ -296,10 +306,10 @@ pub fn align_wide(
         return Err(CoreError::data(
             "coarse alignment",
             format!(
-                "heading 1-sigma {:.0} deg after a {:.0} s window at latitude {:.2} deg, and the Gaussian sum of \
-                 {n} fine filters over the whole circle {why}: the heading is not determined; use a longer log, a \
-                 scheme that turns, or a better gyro",
-                coarse.sigma_heading.to_degrees(),
+                "heading 1-sigma {} after a {:.0} s window at latitude {:.2} deg, and the Gaussian sum of {n} fine \
+                 filters over the whole circle {why}: the heading is not determined; use a longer log, a scheme that \
+                 turns, or a better gyro",
+                coarse_sigma_text(coarse.sigma_heading),
                 coarse.duration,
                 cfg.site.lat.to_degrees(),
             ),
