@@ -256,6 +256,7 @@ fn sample_sigma(x: impl Iterator<Item = f64>) -> f64 {
 /// Period (s) of the periodogram peak between 2.5 s and the log's length, and the attenuation of a 1 s block mean
 /// there.
 pub(crate) fn dominant_period(x: &[f64], block: f64) -> (f64, f64) {
+    const RESEED: usize = 64;
     let n = x.len() as f64;
     let (f_lo, f_hi) = (1.0 / (n * block), 0.4 / block);
     let steps = 600;
@@ -263,10 +264,18 @@ pub(crate) fn dominant_period(x: &[f64], block: f64) -> (f64, f64) {
     for i in 0..=steps {
         let f = f_lo * (f_hi / f_lo).powf(i as f64 / steps as f64);
         let (mut c, mut s) = (0.0, 0.0);
+        // e^{i·ω·k·block} by rotation from sample to sample, restarted from an exact sin_cos
+        // every RESEED samples (the rotation's rounding stays below 1e-13 rad; a sin_cos per
+        // sample and frequency was most of the base detector's time on a long log).
+        let (step_s, step_c) = (TAU * f * block).sin_cos();
+        let (mut sn, mut cs) = (0.0, 1.0);
         for (k, v) in x.iter().enumerate() {
-            let (sn, cs) = (TAU * f * k as f64 * block).sin_cos();
+            if k % RESEED == 0 {
+                (sn, cs) = (TAU * f * k as f64 * block).sin_cos();
+            }
             c += v * cs;
             s += v * sn;
+            (sn, cs) = (sn * step_c + cs * step_s, cs * step_c - sn * step_s);
         }
         let p = c * c + s * s;
         if p > best.0 {
