@@ -1,28 +1,56 @@
-"""End-to-end alignment benchmark: `rotalign align` on a 2-hour 100 Hz CSV (720,000 samples).
+"""End-to-end alignment benchmark: the command, the in-process API and the Monte Carlo path.
 
-Target (issue): more than 1 M samples/s including reading the CSV. Measures the whole command
-as a user runs it (a fresh Python process: start-up, CSV parsing, validation, coarse and fine
-alignment, JSON output), and, in-process, the API call alone. Also the Monte Carlo Python path
-(100 runs of the improved scheme through ``rotalign.montecarlo``). Prints medians and ratios.
+Rows (issue #17's table):
+
+* ``rotalign align`` on a 2-hour 100 Hz CSV (720,000 samples), the whole command as a user runs
+  it (a fresh Python process: start-up, CSV parsing, validation, coarse and fine alignment,
+  JSON output), against pyarrow reading the same CSV in the same run; and the API call alone;
+* ``rotalign align`` of a 480 s log, the whole command (start-up dominates);
+* in-process alignments of a 480 s @100 Hz log already in memory: the 12-state filter (a
+  sensor with noise and constant biases only, encoder off) and the 28-state one (the paper's
+  sensor file: its scale factors, asymmetries, misalignments and ramp as considered states,
+  the encoder aid and its rotation-axis states), in samples/s;
+* the Monte Carlo of the paper sensor through ``rotalign.montecarlo`` (simulate + align,
+  480 s, both cores), in runs/s and CPU per run, with the share the Python path adds to the
+  core's own time. ``--mc-runs N`` sets the count (default 1000, the issue's row).
+
+Prints medians and CPU times (``time.process_time`` of this process and its threads).
 """
 
 from __future__ import annotations
 
+import argparse
+import itertools
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
+from rotalign import montecarlo as mc_module
 from rotalign import simulate, write_log
-from rotalign.align import align
+from rotalign.align import AlignOptions, Tuning, align
 from rotalign.montecarlo import monte_carlo
 
 SAMPLES = 720_000
 
+# docs/theory.md section 7's sensor: white noise and constant biases only, so the filter has
+# its 12 base states and nothing to consider.
+SECTION7_SENSOR = """
+[gyro]
+bias_dph = 0.02
+arw_dpsh = 0.001
+[accel]
+bias_ug = 50.0
+vrw_ug_per_sqrt_hz = 10.0
+"""
 
-def median_time(n: int, f) -> float:  # noqa: ANN001 - a tiny timing helper
+
+def median_time(n: int, f: Callable[[], Any]) -> float:
+    """Median wall time of n calls of f, s."""
     times = []
     for _ in range(n):
         t0 = time.perf_counter()
@@ -31,33 +59,123 @@ def median_time(n: int, f) -> float:  # noqa: ANN001 - a tiny timing helper
     return statistics.median(times)
 
 
-def main() -> None:
-    with tempfile.TemporaryDirectory() as d:
-        path = Path(d) / "two_hours.csv"
-        log = simulate("improved", duration_s=7200.0, rate_hz=100.0, sensor="paper", seed=1)
-        write_log(path, log)
-        out = Path(d) / "r.json"
-        exe = Path(sys.executable).with_name("rotalign")
-        cmd = [str(exe), "align", str(path), "--lat-deg", "39.9", "--json", str(out)]
-        subprocess.run(cmd, check=True, capture_output=True)  # warm the page cache
-        t_cli = median_time(5, lambda: subprocess.run(cmd, check=True, capture_output=True))
-        t_api = median_time(5, lambda: align(path, lat_deg=39.9))
+def cli_rows(d: Path) -> None:
+    """Time the whole command on a 2 h and a 480 s CSV, and pyarrow reading the 2 h one."""
+    path = d / "two_hours.csv"
+    log = simulate("improved", duration_s=7200.0, rate_hz=100.0, sensor="paper", seed=1)
+    write_log(path, log)
+    short = d / "short.csv"
+    write_log(short, simulate("improved", duration_s=480.0, rate_hz=100.0, sensor="paper", seed=2))
+    out = d / "r.json"
+    exe = Path(sys.executable).with_name("rotalign")
+    cmd = [str(exe), "align", str(path), "--lat-deg", "39.9", "--json", str(out)]
+    subprocess.run(cmd, check=True, capture_output=True)  # warm the page cache
+    t_cli = median_time(5, lambda: subprocess.run(cmd, check=True, capture_output=True))
+    t_api = median_time(5, lambda: align(path, lat_deg=39.9))
     rate_cli = SAMPLES / t_cli / 1e6
     print(
         f"rotalign align, 2 h @100 Hz CSV (720,000 samples), whole command  median {t_cli:6.3f} s"
-        f"  {rate_cli:5.2f} M samples/s  ratio to the 1 M samples/s target {rate_cli:.2f}"
+        f"  {rate_cli:5.2f} M samples/s  (issue target 1.5 M samples/s)"
     )
+    try:
+        from pyarrow import csv as pa_csv
+
+        # The log's header comments ('# key = value' lines) are skipped as rows.
+        with path.open(encoding="utf-8") as fh:
+            comments = sum(1 for _ in itertools.takewhile(lambda line: line.startswith("#"), fh))
+        skip = pa_csv.ReadOptions(skip_rows=comments)
+        t_pa = median_time(5, lambda: pa_csv.read_csv(path, read_options=skip))
+        print(
+            f"pyarrow.csv.read_csv of the same file{'':30}median {t_pa:6.3f} s"
+            f"  the command takes {t_cli / t_pa:4.1f}x it (issue target 1.5x)"
+        )
+    except ImportError:
+        print("pyarrow not installed: the command's ratio to a bare CSV read is not measured")
     print(
         "rotalign.align.align(path) in-process (read + validate + align)      "
-        f"median {t_api:6.3f} s"
-        f"  {SAMPLES / t_api / 1e6:5.2f} M samples/s"
+        f"median {t_api:6.3f} s  {SAMPLES / t_api / 1e6:5.2f} M samples/s"
     )
-    t_mc = median_time(3, lambda: monte_carlo("improved", runs=100, seed=1, sensor="paper"))
+    cmd_short = [str(exe), "align", str(short), "--lat-deg", "39.9"]
+    subprocess.run(cmd_short, check=True, capture_output=True)
+    t_short = median_time(5, lambda: subprocess.run(cmd_short, check=True, capture_output=True))
     print(
-        "rotalign.montecarlo, 100 runs improved 480 s @100 Hz (simulate + align) "
-        f"median {t_mc:6.2f} s"
-        f"  {100 / t_mc:5.1f} runs/s  (1000 runs projected {10 * t_mc:5.1f} s, budget 30 s)"
+        f"rotalign align, 480 s @100 Hz CSV, whole command{'':19}median {t_short:6.3f} s"
+        "  (issue target 0.25 s)"
     )
+
+
+def in_process_rows(d: Path) -> None:
+    """Time the 12- and 28-state alignments of a 480 s log in memory."""
+    sensor7 = d / "section7.toml"
+    sensor7.write_text(SECTION7_SENSOR, encoding="utf-8")
+    samples = 48_000
+    rows = [
+        (
+            "12 states (noise and biases only, encoder off)",
+            simulate("improved", duration_s=480.0, rate_hz=100.0, sensor=str(sensor7), seed=7),
+            Tuning.from_sensor(sensor7),
+            AlignOptions(encoder="off"),
+        ),
+        (
+            "28 states (paper sensor file considered, encoder aid)",
+            simulate("improved", duration_s=480.0, rate_hz=100.0, sensor="paper", seed=7),
+            Tuning.from_sensor("paper"),
+            AlignOptions(),
+        ),
+    ]
+    for name, log, tuning, opts in rows:
+        align(log, lat_deg=39.9, tuning=tuning, options=opts)  # warm-up
+        t = median_time(
+            11,
+            lambda log=log, tuning=tuning, opts=opts: align(
+                log, lat_deg=39.9, tuning=tuning, options=opts
+            ),
+        )
+        print(
+            f"align() 480 s @100 Hz in memory, {name:<52} median {t * 1e3:7.1f} ms"
+            f"  {samples / t / 1e6:5.2f} M samples/s"
+        )
+
+
+def monte_carlo_row(runs: int) -> None:
+    """Time the paper sensor's Monte Carlo: runs/s, CPU per run, the Python path's share."""
+    core_time = [0.0]
+    real = mc_module._core.montecarlo
+
+    def timed(*args: Any) -> Any:
+        t0 = time.perf_counter()
+        try:
+            return real(*args)
+        finally:
+            core_time[0] += time.perf_counter() - t0
+
+    monte_carlo("improved", runs=4, seed=1, sensor="paper")  # warm-up
+    mc_module._core.montecarlo = timed
+    try:
+        c0, t0 = time.process_time(), time.perf_counter()
+        monte_carlo("improved", runs=runs, seed=1, sensor="paper")
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    finally:
+        mc_module._core.montecarlo = real
+    print(
+        f"rotalign.montecarlo, {runs} runs paper sensor, improved 480 s @100 Hz"
+        f"  total {wall:6.2f} s  {runs / wall:5.1f} runs/s  CPU {cpu / runs * 1e3:5.1f} ms per run"
+        f"  ({cpu / wall:3.1f} cores busy; the Python path adds"
+        f" {100 * (wall / core_time[0] - 1):4.1f} % to the core's time)"
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--mc-runs", type=int, default=1000)
+    parser.add_argument("--skip-cli", action="store_true", help="skip the command-line rows")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        d = Path(tmp)
+        if not args.skip_cli:
+            cli_rows(d)
+        in_process_rows(d)
+    monte_carlo_row(args.mc_runs)
 
 
 if __name__ == "__main__":
