@@ -29,23 +29,9 @@
 //! (`sway`), whose stationary processes are time-reversible and keep decaying.
 
 use crate::attitude::skew;
+pub use crate::config::{DriftProfile, ProcessNoise, SpecPriors};
 use crate::kalman::{Block, Mat, SparseRows, StateLayout};
 use nalgebra::{Matrix3, Vector3};
-
-/// Noise intensities of the model (continuous, SI).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ProcessNoise {
-    /// Gyro white noise (ARW) per axis, rad/√s.
-    pub gyro_white: [f64; 3],
-    /// Accelerometer white noise (VRW) per axis, m/s/√s.
-    pub accel_white: [f64; 3],
-    /// Gyro bias random walk per axis, rad/s/√s.
-    pub gyro_bias_walk: [f64; 3],
-    /// Accelerometer bias random walk per axis, m/s²/√s.
-    pub accel_bias_walk: [f64; 3],
-    /// Gauss–Markov gyro bias (σ per axis rad/s, τ s), if modelled.
-    pub gyro_markov: Option<([f64; 3], f64)>,
-}
 
 /// What the model needs to know about one filter step.
 #[derive(Clone, Copy, Debug)]
@@ -186,14 +172,23 @@ pub fn noise_matrix(layout: &StateLayout, s: &StepInputs, noise: &ProcessNoise, 
 }
 
 /// Buffers of one discretisation, reused from step to step (no allocation in the loop).
+///
+/// Only the states with dynamics are worked on: F's non-zero rows are φ, δv and the few
+/// Markov blocks, every other row of Φ is the identity's, and Q_c is block-diagonal with few
+/// non-zero blocks, so Φ·Q_c·Φᵀ touches only the rows of Φ that reach those blocks.
 #[derive(Clone, Debug)]
 pub struct Discretizer {
     f: Mat,
-    f2: Mat,
-    phi: Mat,
     qc: Mat,
-    scratch: Mat,
     qd: Mat,
+    /// F's rows that hold a non-zero.
+    rows: Vec<usize>,
+    /// One row of Φ, dense.
+    row: Vec<f64>,
+    /// For one noise block: the rows of Φ reaching it, and their k entries in it, and W = Φ·Q.
+    reach: Vec<usize>,
+    phi_block: Vec<f64>,
+    w: Vec<f64>,
     /// Φ of the last step, by its non-zeros.
     pub phi_sparse: SparseRows,
 }
@@ -203,11 +198,13 @@ impl Discretizer {
     pub fn new(n: usize) -> Self {
         Self {
             f: Mat::zeros(n),
-            f2: Mat::zeros(n),
-            phi: Mat::zeros(n),
             qc: Mat::zeros(n),
-            scratch: Mat::zeros(n),
             qd: Mat::zeros(n),
+            rows: Vec::with_capacity(n),
+            row: vec![0.0; n],
+            reach: Vec::with_capacity(n),
+            phi_block: Vec::new(),
+            w: Vec::new(),
             phi_sparse: SparseRows::default(),
         }
     }
@@ -228,43 +225,85 @@ impl Discretizer {
         if let (Some(lines), true) = (&s.sway, s.dt < 0.0) {
             super::sway::reverse_damping(layout, lines, &mut self.f);
         }
-        self.phi_sparse.load(&self.f);
-        self.phi_sparse.mul_into(&self.f, &mut self.f2);
-        for ((p, fv), f2v) in self.phi.data_mut().iter_mut().zip(self.f.data()).zip(self.f2.data()) {
-            *p = fv + 0.5 * f2v;
-        }
+        // Φ = I + FΔt + (FΔt)²/2, row by row; (F²)_i = Σ_k F_ik F_k sums only F's non-zero rows.
+        let f = self.f.data();
+        self.rows.clear();
+        // A bitwise OR of the magnitudes (vectorises, unlike a branch per element).
+        let nonzero = |row: &[f64]| row.iter().fold(0u64, |acc, v| acc | (v.to_bits() << 1)) != 0;
+        self.rows.extend((0..n).filter(|&i| nonzero(&f[i * n..(i + 1) * n])));
+        self.phi_sparse.clear(n);
         for i in 0..n {
-            self.phi.add(i, i, 1.0);
+            if self.rows.binary_search(&i).is_err() {
+                self.phi_sparse.push_row(&[(i, 1.0)]);
+                continue;
+            }
+            let fi = &f[i * n..(i + 1) * n];
+            self.row.iter_mut().for_each(|x| *x = 0.0);
+            for &k in &self.rows {
+                let fik = fi[k];
+                if fik == 0.0 {
+                    continue;
+                }
+                for (o, fv) in self.row.iter_mut().zip(&f[k * n..(k + 1) * n]) {
+                    *o += fik * fv;
+                }
+            }
+            for (o, fv) in self.row.iter_mut().zip(fi) {
+                *o = fv + 0.5 * *o;
+            }
+            self.row[i] += 1.0;
+            self.phi_sparse.push_dense_row(&self.row);
         }
-        self.phi_sparse.load(&self.phi);
         noise_matrix(layout, s, noise, &mut self.qc);
-        // Φ·Q_c·Φᵀ block by block: Q_c is non-zero only in a few diagonal blocks (φ, δv, bias
-        // walks, Gauss–Markov), so Σ_b Φ[:,b]·Q_bb·Φ[:,b]ᵀ costs a fraction of a full product.
+        // Φ·Q_c·Φᵀ block by block: Σ_b Φ[:,b]·Q_bb·Φ[:,b]ᵀ over the few non-zero blocks of Q_c,
+        // each over the rows of Φ that reach the block.
         self.qd.clear();
         for &(block, start) in layout.blocks() {
             let k = block.size();
-            let q_is_zero = (start..start + k).all(|a| (start..start + k).all(|b| self.qc.get(a, b) == 0.0));
-            if q_is_zero {
+            let cols = start..start + k;
+            if cols.clone().all(|a| cols.clone().all(|b| self.qc.get(a, b) == 0.0)) {
                 continue;
             }
-            // W = Φ[:, b]·Q_bb (n×k), kept in the first k columns of `scratch`.
-            for i in 0..n {
-                for b in 0..k {
-                    let w: f64 = (0..k).map(|a| self.phi.get(i, start + a) * self.qc.get(start + a, start + b)).sum();
-                    self.scratch.set(i, b, w);
+            // Q_c's block exactly symmetric (a rotated diagonal C·D·Cᵀ is so only to rounding),
+            // so that Q_d and P are.
+            for a in cols.clone() {
+                for b in a + 1..start + k {
+                    let m = 0.5 * (self.qc.get(a, b) + self.qc.get(b, a));
+                    self.qc.set(a, b, m);
+                    self.qc.set(b, a, m);
                 }
             }
+            self.reach.clear();
+            self.phi_block.clear();
             for i in 0..n {
-                if (0..k).all(|b| self.scratch.get(i, b) == 0.0) {
+                let (c, v) = self.phi_sparse.row(i);
+                if !c.iter().any(|j| cols.contains(j)) {
                     continue;
                 }
-                for j in i..n {
-                    let v: f64 = (0..k).map(|b| self.scratch.get(i, b) * self.phi.get(j, start + b)).sum();
-                    if v != 0.0 {
-                        self.qd.add(i, j, v);
-                        if j != i {
-                            self.qd.add(j, i, v);
-                        }
+                self.reach.push(i);
+                let base = self.phi_block.len();
+                self.phi_block.resize(base + k, 0.0);
+                for (j, x) in c.iter().zip(v).filter(|(j, _)| cols.contains(j)) {
+                    self.phi_block[base + j - start] = *x;
+                }
+            }
+            // W = Φ[reach, b]·Q_bb.
+            let m = self.reach.len();
+            self.w.clear();
+            for r in 0..m {
+                for b in 0..k {
+                    let w: f64 = (0..k).map(|a| self.phi_block[r * k + a] * self.qc.get(start + a, start + b)).sum();
+                    self.w.push(w);
+                }
+            }
+            for r in 0..m {
+                let wi = &self.w[r * k..(r + 1) * k];
+                for c in r..m {
+                    let v: f64 = (0..k).map(|b| wi[b] * self.phi_block[c * k + b]).sum();
+                    let (i, j) = (self.reach[r], self.reach[c]);
+                    self.qd.add(i, j, v);
+                    if j != i {
+                        self.qd.add(j, i, v);
                     }
                 }
             }
@@ -274,124 +313,5 @@ impl Discretizer {
             *q = (*q + qc) * half_dt;
         }
         (&self.phi_sparse, &self.qd)
-    }
-}
-
-/// A specified time-varying bias profile p(t) per axis (SI: rad/s or m/s²), the sum of the
-/// specification's drift, ramp and warm-up terms; t is the log's time from its start.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct DriftProfile {
-    /// Linear drift a1 per axis (per s).
-    pub linear: [f64; 3],
-    /// Quadratic drift a2 per axis (per s²).
-    pub quadratic: [f64; 3],
-    /// Ramp from 0 to `delta` over `duration`, then held.
-    pub ramp: Option<crate::sensor::Ramp>,
-    /// Warm-up delta·exp(−t/τ).
-    pub warmup: Option<crate::sensor::Warmup>,
-}
-
-impl DriftProfile {
-    /// p(t) per axis.
-    pub fn value(&self, t: f64) -> Vector3<f64> {
-        let mut p = Vector3::new(
-            self.linear[0] * t + self.quadratic[0] * t * t,
-            self.linear[1] * t + self.quadratic[1] * t * t,
-            self.linear[2] * t + self.quadratic[2] * t * t,
-        );
-        if let Some(r) = &self.ramp {
-            let share = (t / r.duration).clamp(0.0, 1.0);
-            p += Vector3::from(r.delta) * share;
-        }
-        if let Some(w) = &self.warmup {
-            p += Vector3::from(w.delta) * (-t.max(0.0) / w.tau).exp();
-        }
-        p
-    }
-
-    /// True when the profile is zero at every time.
-    pub fn is_zero(&self) -> bool {
-        let zero3 = |v: &[f64; 3]| v.iter().all(|x| *x == 0.0);
-        zero3(&self.linear)
-            && zero3(&self.quadratic)
-            && self.ramp.is_none_or(|r| zero3(&r.delta))
-            && self.warmup.is_none_or(|w| zero3(&w.delta))
-    }
-}
-
-/// The sensor-specification terms beyond noise and constant biases, 1σ (SI): each enters the
-/// filter as an estimated block when asked for, otherwise as a considered block when non-zero,
-/// so that the reported σ covers it (all zero: the filter knows of none).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct SpecPriors {
-    /// Gyro symmetric scale-factor errors δK per axis.
-    pub gyro_scale: [f64; 3],
-    /// Gyro asymmetries δK_a per axis.
-    pub gyro_asymmetry: [f64; 3],
-    /// Gyro misalignments [xy, xz, yx, yz, zx, zy], rad (gyro i's sensitivity to rate j).
-    pub gyro_misalignment: [f64; 6],
-    /// Specified time-varying gyro bias (amplitude states of prior 1).
-    pub gyro_drift: Option<DriftProfile>,
-    /// Specified time-varying accelerometer bias.
-    pub accel_drift: Option<DriftProfile>,
-    /// Gyro angle quantisation step Q, rad (enters the heading σ, not the state).
-    pub gyro_quantization: f64,
-}
-
-impl SpecPriors {
-    /// 1σ of a block's states from the specification, if the block is one of its terms.
-    pub fn sigma(&self, block: Block) -> Option<Vec<f64>> {
-        let g = &self.gyro_scale;
-        let a = &self.gyro_asymmetry;
-        let m = &self.gyro_misalignment;
-        let drift = |d: &Option<DriftProfile>| d.filter(|p| !p.is_zero()).map(|_| vec![1.0; 3]);
-        match block {
-            Block::GyroScaleXY => Some(vec![g[0], g[1]]),
-            Block::GyroScaleZ => Some(vec![g[2]]),
-            Block::GyroAsymmetryXY => Some(vec![a[0], a[1]]),
-            Block::GyroAsymmetryZ => Some(vec![a[2]]),
-            Block::GyroAxisMisalignment => Some(vec![m[1], m[3]]),
-            Block::GyroCrossMisalignment => Some(vec![m[0], m[2], m[4], m[5]]),
-            Block::GyroDrift => drift(&self.gyro_drift),
-            Block::AccelDrift => drift(&self.accel_drift),
-            _ => None,
-        }
-    }
-
-    /// The blocks of the specification that are non-zero, in a fixed order.
-    pub fn blocks(&self) -> Vec<Block> {
-        const ORDER: [Block; 8] = [
-            Block::GyroScaleZ,
-            Block::GyroAsymmetryZ,
-            Block::GyroAxisMisalignment,
-            Block::GyroScaleXY,
-            Block::GyroAsymmetryXY,
-            Block::GyroCrossMisalignment,
-            Block::GyroDrift,
-            Block::AccelDrift,
-        ];
-        ORDER.into_iter().filter(|&b| self.sigma(b).is_some_and(|s| s.iter().any(|x| *x != 0.0))).collect()
-    }
-}
-
-impl SpecPriors {
-    /// The terms of a sensor specification read as 1σ (a specified value is the size of an
-    /// error whose sign and exact value are unknown, as the constant biases are).
-    pub fn from_sensor(gyro: &crate::sensor::TriadErrors, accel: &crate::sensor::TriadErrors) -> Self {
-        let abs3 = |v: [f64; 3]| v.map(f64::abs);
-        let m = &gyro.misalignment;
-        let profile = |t: &crate::sensor::TriadErrors| {
-            let p =
-                DriftProfile { linear: t.drift_linear, quadratic: t.drift_quadratic, ramp: t.ramp, warmup: t.warmup };
-            (!p.is_zero()).then_some(p)
-        };
-        Self {
-            gyro_scale: abs3(gyro.scale_factor),
-            gyro_asymmetry: abs3(gyro.asymmetry),
-            gyro_misalignment: [m.xy, m.xz, m.yx, m.yz, m.zx, m.zy].map(f64::abs),
-            gyro_drift: profile(gyro),
-            accel_drift: profile(accel),
-            gyro_quantization: gyro.quantization.abs(),
-        }
     }
 }
