@@ -131,6 +131,12 @@ fn estimated_blocks(cfg: &FineConfig, with_theta: bool) -> CoreResult<Vec<Block>
         // not average out (measured: −150″ of heading in calm sea with them considered, 0
         // estimated), and the sway makes them observable.
         add(Block::GyroCrossMisalignment, &mut blocks);
+        // So do the x/y scale factors' anisotropy (s_x − s_y)/2: it turns the sway rate at
+        // twice the table angle, and a sway line beating with 2θ̇ (rough sea's 9 s and 12 s
+        // rolls against the 10 s of 2θ at 18 °/s) rectifies into a drift. Considered, it put
+        // σ 20 % above the error (rough sea, RMS/σ 0.76: the paper's 5 ppm against the 11 ppm
+        // the prior allows); estimated, the error no longer depends on it.
+        add(Block::GyroScaleXY, &mut blocks);
         blocks.push(Block::SwayLeverArm);
         blocks.push(Block::SwayMotion);
         match cfg.encoder {
@@ -512,8 +518,10 @@ fn feedback(
     mut carrier_ref: Option<&mut Matrix3<f64>>,
     hold_heading: bool,
 ) {
-    let blocks: Vec<(Block, usize)> = kf.layout.blocks().to_vec();
-    for (b, i) in blocks {
+    // Called every filter step: the blocks are read by index and each block's estimate is
+    // taken into a fixed array (no allocation in the loop).
+    for bi in 0..kf.layout.blocks().len() {
+        let (b, i) = kf.layout.blocks()[bi];
         if kf.layout.is_considered(b) {
             continue;
         }
@@ -522,7 +530,11 @@ fn feedback(
             continue;
         }
         let held = if hold_heading && b == Block::Attitude { kf.x[i + 2] } else { 0.0 };
-        let x: Vec<f64> = kf.x[i..i + b.size()].iter_mut().map(std::mem::take).collect();
+        let mut x = [0.0; 6];
+        debug_assert!(b.size() <= x.len(), "a block of at most 6 states");
+        for (xj, s) in x.iter_mut().zip(&mut kf.x[i..i + b.size()]) {
+            *xj = std::mem::take(s);
+        }
         let v3 = || Vector3::new(x[0], x[1], x[2]);
         match b {
             Block::Attitude => {
