@@ -10,8 +10,9 @@ only, where the IMU frame is fixed). Shapes (``SHAPES``):
 
 * ``bump``: a sin^2 velocity pulse of 0.5 s (someone steps on the deck), peak v;
 * ``slam``: a 13 Hz ringing decaying in 0.2 s, v exp(-t/0.2 s) sin(2 pi 13 Hz t), cut at 1 s
-  (a door slams; 13 Hz, as 15 Hz would be sampled at its zeros by the 0.1 s step; a pulse shorter than the 0.1 s filter step between two updates leaves no
-  velocity and no tilt, so it is harmless and no velocity monitor can see it);
+  (a door slams; 13 Hz, as 15 Hz would be sampled at its zeros by the 0.1 s step; a pulse
+  shorter than the 0.1 s filter step between two updates leaves no velocity and no tilt, so
+  it is harmless and no velocity monitor can see it);
 * ``walk``: v sin(2 pi 2 Hz t) for 10 s (a person walking).
 
 For each shape and peak velocity: the share of runs whose fine filter reports
@@ -52,7 +53,9 @@ def _pulse(duration_s: float) -> Callable[[np.ndarray], np.ndarray]:
 
 def _ring(tau: np.ndarray) -> np.ndarray:
     inside = (tau > 0.0) & (tau < 1.0)
-    return np.where(inside, np.exp(-np.clip(tau, 0.0, 1.0) / 0.2) * np.sin(2.0 * np.pi * 13.0 * tau), 0.0)
+    return np.where(
+        inside, np.exp(-np.clip(tau, 0.0, 1.0) / 0.2) * np.sin(2.0 * np.pi * 13.0 * tau), 0.0
+    )
 
 
 def _walk(tau: np.ndarray) -> np.ndarray:
@@ -105,7 +108,9 @@ def caught(codes_intervals: list[tuple[str, list[tuple[float, float]]]], length_
     return False
 
 
-def trial(grade: str, scheme: str, shape: str, peak: float, seed: int, axis: int) -> tuple[bool, float]:
+def trial(
+    grade: str, scheme: str, shape: str, peak: float, seed: int, axis: int
+) -> tuple[bool, float]:
     """One disturbed log aligned: (caught, heading error over sigma)."""
     log = simulate(
         scheme,
@@ -144,15 +149,24 @@ def main() -> None:
     for grade in args.grades.split(","):
         for shape in args.shapes.split(","):
             threshold = math.nan
-            clean = [trial(grade, args.scheme, shape, 0.0, args.seed + k, args.axis) for k in range(args.runs)]
+            clean = [
+                trial(grade, args.scheme, shape, 0.0, args.seed + k, args.axis)
+                for k in range(args.runs)
+            ]
             false = sum(c for c, _ in clean)
             print(f"{grade} {shape}: clean runs flagged {false}/{args.runs}")
             streak = 0
             for peak in AMPLITUDES_MPS:
-                rows = [trial(grade, args.scheme, shape, peak, args.seed + k, args.axis) for k in range(args.runs)]
+                rows = [
+                    trial(grade, args.scheme, shape, peak, args.seed + k, args.axis)
+                    for k in range(args.runs)
+                ]
                 n = sum(c for c, _ in rows)
                 rms = math.sqrt(sum(z * z for _, z in rows) / len(rows))
-                print(f"  peak {peak * 1e3:7.3f} mm/s: caught {n:2d}/{args.runs}  heading rms/sigma {rms:.2f}")
+                print(
+                    f"  peak {peak * 1e3:7.3f} mm/s: caught {n:2d}/{args.runs}"
+                    f"  heading rms/sigma {rms:.2f}"
+                )
                 if n >= 0.9 * args.runs:
                     threshold = peak if math.isnan(threshold) else threshold
                     streak += 1

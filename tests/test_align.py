@@ -226,7 +226,9 @@ def test_history_arrays_are_consistent() -> None:
     assert np.allclose(h.t_s, np.arange(10.0, 200.1, 10.0))
     # sigma decreases as information accumulates (no process noise on the biases).
     assert np.all(np.diff(h.sigma_arcsec[:, 0]) <= 1e-9)
-    assert h.sigma_arcsec[-1, 0] == pytest.approx(r.imu.heading_sigma_arcsec)
+    # The answer adds the log's bounded angle noise as quantisation (not a state, so not in the
+    # filter's history): (Q/sqrt(6)/(Omega cos L T))^2, a 1e-6 share of this 93" here.
+    assert h.sigma_arcsec[-1, 0] == pytest.approx(r.imu.heading_sigma_arcsec, rel=1e-5)
 
 
 def test_foreign_frame_and_rates_convert_at_the_edge(cli, tmp_path: Path) -> None:

@@ -145,7 +145,9 @@ def test_prior_tighter_than_the_coarse_sigma_is_said_and_widened(
     # Following the advice (dropping the option) gives the same answer without the warning.
     free = _heading_z(cli, tmp_path, sim, ["--lat-deg", "39.9"])
     assert json.loads((tmp_path / "out.json").read_text())["warnings"] == []
-    assert free["err"] == pytest.approx(tight["err"], abs=1e-3 * free["sigma"])
+    # (Not to the bit: the replaced prior is 3x the coarse heading sigma alone, the free run's the
+    # coarse stage's full covariance with its level and bias cross terms; 0.003 sigma apart.)
+    assert free["err"] == pytest.approx(tight["err"], abs=1e-2 * free["sigma"])
 
 
 @pytest.mark.parametrize("sensor", ["paper", "rlg", "mems"])

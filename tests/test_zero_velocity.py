@@ -79,7 +79,11 @@ def test_a_person_on_the_base_is_caught_where_it_was_not(shape: str) -> None:
     err = ((r.imu.heading_deg - truth + 180.0) % 360.0 - 180.0) * 3600.0
     assert abs(err) < 3.0 * r.imu.heading_sigma_arcsec, err
     old = align(
-        log, lat_deg=45.0, height_m=50.0, tuning="paper", options=AlignOptions(velocity_noise_mps=1e-3)
+        log,
+        lat_deg=45.0,
+        height_m=50.0,
+        tuning="paper",
+        options=AlignOptions(velocity_noise_mps=1e-3),
     )
     assert not power.caught([(w.code, list(w.intervals)) for w in old.warnings], 10.0)
 

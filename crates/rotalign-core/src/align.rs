@@ -180,7 +180,7 @@ pub struct AlignResult {
 fn validate(cfg: &FineConfig) -> CoreResult<()> {
     positive("kf step", cfg.kf_dt)?;
     // 0: none given, the log's own (fine::zero_velocity_sigma).
-    if !(cfg.velocity_noise >= 0.0 && cfg.velocity_noise.is_finite()) {
+    if !cfg.velocity_noise.is_finite() || cfg.velocity_noise < 0.0 {
         return Err(CoreError::invalid("velocity noise", "a finite value >= 0 (0: from the log)"));
     }
     if cfg.passes == 0 || cfg.passes.is_multiple_of(2) {

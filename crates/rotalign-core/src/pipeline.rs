@@ -33,8 +33,17 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     findings.append(&mut result.findings);
     diagnostics.append(&mut result.diagnostics);
     if !data_fault {
-        findings.extend(run.monitor_findings);
-        findings.extend(checks::after_fine(log, &result.estimates, &run.config));
+        let biases = checks::after_fine(log, &result.estimates, &run.config);
+        // An accelerometer bias beyond its prior makes the zero-velocity innovations its symptom
+        // while the filter learns it (an ideal sensor's 0.5 µg prior against a wrong height's
+        // 15 µg): the bias finding names the cause, the monitor would say the base moved.
+        let accel_bias = biases.iter().any(|f| f.values.iter().any(|(n, _)| *n == "accel_bias_mps2"));
+        findings.extend(
+            run.monitor_findings
+                .into_iter()
+                .filter(|f| !(accel_bias && matches!(f.code, "innovation_velocity" | "disturbance"))),
+        );
+        findings.extend(biases);
         let still = diagnostics.iter().any(|&(n, v)| n == "turned_rad" && v < checks::MIN_TURN);
         // Its σ is the tuning's noise: under a tuning the log contradicts (`tuning_mismatch`,
         // which names the fix) the test would judge the tuning, not the bias.

@@ -33,7 +33,7 @@ pub const SUSPECT_FRACTION: f64 = 0.05;
 /// zero-velocity model (NIS about 1) and the fixed 25 a 1,800 s log of 54,000 updates would
 /// show one update beyond it with a chance of 3 %.
 pub fn family_gate(configured: f64, updates: f64) -> f64 {
-    if !(updates >= 1.0) {
+    if updates.is_nan() || updates < 1.0 {
         return configured;
     }
     let z = normal_quantile(1.0 - 0.5 * FAMILY_ALPHA / updates);
@@ -145,11 +145,13 @@ impl Monitor {
         let n_windows = windows.len().max(1) as f64;
         let alpha = FAMILY_ALPHA / n_windows;
         let mut flagged: Vec<(f64, f64)> = Vec::new();
+        let mut flagged_windows = 0usize;
         let mut worst_ratio: f64 = 0.0;
         for w in windows.iter().filter(|w| w.dof > 0) {
             let bound = chi2_upper(w.dof as f64, alpha);
             worst_ratio = worst_ratio.max(w.nis / bound);
             if w.nis > bound {
+                flagged_windows += 1;
                 let (a, b) = if w.t0 <= w.t1 { (w.t0, w.t1) } else { (w.t1, w.t0) };
                 match flagged.last_mut() {
                     Some(last) if (a - last.1).abs() <= self.window_s => last.1 = b,
@@ -165,7 +167,8 @@ impl Monitor {
             let mut f = Finding::new(
                 self.code,
                 vec![
-                    ("windows_flagged", flagged.len() as f64),
+                    // Windows, not the intervals they join into.
+                    ("windows_flagged", flagged_windows as f64),
                     ("windows", windows.len() as f64),
                     ("worst_nis_over_bound", worst_ratio),
                     ("mean_nis", self.mean_nis()),
