@@ -308,7 +308,7 @@ def fit_to_base(
     (the carrier pitches and rolls). A heading that only swings slowly (``slow_yaw_only``: a
     ship at anchor, periods beyond the log) cannot be told from a heading error by the aid,
     so the aid is turned off, even when asked for (measured, 60 runs: RMS/sigma of heading
-    1.35 with it, 1.05 without). Without the encoder angle the carrier's rate cannot be told from
+    1.35 with it, 1.03 without). Without the encoder angle the carrier's rate cannot be told from
     the table's and the model is not used (``base_warnings`` then warns).
 
     Parameters
