@@ -14,7 +14,8 @@ Rows (issue #17's table):
   480 s, both cores), in runs/s and CPU per run, with the share the Python path adds to the
   core's own time. ``--mc-runs N`` sets the count (default 1000, the issue's row).
 
-Prints medians and CPU times (``time.process_time`` of this process and its threads).
+Prints medians and CPU times (``time.process_time`` of this process and its threads): on a
+shared machine the CPU time is the figure other processes do not inflate.
 """
 
 from __future__ import annotations
@@ -125,15 +126,16 @@ def in_process_rows(d: Path) -> None:
     ]
     for name, log, tuning, opts in rows:
         align(log, lat_deg=39.9, tuning=tuning, options=opts)  # warm-up
-        t = median_time(
-            11,
-            lambda log=log, tuning=tuning, opts=opts: align(
-                log, lat_deg=39.9, tuning=tuning, options=opts
-            ),
-        )
+        walls, cpus = [], []
+        for _ in range(11):
+            c0, t0 = time.process_time(), time.perf_counter()
+            align(log, lat_deg=39.9, tuning=tuning, options=opts)
+            walls.append(time.perf_counter() - t0)
+            cpus.append(time.process_time() - c0)
+        t, c = statistics.median(walls), statistics.median(cpus)
         print(
             f"align() 480 s @100 Hz in memory, {name:<52} median {t * 1e3:7.1f} ms"
-            f"  {samples / t / 1e6:5.2f} M samples/s"
+            f"  {samples / t / 1e6:5.2f} M samples/s  (CPU {c * 1e3:6.1f} ms)"
         )
 
 
