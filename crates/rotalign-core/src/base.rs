@@ -239,8 +239,16 @@ fn rms(x: &[f64]) -> f64 {
 /// zero for a pulse-quantised gyro whose differences are mostly 0). For Gaussian noise the
 /// trimmed mean square is 0.873σ²·6, corrected below.
 fn sample_sigma(x: impl Iterator<Item = f64>) -> f64 {
-    let v: Vec<f64> = x.collect();
-    let mut d: Vec<f64> = v.windows(3).map(|w| (w[2] - 2.0 * w[1] + w[0]).powi(2)).collect();
+    // The squared second differences straight from the stream (no copy of the series: on a
+    // 4 h log each copy is 11.5 MB of the command's peak memory).
+    let mut w = [0.0; 3];
+    let mut d: Vec<f64> = x
+        .enumerate()
+        .filter_map(|(k, v)| {
+            w = [w[1], w[2], v];
+            (k >= 2).then(|| (w[2] - 2.0 * w[1] + w[0]).powi(2))
+        })
+        .collect();
     if d.is_empty() {
         return 0.0;
     }
@@ -394,7 +402,9 @@ pub fn detect(log: &ImuLog) -> CoreResult<BaseMotion> {
     let pitch = channel(&pitch, noise_xy, FLOOR_RATE, BLOCK_S, 1);
     let roll = channel(&roll, noise_xy, FLOOR_RATE, BLOCK_S, 1);
     let mut wander = None;
-    let yaw = encoder_angles(log, &theta, b.per_block).map(|enc| {
+    let enc = encoder_angles(log, &theta, b.per_block);
+    drop(theta); // n values: the yaw channel's own series are the peak on a long log
+    let yaw = enc.map(|enc| {
         let (c, w) = yaw_channel(log, &enc, &b);
         wander = Some(w);
         c
