@@ -13,6 +13,8 @@ chi_ratio_band(n, confidence)
     The chi-square band of RMS/sigma for n independent normal errors.
 widened_by_turn_on(tuning, gyro_dph, accel_ug)
     A sensor-derived tuning with its bias priors widened by the turn-on spread (RSS).
+with_drawn_couplings(sensor, sigma_arcsec, rng)
+    A sensor with its six gyro cross-couplings drawn from N(0, sigma) (one unit of a batch).
 
 Errors are estimate minus truth; heading clockwise positive (= +phi_U).
 """
@@ -45,6 +47,7 @@ __all__ = [
     "monte_carlo",
     "noise_bound_arcsec",
     "widened_by_turn_on",
+    "with_drawn_couplings",
 ]
 
 
@@ -122,6 +125,8 @@ class McResult:
         (N, 3) final carrier error, arcsec (logs with theta).
     coarse_error_arcsec : numpy.ndarray
         (N, 3) coarse-stage error at the start of the log, arcsec.
+    coarse_sigma_arcsec : numpy.ndarray
+        (N, 3) the coarse stage's 1-sigma (heading, level, level), arcsec.
     history_t_s : numpy.ndarray
         (m,) history times, s.
     history_error_arcsec, history_sigma_arcsec : numpy.ndarray
@@ -138,6 +143,7 @@ class McResult:
     sigma_arcsec: np.ndarray
     carrier_error_arcsec: np.ndarray | None
     coarse_error_arcsec: np.ndarray
+    coarse_sigma_arcsec: np.ndarray
     history_t_s: np.ndarray
     history_error_arcsec: np.ndarray
     history_sigma_arcsec: np.ndarray
@@ -298,6 +304,35 @@ def biases_as_turn_on(sensor: SensorSpec | str) -> tuple[SensorSpec, float, floa
         }
     )
     return spec, g.bias_dph[0], a.bias_ug[0]
+
+
+def with_drawn_couplings(
+    sensor: SensorSpec | str | Path, sigma_arcsec: float, rng: np.random.Generator
+) -> SensorSpec:
+    """Return the sensor with its six gyro cross-couplings drawn from N(0, sigma).
+
+    A coupling is a constant of the instrument: the runs of one ``monte_carlo`` call repeat it,
+    so their RMS/sigma does not test the sigma given for it. One call per drawn unit does.
+
+    Parameters
+    ----------
+    sensor : SensorSpec or str or pathlib.Path
+        The sensor (its other errors are kept).
+    sigma_arcsec : float
+        1-sigma of each coupling (xy, xz, yx, yz, zx, zy), arcsec.
+    rng : numpy.random.Generator
+        The seeded stream to draw from.
+
+    Returns
+    -------
+    SensorSpec
+        The sensor with the drawn couplings.
+    """
+    d = load_sensor(sensor).model_dump()
+    d["gyro"]["misalignment_arcsec"] = {
+        k: float(rng.normal(0.0, sigma_arcsec)) for k in ("xy", "xz", "yx", "yz", "zx", "zy")
+    }
+    return SensorSpec.model_validate(d)
 
 
 def monte_carlo(
@@ -496,6 +531,8 @@ def monte_carlo(
         sigma_arcsec=cat("imu_sigma") / arc,
         carrier_error_arcsec=carrier,
         coarse_error_arcsec=cat("coarse_error") / arc,
+        # The core gives (level, heading): one level sigma serves pitch and roll.
+        coarse_sigma_arcsec=cat("coarse_sigma")[:, [1, 0, 0]] / arc,
         history_t_s=np.asarray(parts[0]["history_t"]),
         history_error_arcsec=cat("history_error") / arc,
         history_sigma_arcsec=cat("history_sigma") / arc,
