@@ -106,9 +106,21 @@ def _records_lost(v: dict[str, float]) -> str:
     first = v.get("first_s", math.nan)
     end = f"--end-s {max(first - 1.0, 0.0):.6g} (before the first)" if math.isfinite(first) else ""
     instants = v.get("instants", lost + rep)
+    # A gap over the start or end of a turntable ramp: the rate inside it is not known, so the
+    # count is the range the rates around it allow (from rest: at least, since records lost at
+    # rest carry no turn).
+    if v.get("lost_unbounded", 0.0) > 0.0:
+        count = f"at least {lost:.0f} record(s) lost (a gap from rest: those at rest carry no turn)"
+    elif v.get("lost_max", lost) > lost:
+        count = (
+            f"{lost:.0f} to {v['lost_max']:.0f} records lost (the gap holds a change of the "
+            "table's acceleration, so its rate is known only within that range)"
+        )
+    else:
+        count = f"{lost:.0f} record(s) lost"
     return (
         f"the z gyro against the encoder steps by whole samples' turns at {instants:.0f} "
-        f"instant(s), first at {first:.6g} s: {lost:.0f} record(s) lost and {rep:.0f} repeated "
+        f"instant(s), first at {first:.6g} s: {count} and {rep:.0f} repeated "
         "(time stamps made from a counter hide them; each shifts the gyro against the encoder "
         "and the carrier heading by that turn): re-export the log with its real time stamps, "
         f"or use {end or '--start-s/--end-s around them'}"

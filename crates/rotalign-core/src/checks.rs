@@ -95,14 +95,18 @@ pub struct EncoderFit {
     pub hold_samples: f64,
     /// How stale the last reading may be: |θ̇| at the end times the hold, rad.
     pub stale_end: f64,
-    /// Records lost (the gyro missed increments the encoder saw): the rows whose residual steps
-    /// against the rate by m whole samples' turns, m each.
+    /// Records lost (the gyro missed increments the encoder saw), from the samples whose gyro
+    /// turn falls short of the encoder's by whole samples' turns: exact where the rate across
+    /// the gap is linear, else the low end of what physics allows.
     pub records_lost: f64,
-    /// Records repeated: the rows whose residual steps with the rate by m samples' turns, m each.
+    /// The high end of the lost records' range (= `records_lost` when exact; infinite when a
+    /// gap begins at rest, where lost records carry no turn).
+    pub records_lost_max: f64,
+    /// Records repeated: samples whose encoder stands still while the gyro turns, one each.
     pub records_repeated: f64,
     /// First instant of such a step, s (NaN when none).
     pub first_step_s: f64,
-    /// Rows that step (a run of lost records is one row).
+    /// Samples that step (a run of lost records is one sample).
     pub record_step_rows: f64,
     /// Middle of the log's last still stretch (the table at rest for longer than twice the
     /// hold), s from the log's start; None when it never rests.
@@ -206,37 +210,149 @@ pub fn encoder_fit(log: &ImuLog, cfg: &AlignConfig) -> Option<EncoderFit> {
     fit_encoder(log, cfg, median_dt(log))
 }
 
-/// Lost and repeated records from the fit's residuals. A record lost under counter time stamps
-/// takes one gyro increment θ̇·h out of ψ while the encoder, read a sample later, has it: the
-/// row's residual steps by −θ̇·h (repeated: +θ̇·h), and a run of m lost records by −m·θ̇·h. A
-/// row counts when its residual is beyond 5σ of the rows' robust scatter (and of the noise
-/// floor) and at least half of one sample's turn at the row's largest rate, of either sign, as
-/// m = round(|r|/θ̇h) records (at least one). Returns (lost, repeated, first instant s, rows).
-fn record_steps(residuals: &[f64], epochs: &[(f64, f64, f64)], h: f64, floor: f64) -> (f64, f64, f64, f64) {
-    if residuals.len() < 8 || residuals.len() != epochs.len() {
-        return (0.0, 0.0, f64::NAN, 0.0);
+/// Half-width of the local baseline a record step stands out from, samples: a lost run is one
+/// sample's residual, a repeated run as many samples as records, so runs of up to this many
+/// repeated records are seen; latency and scale errors change smoothly over it.
+const STEP_BASELINE: usize = 8;
+
+/// Lost and repeated records, sample by sample (time stamps made from a counter hide them).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct RecordSteps {
+    /// Records lost: exact where the rate across the gap is linear, else the range's low end.
+    lost: f64,
+    /// The range's high end (= `lost` where exact; infinite where a gap begins at rest).
+    lost_max: f64,
+    /// Records repeated.
+    repeated: f64,
+    /// First instant, s from the log's start (NaN when none).
+    first: f64,
+    /// Samples that step.
+    instants: f64,
+}
+
+/// Lost and repeated records from the z gyro against the encoder, per sample.
+///
+/// e_k = (Δψ_k − Ω_z h_k) − s·Δθ_k, the gyro's table turn over one record less the encoder's
+/// (s their median ratio while turning). A run of m records lost under counter time stamps takes their turn L
+/// out of ψ while the encoder's next reading has it: one sample's e steps by −s·L (against the
+/// rate); a repeated record has Δθ = 0 and steps by +Δψ (with it), one sample per record. Each
+/// e_k, less the encoder latency's τ·(r_k − r_(k−1)) (τ their median ratio where the rate
+/// changes), is judged against the median of its [`STEP_BASELINE`] neighbours on either side (a
+/// scale error changes smoothly there, a record step does not), beyond [`BAND`] of
+/// their robust scatter and the encoder's read noise, and at least half a sample's turn.
+///
+/// The count: the gap's records ran at rates between the two records around it, r_b and r_a
+/// (true time runs on under the gap). For a rate linear in time (a steady turn, or inside the
+/// turntable's constant acceleration) the lost samples' mean rate is (r_b + r_a)/2 exactly, so
+/// m = L/(h·|r_b + r_a|/2); it is linear when the acceleration before the gap, r_b − r_(b−1),
+/// carries r_b to r_a in m + 1 samples, and the acceleration after it is the same. Otherwise
+/// (the gap holds the start or the end of a ramp) physics places the records only within
+/// [L/(h·max|r|), L/(h·min|r|)]: that range is returned (from rest, no upper end: lost records at
+/// rest carry no turn and cannot be counted). `floor` is the read noise of one e_k, `gyro_sigma`
+/// the z gyro's noise per increment, rad.
+fn sample_steps(log: &ImuLog, theta: &[f64], earth_z: f64, floor: f64, gyro_sigma: f64) -> RecordSteps {
+    let n = log.len();
+    let mut out = RecordSteps { first: f64::NAN, ..RecordSteps::default() };
+    if n < 2 * STEP_BASELINE + 4 || theta.len() != n {
+        return out;
     }
-    let mut abs: Vec<f64> = residuals.iter().map(|r| r.abs()).collect();
+    let h = |k: usize| log.dt(k);
+    // The table's rate (the z gyro's less the Earth's share): what a lost record's turn is of.
+    let rate = |k: usize| log.dtheta[k][2] / h(k) - earth_z;
+    // The scale s: the median per-sample ratio where the table turns (the fit's own is pulled
+    // by the very steps sought: 50 lost at 18°/s made it 0.17), any encoder unit.
+    let mut ratios: Vec<f64> = (1..n)
+        .filter(|&k| (theta[k] - theta[k - 1]).abs() > 100.0 * floor)
+        .map(|k| (log.dtheta[k][2] - earth_z * h(k)) / (theta[k] - theta[k - 1]))
+        .collect();
+    if ratios.len() < 2 * STEP_BASELINE {
+        return out;
+    }
+    let mid = ratios.len() / 2;
+    let s = *ratios.select_nth_unstable_by(mid, f64::total_cmp).1;
+    let raw: Vec<f64> = (1..n).map(|k| log.dtheta[k][2] - earth_z * h(k) - s * (theta[k] - theta[k - 1])).collect();
+    // An encoder late by τ reads Δθ_k short by τ·(r_k − r_(k−1)): a step of e where a ramp starts
+    // or ends (a one-sample latency there is as large as a record). τ from the median ratio
+    // over the samples whose rate changes well beyond its noise, and taken out.
+    let rate_noise = BAND * std::f64::consts::SQRT_2 * gyro_sigma / h(1);
+    // Least squares of e on the rate change, over the samples where the rate changes beyond its
+    // noise, with the gross outliers (the steps sought) left out; taken only where significant
+    // (5σ): a MEMS gyro's noisy τ put an 80" false step where a ramp ends.
+    let mut abs_e: Vec<f64> = raw.iter().map(|x| x.abs()).collect();
+    let mid = abs_e.len() / 2;
+    let scale_e = (1.4826 * *abs_e.select_nth_unstable_by(mid, f64::total_cmp).1).max(floor);
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for k in 2..n {
+        let dr = rate(k) - rate(k - 1);
+        if dr.abs() > 2.0 * rate_noise && raw[k - 1].abs() < 10.0 * scale_e {
+            sxy += raw[k - 1] * dr;
+            sxx += dr * dr;
+        }
+    }
+    let tau = if sxx > 0.0 && (sxy / sxx).abs() > BAND * scale_e / sxx.sqrt() { sxy / sxx } else { 0.0 };
+    let e: Vec<f64> =
+        raw.iter().enumerate().map(|(i, &x)| if i >= 1 { x - tau * (rate(i + 1) - rate(i)) } else { x }).collect();
+    // d[i] for sample i + 1: e against its neighbours' median.
+    let w = STEP_BASELINE;
+    let mut d = vec![0.0; e.len()];
+    let mut near = Vec::with_capacity(2 * w);
+    for i in 0..e.len() {
+        near.clear();
+        near.extend((i.saturating_sub(w)..(i + w + 1).min(e.len())).filter(|&j| j != i).map(|j| e[j]));
+        let mid = near.len() / 2;
+        let (_, m, _) = near.select_nth_unstable_by(mid, f64::total_cmp);
+        d[i] = e[i] - *m;
+    }
+    let mut abs: Vec<f64> = d.iter().map(|x| x.abs()).collect();
     let mid = abs.len() / 2;
     let mad = *abs.select_nth_unstable_by(mid, f64::total_cmp).1;
     let band = BAND * (1.4826 * mad).max(floor);
-    let (mut lost, mut repeated, mut first, mut rows) = (0.0, 0.0, f64::NAN, 0.0);
-    for (&r, &(t, mean_rate, peak)) in residuals.iter().zip(epochs) {
-        let one = peak * h;
-        if r.abs() > band && r.abs() >= 0.5 * one && one > 0.0 {
-            let m = (r.abs() / one).round().max(1.0);
-            if r * mean_rate < 0.0 {
-                lost += m;
+    // Judged only with a full baseline on both sides (the first and last samples have none: a
+    // column starting on a repeated reading looks like a repeated record there).
+    for (i, &di) in d.iter().enumerate().take(d.len() - w).skip(w) {
+        let k = i + 1;
+        let (r_b, r_a) = (rate(k - 1), rate(k));
+        let one = h(k) * r_b.abs().max(r_a.abs());
+        if !(di.abs() > band && di.abs() >= 0.5 * one && one > 0.0) {
+            continue;
+        }
+        out.instants += 1.0;
+        if out.first.is_nan() {
+            out.first = log.t[k] - log.t_start;
+        }
+        if di * r_a > 0.0 {
+            // Repeated: this record's increment again, one sample's turn (a run repeats on as
+            // many samples).
+            out.repeated += 1.0;
+            continue;
+        }
+        let turn = di.abs() / s.abs();
+        let hk = h(k);
+        let m = turn / (hk * 0.5 * (r_b + r_a).abs());
+        // Linear across the gap: the per-sample rate changes before and after it agree and carry
+        // r_b to r_a in m + 1 samples (within 5σ of the gyro's rate noise, which grows with the
+        // samples spanned, and a tenth of the change).
+        let before = if k >= 2 { r_b - rate(k - 2) } else { 0.0 };
+        let after = if k + 1 < n { rate(k + 1) - r_a } else { before };
+        let across = r_a - r_b;
+        let linear = (before - after).abs() <= 2.0 * rate_noise + 0.1 * before.abs()
+            && (across - before * (m + 1.0)).abs() <= rate_noise * (m + 2.0) + 0.1 * across.abs();
+        if linear && (m - m.round()).abs() < 0.25 {
+            out.lost += m.round().max(1.0);
+            out.lost_max += m.round().max(1.0);
+        } else {
+            let (fast, slow) = (r_b.abs().max(r_a.abs()), r_b.abs().min(r_a.abs()));
+            out.lost += (turn / (hk * fast) - 0.25).ceil().max(1.0);
+            // From rest (a side below a hundredth of the other, or the rate noise): the records
+            // lost at rest carry no turn, so there is no upper end.
+            out.lost_max += if slow > rate_noise.max(0.01 * fast) {
+                (turn / (hk * slow) + 0.25).floor().max(1.0)
             } else {
-                repeated += m;
-            }
-            rows += 1.0;
-            if first.is_nan() {
-                first = t;
-            }
+                f64::INFINITY
+            };
         }
     }
-    (lost, repeated, first, rows)
+    out
 }
 
 /// The Cholesky factor L of a tridiagonal covariance (diagonal d_k, constant off-diagonal e):
@@ -285,9 +401,6 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
     let (mut psi, mut psi_min, mut psi_max, mut abs_psi) = (0.0, 0.0f64, 0.0f64, 0.0);
     let mut prev = None::<[f64; 5]>;
     let mut rows = Vec::with_capacity(n / step + 1);
-    // Per row: its end time (s from the log's start), mean and largest |rate| of the z gyro.
-    let mut epochs: Vec<(f64, f64, f64)> = Vec::with_capacity(n / step + 1);
-    let mut rate_peak = 0.0f64;
     // A held column: the reading repeats while the table turns (above 0.5°/s).
     let (mut turning, mut fresh, mut still_run) = (0usize, 0usize, 0usize);
     // Still stretches as (end time from the log's start, samples).
@@ -321,7 +434,6 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
         .find(|&&(_, len)| len as f64 > 2.0 * hold)
         .map(|&(end, len)| end - 0.5 * len as f64 * h_med);
     for (k, &th) in theta.iter().enumerate() {
-        rate_peak = rate_peak.max(rate(k).abs());
         psi += log.dtheta[k][2];
         abs_psi += log.dtheta[k][2].abs();
         // The table's turn: the z-gyro angle less the Earth's share (10° in an hour at 45°).
@@ -332,8 +444,6 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
             let now = [th, rate_at(k), log.t[k], abs_psi, psi];
             if let Some(p) = prev {
                 let dt = now[2] - p[2];
-                epochs.push((log.t[k] - log.t_start, 0.5 * (now[1] + p[1]), rate_peak));
-                rate_peak = 0.0;
                 rows.push([now[0] - p[0], now[1] - p[1], dt, now[3] - p[3], now[4] - p[4] - earth_z_site * dt]);
             }
             prev = Some(now);
@@ -353,7 +463,6 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
     // signs. The ARW is white per increment.
     let angle_var = sigma_enc.powi(2) + cfg.fine.spec.gyro_quantization.powi(2) / 12.0;
     let arw_var = |dt: f64| cfg.fine.noise.gyro_white[2].powi(2) * dt;
-    let floor = (2.0 * angle_var + arw_var(step as f64 * h_med)).sqrt();
     // Priors of the nuisance columns: a latency within a second; a vertical share within the
     // whole Earth rate plus the z-gyro bias (the site's value is off by at most Ω·(carrier tilt),
     // but a wrong latitude must not be pulled back to the given one); the asymmetry the tuning
@@ -370,11 +479,6 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
     // times too wide (0.57° of latitude on a 480 s two-position log).
     let whitening = Whitening::new(rows.iter().map(|r| 2.0 * angle_var + arw_var(r[2])), -angle_var);
     let (fit, _) = least_squares(&whitening.apply(&rows), 1.0, &prior)?;
-    // The record steps from the ordinary fit's residuals: a lost record is one row's outlier
-    // there, while whitening (nearly an integration for the MA(1) share) turns it into a step
-    // that the Earth-share column partly takes.
-    let (_, residuals) = least_squares(&rows, floor, &prior)?;
-    let steps = record_steps(&residuals, &epochs, h_med, floor);
     let (gyro_range, encoder_range) = (psi_max - psi_min, th_max - th_min);
     let Some((s, s_sigma, _)) = fit[0] else {
         // A constant encoder column under a turning IMU: the ratio is its range over the gyro's
@@ -391,6 +495,7 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
             hold_samples: 1.0,
             stale_end: 0.0,
             records_lost: 0.0,
+            records_lost_max: 0.0,
             records_repeated: 0.0,
             first_step_s: f64::NAN,
             record_step_rows: 0.0,
@@ -398,6 +503,10 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
         });
     };
     let ratio = 1.0 / s;
+    // One record's read noise in the per-sample comparison, and the z gyro's per increment.
+    let sample_floor = (2.0 * angle_var + arw_var(h_med)).sqrt();
+    let gyro_sigma = (arw_var(h_med) + cfg.fine.spec.gyro_quantization.powi(2) / 6.0).sqrt();
+    let steps = sample_steps(log, &theta, earth_z_site, sample_floor, gyro_sigma);
     let informed = |c: Fitted| c.filter(|&(_, _, gain)| gain >= INFORMATION_GAIN);
     let (earth_z, earth_z_sigma) = match informed(fit[2]) {
         Some((dc, sig, _)) => (earth_z_site + dc, sig),
@@ -427,10 +536,11 @@ fn fit_encoder(log: &ImuLog, cfg: &AlignConfig, h_med: f64) -> Option<EncoderFit
         encoder_range,
         hold_samples: hold,
         stale_end,
-        records_lost: steps.0,
-        records_repeated: steps.1,
-        first_step_s: steps.2,
-        record_step_rows: steps.3,
+        records_lost: steps.lost,
+        records_lost_max: steps.lost_max,
+        records_repeated: steps.repeated,
+        first_step_s: steps.first,
+        record_step_rows: steps.instants,
         last_still_s,
     })
 }
@@ -1090,15 +1200,20 @@ fn encoder_findings(e: &EncoderFit, findings: &mut Vec<Finding>, diag: &mut Diag
         findings.push(Finding::new("encoder_scale", vec![ratio, ratio_sigma]));
     }
     if records {
-        findings.push(Finding::new(
-            "records_lost",
-            vec![
-                ("lost", e.records_lost),
-                ("repeated", e.records_repeated),
-                ("first_s", e.first_step_s),
-                ("instants", e.record_step_rows),
-            ],
-        ));
+        let mut v = vec![
+            ("lost", e.records_lost),
+            ("repeated", e.records_repeated),
+            ("first_s", e.first_step_s),
+            ("instants", e.record_step_rows),
+        ];
+        // Not exact (a gap over a ramp's start or end): the range physics allows; from rest,
+        // only its low end.
+        if e.records_lost_max.is_infinite() {
+            v.push(("lost_unbounded", 1.0));
+        } else if e.records_lost_max > e.records_lost {
+            v.push(("lost_max", e.records_lost_max));
+        }
+        findings.push(Finding::new("records_lost", v));
         return;
     }
     // A column held for several samples lags by half its hold on average: no latency a shift
@@ -1212,9 +1327,9 @@ pub fn stationarity_halves(log: &ImuLog, cfg: &AlignConfig) -> Option<[(ImuLog, 
         sub.fine.history_every = f64::INFINITY;
         // The 12-state model and what differs between the halves: a still IMU sees constant
         // rates, so the scale factors, asymmetries and misalignments act on both halves alike
-        // and cancel in d (as considered blocks they only widened σ₁ and σ₂). What changes
-        // with time stays: the specified drift profiles and a Gauss–Markov bias, and the
-        // quantisation (heading σ).
+        // and cancel in d (as considered blocks they only widened σ₁ and σ₂, and cost two
+        // thirds of the time: 28 states against 12). What changes with time stays: the
+        // specified drift profiles and a Gauss–Markov bias, and the quantisation (heading σ).
         sub.fine.spec = SpecPriors {
             gyro_drift: cfg.fine.spec.gyro_drift,
             accel_drift: cfg.fine.spec.accel_drift,
