@@ -357,9 +357,16 @@ def _coning(v: dict[str, float]) -> str:
 
 
 def _innovation_velocity(v: dict[str, float]) -> str:
+    # On a still base the innovation is the accelerometer noise of one filter step (the
+    # tuning's VRW) and the base's micro-motion (sigma_v, read from the log): mean NIS 1.
+    k, n = v.get("windows_flagged", math.nan), v.get("windows", math.nan)
+    where = f" in {k:.0f} of {n:.0f} windows" if math.isfinite(k) and math.isfinite(n) else ""
+    nis = v.get("mean_nis", math.nan)
+    level = f" (mean NIS {nis:.3g}, 1 on a still base)" if math.isfinite(nis) else ""
     return (
-        "zero-velocity innovations are outside their chi-square band: the base is not still, "
-        "or sigma_v is too small? use --sigma-v-mps"
+        f"zero-velocity innovations are outside their chi-square band{where}{level}: the base "
+        "moved there (intervals listed), or, throughout, the accelerometers or the base are "
+        "noisier than the tuning's VRW and sigma_v say (use --vrw-ugrthz or --sigma-v-mps)"
     )
 
 

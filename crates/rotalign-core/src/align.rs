@@ -179,7 +179,10 @@ pub struct AlignResult {
 
 fn validate(cfg: &FineConfig) -> CoreResult<()> {
     positive("kf step", cfg.kf_dt)?;
-    positive("velocity noise", cfg.velocity_noise)?;
+    // 0: none given, the log's own (fine::zero_velocity_sigma).
+    if !cfg.velocity_noise.is_finite() || cfg.velocity_noise < 0.0 {
+        return Err(CoreError::invalid("velocity noise", "a finite value >= 0 (0: from the log)"));
+    }
     if cfg.passes == 0 || cfg.passes.is_multiple_of(2) {
         return Err(CoreError::invalid("passes", "an odd number of passes (1, 3, 5, ...)"));
     }
@@ -291,6 +294,12 @@ pub fn run_filter(log: &ImuLog, cfg: &AlignConfig, search: Search) -> CoreResult
         // (it makes the monitors and the latitude check cry wolf), not a symptom.
         findings.extend(tuning_mismatch(ne, &fine_cfg));
     }
+    if fine_cfg.velocity_noise == 0.0 {
+        // None given: the base's own bounded velocity noise (fine::zero_velocity_sigma).
+        fine_cfg.velocity_noise =
+            fine::zero_velocity_sigma(noise.as_ref().map(|ne| &ne.accel_velocity), fine_cfg.sway.is_some());
+    }
+    diagnostics.push(("zero_velocity_sigma_mps", fine_cfg.velocity_noise));
     // The attitude algorithm for this log's rotation per sample (`Auto` resolved once).
     let max_step_z = log.dtheta.iter().fold(0.0_f64, |m, d| m.max(d[2].abs()));
     fine_cfg.compensation = fine_cfg.compensation.for_log(max_step_z);
@@ -367,7 +376,15 @@ pub fn run_filter(log: &ImuLog, cfg: &AlignConfig, search: Search) -> CoreResult
         diagnostics,
         considered,
     };
-    Ok(FilterRun { result, monitor_findings: end.findings, config: cfg.clone() })
+    let mut monitor_findings = end.findings;
+    if result.findings.iter().any(|f| f.code == "tuning_mismatch") {
+        // The zero-velocity stream is judged by the tuning's noise (the accelerometers' VRW in
+        // its innovation variance, the gyros' ARW in the excess test that marks its bursts):
+        // under a tuning the log contradicts, its findings are that warning's symptoms ("the
+        // monitors cry wolf"), not a base that moved.
+        monitor_findings.retain(|f| !matches!(f.code, "innovation_velocity" | "disturbance"));
+    }
+    Ok(FilterRun { result, monitor_findings, config: cfg.clone() })
 }
 
 /// Passes `first .. cfg.fine.passes` (even: forward, odd: backward), each from the previous

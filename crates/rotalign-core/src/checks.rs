@@ -41,9 +41,10 @@
 //! After the fine filter, [`after_fine`] flags estimated biases beyond 5σ of their prior.
 //! Every band is 5σ (a false alarm in 1.7 million per check on clean data).
 
-use crate::config::{AlignConfig, EncoderAid, Estimate, FineConfig, HeadingPrior};
+use crate::config::{AlignConfig, EncoderAid, Estimate, FineConfig, HeadingPrior, SpecPriors};
 use crate::earth::{Site, OMEGA_IE};
 use crate::findings::{Diagnostics, Finding};
+use crate::kalman::Block;
 use crate::truth::ImuLog;
 use crate::units::{ARCSEC, DEG, MICRO_G};
 use nalgebra::{DMatrix, DVector, Matrix3, SymmetricEigen, Vector3};
@@ -1182,8 +1183,11 @@ fn sub_log(log: &ImuLog, a: usize, b: usize) -> ImuLog {
 /// data are disjoint, so under a constant bias d = h₁ − h₂ has σ_d² = σ₁² + σ₂²: the bias
 /// cancels and the test has the noise's power, not the bias prior's. A warm-up or drift the
 /// tuning does not model changes the mean east bias between the halves by Δb = −d·Ω cos L
-/// (first half less second, reported: a still IMU's heading error is −b_E/(Ω cos L)). Specification terms the tuning carries (a specified warm-up, considered) widen
-/// σ₁ and σ₂ and act on both halves alike, so σ_d then overstates the difference's σ.
+/// (first half less second, reported: a still IMU's heading error is −b_E/(Ω cos L)). The halves
+/// run the 12-state model with only the terms that change with time: a still IMU's constant
+/// rates make the scale factors, asymmetries and misalignments act on both halves alike, so they
+/// cancel in d. A specified warm-up or drift (considered) widens σ₁ and σ₂ and acts on both
+/// halves with the same sign, so σ_d then overstates the difference's σ.
 ///
 /// Runs only on a still IMU (a turning one estimates its x/y biases, and its heading is not
 /// bias-limited) with halves at least twice the coarse window: None when the log is too short.
@@ -1206,6 +1210,18 @@ pub fn stationarity_halves(log: &ImuLog, cfg: &AlignConfig) -> Option<[(ImuLog, 
         // One pass and no history: only the end attitude and its σ are used.
         sub.fine.passes = 1;
         sub.fine.history_every = f64::INFINITY;
+        // The 12-state model and what differs between the halves: a still IMU sees constant
+        // rates, so the scale factors, asymmetries and misalignments act on both halves alike
+        // and cancel in d (as considered blocks they only widened σ₁ and σ₂). What changes
+        // with time stays: the specified drift profiles and a Gauss–Markov bias, and the
+        // quantisation (heading σ).
+        sub.fine.spec = SpecPriors {
+            gyro_drift: cfg.fine.spec.gyro_drift,
+            accel_drift: cfg.fine.spec.accel_drift,
+            gyro_quantization: cfg.fine.spec.gyro_quantization,
+            ..SpecPriors::default()
+        };
+        sub.fine.optional.retain(|b| matches!(b, Block::GyroMarkov | Block::GyroDrift | Block::AccelDrift));
         if sub.initial_c_pn.is_some() {
             // A known start attitude holds for the first half only.
             sub.initial_c_pn = None;
