@@ -230,6 +230,42 @@ struct RecordSteps {
     instants: f64,
 }
 
+/// The median of each sample's neighbours, the `w` on either side of it (fewer at the ends) and
+/// not the sample itself: for an even count 2k the (k+1)-th smallest, as `select_nth(k)` gives.
+/// A sorted window slides over the series (one insert and one removal per sample, O(w) each),
+/// where a selection per sample cost 56 % of the checks. Exact: each median is one of the values.
+fn neighbour_medians(e: &[f64], w: usize) -> Vec<f64> {
+    let rank = |win: &[f64], x: f64| win.partition_point(|v| v.total_cmp(&x).is_lt());
+    let mut win: Vec<f64> = Vec::with_capacity(2 * w + 2);
+    let (mut lo, mut hi) = (0, 0);
+    let mut out = Vec::with_capacity(e.len());
+    for i in 0..e.len() {
+        let (want_lo, want_hi) = (i.saturating_sub(w), (i + w + 1).min(e.len()));
+        while hi < want_hi {
+            let at = rank(&win, e[hi]);
+            win.insert(at, e[hi]);
+            hi += 1;
+        }
+        while lo < want_lo {
+            let at = rank(&win, e[lo]);
+            win.remove(at);
+            lo += 1;
+        }
+        // Removing one copy of e[i] (any copy: equal under total_cmp is the same bits) shifts the
+        // ranks above it down by one.
+        let p = rank(&win, e[i]);
+        let mid = (win.len() - 1) / 2;
+        out.push(if win.len() < 2 {
+            f64::NAN
+        } else if p <= mid {
+            win[mid + 1]
+        } else {
+            win[mid]
+        });
+    }
+    out
+}
+
 /// Lost and repeated records from the z gyro against the encoder, per sample.
 ///
 /// e_k = (Δψ_k − Ω_z h_k) − s·Δθ_k, the gyro's table turn over one record less the encoder's
@@ -294,15 +330,7 @@ fn sample_steps(log: &ImuLog, theta: &[f64], earth_z: f64, floor: f64, gyro_sigm
         raw.iter().enumerate().map(|(i, &x)| if i >= 1 { x - tau * (rate(i + 1) - rate(i)) } else { x }).collect();
     // d[i] for sample i + 1: e against its neighbours' median.
     let w = STEP_BASELINE;
-    let mut d = vec![0.0; e.len()];
-    let mut near = Vec::with_capacity(2 * w);
-    for i in 0..e.len() {
-        near.clear();
-        near.extend((i.saturating_sub(w)..(i + w + 1).min(e.len())).filter(|&j| j != i).map(|j| e[j]));
-        let mid = near.len() / 2;
-        let (_, m, _) = near.select_nth_unstable_by(mid, f64::total_cmp);
-        d[i] = e[i] - *m;
-    }
+    let d: Vec<f64> = e.iter().zip(neighbour_medians(&e, w)).map(|(x, m)| x - m).collect();
     let mut abs: Vec<f64> = d.iter().map(|x| x.abs()).collect();
     let mid = abs.len() / 2;
     let mad = *abs.select_nth_unstable_by(mid, f64::total_cmp).1;
@@ -1376,4 +1404,29 @@ pub fn stationarity_verdict(log: &ImuLog, cfg: &AlignConfig, heads: [(f64, f64);
         )
     });
     (finding, diag)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn neighbour_medians_are_the_selections_they_replace() {
+        // Against the selection per sample it replaces, on data with many ties (values on a
+        // grid of 7) and at both ends, where the windows are short.
+        let mut state = 12345u64;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((state >> 33) % 7) as f64 - 3.0
+        };
+        let e: Vec<f64> = (0..200).map(|_| next()).collect();
+        for w in [1, 2, 8] {
+            let fast = super::neighbour_medians(&e, w);
+            for (i, &f) in fast.iter().enumerate() {
+                let mut near: Vec<f64> =
+                    (i.saturating_sub(w)..(i + w + 1).min(e.len())).filter(|&j| j != i).map(|j| e[j]).collect();
+                let mid = near.len() / 2;
+                let m = *near.select_nth_unstable_by(mid, f64::total_cmp).1;
+                assert_eq!(f.to_bits(), m.to_bits(), "w {w}, sample {i}");
+            }
+        }
+    }
 }
