@@ -736,8 +736,8 @@ def core_config(
             x * u.DEG_PER_HOUR_PER_SQRT_HOUR for x in tuning.gyro_rrw_dph_per_sqrt_h
         ],
         "accel_bias_walk": [x * u.MICRO_G_PER_SQRT_HOUR for x in tuning.accel_rw_ug_per_sqrt_h],
-        # 0: none given, the core takes the base's own from the log.
-        "velocity_noise": options.velocity_noise_mps or 0.0,
+        # None: the core takes the base's own from the log.
+        "velocity_noise": options.velocity_noise_mps,
         "optional": states,
         "lever_arm": list(tuning.lever_arm_m),
         "encoder": {"mode": mode, "sigma": options.encoder_sigma_arcsec * u.ARCSEC},

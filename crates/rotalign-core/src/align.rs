@@ -179,9 +179,8 @@ pub struct AlignResult {
 
 fn validate(cfg: &FineConfig) -> CoreResult<()> {
     positive("kf step", cfg.kf_dt)?;
-    // 0: none given, the log's own (fine::zero_velocity_sigma).
-    if !cfg.velocity_noise.is_finite() || cfg.velocity_noise < 0.0 {
-        return Err(CoreError::invalid("velocity noise", "a finite value >= 0 (0: from the log)"));
+    if let Some(sigma_v) = cfg.velocity_noise {
+        positive("velocity noise", sigma_v)?;
     }
     if cfg.passes == 0 || cfg.passes.is_multiple_of(2) {
         return Err(CoreError::invalid("passes", "an odd number of passes (1, 3, 5, ...)"));
@@ -294,12 +293,12 @@ pub fn run_filter(log: &ImuLog, cfg: &AlignConfig, search: Search) -> CoreResult
         // (it makes the monitors and the latitude check cry wolf), not a symptom.
         findings.extend(tuning_mismatch(ne, &fine_cfg));
     }
-    if fine_cfg.velocity_noise == 0.0 {
-        // None given: the base's own bounded velocity noise (fine::zero_velocity_sigma).
-        fine_cfg.velocity_noise =
-            fine::zero_velocity_sigma(noise.as_ref().map(|ne| &ne.accel_velocity), fine_cfg.sway.is_some());
-    }
-    diagnostics.push(("zero_velocity_sigma_mps", fine_cfg.velocity_noise));
+    // None given: the base's own bounded velocity noise (fine::zero_velocity_sigma).
+    let sigma_v = fine_cfg.velocity_noise.unwrap_or_else(|| {
+        fine::zero_velocity_sigma(noise.as_ref().map(|ne| &ne.accel_velocity), fine_cfg.sway.is_some())
+    });
+    fine_cfg.velocity_noise = Some(sigma_v);
+    diagnostics.push(("zero_velocity_sigma_mps", sigma_v));
     // The attitude algorithm for this log's rotation per sample (`Auto` resolved once).
     let max_step_z = log.dtheta.iter().fold(0.0_f64, |m, d| m.max(d[2].abs()));
     fine_cfg.compensation = fine_cfg.compensation.for_log(max_step_z);

@@ -119,9 +119,9 @@ pub struct FineConfig {
     pub sigma_lever_arm: f64,
     /// Process noise.
     pub noise: ProcessNoise,
-    /// Zero-velocity measurement 1σ per update, m/s; 0: the base's own, from the log
+    /// Zero-velocity measurement 1σ per update, m/s; None: the base's own, from the log
     /// ([`crate::align::fine::zero_velocity_sigma`], resolved by [`crate::align::run_filter`]).
-    pub velocity_noise: f64,
+    pub velocity_noise: Option<f64>,
     /// Optional state blocks beyond φ, δv, ε, ∇.
     pub optional: Vec<Block>,
     /// Known lever arm of the accelerometers from the axis (compensated), p frame, m.

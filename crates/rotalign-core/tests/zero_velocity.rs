@@ -33,8 +33,8 @@ fn clean(kind: SchemeKind, seed: u64) -> ImuLog {
     log
 }
 
-/// The §7 tuning (matched to `fog`) with σ_v given (> 0) or from the log (0).
-fn config(velocity_noise: f64) -> AlignConfig {
+/// The §7 tuning (matched to `fog`) with σ_v given, or from the log (None).
+fn config(velocity_noise: Option<f64>) -> AlignConfig {
     let mut cfg = theory_align(39.9);
     cfg.fine.velocity_noise = velocity_noise;
     cfg
@@ -84,11 +84,11 @@ fn the_mean_nis_is_one_with_the_logs_own_velocity_noise() {
     let p = 0.5 * (q + (q * q + 4.0 * q * r).sqrt());
     let k = p / (p + r);
     let expected_old = q / (1.0 - (1.0 - k).powi(2)) / (p + r);
-    let old = align(&log, &config(0.001)).unwrap();
+    let old = align(&log, &config(Some(0.001))).unwrap();
     let nis_old = diagnostic(&old, "zero_velocity_mean_nis");
     assert!((nis_old / expected_old - 1.0).abs() < 0.2, "{nis_old} against {expected_old}");
 
-    let new = align(&log, &config(0.0)).unwrap();
+    let new = align(&log, &config(None)).unwrap();
     let nis = diagnostic(&new, "zero_velocity_mean_nis");
     assert!((0.94..1.06).contains(&nis), "{nis}");
     let sigma_v = diagnostic(&new, "zero_velocity_sigma_mps");
@@ -117,14 +117,14 @@ fn a_base_with_micro_motion_gets_its_sigma_from_the_log() {
             *p = u;
         }
     }
-    let res = align(&log, &config(0.0)).unwrap();
+    let res = align(&log, &config(None)).unwrap();
     let sigma_v = diagnostic(&res, "zero_velocity_sigma_mps");
     assert!(sigma_v > 0.8 * sigma_u && sigma_v < 1.5 * sigma_u, "σ_v {sigma_v}");
     let nis = diagnostic(&res, "zero_velocity_mean_nis");
     assert!((0.85..1.06).contains(&nis), "{nis}");
     assert!(monitor_codes(&res).is_empty(), "{:?}", res.findings);
-    let mut floor = config(0.0);
-    floor.fine.velocity_noise = 1e-6;
+    let mut floor = config(None);
+    floor.fine.velocity_noise = Some(1e-6);
     let at_floor = align(&log, &floor).unwrap();
     assert!(diagnostic(&at_floor, "zero_velocity_mean_nis") > 3.0);
 }
@@ -136,10 +136,10 @@ fn a_base_with_micro_motion_gets_its_sigma_from_the_log() {
 #[test]
 fn a_small_bump_is_caught_and_was_not() {
     let log = bump(&clean(SchemeKind::Improved, 33), 200.0, 0.5e-3);
-    let res = align(&log, &config(0.0)).unwrap();
+    let res = align(&log, &config(None)).unwrap();
     let burst = res.findings.iter().find(|f| f.code == "disturbance");
     let burst = burst.unwrap_or_else(|| panic!("no disturbance: {:?}", res.findings));
     assert!(burst.intervals.iter().any(|&(a, b)| a <= 200.6 && b >= 199.9), "{:?}", burst.intervals);
-    let old = align(&log, &config(0.001)).unwrap();
+    let old = align(&log, &config(Some(0.001))).unwrap();
     assert!(monitor_codes(&old).is_empty(), "{:?}", old.findings);
 }

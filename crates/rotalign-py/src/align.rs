@@ -1,7 +1,9 @@
 //! `align` and `montecarlo`: the alignment configuration dict (SI, keys exactly the core's
 //! field names) in, results as dicts of numpy arrays out.
 
-use crate::dictargs::{check_keys, invalid, non_negative, positive, scalar, sub_dict, triple, NON_NEG, POS};
+use crate::dictargs::{
+    check_keys, invalid, non_negative, optional_scalar, positive, scalar, sub_dict, triple, NON_NEG, POS,
+};
 use crate::errors::{input_error, to_py};
 use crate::io::log_from_arrays;
 use crate::schemes::PyScheme;
@@ -172,8 +174,8 @@ fn fine_from_dict(d: &Bound<'_, PyDict>) -> PyResult<FineConfig> {
             accel_bias_walk: nn3("accel_bias_walk")?,
             gyro_markov,
         },
-        // 0: from the log (the core resolves it).
-        velocity_noise: scalar(d, "velocity_noise", p, non_negative, NON_NEG, 0.0)?,
+        // Absent or None: from the log (the core resolves it).
+        velocity_noise: optional_scalar(d, "velocity_noise", p, positive, POS)?,
         optional,
         lever_arm: triple(d, "lever_arm", p, crate::dictargs::finite, crate::dictargs::FINITE)?.into(),
         encoder,

@@ -51,6 +51,20 @@ pub(crate) fn scalar(
     }
 }
 
+/// A number that passes `ok`, or None when absent or None (the core then chooses).
+pub(crate) fn optional_scalar(
+    d: &Bound<'_, PyDict>,
+    key: &str,
+    path: &str,
+    ok: fn(f64) -> bool,
+    what: &str,
+) -> PyResult<Option<f64>> {
+    match d.get_item(key)? {
+        Some(v) if !v.is_none() => scalar(d, key, path, ok, what, f64::NAN).map(Some),
+        _ => Ok(None),
+    }
+}
+
 /// Three numbers (or one, broadcast) that pass `ok`.
 pub(crate) fn triple(
     d: &Bound<'_, PyDict>,

@@ -622,7 +622,8 @@ pub fn run_pass(
     let steps_expected = log.t.last().map_or(0.0, |t| (t - log.t_start) / cfg.kf_dt);
     let encoder_rows = if matches!(cfg.encoder, EncoderAid::Attitude { .. }) { 3.0 } else { 1.0 };
     let mut velocity = Stream {
-        r: cfg.velocity_noise * cfg.velocity_noise,
+        // The filter stage resolves None from the log; a pass run on its own has no estimate.
+        r: cfg.velocity_noise.unwrap_or_else(|| zero_velocity_sigma(None, cfg.sway.is_some())).powi(2),
         monitor: Monitor::new(
             "innovation_velocity",
             Some("disturbance"),

@@ -34,7 +34,7 @@ pub fn theory_fine() -> FineConfig {
             accel_bias_walk: [0.0; 3],
             gyro_markov: None,
         },
-        velocity_noise: 0.001,
+        velocity_noise: Some(0.001),
         optional: vec![],
         lever_arm: Vector3::zeros(),
         encoder: EncoderAid::Off,
