@@ -34,7 +34,8 @@ $(VENV)/.ext: $(VENV)/.deps $(RUST_SRCS) pyproject.toml
 venv: $(VENV)/.ext
 
 test: $(VENV)/.ext
-	cargo test --release --workspace
+	# The core's tests (the bindings hold none; clippy below checks them, maturin builds them).
+	cargo test --release -p rotalign-core
 	cargo clippy --all-targets -- -D warnings
 	cargo fmt --all --check
 	RUSTDOCFLAGS="-D warnings" cargo doc -p rotalign-core --no-deps -q
