@@ -2,15 +2,34 @@
 
 from __future__ import annotations
 
+import importlib.util
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from types import ModuleType
 
 import pytest
 
 from rotalign.cli import main
 
 DATA = Path(__file__).parent / "data"
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def load_script(relative: str) -> ModuleType:
+    """Import one of the repository's scripts (``bench/``, ``tools/``) as a module.
+
+    Registered in ``sys.modules`` under its file name, as dataclasses and pickling need.
+    """
+    path = ROOT / relative
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[path.stem] = module
+    spec.loader.exec_module(module)
+    return module
+
 
 # `make test` runs pytest-xdist with whole files per worker (`--dist loadfile`), handed out in
 # collection order: the longest files go first, so that none of them runs alone at the end.

@@ -14,21 +14,13 @@ is a 5-sigma band, so a clean log that raises a check's code is a bug, not luck:
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-from pathlib import Path
-
 import pytest
 
+from conftest import load_script
 from rotalign.align import align
 from rotalign.readers.segments import find_segments
 
-_PATH = Path(__file__).resolve().parents[1] / "bench" / "clean_grid.py"
-_spec = importlib.util.spec_from_file_location("clean_grid", _PATH)
-assert _spec is not None and _spec.loader is not None
-grid = importlib.util.module_from_spec(_spec)
-sys.modules["clean_grid"] = grid
-_spec.loader.exec_module(grid)
+grid = load_script("bench/clean_grid.py")
 
 #: The filter's innovation monitors: their codes are not the checks' (see the module notes).
 MONITORS = frozenset({"innovation_velocity", "innovation_encoder", "disturbance"})

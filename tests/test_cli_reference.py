@@ -8,7 +8,6 @@ commands in one scratch directory, so a later example may read what an earlier o
 
 from __future__ import annotations
 
-import importlib.util
 import os
 import shlex
 import subprocess
@@ -16,6 +15,7 @@ import sys
 from pathlib import Path
 from types import ModuleType
 
+from conftest import load_script
 from rotalign.cli import cli
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -23,11 +23,7 @@ BIN = Path(sys.executable).parent
 
 
 def _tool() -> ModuleType:
-    spec = importlib.util.spec_from_file_location("cli_reference", ROOT / "tools/cli_reference.py")
-    assert spec is not None and spec.loader is not None
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("tools/cli_reference.py")
 
 
 def test_docs_cli_md_is_generated_from_the_current_definitions() -> None:

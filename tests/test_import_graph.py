@@ -1,31 +1,23 @@
 """The import graphs of the package and the core stay free of new circles.
 
-``tools/import_graph.py`` draws both graphs from the sources. One circle is known and listed
-here to be removed (the core's align ↔ checks; the package has none left); the test fails on
-any other circle, and also when a listed one is gone, so that the list only shrinks. A
-planted circle checks that the finder sees one at all.
+``tools/import_graph.py`` draws both graphs from the sources. Neither has a circle left (the
+lists of known ones below are empty); the test fails on any circle not listed, and also when a
+listed one is gone, so that the lists only shrink. A planted circle checks that the finder
+sees one at all.
 """
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-from pathlib import Path
+from types import ModuleType
 
-ROOT = Path(__file__).resolve().parent.parent
+from conftest import load_script
 
 KNOWN_PYTHON: set[frozenset[str]] = set()
 KNOWN_RUST: set[frozenset[str]] = set()
 
 
-def _tool():  # noqa: ANN202 - a module object
-    path = ROOT / "tools" / "import_graph.py"
-    spec = importlib.util.spec_from_file_location("import_graph", path)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["import_graph"] = module
-    spec.loader.exec_module(module)
-    return module
+def _tool() -> ModuleType:
+    return load_script("tools/import_graph.py")
 
 
 def test_no_new_python_circle() -> None:

@@ -10,25 +10,18 @@ disturbance shapes are those of ``bench/disturbance_power.py``.
 
 from __future__ import annotations
 
-import importlib.util
 import json
-import sys
 from collections.abc import Callable
 from pathlib import Path
 
 import pytest
 
-from conftest import Run
+from conftest import Run, load_script
 from rotalign.align import AlignOptions, align
 from rotalign.io import write_log
 from rotalign.sim import simulate
 
-_PATH = Path(__file__).resolve().parents[1] / "bench" / "disturbance_power.py"
-_spec = importlib.util.spec_from_file_location("disturbance_power", _PATH)
-assert _spec is not None and _spec.loader is not None
-power = importlib.util.module_from_spec(_spec)
-sys.modules["disturbance_power"] = power
-_spec.loader.exec_module(power)
+power = load_script("bench/disturbance_power.py")
 
 MONITORS = {"innovation_velocity", "disturbance"}
 
