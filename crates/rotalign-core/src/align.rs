@@ -230,8 +230,8 @@ pub struct FilterRun {
     /// The answer. Its findings are the filter stage's own (hand-over, tuning, coning); its
     /// diagnostics the stage's statistics.
     pub result: AlignResult,
-    /// The innovation monitors' findings, kept apart: they are only symptoms when a data check
-    /// already names a cause.
+    /// The innovation monitors' findings, kept apart: the pipeline withholds them where another
+    /// finding (a data check, the tuning, a bias) names their cause.
     pub monitor_findings: Vec<Finding>,
     /// The configuration as run: the encoder floor and the hand-over applied.
     pub config: AlignConfig,
@@ -375,15 +375,7 @@ pub fn run_filter(log: &ImuLog, cfg: &AlignConfig, search: Search) -> CoreResult
         diagnostics,
         considered,
     };
-    let mut monitor_findings = end.findings;
-    if result.findings.iter().any(|f| f.code == "tuning_mismatch") {
-        // The zero-velocity stream is judged by the tuning's noise (the accelerometers' VRW in
-        // its innovation variance, the gyros' ARW in the excess test that marks its bursts):
-        // under a tuning the log contradicts, its findings are that warning's symptoms ("the
-        // monitors cry wolf"), not a base that moved.
-        monitor_findings.retain(|f| !matches!(f.code, "innovation_velocity" | "disturbance"));
-    }
-    Ok(FilterRun { result, monitor_findings, config: cfg.clone() })
+    Ok(FilterRun { result, monitor_findings: end.findings, config: cfg.clone() })
 }
 
 /// Passes `first .. cfg.fine.passes` (even: forward, odd: backward), each from the previous

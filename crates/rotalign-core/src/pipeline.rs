@@ -17,6 +17,7 @@ use crate::align::{run_filter, AlignResult, Search};
 use crate::checks;
 use crate::config::AlignConfig;
 use crate::error::CoreResult;
+use crate::findings::{Diagnostics, Finding};
 use crate::truth::ImuLog;
 
 /// Align a log: checks, coarse and fine stages, and the checks on the answer.
@@ -34,15 +35,16 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     diagnostics.append(&mut result.diagnostics);
     if !data_fault {
         let biases = checks::after_fine(log, &result.estimates, &run.config);
-        // An accelerometer bias beyond its prior makes the zero-velocity innovations its symptom
-        // while the filter learns it (an ideal sensor's 0.5 µg prior against a wrong height's
-        // 15 µg): the bias finding names the cause, the monitor would say the base moved.
+        // The zero-velocity stream's findings are another warning's symptoms, not a base that
+        // moved, beside either of two causes. A tuning the log contradicts (`tuning_mismatch`):
+        // the stream is judged by the tuning's noise (the accelerometers' VRW in its innovation
+        // variance, the gyros' ARW in the excess test that marks its bursts), so the monitors
+        // cry wolf. An accelerometer bias beyond its prior: the innovations carry it while the
+        // filter learns it (an ideal sensor's 0.5 µg prior against a wrong height's 15 µg).
+        let tuning = findings.iter().any(|f| f.code == "tuning_mismatch");
         let accel_bias = biases.iter().any(|f| f.values.iter().any(|(n, _)| *n == "accel_bias_mps2"));
-        findings.extend(
-            run.monitor_findings
-                .into_iter()
-                .filter(|f| !(accel_bias && matches!(f.code, "innovation_velocity" | "disturbance"))),
-        );
+        let symptom = |f: &Finding| (tuning || accel_bias) && matches!(f.code, "innovation_velocity" | "disturbance");
+        findings.extend(run.monitor_findings.into_iter().filter(|f| !symptom(f)));
         findings.extend(biases);
         let still = diagnostics.iter().any(|&(n, v)| n == "turned_rad" && v < checks::MIN_TURN);
         // Its σ is the tuning's noise: under a tuning the log contradicts (`tuning_mismatch`,
@@ -66,10 +68,7 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
 
 /// The stationarity test: each half aligned by the filter stage alone, then judged by the
 /// checks. None when the log is too short or a half does not align.
-fn bias_stationarity(
-    log: &ImuLog,
-    cfg: &AlignConfig,
-) -> Option<(Option<crate::findings::Finding>, crate::findings::Diagnostics)> {
+fn bias_stationarity(log: &ImuLog, cfg: &AlignConfig) -> Option<(Option<Finding>, Diagnostics)> {
     let halves = checks::stationarity_halves(log, cfg)?;
     let mut heads = [(0.0, 0.0); 2];
     for (head, (part, sub)) in heads.iter_mut().zip(&halves) {
