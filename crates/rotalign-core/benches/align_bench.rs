@@ -1,4 +1,4 @@
-//! Alignment benchmarks (harness = false): prints medians, throughput and the ratio to each
+//! Alignment benchmarks (harness = false): prints medians (wall, best, thread CPU), throughput and the ratio to each
 //! budget of the issue.
 //!
 //! * align 480 s at 100 Hz, 12-state filter at 10 Hz, one core — budget 20 ms (> 2.4 M samples/s),
@@ -33,9 +33,34 @@ use rotalign_core::units::*;
 use std::sync::atomic::AtomicUsize;
 use std::time::{Duration, Instant};
 
-fn median(mut v: Vec<Duration>) -> Duration {
-    v.sort();
-    v[v.len() / 2]
+/// This thread's CPU time (Linux: the first field of /proc/thread-self/schedstat, ns), None
+/// elsewhere: on a shared machine the figure other processes do not inflate.
+fn thread_cpu() -> Option<Duration> {
+    let stat = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    stat.split_whitespace().next()?.parse().ok().map(Duration::from_nanos)
+}
+
+/// Wall-clock median, best, and median CPU time (wall when no CPU clock) of a row.
+struct Timing {
+    median: Duration,
+    best: Duration,
+    cpu: Duration,
+}
+
+/// Time `reps` calls of `f` (after one warm-up call).
+fn timing(reps: usize, mut f: impl FnMut()) -> Timing {
+    f();
+    let (mut walls, mut cpus) = (Vec::with_capacity(reps), Vec::with_capacity(reps));
+    for _ in 0..reps {
+        let (t, c) = (Instant::now(), thread_cpu());
+        f();
+        let wall = t.elapsed();
+        walls.push(wall);
+        cpus.push(c.zip(thread_cpu()).map_or(wall, |(a, b)| b.saturating_sub(a)));
+    }
+    walls.sort();
+    cpus.sort();
+    Timing { median: walls[reps / 2], best: walls[0], cpu: cpus[reps / 2] }
 }
 
 /// Noise and biases of the §7 tuning (white noise, constant biases).
@@ -55,34 +80,26 @@ fn wanted(name: &str) -> bool {
     words.is_empty() || words.iter().any(|w| name.contains(w.as_str()))
 }
 
-fn report(name: &str, t: Duration, samples: usize, budget: Duration) {
+fn report(name: &str, t: &Timing, samples: usize, budget: Duration) {
+    let ms = |d: Duration| d.as_secs_f64() * 1e3;
     println!(
-        "{name:<58} median {:>9.3} ms  {:>7.2} M samples/s  ratio to budget {:.2} (budget {:.0} ms)",
-        t.as_secs_f64() * 1e3,
-        samples as f64 / t.as_secs_f64() / 1e6,
-        t.as_secs_f64() / budget.as_secs_f64(),
-        budget.as_secs_f64() * 1e3
+        "{name:<58} median {:>9.3} ms (best {:>8.3}, CPU {:>8.3})  {:>7.2} M samples/s  ratio to budget {:.2} (budget {:.0} ms)",
+        ms(t.median),
+        ms(t.best),
+        ms(t.cpu),
+        samples as f64 / t.median.as_secs_f64() / 1e6,
+        t.median.as_secs_f64() / budget.as_secs_f64(),
+        ms(budget)
     );
-}
-
-fn time_align(log: &ImuLog, cfg: &AlignConfig, reps: usize) -> Duration {
-    let _ = align(log, cfg).expect("warm-up");
-    median(
-        (0..reps)
-            .map(|_| {
-                let t = Instant::now();
-                let r = align(log, cfg).expect("align");
-                std::hint::black_box(r);
-                t.elapsed()
-            })
-            .collect(),
-    )
 }
 
 /// Time and report one alignment row, when wanted.
 fn align_row(name: &str, log: &ImuLog, cfg: &AlignConfig, reps: usize, budget_ms: u64) {
     if wanted(name) {
-        report(name, time_align(log, cfg, reps), log.len(), Duration::from_millis(budget_ms));
+        let t = timing(reps, || {
+            std::hint::black_box(align(log, cfg).expect("align"));
+        });
+        report(name, &t, log.len(), Duration::from_millis(budget_ms));
     }
 }
 
@@ -97,19 +114,11 @@ fn main() {
     println!("rotalign-core alignment benchmarks (single thread unless noted)");
     align_row("align 480 s @100 Hz, 12 states @10 Hz", &log, &cfg, 21, 20);
     let checks_row = "integrity checks alone, 480 s @100 Hz";
-    let checks = wanted(checks_row).then(|| {
-        median(
-            (0..21)
-                .map(|_| {
-                    let t = Instant::now();
-                    std::hint::black_box(before_alignment(&log, &cfg));
-                    t.elapsed()
-                })
-                .collect(),
-        )
-    });
-    if let Some(t) = checks {
-        report(checks_row, t, log.len(), Duration::from_millis(7));
+    if wanted(checks_row) {
+        let t = timing(21, || {
+            std::hint::black_box(before_alignment(&log, &cfg));
+        });
+        report(checks_row, &t, log.len(), Duration::from_millis(7));
     }
     let mut rich = cfg.clone();
     rich.fine.encoder = EncoderAid::Heading { sigma: 2.0 * ARCSEC };

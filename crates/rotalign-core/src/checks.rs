@@ -234,36 +234,51 @@ struct RecordSteps {
 /// not the sample itself: for an even count 2k the (k+1)-th smallest, as `select_nth(k)` gives.
 /// A sorted window slides over the series (one insert and one removal per sample, O(w) each),
 /// where a selection per sample cost 56 % of the checks. Exact: each median is one of the values.
+/// The window holds `total_key`s, so a rank is a branch-free count over at most 2w + 1 integers
+/// (a binary search with `total_cmp` was most of the checks' time).
 fn neighbour_medians(e: &[f64], w: usize) -> Vec<f64> {
-    let rank = |win: &[f64], x: f64| win.partition_point(|v| v.total_cmp(&x).is_lt());
-    let mut win: Vec<f64> = Vec::with_capacity(2 * w + 2);
+    let keys: Vec<i64> = e.iter().map(|&x| total_key(x)).collect();
+    let rank = |win: &[i64], x: i64| win.iter().map(|&v| usize::from(v < x)).sum::<usize>();
+    let mut win: Vec<i64> = Vec::with_capacity(2 * w + 2);
     let (mut lo, mut hi) = (0, 0);
     let mut out = Vec::with_capacity(e.len());
     for i in 0..e.len() {
         let (want_lo, want_hi) = (i.saturating_sub(w), (i + w + 1).min(e.len()));
         while hi < want_hi {
-            let at = rank(&win, e[hi]);
-            win.insert(at, e[hi]);
+            let at = rank(&win, keys[hi]);
+            win.insert(at, keys[hi]);
             hi += 1;
         }
         while lo < want_lo {
-            let at = rank(&win, e[lo]);
+            let at = rank(&win, keys[lo]);
             win.remove(at);
             lo += 1;
         }
-        // Removing one copy of e[i] (any copy: equal under total_cmp is the same bits) shifts the
-        // ranks above it down by one.
-        let p = rank(&win, e[i]);
+        // Removing one copy of e[i] (any copy: equal keys are the same bits) shifts the ranks
+        // above it down by one.
+        let p = rank(&win, keys[i]);
         let mid = (win.len() - 1) / 2;
         out.push(if win.len() < 2 {
             f64::NAN
         } else if p <= mid {
-            win[mid + 1]
+            from_total_key(win[mid + 1])
         } else {
-            win[mid]
+            from_total_key(win[mid])
         });
     }
     out
+}
+
+/// An integer whose order is `f64::total_cmp`'s (the same transform `total_cmp` makes: the
+/// magnitude bits of a negative value flipped).
+fn total_key(x: f64) -> i64 {
+    let b = x.to_bits() as i64;
+    b ^ (((b >> 63) as u64) >> 1) as i64
+}
+
+/// The value of a [`total_key`] (the transform is its own inverse: it keeps the sign bit).
+fn from_total_key(k: i64) -> f64 {
+    f64::from_bits((k ^ (((k >> 63) as u64) >> 1) as i64) as u64)
 }
 
 /// Lost and repeated records from the z gyro against the encoder, per sample.
@@ -1411,11 +1426,16 @@ mod tests {
     #[test]
     fn neighbour_medians_are_the_selections_they_replace() {
         // Against the selection per sample it replaces, on data with many ties (values on a
-        // grid of 7) and at both ends, where the windows are short.
+        // grid of 7, −0 and a tiny negative) and at both ends, where the windows are short.
         let mut state = 12345u64;
         let mut next = || {
             state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            ((state >> 33) % 7) as f64 - 3.0
+            // Signed zeros too: total_cmp orders −0 below +0.
+            match (state >> 33) % 9 {
+                7 => -0.0,
+                8 => -1.5e-300,
+                r => r as f64 - 3.0,
+            }
         };
         let e: Vec<f64> = (0..200).map(|_| next()).collect();
         for w in [1, 2, 8] {

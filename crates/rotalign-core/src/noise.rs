@@ -95,18 +95,19 @@ fn second_differences(sums: &[f64]) -> Vec<f64> {
 fn robust_variance(d2: &[f64], keep: &[bool], scale: f64) -> Option<f64> {
     let zero = RESIDUE * scale;
     let square = |v: &f64| if v * v <= zero { 0.0 } else { v * v };
-    let mut sq: Vec<f64> = d2.iter().zip(keep).filter(|(_, k)| **k).map(|(v, _)| square(v)).collect();
+    let kept = || d2.iter().zip(keep).filter(|(_, k)| **k).map(|(v, _)| square(v));
+    let mut sq: Vec<f64> = kept().collect();
     if sq.len() < MIN_CLUSTERS {
         return None;
     }
-    let mut sorted = sq.clone();
-    let k = ((0.9 * sorted.len() as f64) as usize).min(sorted.len() - 1);
-    let (_, p90, _) = sorted.select_nth_unstable_by(k, f64::total_cmp);
+    let k = ((0.9 * sq.len() as f64) as usize).min(sq.len() - 1);
+    let (_, p90, _) = sq.select_nth_unstable_by(k, f64::total_cmp);
     // Nine in ten exactly zero: a pulse counter's increments (an RLG on a still base), whose
     // few non-zero second differences are the signal, not outliers.
     let limit = if *p90 > 0.0 { OUTLIER_FACTOR * *p90 } else { f64::INFINITY };
-    sq.retain(|v| *v <= limit);
-    (!sq.is_empty()).then(|| sq.iter().sum::<f64>() / sq.len() as f64)
+    // The mean in the series' own order (the selection reordered `sq`), as it always was summed.
+    let (sum, count) = kept().filter(|v| *v <= limit).fold((0.0, 0usize), |(s, c), v| (s + v, c + 1));
+    (count > 0).then(|| sum / count as f64)
 }
 
 /// Which second differences of each cluster size (1, 4, 16 …) are clear of the turntable's
@@ -143,15 +144,18 @@ fn still_rate_masks(z: &[f64]) -> Vec<Vec<bool>> {
 /// less than a pulse per sample (an undithered RLG: white-like below the pulse interval, flat
 /// above it) or a band-limited vibration (V rising steeply up to its period) bend V(m) away
 /// from any line: χ²/dof of hundreds. There the slope is not an ARW (0 dof: 0, nothing to tell).
-fn white_and_angle(x: &[f64], h: f64, masks: &[Vec<bool>]) -> Option<(f64, f64, f64)> {
+/// Last, V(1): the one-sample scatter (`NoiseEstimate::gyro_scatter`), so it is not computed twice.
+fn white_and_angle(x: &[f64], h: f64, masks: &[Vec<bool>]) -> Option<(f64, f64, f64, f64)> {
     let n = x.len();
     let (mut sw, mut swm, mut swmm, mut swv, mut swmv) = (0.0, 0.0, 0.0, 0.0, 0.0);
     let mut sums = x.to_vec();
     let mut m = 1usize;
     let (mut levels, mut silent) = (0, 0);
     let mut points: Vec<(f64, f64, f64)> = Vec::new();
+    let mut v1 = None;
     for keep in masks {
         let Some(v) = robust_variance(&second_differences(&sums), keep, mean_square(&sums)) else { break };
+        v1 = v1.or(Some(v));
         silent += usize::from(v == 0.0);
         if v > 0.0 {
             let (mf, w) = (m as f64, (n / m) as f64 / (v * v));
@@ -169,7 +173,7 @@ fn white_and_angle(x: &[f64], h: f64, masks: &[Vec<bool>]) -> Option<(f64, f64, 
     if levels == 0 && silent > 0 {
         // Not one pulse in the block (a pulse counter whose axis sees almost no rate): the
         // noise is below the resolution, read as none.
-        return Some((0.0, 0.0, 0.0));
+        return Some((0.0, 0.0, 0.0, v1?));
     }
     let det = sw * swmm - swm * swm;
     if levels < 2 || det <= 0.0 {
@@ -179,7 +183,7 @@ fn white_and_angle(x: &[f64], h: f64, masks: &[Vec<bool>]) -> Option<(f64, f64, 
     let b = (swmm * swv - swm * swmv) / det;
     let chi2: f64 = points.iter().map(|&(mf, v, w)| w * (v - a * mf - b).powi(2) / 4.0).sum();
     let misfit = if levels > 2 { chi2 / (levels - 2) as f64 } else { 0.0 };
-    Some(((a / (6.0 * h)).max(0.0).sqrt(), (b / 20.0).max(0.0).sqrt(), misfit))
+    Some(((a / (6.0 * h)).max(0.0).sqrt(), (b / 20.0).max(0.0).sqrt(), misfit, v1?))
 }
 
 fn mean_sigma(v: &[f64]) -> Term {
@@ -208,9 +212,9 @@ pub fn estimate(log: &ImuLog) -> Option<NoiseEstimate> {
         let r = b * block..(b + 1) * block;
         let axis = |data: &[[f64; 3]], i: usize| -> Vec<f64> { data[r.clone()].iter().map(|d| d[i]).collect() };
         let masks = still_rate_masks(&axis(&log.dtheta, 2));
-        let gyro3: Vec<(f64, f64, f64)> =
+        let gyro3: Vec<(f64, f64, f64, f64)> =
             (0..2).filter_map(|i| white_and_angle(&axis(&log.dtheta, i), h, &masks)).collect();
-        let accel3: Vec<(f64, f64, f64)> =
+        let accel3: Vec<(f64, f64, f64, f64)> =
             (0..3).filter_map(|i| white_and_angle(&axis(&log.dv, i), h, &masks)).collect();
         gm.push(gyro3.iter().map(|p| p.2).sum::<f64>() / gyro3.len().max(1) as f64);
         am.push(accel3.iter().map(|p| p.2).sum::<f64>() / accel3.len().max(1) as f64);
@@ -223,17 +227,13 @@ pub fn estimate(log: &ImuLog) -> Option<NoiseEstimate> {
         let rms = |v: &[(f64, f64)], f: fn(&(f64, f64)) -> f64| {
             (v.iter().map(|p| f(p).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
         };
-        let scatter = |data: &[[f64; 3]], axes: std::ops::Range<usize>| -> Option<f64> {
-            let k = axes.len() as f64;
-            let mut sum = 0.0;
-            for i in axes {
-                let x = axis(data, i);
-                sum += robust_variance(&second_differences(&x), masks.first()?, mean_square(&x))?;
-            }
-            Some((sum / k / (6.0 * h)).sqrt())
+        // The one-sample scatter: V(1) of every axis (all fitted, checked above).
+        let scatter = |fits: &[(f64, f64, f64, f64)]| {
+            let sum = fits.iter().fold(0.0, |s, p| s + p.3);
+            (sum / fits.len() as f64 / (6.0 * h)).sqrt()
         };
-        gs.push(scatter(&log.dtheta, 0..2)?);
-        asc.push(scatter(&log.dv, 0..3)?);
+        gs.push(scatter(&gyro3));
+        asc.push(scatter(&accel3));
         gw.push(rms(&gyro, |p| p.0));
         ga.push(rms(&gyro, |p| p.1));
         aw.push(rms(&accel, |p| p.0));
@@ -315,7 +315,7 @@ mod tests {
     fn white_noise_is_recovered() {
         let h = 0.01;
         let x = series(80_000, h, 1e-6, 0.0, 1);
-        let (n, a, misfit) = white_and_angle(&x, h, &still_rate_masks(&x)).unwrap();
+        let (n, a, misfit, _) = white_and_angle(&x, h, &still_rate_masks(&x)).unwrap();
         assert!((n / 1e-6 - 1.0).abs() < 0.1, "{n}");
         // The model holds: χ²/dof about 1 (below the gate with room).
         assert!(misfit < 0.5 * MISFIT_GATE, "{misfit}");
@@ -332,7 +332,7 @@ mod tests {
         let h = 0.01;
         let q = 0.1 * crate::units::ARCSEC;
         let x = series(80_000, h, 5e-6, q, 2);
-        let (n, a, misfit) = white_and_angle(&x, h, &still_rate_masks(&x)).unwrap();
+        let (n, a, misfit, _) = white_and_angle(&x, h, &still_rate_masks(&x)).unwrap();
         assert!((a / (q / 12f64.sqrt()) - 1.0).abs() < 0.15, "{a}");
         assert!(misfit < 0.5 * MISFIT_GATE, "{misfit}");
         assert!((n / 5e-6 - 1.0).abs() < 0.1, "{n}");
@@ -358,13 +358,13 @@ mod tests {
     fn a_pulse_train_and_a_vibration_are_not_white() {
         let h = 0.01;
         let pulses = series(80_000, h, 1e-9, 2.0 * crate::units::ARCSEC, 3);
-        let (_, _, misfit) = white_and_angle(&pulses, h, &still_rate_masks(&pulses)).unwrap();
+        let (_, _, misfit, _) = white_and_angle(&pulses, h, &still_rate_masks(&pulses)).unwrap();
         assert!(misfit > MISFIT_GATE, "{misfit}");
         let white = series(80_001, h, 1e-6, 0.0, 4);
         let amp = 5.0 * crate::units::ARCSEC;
         let angle = |k: usize| amp * (std::f64::consts::TAU * 2.0 * k as f64 * h).sin();
         let rocking: Vec<f64> = (0..80_000).map(|k| white[k] + angle(k + 1) - angle(k)).collect();
-        let (_, _, misfit) = white_and_angle(&rocking, h, &still_rate_masks(&rocking)).unwrap();
+        let (_, _, misfit, _) = white_and_angle(&rocking, h, &still_rate_masks(&rocking)).unwrap();
         assert!(misfit > MISFIT_GATE, "{misfit}");
     }
 }
