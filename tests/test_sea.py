@@ -40,6 +40,33 @@ def _wave(w: object, t: float, amplitude: str) -> float:
         ("heave = [{amplitude_deg = 1, period_s = 8}]", "heave[0].amplitude_m: missing"),
         ("swell = []", "swell: unknown field"),
         ("yaw = 3", "yaw: expected a list"),
+        # A motion given by its spectrum: errors name the motion's field.
+        (
+            'roll = {spectrum = "jonswap", significant_amplitude_deg = 2}',
+            "roll.peak_period_s: missing",
+        ),
+        (
+            'roll = {spectrum = "bretschneider", significant_amplitude_deg = 2, peak_period_s = 9}',
+            "roll.spectrum: input should be",
+        ),
+        (
+            'heave = {spectrum = "jonswap", significant_amplitude_deg = 1, peak_period_s = 8}',
+            "heave.significant_amplitude_m: missing",
+        ),
+        (
+            'pitch = {spectrum = "pierson-moskowitz", significant_amplitude_deg = 1, '
+            "peak_period_s = 8, gamma = 5}",
+            "pitch.gamma: JONSWAP's peak enhancement",
+        ),
+        (
+            'yaw = {spectrum = "jonswap", significant_amplitude_deg = 1, peak_period_s = 20, '
+            "components = 40.0}",
+            "yaw.components: expected a whole number",
+        ),
+        (
+            'pitch = {spectrum = "jonswap", significant_amplitude_deg = 1, peak_period_s = 1.5}',
+            "pitch.peak_period_s: expected a peak period",
+        ),
     ],
 )
 def test_bad_sea_files_are_one_line_errors_naming_the_field(
@@ -56,6 +83,46 @@ def test_bad_sea_files_are_one_line_errors_naming_the_field(
 def test_unknown_sea_preset_lists_the_presets(tmp_path: Path, cli: Callable[..., Run]) -> None:
     run = cli("simulate", "--sea", "stormy", "--out", tmp_path / "x.csv")
     assert_user_error(run, "stormy", *SEA_PRESETS)
+
+
+def test_a_spectrum_sea_is_drawn_found_and_aligned_within_sigma(tmp_path: Path) -> None:
+    # A calm quay written as spectra (JONSWAP roll and pitch, Pierson-Moskowitz yaw and heave).
+    # The record keeps the drawn lines and says where they came from; the detector finds the
+    # sway with its dominant line near the roll's peak (a random sea's strongest line is one
+    # of the lines near the peak: within the peak's half width of 0.09 omega_p plus the
+    # periodogram's resolution T^2/480 s); the default alignment takes the swaying-base model
+    # and is right within 3 sigma (a 0.3 % two-sided chance per angle for an honest sigma).
+    sea = tmp_path / "quay.toml"
+    sea.write_text(
+        'description = "a quay"\n'
+        'roll = {spectrum = "jonswap", significant_amplitude_deg = 2.0, peak_period_s = 11.0,'
+        " gamma = 5.0, seed = 3}\n"
+        'pitch = {spectrum = "jonswap", significant_amplitude_deg = 1.0, peak_period_s = 8.0,'
+        " seed = 4}\n"
+        'yaw = {spectrum = "pierson-moskowitz", significant_amplitude_deg = 0.6,'
+        " peak_period_s = 25.0, components = 20, seed = 5}\n"
+        'heave = {spectrum = "pierson-moskowitz", significant_amplitude_m = 0.2,'
+        " peak_period_s = 8.0, seed = 6}\n"
+    )
+    spec = load_sea(sea)
+    assert len(spec.roll) == 40 and len(spec.yaw) == 20
+    assert spec.description.startswith("a quay; pitch 1 deg significant, jonswap gamma 3.3")
+    roll_var = sum(w.amplitude_deg**2 / 2.0 for w in spec.roll)
+    assert roll_var == pytest.approx(1.0, rel=1e-12)  # (A_s / 2)^2 = 1 deg^2
+    log = simulate("improved", sensor="paper", seed=16, sea=sea, lever_arm_to_motion_centre_m=ARM)
+    assert log.meta["sea"]["description"] == spec.description
+    base = detect_base(log)
+    assert base.model == "swaying", base
+    assert base.roll is not None and base.roll.swaying
+    assert abs(base.roll.period_s - 11.0) < 0.09 * 11.0 + 11.0**2 / 480.0, base.roll
+    r = align(log, lat_deg=39.9, tuning="paper")
+    assert r.base is not None and r.base.model == "swaying"
+    assert [w.code for w in r.warnings] == [], r.warnings
+    truth = log.meta["truth"]["imu_end"]
+    imu = r.imu.to_dict()
+    for name in ("heading", "pitch", "roll"):
+        err = (imu[f"{name}_deg"] - truth[f"{name}_deg"] + 180.0) % 360.0 - 180.0
+        assert abs(err) * 3600.0 < 3.0 * imu[f"{name}_sigma_arcsec"], (name, err, imu)
 
 
 def test_metadata_records_the_sway_and_the_attitude_at_the_last_sample() -> None:

@@ -2,7 +2,10 @@
 
 A sea state is a set of sinusoids a*sin(360 t / T + phase) per motion (angles in deg,
 displacements in m, periods in s, phases in deg), read from a preset (``calm``, ``moderate``,
-``rough``, ``anchor``) or a TOML/JSON file with the same fields. Pitch is about the ship's right
+``rough``, ``anchor``) or a TOML/JSON file with the same fields. In a file, a motion may instead
+be a table giving its spectrum (``spectrum = "jonswap"`` or ``"pierson-moskowitz"``, the
+significant amplitude, the peak period; see ``rotalign.wavespectrum``), drawn into sinusoids
+when the file is read. Pitch is about the ship's right
 axis, roll about its bow axis, yaw counter-clockwise seen from above (heading = -yaw); surge is
 along the bow, sway to the right, heave up, in the mean heading's frame.
 
@@ -10,6 +13,8 @@ API
 ---
 SeaSpec, AngularWave, LinearWave
     The validated sea state; ``.to_core(lever_arm_m)`` gives the binding's SI dict.
+AngularSpectrum, LinearSpectrum
+    A motion given by its spectrum; ``.waves()`` draws its sinusoids.
 load_sea(spec)
     A ``SeaSpec`` from itself, a preset name or a file.
 SEA_PRESETS
@@ -21,15 +26,25 @@ from __future__ import annotations
 import math
 from importlib import resources
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, StrictStr
+from pydantic import BaseModel, ConfigDict, PlainValidator, StrictStr, model_validator
+from pydantic_core import PydanticCustomError
 
 from rotalign import units as u
 from rotalign._errors import ConfigError
-from rotalign.config import Finite, _scalar, read_table, tomllib, validate
+from rotalign.config import _ERR, Finite, _scalar, _show, read_table, tomllib, validate
+from rotalign.wavespectrum import draw_lines
 
-__all__ = ["SEA_PRESETS", "AngularWave", "LinearWave", "SeaSpec", "load_sea"]
+__all__ = [
+    "SEA_PRESETS",
+    "AngularSpectrum",
+    "AngularWave",
+    "LinearSpectrum",
+    "LinearWave",
+    "SeaSpec",
+    "load_sea",
+]
 
 SEA_PRESETS: tuple[str, ...] = ("calm", "moderate", "rough", "anchor")
 
@@ -39,6 +54,33 @@ LinearAmp = Annotated[float, _scalar("an amplitude in [0, 20] m", lambda x: 0.0 
 Period = Annotated[
     float, _scalar("a period >= 1 s (ship motion, not vibration)", lambda x: x >= 1.0)
 ]
+# A spectrum's significant amplitude (2 sigma): its sinusoids add up to about 2 sigma at most
+# times, so the limits are below a single line's.
+SignificantAngle = Annotated[
+    float, _scalar("a significant amplitude in [0, 20] deg", lambda x: 0.0 <= x <= 20.0)
+]
+SignificantLinear = Annotated[
+    float, _scalar("a significant amplitude in [0, 10] m", lambda x: 0.0 <= x <= 10.0)
+]
+PeakPeriod = Annotated[float, _scalar("a peak period in [2, 3600] s", lambda x: 2.0 <= x <= 3600.0)]
+Gamma = Annotated[float, _scalar("a peak enhancement gamma in [1, 10]", lambda x: 1.0 <= x <= 10.0)]
+
+
+def _whole(expected: str, lo: int, hi: int) -> PlainValidator:
+    """Check a whole number in [lo, hi] (a float such as 40.0 is refused: counts are exact)."""
+
+    def check(v: object) -> int:
+        if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+            raise PydanticCustomError(
+                _ERR, "expected {expected}, got {got}", {"expected": expected, "got": _show(v)}
+            )
+        return v
+
+    return PlainValidator(check)
+
+
+MOTIONS: tuple[str, ...] = ("pitch", "roll", "yaw", "surge", "sway", "heave")
+ANGULAR: tuple[str, ...] = ("pitch", "roll", "yaw")
 
 
 class _Model(BaseModel):
@@ -67,6 +109,101 @@ class LinearWave(_Model):
     def to_core(self) -> list[float]:
         """Return ``[amplitude m, period s, phase rad]``."""
         return [self.amplitude_m, self.period_s, self.phase_deg * u.DEG]
+
+
+class _Spectrum(_Model):
+    """A motion's spectrum: shape, peak period, line count and seed (amplitude in subclasses)."""
+
+    spectrum: Literal["pierson-moskowitz", "jonswap"]
+    peak_period_s: PeakPeriod
+    gamma: Gamma = 3.3
+    components: Annotated[int, _whole("a whole number of sinusoids in [4, 400]", 4, 400)] = 40
+    seed: Annotated[int, _whole("a whole-number seed in [0, 2**63)", 0, 2**63 - 1)] = 0
+
+    @model_validator(mode="after")
+    def _gamma_only_for_jonswap(self) -> _Spectrum:
+        # A gamma beside Pierson-Moskowitz would be silently ignored: say so instead.
+        if self.spectrum != "jonswap" and "gamma" in self.model_fields_set:
+            raise PydanticCustomError(
+                _ERR, 'gamma: JONSWAP\'s peak enhancement; give spectrum = "jonswap" or drop it'
+            )
+        return self
+
+    def _lines(self, significant: float) -> list[tuple[float, float, float]]:
+        # gamma = 1 is Pierson-Moskowitz, whatever the shape's name.
+        gamma = self.gamma if self.spectrum == "jonswap" else 1.0
+        return draw_lines(
+            self.spectrum, significant, self.peak_period_s, gamma, self.components, self.seed
+        )
+
+
+class AngularSpectrum(_Spectrum):
+    """Pitch, roll or yaw by its spectrum: significant amplitude (deg, 2 sigma), peak (s)."""
+
+    significant_amplitude_deg: SignificantAngle
+
+    def waves(self) -> tuple[AngularWave, ...]:
+        """Return the drawn sinusoids."""
+        return tuple(
+            AngularWave(amplitude_deg=a, period_s=t, phase_deg=p)
+            for a, t, p in self._lines(self.significant_amplitude_deg)
+        )
+
+    def summary(self) -> str:
+        """Return a short text: shape, significant amplitude, peak, lines, seed."""
+        return f"{self.significant_amplitude_deg:g} deg {_shape_text(self)}"
+
+
+class LinearSpectrum(_Spectrum):
+    """Surge, sway or heave by its spectrum: significant amplitude (m, 2 sigma), peak (s)."""
+
+    significant_amplitude_m: SignificantLinear
+
+    def waves(self) -> tuple[LinearWave, ...]:
+        """Return the drawn sinusoids."""
+        return tuple(
+            LinearWave(amplitude_m=a, period_s=t, phase_deg=p)
+            for a, t, p in self._lines(self.significant_amplitude_m)
+        )
+
+    def summary(self) -> str:
+        """Return a short text: shape, significant amplitude, peak, lines, seed."""
+        return f"{self.significant_amplitude_m:g} m {_shape_text(self)}"
+
+
+def _shape_text(s: _Spectrum) -> str:
+    gamma = f" gamma {s.gamma:g}" if s.spectrum == "jonswap" else ""
+    return (
+        f"significant, {s.spectrum}{gamma}, peak {s.peak_period_s:g} s, "
+        f"{s.components} lines, seed {s.seed}"
+    )
+
+
+def _draw_spectra(data: dict[str, Any], source: str) -> dict[str, Any]:
+    """Replace every motion given as a spectrum table by its drawn sinusoids.
+
+    The description gains one clause per drawn motion, so the record says where the lines
+    came from; errors name the file and the field (``roll.peak_period_s``).
+    """
+    out = dict(data)
+    drawn = []
+    for name in MOTIONS:
+        table = data.get(name)
+        if not isinstance(table, dict):
+            continue
+        model: type[AngularSpectrum] | type[LinearSpectrum] = (
+            AngularSpectrum if name in ANGULAR else LinearSpectrum
+        )
+        try:
+            spec = validate(model, table, "")
+        except ConfigError as err:
+            raise ConfigError(f"{source}: {name}.{err}") from None
+        out[name] = [w.model_dump() for w in spec.waves()]
+        drawn.append(f"{name} {spec.summary()}")
+    if drawn:
+        text = str(data.get("description", "")).strip()
+        out["description"] = "; ".join(([text] if text else []) + drawn)
+    return out
 
 
 class SeaSpec(_Model):
@@ -134,13 +271,14 @@ def load_sea(spec: SeaSpec | str | Path) -> SeaSpec:
         return spec
     if isinstance(spec, str) and spec in SEA_PRESETS:
         res = resources.files("rotalign") / "data" / "sea" / f"{spec}.toml"
-        return validate(SeaSpec, tomllib.loads(res.read_text(encoding="utf-8")), f"sea {spec}")
+        data = tomllib.loads(res.read_text(encoding="utf-8"))
+        return validate(SeaSpec, _draw_spectra(data, f"sea {spec}"), f"sea {spec}")
     path = Path(spec)
     if not path.exists():
         raise ConfigError(
             f"{spec}: no such sea-state file or preset (presets: {', '.join(SEA_PRESETS)})"
         )
-    return validate(SeaSpec, read_table(path), str(spec))
+    return validate(SeaSpec, _draw_spectra(read_table(path), str(spec)), str(spec))
 
 
 def lever_arm(values: object) -> tuple[float, float, float]:
