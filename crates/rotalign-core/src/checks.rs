@@ -234,11 +234,11 @@ struct RecordSteps {
 /// not the sample itself: for an even count 2k the (k+1)-th smallest, as `select_nth(k)` gives.
 /// A sorted window slides over the series (one insert and one removal per sample, O(w) each),
 /// where a selection per sample cost 56 % of the checks. Exact: each median is one of the values.
-/// The window holds `total_key`s, so a rank is a branch-free count over at most 2w + 1 integers
-/// (a binary search with `total_cmp` was most of the checks' time).
+/// The window holds `total_key`s, so a rank is a binary search over integers (with `total_cmp`
+/// each comparison transformed both values again: most of the checks' time).
 fn neighbour_medians(e: &[f64], w: usize) -> Vec<f64> {
     let keys: Vec<i64> = e.iter().map(|&x| total_key(x)).collect();
-    let rank = |win: &[i64], x: i64| win.iter().map(|&v| usize::from(v < x)).sum::<usize>();
+    let rank = |win: &[i64], x: i64| win.partition_point(|&v| v < x);
     let mut win: Vec<i64> = Vec::with_capacity(2 * w + 2);
     let (mut lo, mut hi) = (0, 0);
     let mut out = Vec::with_capacity(e.len());

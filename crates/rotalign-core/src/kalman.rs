@@ -554,9 +554,12 @@ impl Kalman {
         // notes); the gain is built on them.
         let mut hph_f = hph;
         self.gain.copy_from_slice(&self.pht);
+        // The considered states' own gains are zero (below): their columns are skipped when
+        // the estimated states come first.
+        let n_est = self.n_estimated;
         for &c in &self.considered {
             let w = self.pht[c] / self.p.get(c, c);
-            for (g, pv) in self.gain.iter_mut().zip(&self.p.data[c * n..(c + 1) * n]) {
+            for (g, pv) in self.gain[..n_est].iter_mut().zip(&self.p.data[c * n..c * n + n_est]) {
                 *g -= pv * w;
             }
             hph_f -= self.pht[c] * w;
@@ -582,7 +585,6 @@ impl Kalman {
         // transpose. Between two states of zero gain (the considered block) the update is
         // zero: those rows are updated only in the estimated columns.
         let (k, a, u) = (&self.gain, &self.pht, &self.scaled_gain);
-        let n_est = self.n_estimated;
         for i in 0..n {
             let (ki, ai, ui) = (k[i], a[i], u[i]);
             let m = if i < n_est { n } else { n_est };

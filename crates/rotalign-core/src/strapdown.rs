@@ -116,9 +116,27 @@ pub struct Strapdown {
     direction: f64,
     prev: Option<(Vector3<f64>, Vector3<f64>)>,
     pending: Option<(Vector3<f64>, Vector3<f64>, f64)>,
-    /// Navigation-frame rotation exp(−[ζ×]) of the last interval length (h, q): logs are
-    /// regular, so the trigonometry is done once.
-    frame_turn: (f64, UnitQuaternion<f64>),
+    /// What depends on the interval length alone, for the last h: logs are regular, so the
+    /// trigonometry and the frame terms are done once.
+    frame_turn: (f64, FrameTerms),
+}
+
+/// The terms of one interval length h that do not depend on the solution.
+#[derive(Clone, Copy, Debug)]
+struct FrameTerms {
+    /// exp(−[ζ×]), the navigation frame's rotation over h.
+    turn: UnitQuaternion<f64>,
+    /// I − ½[ζ×].
+    half_turn: Matrix3<f64>,
+    /// Gravity over the interval, direction·g·h.
+    g_h: Vector3<f64>,
+}
+
+impl FrameTerms {
+    /// None yet (NaN matches no interval length).
+    fn none() -> (f64, Self) {
+        (f64::NAN, Self { turn: UnitQuaternion::identity(), half_turn: Matrix3::identity(), g_h: Vector3::zeros() })
+    }
 }
 
 impl Strapdown {
@@ -133,7 +151,7 @@ impl Strapdown {
             direction: if direction < 0.0 { -1.0 } else { 1.0 },
             prev: None,
             pending: None,
-            frame_turn: (f64::NAN, UnitQuaternion::identity()),
+            frame_turn: FrameTerms::none(),
         }
     }
 
@@ -143,7 +161,7 @@ impl Strapdown {
     pub fn inertial(mut self) -> Self {
         self.omega_ie_n = Vector3::zeros();
         self.g_n = Vector3::zeros();
-        self.frame_turn = (f64::NAN, UnitQuaternion::identity());
+        self.frame_turn = FrameTerms::none();
         self
     }
 
@@ -216,18 +234,24 @@ impl Strapdown {
     }
 
     fn advance_by(&mut self, body_turn: UnitQuaternion<f64>, dv_body: &Vector3<f64>, h: f64) {
-        let zeta = self.direction * self.omega_ie_n * h;
+        if self.frame_turn.0 != h {
+            let zeta = self.direction * self.omega_ie_n * h;
+            let terms = FrameTerms {
+                turn: quat_from_rotvec(&(-zeta)),
+                half_turn: Matrix3::identity() - 0.5 * skew(&zeta),
+                g_h: self.direction * self.g_n * h,
+            };
+            self.frame_turn = (h, terms);
+        }
+        let terms = &self.frame_turn.1;
         let c_prev = self.c_pn();
-        let dv_sf = (Matrix3::identity() - 0.5 * skew(&zeta)) * (c_prev * dv_body);
+        let dv_sf = terms.half_turn * (c_prev * dv_body);
         // Mid-step velocity for the Coriolis term: half of the whole change (specific force plus
         // gravity), not of the specific-force part alone, which holds half a step of g.
-        let v_mid = self.v_n + 0.5 * (dv_sf + self.direction * self.g_n * h);
+        let v_mid = self.v_n + 0.5 * (dv_sf + terms.g_h);
         let dv_g = self.direction * (self.g_n - 2.0 * self.omega_ie_n.cross(&v_mid)) * h;
         self.v_n += dv_sf + dv_g;
-        if self.frame_turn.0 != h {
-            self.frame_turn = (h, quat_from_rotvec(&(-zeta)));
-        }
-        self.q_pn = self.frame_turn.1 * self.q_pn * body_turn;
+        self.q_pn = terms.turn * self.q_pn * body_turn;
         // Keep the quaternion unit-norm: renormalising each step costs little and removes drift.
         self.q_pn = UnitQuaternion::new_normalize(self.q_pn.into_inner());
     }
