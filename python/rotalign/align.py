@@ -47,6 +47,7 @@ from rotalign.integrity import IntegrityWarning, check_time_base, from_finding, 
 from rotalign.io import ImuLog, validate_log
 from rotalign.readers import read_log
 from rotalign.schema import SCHEMA_VERSION
+from rotalign.sensor_values import k_a_ppm, sensor_values, triad_si, triad_values
 
 if TYPE_CHECKING:
     from rotalign.config import SensorSpec
@@ -96,6 +97,31 @@ DEFAULT_FOG_SPEC: dict[str, Any] = {
     },
     "accel": {},
 }
+
+
+def _three(v: list[float] | tuple[float, ...]) -> Vec3:
+    return (v[0], v[1], v[2])
+
+
+def _sensor_values(sensor: SensorSpec | str | Path) -> dict[str, Any]:
+    """Return the sensor's full value dict (config validates a table that is not plain)."""
+    if isinstance(sensor, (str, Path)):
+        values = sensor_values(sensor)
+        if values is not None:
+            return values
+    from rotalign.config import load_sensor
+
+    return load_sensor(sensor).model_dump()
+
+
+def _triad(kind: str, data: dict[str, Any]) -> dict[str, Any]:
+    """Return a ``Tuning.spec`` triad's full value dict (config validates one not plain)."""
+    values = triad_values(kind, data)
+    if values is not None:
+        return values
+    from rotalign.config import AccelSpec, GyroSpec
+
+    return (GyroSpec if kind == "gyro" else AccelSpec)(**data).model_dump()
 
 
 def _vec3(v: float | tuple[float, ...] | list[float], name: str) -> Vec3:
@@ -215,63 +241,58 @@ class Tuning:
         Tuning
             The tuning.
         """
-        from rotalign.config import SensorSpec, load_sensor
+        values = _sensor_values(sensor)
+        g, a = values["gyro"], values["accel"]
 
-        spec = load_sensor(sensor)
-        g, a = spec.gyro, spec.accel
-
-        def floored(v: tuple[float, ...], floor: float) -> Vec3:
+        def floored(v: list[float], floor: float) -> Vec3:
             return (max(abs(v[0]), floor), max(abs(v[1]), floor), max(abs(v[2]), floor))
 
-        m = g.misalignment_arcsec
+        m = g["misalignment_arcsec"]
         # A constant accelerometer scale factor, asymmetry or misalignment times gravity is a
         # constant bias in the IMU frame at rest (f^p ~ g z): it widens the bias prior.
-        am = a.misalignment_arcsec
+        am = a["misalignment_arcsec"]
         mis_ug = (
-            am.xz * u.ARCSEC / u.MICRO_G * u.STANDARD_GRAVITY,
-            am.yz * u.ARCSEC / u.MICRO_G * u.STANDARD_GRAVITY,
-            (abs(a.scale_factor_ppm[2]) + abs(a.k_a_ppm[2]))
+            am["xz"] * u.ARCSEC / u.MICRO_G * u.STANDARD_GRAVITY,
+            am["yz"] * u.ARCSEC / u.MICRO_G * u.STANDARD_GRAVITY,
+            (abs(a["scale_factor_ppm"][2]) + abs(k_a_ppm(a)[2]))
             * u.PPM
             / u.MICRO_G
             * u.STANDARD_GRAVITY,
         )
-        accel_bias = tuple(math.hypot(b, x) for b, x in zip(a.bias_ug, mis_ug, strict=True))
+        accel_bias = tuple(math.hypot(b, x) for b, x in zip(a["bias_ug"], mis_ug, strict=True))
+        gyro_spec = (
+            "scale_factor_ppm",
+            "asymmetry_ppm",
+            "asymmetry_datasheet_ppm",
+            "misalignment_arcsec",
+            "drift_linear_dph_per_s",
+            "drift_quadratic_dph_per_s2",
+            "ramp",
+            "warmup",
+            "quantization_arcsec",
+        )
+        accel_spec = ("drift_linear_ug_per_s", "drift_quadratic_ug_per_s2", "ramp", "warmup")
         spec_terms = {
-            "gyro": g.model_dump(
-                include={
-                    "scale_factor_ppm",
-                    "asymmetry_ppm",
-                    "asymmetry_datasheet_ppm",
-                    "misalignment_arcsec",
-                    "drift_linear_dph_per_s",
-                    "drift_quadratic_dph_per_s2",
-                    "ramp",
-                    "warmup",
-                    "quantization_arcsec",
-                },
-                exclude_none=True,
-            ),
-            "accel": a.model_dump(
-                include={"drift_linear_ug_per_s", "drift_quadratic_ug_per_s2", "ramp", "warmup"},
-                exclude_none=True,
-            ),
+            "gyro": {k: v for k, v in g.items() if k in gyro_spec and v is not None},
+            "accel": {k: v for k, v in a.items() if k in accel_spec and v is not None},
         }
+        markov = g["markov"]
         return cls(
             name=name
             if name is not None
-            else (str(sensor) if not isinstance(sensor, SensorSpec) else "spec"),
-            arw_dpsh=floored(g.arw_dpsh, _FLOOR["arw"]),
-            vrw_ug_per_sqrt_hz=floored(a.vrw_ug_per_sqrt_hz, _FLOOR["vrw"]),
-            gyro_bias_dph=floored(g.bias_dph, _FLOOR["gyro_bias"]),
-            accel_bias_ug=floored(accel_bias, _FLOOR["accel_bias"]),
-            gyro_rrw_dph_per_sqrt_h=tuple(g.rrw_dph_per_sqrt_h),  # type: ignore[arg-type]
-            accel_rw_ug_per_sqrt_h=tuple(a.random_walk_ug_per_sqrt_h),  # type: ignore[arg-type]
-            gyro_markov_dph=tuple(g.markov.sigma_dph) if g.markov else None,  # type: ignore[arg-type]
-            gyro_markov_tau_s=g.markov.tau_s if g.markov else 0.0,
-            gyro_scale_z_ppm=max(abs(g.scale_factor_ppm[2]), 1.0),
-            gyro_asymmetry_z_ppm=max(abs(g.k_a_ppm[2]), 1.0),
-            axis_misalignment_arcsec=max(abs(m.xz), abs(m.yz), 1.0),
-            lever_arm_m=tuple(spec.mounting.lever_arm_m),  # type: ignore[arg-type]
+            else (str(sensor) if isinstance(sensor, (str, Path)) else "spec"),
+            arw_dpsh=floored(g["arw_dpsh"], _FLOOR["arw"]),
+            vrw_ug_per_sqrt_hz=floored(a["vrw_ug_per_sqrt_hz"], _FLOOR["vrw"]),
+            gyro_bias_dph=floored(g["bias_dph"], _FLOOR["gyro_bias"]),
+            accel_bias_ug=floored(list(accel_bias), _FLOOR["accel_bias"]),
+            gyro_rrw_dph_per_sqrt_h=_three(g["rrw_dph_per_sqrt_h"]),
+            accel_rw_ug_per_sqrt_h=_three(a["random_walk_ug_per_sqrt_h"]),
+            gyro_markov_dph=_three(markov["sigma_dph"]) if markov else None,
+            gyro_markov_tau_s=markov["tau_s"] if markov else 0.0,
+            gyro_scale_z_ppm=max(abs(g["scale_factor_ppm"][2]), 1.0),
+            gyro_asymmetry_z_ppm=max(abs(k_a_ppm(g)[2]), 1.0),
+            axis_misalignment_arcsec=max(abs(m["xz"]), abs(m["yz"]), 1.0),
+            lever_arm_m=_three(values["mounting"]["lever_arm_m"]),
             spec=spec_terms,
         )
 
@@ -747,12 +768,8 @@ def core_config(
     if sway is not None:
         fine["sway"] = sway
     if tuning.spec is not None:
-        from rotalign.config import AccelSpec, GyroSpec
-
-        fine["spec"] = {
-            "gyro": GyroSpec(**tuning.spec.get("gyro", {})).to_core(),
-            "accel": AccelSpec(**tuning.spec.get("accel", {})).to_core(),
-        }
+        spec = tuning.spec
+        fine["spec"] = {k: triad_si(k, _triad(k, spec.get(k, {}))) for k in ("gyro", "accel")}
     if tuning.gyro_markov_dph is not None:
         fine["gyro_markov"] = {
             "sigma": [x * dph for x in tuning.gyro_markov_dph],

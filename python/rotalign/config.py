@@ -23,11 +23,8 @@ PRESETS
 
 from __future__ import annotations
 
-import json
 import math
-import sys
 import typing
-from importlib import resources
 from pathlib import Path
 from typing import Annotated, Any, TypeVar
 
@@ -46,11 +43,7 @@ from pydantic_core import PydanticCustomError
 
 from rotalign import units as u
 from rotalign._errors import ConfigError
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
+from rotalign.sensor_values import PRESETS, preset_table, read_table, triad_si
 
 __all__ = [
     "PRESETS",
@@ -68,7 +61,6 @@ __all__ = [
     "validate",
 ]
 
-PRESETS: tuple[str, ...] = ("ideal", "paper", "mems", "rlg")
 _ERR = "rotalign"
 
 Vec3 = tuple[float, float, float]
@@ -158,10 +150,6 @@ def _one_asymmetry(model: BaseModel) -> BaseModel:
             "not both",
         )
     return model
-
-
-def _scale(v: Vec3, k: float) -> list[float]:
-    return [x * k for x in v]
 
 
 class Misalignment(_Model):
@@ -262,28 +250,7 @@ class GyroSpec(_Model):
 
     def to_core(self) -> dict[str, Any]:
         """Return the SI dict of the core's TriadErrors (rad/s, rad/sqrt(s), rad ...)."""
-        dph = u.DEG_PER_HOUR
-        d: dict[str, Any] = {
-            "bias": _scale(self.bias_dph, dph),
-            "drift_linear": _scale(self.drift_linear_dph_per_s, dph),
-            "drift_quadratic": _scale(self.drift_quadratic_dph_per_s2, dph),
-            "random_walk": _scale(self.rrw_dph_per_sqrt_h, u.DEG_PER_HOUR_PER_SQRT_HOUR),
-            "white": _scale(self.arw_dpsh, u.DEG_PER_SQRT_HOUR),
-            "scale_factor": _scale(self.scale_factor_ppm, u.PPM),
-            "asymmetry": _scale(self.k_a_ppm, u.PPM),
-            "misalignment": self.misalignment_arcsec.to_core(),
-            "quantization": self.quantization_arcsec * u.ARCSEC,
-        }
-        if self.ramp:
-            d["ramp"] = {
-                "delta": _scale(self.ramp.delta_dph, dph),
-                "duration": self.ramp.duration_s,
-            }
-        if self.warmup:
-            d["warmup"] = {"delta": _scale(self.warmup.delta_dph, dph), "tau": self.warmup.tau_s}
-        if self.markov:
-            d["markov"] = {"sigma": _scale(self.markov.sigma_dph, dph), "tau": self.markov.tau_s}
-        return d
+        return triad_si("gyro", self.model_dump())
 
 
 class AccelSpec(_Model):
@@ -313,25 +280,7 @@ class AccelSpec(_Model):
 
     def to_core(self) -> dict[str, Any]:
         """Return the SI dict of the core's TriadErrors (m/s^2, m/s/sqrt(s), m/s ...)."""
-        ug = u.MICRO_G
-        d: dict[str, Any] = {
-            "bias": _scale(self.bias_ug, ug),
-            "drift_linear": _scale(self.drift_linear_ug_per_s, ug),
-            "drift_quadratic": _scale(self.drift_quadratic_ug_per_s2, ug),
-            "random_walk": _scale(self.random_walk_ug_per_sqrt_h, u.MICRO_G_PER_SQRT_HOUR),
-            "white": _scale(self.vrw_ug_per_sqrt_hz, u.MICRO_G_PER_SQRT_HZ),
-            "scale_factor": _scale(self.scale_factor_ppm, u.PPM),
-            "asymmetry": _scale(self.k_a_ppm, u.PPM),
-            "misalignment": self.misalignment_arcsec.to_core(),
-            "quantization": self.quantization_mps,
-        }
-        if self.ramp:
-            d["ramp"] = {"delta": _scale(self.ramp.delta_ug, ug), "duration": self.ramp.duration_s}
-        if self.warmup:
-            d["warmup"] = {"delta": _scale(self.warmup.delta_ug, ug), "tau": self.warmup.tau_s}
-        if self.markov:
-            d["markov"] = {"sigma": _scale(self.markov.sigma_ug, ug), "tau": self.markov.tau_s}
-        return d
+        return triad_si("accel", self.model_dump())
 
 
 class Mounting(_Model):
@@ -595,38 +544,6 @@ def validate(model: type[M], data: object, source: str, *, options: bool = False
         raise ConfigError(f"{source}: {line}" if source else line) from None
 
 
-def read_table(path: Path) -> dict[str, Any]:
-    """Read a TOML or JSON file into a dict, raising ``ConfigError`` naming the file.
-
-    Parameters
-    ----------
-    path : pathlib.Path
-        A ``.toml`` or ``.json`` file.
-
-    Returns
-    -------
-    dict
-        The parsed top-level table.
-    """
-    name = str(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ConfigError(f"{name}: no such file") from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise ConfigError(f"{name}: cannot read ({e})") from None
-    suffix = path.suffix.lower()
-    try:
-        data = json.loads(text) if suffix == ".json" else tomllib.loads(text)
-    except json.JSONDecodeError as e:
-        raise ConfigError(f"{name}: invalid JSON: {e.msg} (line {e.lineno})") from None
-    except tomllib.TOMLDecodeError as e:
-        raise ConfigError(f"{name}: invalid TOML: {e}") from None
-    if not isinstance(data, dict):
-        raise ConfigError(f"{name}: expected a table of fields at the top level")
-    return data
-
-
 def load_sensor(spec: SensorSpec | str | Path) -> SensorSpec:
     """Return a sensor spec from a spec, a preset name or a TOML/JSON file.
 
@@ -643,9 +560,7 @@ def load_sensor(spec: SensorSpec | str | Path) -> SensorSpec:
     if isinstance(spec, SensorSpec):
         return spec
     if isinstance(spec, str) and spec in PRESETS:
-        res = resources.files("rotalign") / "data" / "sensors" / f"{spec}.toml"
-        data = tomllib.loads(res.read_text(encoding="utf-8"))
-        return validate(SensorSpec, data, f"preset {spec}")
+        return validate(SensorSpec, preset_table(spec), f"preset {spec}")
     path = Path(spec)
     if not path.exists():
         raise ConfigError(f"{spec}: no such sensor file or preset (presets: {', '.join(PRESETS)})")

@@ -27,7 +27,8 @@ from pydantic import BaseModel, ConfigDict, StrictStr
 
 from rotalign import units as u
 from rotalign._errors import ConfigError
-from rotalign.config import Finite, _scalar, read_table, tomllib, validate
+from rotalign.config import Finite, _scalar, read_table, validate
+from rotalign.sensor_values import tomllib
 
 __all__ = ["SEA_PRESETS", "AngularWave", "LinearWave", "SeaSpec", "load_sea"]
 
