@@ -90,3 +90,17 @@ def test_a_carrier_rocking_during_a_move_is_still_found() -> None:
     assert "disturbance" in got
     spans = got["disturbance"]["bursts_s"]
     assert any(a <= mid + 1.0 and b >= mid - 1.0 for a, b in spans), spans  # type: ignore[union-attr]
+
+
+def test_the_sparse_unwrap_is_numpys_bit_for_bit() -> None:
+    # Random walks of every step size wrapped into [0, 2 pi) or (-2 pi, 0], with steps of
+    # steps of exactly pi and +-3 pi planted (numpy's tie rule), against np.unwrap as the reference.
+    from rotalign.readers.segments import _unwrap
+
+    rng = np.random.default_rng(14)
+    for step in (0.01, 1.0, 3.0, 10.0):
+        for sign in (1.0, -1.0):
+            x = sign * np.mod(np.cumsum(rng.normal(0.0, step, 2000)), 2.0 * np.pi)
+            k = rng.integers(0, 1998, 6)
+            x[k + 1] = x[k] + np.array([1.0, 3.0, -3.0, 1.0, 3.0, -3.0]) * np.pi
+            assert np.array_equal(_unwrap(x).view(np.int64), np.unwrap(x).view(np.int64))

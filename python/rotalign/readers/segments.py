@@ -42,6 +42,20 @@ def _fmt(spans: list[tuple[float, float]], most: int = 6) -> str:
     return shown + (f", ... ({len(spans) - most} more)" if len(spans) > most else "")
 
 
+def _unwrap(theta: np.ndarray) -> np.ndarray:
+    """``np.unwrap(theta)`` bit for bit, at the cost of the few samples where it jumps."""
+    d = np.diff(theta)
+    j = np.flatnonzero(np.abs(d) > np.pi)
+    if j.size == 0:
+        return theta
+    dd = d[j]
+    dd_mod = np.mod(dd + np.pi, 2.0 * np.pi) - np.pi
+    dd_mod[(dd_mod == -np.pi) & (dd > 0)] = np.pi
+    correction = np.zeros_like(theta)
+    correction[j + 1] = dd_mod - dd
+    return theta + np.cumsum(correction)
+
+
 def _carrier_yaw(
     log: ImuLog, w_z: np.ndarray, w_z_std: np.ndarray, nb: int, per: int, med: float
 ) -> np.ndarray | None:
@@ -55,7 +69,7 @@ def _carrier_yaw(
     """
     if log.theta is None or len(log.theta) != len(log):
         return None
-    theta = np.unwrap(np.asarray(log.theta, dtype=float))
+    theta = _unwrap(np.asarray(log.theta, dtype=float))
     psi = np.cumsum(log.dtheta[:, 2])
     turned = float(np.ptp(psi))
     span_gyro, span_enc = float(psi[-1] - psi[0]), float(theta[-1] - theta[0])
@@ -113,31 +127,40 @@ def find_segments(log: ImuLog, block_s: float = 1.0) -> list[IoWarning]:
     m = nb * per
     h = dt[:m].reshape(nb, per)
 
-    # Block means and scatters in one pass over views (no per-sample temporaries): the rates
-    # are the increments over the median interval (the log is regular once validated).
-    def block_stats(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        b = x[:m].reshape(nb, per, 3)
-        mean = b.sum(axis=1) / (per * med)
-        mean_sq = np.einsum("bpi,bpi->bi", b, b) / (per * med * med)
-        return mean, np.sqrt(np.maximum(mean_sq - mean * mean, 0.0))
+    def blocks(x: np.ndarray) -> np.ndarray:
+        return x[:m].reshape(nb, per, *x.shape[1:])
 
-    # The z-gyro angle at each interval's middle turns x/y back into the carrier.
+    def block_dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        # Sum over each block of a * b, on views (no per-sample temporaries).
+        return np.einsum("bp,bp->b", blocks(a), blocks(b))
+
+    # The z-gyro angle at each interval's middle turns x/y back into the carrier. A turn keeps
+    # x^2 + y^2, so the summed x/y scatter after it needs only the turned block sums.
     psi = np.cumsum(log.dtheta[:, 2]) - 0.5 * log.dtheta[:, 2]
     c, sn = np.cos(psi), np.sin(psi)
 
-    def back(x: np.ndarray) -> np.ndarray:
-        out = np.empty_like(x)
-        out[:, 0] = c * x[:, 0] - sn * x[:, 1]
-        out[:, 1] = sn * x[:, 0] + c * x[:, 1]
-        out[:, 2] = x[:, 2]
-        return out
+    def scatter(x: np.ndarray, with_z: bool) -> np.ndarray:
+        """Root of the summed variances of the block rates, x/y turned back (and z)."""
+        bx, by = x[:, 0], x[:, 1]
+        sx = block_dot(c, bx) - block_dot(sn, by)
+        sy = block_dot(sn, bx) + block_dot(c, by)
+        sq = block_dot(bx, bx) + block_dot(by, by)
+        var = sq / (per * med * med) - (sx * sx + sy * sy) / (per * med) ** 2
+        if with_z:
+            var += z_var(x)
+        return np.sqrt(np.maximum(var, 0.0))
 
-    w_mean, w_raw_std = block_stats(log.dtheta)
-    _, w_std = block_stats(back(log.dtheta))
-    _, f_std = block_stats(back(log.dv))
+    def z_var(x: np.ndarray) -> np.ndarray:
+        mean = blocks(x[:, 2]).sum(axis=1) / (per * med)
+        return block_dot(x[:, 2], x[:, 2]) / (per * med * med) - mean * mean
+
+    w_z = blocks(log.dtheta[:, 2]).sum(axis=1) / (per * med)
+    w_z_std = np.sqrt(np.maximum(z_var(log.dtheta), 0.0))
+    w_sc = scatter(log.dtheta, with_z=False)
+    f_sc = scatter(log.dv, with_z=True)
     starts = log.t[:m:per] - dt[:m:per] - t0
     ends = starts + h.sum(axis=1)
-    turning = np.abs(w_mean[:, 2]) > np.radians(TURN_DPS)
+    turning = np.abs(w_z) > np.radians(TURN_DPS)
     src = log.source or "log"
     turns = _spans(turning, starts, ends)
     stills = _spans(~turning, starts, ends)
@@ -150,12 +173,10 @@ def find_segments(log: ImuLog, block_s: float = 1.0) -> list[IoWarning]:
             {"still_s": stills, "turning_s": turns},
         )
     ]
-    f_sc = np.linalg.norm(f_std, axis=1)
-    w_sc = np.linalg.norm(w_std[:, :2], axis=1)
     burst = (f_sc > max(BURST_FACTOR * float(np.median(f_sc)), _F_FLOOR)) | (
         w_sc > max(BURST_FACTOR * float(np.median(w_sc)), _W_FLOOR)
     )
-    yaw = _carrier_yaw(log, w_mean[:, 2], w_raw_std[:, 2], nb, per, med)
+    yaw = _carrier_yaw(log, w_z, w_z_std, nb, per, med)
     if yaw is not None:
         burst |= yaw
     if burst.any():
