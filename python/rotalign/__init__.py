@@ -4,6 +4,8 @@ A Rust core (``rotalign._core``) with a Python face. Modules, one job each:
 
 * ``rotalign.units`` - datasheet units and SI (the core's constants)
 * ``rotalign.config`` - sensor, scheme and schedule specs (pydantic, datasheet units)
+* ``rotalign.sensor_values`` - a sensor file's values read without pydantic (the align path;
+  config validates what is not plainly valid), TOML/JSON tables, the triads in SI
 * ``rotalign.schemes`` - rotation schemes and their kinematics
 * ``rotalign.sim`` - simulate a still carrier with a turning IMU
 * ``rotalign.io`` - the ImuLog layout, CSV/NPZ reading and writing, validation
