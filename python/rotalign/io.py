@@ -32,12 +32,9 @@ validate_log(log, source=None, ...)
 
 from __future__ import annotations
 
-import gzip
 import json
 import os
 import re
-import tempfile
-import zipfile
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -199,6 +196,8 @@ def _comments_from_meta(meta: dict[str, Any]) -> list[str]:
 
 def read_native(path: Path, source: str) -> ImuLog:
     """Read rotalign's ``.npz`` layout (arrays named as the CSV columns, JSON ``meta``)."""
+    import zipfile  # here and below on use: a CSV alignment needs none of zip, gzip, tempfile
+
     try:
         z = np.load(path, allow_pickle=False)
     except (ValueError, OSError, zipfile.BadZipFile) as e:
@@ -245,6 +244,8 @@ def _npz_bytes_to(fh: Any, log: ImuLog, meta: dict[str, Any]) -> None:
         arrays[c] = np.ascontiguousarray(log.dv[:, i])
     if log.theta is not None:
         arrays["theta"] = log.theta
+    import zipfile
+
     arrays["meta"] = np.array(json.dumps(meta, sort_keys=True))
     with zipfile.ZipFile(fh, "w", compression=zipfile.ZIP_STORED, allowZip64=True) as zf:
         for name, a in arrays.items():
@@ -278,6 +279,8 @@ def atomic_write(path: str | os.PathLike[str], writer: Callable[[BinaryIO], Any]
         The written path.
     """
     p = Path(path)
+    import tempfile
+
     fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
     try:
         with os.fdopen(fd, "wb") as fh:
@@ -322,6 +325,8 @@ def write_log(
         data = _core.write_csv(log.t, log.dtheta, log.dv, log.theta, _comments_from_meta(merged))
         if p.name.lower().endswith(".gz"):
             # mtime 0 and no file name: same log, same bytes.
+            import gzip
+
             data = gzip.compress(data, mtime=0)
 
         def writer(fh: Any) -> None:

@@ -21,7 +21,6 @@ schema_text(kind)
 from __future__ import annotations
 
 import json
-from importlib import resources
 from typing import Any
 
 from rotalign._errors import ConfigError
@@ -52,6 +51,8 @@ def schema_text(kind: str) -> str:
     """
     if kind not in KINDS:
         raise ConfigError(f"schema: no result kind {kind!r} (expected one of {', '.join(KINDS)})")
+    from importlib import resources  # on use: the commands that write no schema skip it
+
     return (resources.files("rotalign") / "data" / "schema" / f"{kind}.schema.json").read_text()
 
 

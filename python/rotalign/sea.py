@@ -24,7 +24,6 @@ SEA_PRESETS
 from __future__ import annotations
 
 import math
-from importlib import resources
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -34,7 +33,7 @@ from pydantic_core import PydanticCustomError
 from rotalign import units as u
 from rotalign._errors import ConfigError
 from rotalign.config import _ERR, Finite, _scalar, _show, read_table, validate
-from rotalign.sensor_values import tomllib
+from rotalign.sensor_values import packaged_table
 from rotalign.wavespectrum import draw_lines
 
 __all__ = [
@@ -271,8 +270,7 @@ def load_sea(spec: SeaSpec | str | Path) -> SeaSpec:
     if isinstance(spec, SeaSpec):
         return spec
     if isinstance(spec, str) and spec in SEA_PRESETS:
-        res = resources.files("rotalign") / "data" / "sea" / f"{spec}.toml"
-        data = tomllib.loads(res.read_text(encoding="utf-8"))
+        data = packaged_table("sea", spec)
         return validate(SeaSpec, _draw_spectra(data, f"sea {spec}"), f"sea {spec}")
     path = Path(spec)
     if not path.exists():

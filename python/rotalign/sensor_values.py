@@ -27,24 +27,18 @@ k_a_ppm(values)
 
 from __future__ import annotations
 
-import json
 import math
 import sys
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
 from rotalign import units as u
 from rotalign._errors import ConfigError
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
-
 __all__ = [
     "PRESETS",
     "k_a_ppm",
+    "packaged_table",
     "preset_table",
     "read_table",
     "sensor_values",
@@ -219,6 +213,17 @@ def table_values(data: object) -> dict[str, Any] | None:
         return None
 
 
+def _toml() -> Any:
+    # Imported on use, as json and importlib.resources are: the default alignment reads none.
+    if sys.version_info >= (3, 11):
+        import tomllib
+
+        return tomllib
+    import tomli  # pragma: no cover - Python 3.10
+
+    return tomli  # pragma: no cover
+
+
 def read_table(path: Path) -> dict[str, Any]:
     """Read a TOML or JSON file into a dict, raising ``ConfigError`` naming the file.
 
@@ -232,6 +237,9 @@ def read_table(path: Path) -> dict[str, Any]:
     dict
         The parsed top-level table.
     """
+    import json
+
+    tomllib = _toml()
     name = str(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -251,10 +259,17 @@ def read_table(path: Path) -> dict[str, Any]:
     return data
 
 
+def packaged_table(folder: str, name: str) -> dict[str, Any]:
+    """Return a packaged preset's table (``data/<folder>/<name>.toml``), not validated."""
+    from importlib import resources
+
+    res = resources.files("rotalign") / "data" / folder / f"{name}.toml"
+    return dict(_toml().loads(res.read_text(encoding="utf-8")))
+
+
 def preset_table(name: str) -> dict[str, Any]:
-    """Return a packaged preset's table as its TOML file gives it (not validated)."""
-    res = resources.files("rotalign") / "data" / "sensors" / f"{name}.toml"
-    return tomllib.loads(res.read_text(encoding="utf-8"))
+    """Return a packaged sensor preset's table as its TOML file gives it (not validated)."""
+    return packaged_table("sensors", name)
 
 
 def sensor_values(spec: str | Path) -> dict[str, Any] | None:
