@@ -12,16 +12,23 @@ Rows (issue #17's table):
   the encoder aid and its rotation-axis states), in samples/s;
 * the Monte Carlo of the paper sensor through ``rotalign.montecarlo`` (simulate + align,
   480 s, both cores), in runs/s and CPU per run, with the share the Python path adds to the
-  core's own time. ``--mc-runs N`` sets the count (default 1000, the issue's row).
+  core's own time. ``--mc-runs N`` sets the count (default 1000, the issue's row; 0 skips it).
 
-Prints medians and CPU times (``time.process_time`` of this process and its threads): on a
-shared machine the CPU time is the figure other processes do not inflate.
+Prints medians and CPU times (``time.process_time`` of this process and its threads, the
+children's user + system time for the commands): on a shared machine the CPU time is the figure
+other processes do not inflate.
+
+The package is byte-compiled first (``compileall``): an installed rotalign has its bytecode
+(pip compiles at install), while a checkout run with ``PYTHONDONTWRITEBYTECODE`` set would
+compile every module from source on every command (about 50 ms of a 480 s alignment).
 """
 
 from __future__ import annotations
 
 import argparse
+import compileall
 import itertools
+import os
 import statistics
 import subprocess
 import sys
@@ -60,6 +67,18 @@ def median_time(n: int, f: Callable[[], Any]) -> float:
     return statistics.median(times)
 
 
+def command_time(n: int, cmd: list[str]) -> tuple[float, float]:
+    """Median wall time and least CPU time (user + system) of n runs of a command, s."""
+    walls, cpus = [], []
+    for _ in range(n):
+        t0, c0 = time.perf_counter(), os.times()
+        subprocess.run(cmd, check=True, capture_output=True)
+        c1 = os.times()
+        walls.append(time.perf_counter() - t0)
+        cpus.append(c1.children_user - c0.children_user + c1.children_system - c0.children_system)
+    return statistics.median(walls), min(cpus)
+
+
 def cli_rows(d: Path) -> None:
     """Time the whole command on a 2 h and a 480 s CSV, and pyarrow reading the 2 h one."""
     path = d / "two_hours.csv"
@@ -71,12 +90,12 @@ def cli_rows(d: Path) -> None:
     exe = Path(sys.executable).with_name("rotalign")
     cmd = [str(exe), "align", str(path), "--lat-deg", "39.9", "--json", str(out)]
     subprocess.run(cmd, check=True, capture_output=True)  # warm the page cache
-    t_cli = median_time(5, lambda: subprocess.run(cmd, check=True, capture_output=True))
+    t_cli, cpu_cli = command_time(5, cmd)
     t_api = median_time(5, lambda: align(path, lat_deg=39.9))
     rate_cli = SAMPLES / t_cli / 1e6
     print(
         f"rotalign align, 2 h @100 Hz CSV (720,000 samples), whole command  median {t_cli:6.3f} s"
-        f"  {rate_cli:5.2f} M samples/s  (issue target 1.5 M samples/s)"
+        f"  {rate_cli:5.2f} M samples/s  (issue target 1.5 M samples/s; least CPU {cpu_cli:5.3f} s)"
     )
     try:
         from pyarrow import csv as pa_csv
@@ -98,10 +117,10 @@ def cli_rows(d: Path) -> None:
     )
     cmd_short = [str(exe), "align", str(short), "--lat-deg", "39.9"]
     subprocess.run(cmd_short, check=True, capture_output=True)
-    t_short = median_time(5, lambda: subprocess.run(cmd_short, check=True, capture_output=True))
+    t_short, cpu_short = command_time(9, cmd_short)
     print(
         f"rotalign align, 480 s @100 Hz CSV, whole command{'':19}median {t_short:6.3f} s"
-        "  (issue target 0.25 s)"
+        f"  (issue target 0.25 s; least CPU {cpu_short:5.3f} s)"
     )
 
 
@@ -169,15 +188,17 @@ def monte_carlo_row(runs: int) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--mc-runs", type=int, default=1000)
+    parser.add_argument("--mc-runs", type=int, default=1000, help="0 skips the Monte Carlo row")
     parser.add_argument("--skip-cli", action="store_true", help="skip the command-line rows")
     args = parser.parse_args()
+    compileall.compile_dir(Path(mc_module.__file__).parent, quiet=1)
     with tempfile.TemporaryDirectory() as tmp:
         d = Path(tmp)
         if not args.skip_cli:
             cli_rows(d)
         in_process_rows(d)
-    monte_carlo_row(args.mc_runs)
+    if args.mc_runs > 0:
+        monte_carlo_row(args.mc_runs)
 
 
 if __name__ == "__main__":
