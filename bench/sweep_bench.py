@@ -7,6 +7,10 @@ clock). Beside it: the CPU seconds the workers and the driver used, i.e. the cos
 whatever else loads the machine, and the in-process threads executor with 2 threads. Prints
 runs/s, the 2-to-1 ratio (2.0 is the ideal on 2 free cores) and the machine's load average,
 since other processes share the cores.
+
+The serial tail (``runner._write_outputs``: spec, summary, points and the figures, after the
+last run) is timed on its own: with the workers' CPU W and the tail T, 2 workers cannot beat
+(W + T) / (W / 2 + T) however free the cores are. The bound is printed beside the ratio.
 """
 
 from __future__ import annotations
@@ -15,8 +19,10 @@ import os
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 from rotalign.sweep import SweepSpec, run_sweep
+from rotalign.sweep import runner as _runner
 
 SPEC = SweepSpec(
     base={
@@ -39,6 +45,21 @@ def _cpu_s() -> float:
 
     t = psutil.Process().cpu_times()
     return float(t.user + t.system)
+
+
+TAIL = [0.0]
+_write_outputs = _runner._write_outputs
+
+
+def _timed_outputs(*args: Any) -> None:
+    t0 = time.perf_counter()
+    try:
+        _write_outputs(*args)
+    finally:
+        TAIL[0] = time.perf_counter() - t0
+
+
+_runner._write_outputs = _timed_outputs
 
 
 def timed_dask(workers: int) -> tuple[float, float, float]:
@@ -71,17 +92,23 @@ def timed_threads(workers: int) -> float:
 
 def main() -> None:
     head = f"rotalign sweep, {SPEC.size} points x {SPEC.seeds} seeds = {RUNS} runs (480 s @100 Hz)"
-    rates = {}
+    rates, cpus, tails = {}, {}, {}
     for workers in (1, 2):
         dt, cpu, driver = timed_dask(workers)
-        rates[workers] = RUNS / dt
+        rates[workers], cpus[workers], tails[workers] = RUNS / dt, cpu, TAIL[0]
         print(
             f"{head}, dask x {workers}: {dt:6.2f} s  {RUNS / dt:6.1f} runs/s  (CPU: workers "
-            f"{cpu:5.1f} s, driver {driver:4.1f} s; {RUNS / cpu:5.1f} runs per worker CPU-second)"
+            f"{cpu:5.1f} s, driver {driver:4.1f} s; {RUNS / cpu:5.1f} runs per worker CPU-second;"
+            f" outputs after the last run {TAIL[0]:4.2f} s)"
         )
     dt = timed_threads(2)
     print(f"{head}, in-process threads x 2: {dt:6.2f} s  {RUNS / dt:6.1f} runs/s")
-    print(f"dask 2 workers / 1 worker: {rates[2] / rates[1]:.2f} (ideal 2.0 on 2 free cores)")
+    w, tail = cpus[1], min(tails.values())
+    print(
+        f"dask 2 workers / 1 worker: {rates[2] / rates[1]:.2f} (ideal 2.0 on 2 free cores; the "
+        f"serial outputs bound it to {(w + tail) / (w / 2 + tail):.2f}; CPU per run "
+        f"{cpus[1] / RUNS * 1e3:.0f} ms with 1 worker, {cpus[2] / RUNS * 1e3:.0f} ms with 2)"
+    )
     # Wall-clock rates mean little on a shared machine: show how busy it was.
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     print(f"load average (1, 5, 15 min) {load} on {os.cpu_count()} cores")

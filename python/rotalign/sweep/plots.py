@@ -6,7 +6,7 @@ intervals of the RMS; the dashed line is the white-noise heading bound.
 
 API
 ---
-plot_axes(summary, path), plot_heatmap(summary, axes, path)
+plot_axes(summary, path), plot_heatmap(summary, axes, path), load_plotting()
 """
 
 from __future__ import annotations
@@ -17,7 +17,13 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["plot_axes", "plot_heatmap"]
+__all__ = ["load_plotting", "plot_axes", "plot_heatmap"]
+
+
+def load_plotting() -> None:
+    """Import what the figures need (matplotlib's Figure and its Agg canvas), nothing more."""
+    import matplotlib.backends.backend_agg  # noqa: F401
+    import matplotlib.figure  # noqa: F401
 
 
 def _figure(width: float, height: float) -> Any:

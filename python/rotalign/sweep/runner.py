@@ -17,6 +17,7 @@ import io
 import json
 import math
 import os
+import threading
 import time
 import uuid
 from dataclasses import dataclass
@@ -25,7 +26,7 @@ from typing import Any
 
 from rotalign._core import run_seed
 from rotalign.sweep.engine import Counts, Progress, execute, plan
-from rotalign.sweep.plots import plot_axes, plot_heatmap
+from rotalign.sweep.plots import load_plotting, plot_axes, plot_heatmap
 from rotalign.sweep.spec import Point, SweepSpec, _normal
 from rotalign.sweep.store import Store
 from rotalign.sweep.summary import summarize
@@ -189,6 +190,10 @@ def run_sweep(
     added = 0
 
     last_merge = time.monotonic()
+    if out is not None and tasks:
+        # The figures are drawn after the last run: their library (about 0.4 s of CPU) loads
+        # while the runs go, not in the serial tail that bounds the speed-up over workers.
+        threading.Thread(target=load_plotting, name="rotalign-load-plotting", daemon=True).start()
 
     def on_rows(task: Task, cols: dict[str, list[Any]]) -> None:
         nonlocal added, last_merge
