@@ -79,16 +79,50 @@ def coarse_table(runs: int) -> None:
         )
 
 
-def main() -> None:
-    """Print the table: sea x aid -> heading RMS, sigma, RMS/bound, time to 60", RMS/sigma."""
-    lo, hi = chi_ratio_band(RUNS, 0.99)
-    print(f"sea_mc: N={RUNS} per row, seed={SEED}, 99 % band [{lo:.2f}, {hi:.2f}]")
+def time_to_table(runs: int, duration_s: float, level: float = 60.0) -> None:
+    """Print how long each sea state needs for a heading sigma of ``level`` arcsec.
+
+    Issue #15's last column: runs of ``duration_s``, the time the run-mean sigma first reaches
+    ``level`` and the heading RMS over the runs then (a forward filter's state at t is what a
+    log ending at t gives, so one long run answers every shorter window).
+    """
+    print(f'time to {level:g}": N={runs} per row, {duration_s:g} s logs, seed={SEED}')
     for sea in ("calm", "moderate", "rough", "anchor"):
         for aid in ("heading", "off"):
             t0 = time.time()
             r = monte_carlo(
                 "improved",
-                runs=RUNS,
+                runs=runs,
+                seed=SEED,
+                duration_s=duration_s,
+                sea=sea,
+                lever_arm_to_motion_centre_m=ARM_M,
+                options=AlignOptions(encoder=aid),
+                sea_phases="random",
+            )
+            t = r.history_t_s
+            t_level = time_to(r.history_sigma_arcsec, t, level)
+            rms = np.sqrt(np.mean(r.history_error_arcsec[:, :, 0] ** 2, axis=0))
+            at = "" if np.isnan(t_level) else f'RMS then {rms[np.searchsorted(t, t_level)]:5.1f}" '
+            sig_end = np.sqrt(np.mean(r.sigma_arcsec[:, 0] ** 2))
+            print(
+                f'{sea:9s} aid {aid:7s} sigma <= {level:g}" at {t_level:5.0f} s {at}'
+                f'(at {t[-1]:.0f} s: RMS {rms[-1]:5.1f}", sigma {sig_end:5.1f}")  '
+                f"{time.time() - t0:.0f} s",
+                flush=True,
+            )
+
+
+def main(runs: int = RUNS) -> None:
+    """Print the table: sea x aid -> heading RMS, sigma, RMS/bound, time to 60", RMS/sigma."""
+    lo, hi = chi_ratio_band(runs, 0.99)
+    print(f"sea_mc: N={runs} per row, seed={SEED}, 99 % band [{lo:.2f}, {hi:.2f}]")
+    for sea in ("calm", "moderate", "rough", "anchor"):
+        for aid in ("heading", "off"):
+            t0 = time.time()
+            r = monte_carlo(
+                "improved",
+                runs=runs,
                 seed=SEED,
                 sea=sea,
                 lever_arm_to_motion_centre_m=ARM_M,
@@ -119,5 +153,18 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
-    coarse_table(RUNS)
+    import argparse
+
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--runs", type=int, default=RUNS)
+    p.add_argument(
+        "--part", choices=("all", "table", "coarse", "time-to"), default="all", help="what to run"
+    )
+    p.add_argument("--time-to-s", type=float, default=1800.0, help="log length of time-to, s")
+    a = p.parse_args()
+    if a.part in ("all", "table"):
+        main(a.runs)
+    if a.part in ("all", "coarse"):
+        coarse_table(a.runs)
+    if a.part in ("all", "time-to"):
+        time_to_table(min(a.runs, 20), a.time_to_s)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -341,18 +342,38 @@ def test_rough_sea_heading_does_not_depend_on_the_xy_scale_anisotropy() -> None:
     assert np.sqrt(np.mean((a - b) ** 2)) < 0.25 * sigma, (a - b, sigma)
 
 
-def test_coarse_stage_sigma_holds_at_sea_with_the_couplings_drawn_per_unit() -> None:
+#: Coupling 1-sigma sets, arcsec: the paper sensor's, and one whose cross-couplings (xy, yx,
+#: zx, zy) are six times its axis misalignments (xz, yz), the one figure a tuning carries.
+COUPLING_SETS = {
+    "paper": dict.fromkeys(("xy", "xz", "yx", "yz", "zx", "zy"), 10.0),
+    "cross 60": {"xy": 60.0, "xz": 10.0, "yx": 60.0, "yz": 10.0, "zx": 60.0, "zy": 60.0},
+}
+
+
+@pytest.mark.parametrize("couplings", sorted(COUPLING_SETS))
+def test_coarse_stage_sigma_holds_at_sea_with_the_couplings_drawn_per_unit(
+    tmp_path: Path, couplings: str
+) -> None:
     # The coarse stage at sea solves for the six gyro cross-couplings with the tuning's prior
-    # (10 arcsec): the sway's rates through them rectify into a drift the still model reads as
-    # heading. A coupling is a constant of the instrument, so each run is one unit with its own
-    # couplings drawn from that prior (and its own sea phases and noise), and the coarse
+    # (each the sensor file's value, at least the axis misalignment): the sway's rates through
+    # them rectify into a drift the still model reads as heading. A coupling is a constant of
+    # the instrument, so each run is one unit with its own couplings drawn from the file's
+    # values (and its own sea phases and noise), tuned by that file, and the coarse
     # attitude at the log's start against the coarse sigma must give RMS/sigma of heading,
     # pitch and roll inside the two-sided 99 % chi-square band of 16 runs ([0.56, 1.46]; one
     # level sigma for pitch and roll). The couplings' share of the velocity is checked against
     # the strapdown in the core (coarse::sea tests). 240 s logs: the coarse window is 120 s.
+    # With one prior for all six (the tuning's 10" axis figure), "cross 60" gave heading
+    # RMS/sigma 5.0 on 24 runs (the prior pulls the large couplings to zero).
     from rotalign.align import AlignOptions
     from rotalign.montecarlo import chi_ratio_band, monte_carlo, with_drawn_couplings
 
+    sigma = COUPLING_SETS[couplings]
+    text = (resources.files("rotalign") / "data" / "sensors" / "paper.toml").read_text()
+    line = next(x for x in text.splitlines() if x.startswith("misalignment_arcsec"))
+    sensor = tmp_path / "sensor.toml"
+    values = ", ".join(f"{k} = {v}" for k, v in sigma.items())
+    sensor.write_text(text.replace(line, f"misalignment_arcsec = {{ {values} }}"))
     runs, rng = 16, np.random.default_rng(15)
     err, sig = [], []
     for i in range(runs):
@@ -362,8 +383,8 @@ def test_coarse_stage_sigma_holds_at_sea_with_the_couplings_drawn_per_unit() -> 
             first=i,
             seed=15,
             duration_s=240.0,
-            sensor=with_drawn_couplings("paper", 10.0, rng),
-            tuning="paper",
+            sensor=with_drawn_couplings(sensor, sigma, rng),
+            tuning=sensor,
             sea="calm",
             lever_arm_to_motion_centre_m=ARM,
             options=AlignOptions(encoder="off"),

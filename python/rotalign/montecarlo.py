@@ -22,7 +22,7 @@ Errors are estimate minus truth; heading clockwise positive (= +phi_U).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
 from statistics import NormalDist
@@ -307,7 +307,9 @@ def biases_as_turn_on(sensor: SensorSpec | str) -> tuple[SensorSpec, float, floa
 
 
 def with_drawn_couplings(
-    sensor: SensorSpec | str | Path, sigma_arcsec: float, rng: np.random.Generator
+    sensor: SensorSpec | str | Path,
+    sigma_arcsec: float | Mapping[str, float],
+    rng: np.random.Generator,
 ) -> SensorSpec:
     """Return the sensor with its six gyro cross-couplings drawn from N(0, sigma).
 
@@ -318,8 +320,9 @@ def with_drawn_couplings(
     ----------
     sensor : SensorSpec or str or pathlib.Path
         The sensor (its other errors are kept).
-    sigma_arcsec : float
-        1-sigma of each coupling (xy, xz, yx, yz, zx, zy), arcsec.
+    sigma_arcsec : float or mapping
+        1-sigma of each coupling, arcsec: one for all six, or one per name (``xy``, ``xz``,
+        ``yx``, ``yz``, ``zx``, ``zy``; every name given).
     rng : numpy.random.Generator
         The seeded stream to draw from.
 
@@ -329,9 +332,13 @@ def with_drawn_couplings(
         The sensor with the drawn couplings.
     """
     d = load_sensor(sensor).model_dump()
-    d["gyro"]["misalignment_arcsec"] = {
-        k: float(rng.normal(0.0, sigma_arcsec)) for k in ("xy", "xz", "yx", "yz", "zx", "zy")
-    }
+    names = ("xy", "xz", "yx", "yz", "zx", "zy")
+    sigma = (
+        dict.fromkeys(names, sigma_arcsec)
+        if isinstance(sigma_arcsec, float | int)
+        else sigma_arcsec
+    )
+    d["gyro"]["misalignment_arcsec"] = {k: float(rng.normal(0.0, sigma[k])) for k in names}
     return SensorSpec.model_validate(d)
 
 

@@ -268,8 +268,9 @@ pub fn run_filter(log: &ImuLog, cfg: &AlignConfig, search: Search) -> CoreResult
     if let Some(q) = lsb {
         diagnostics.push(("encoder_lsb_rad", q));
     }
-    let coarse =
-        coarse::coarse_align_on_base(log, &cfg.site, &cfg.coarse, &cfg.fine.lever_arm, cfg.fine.sway.as_ref())?;
+    let couplings = cfg.coupling_sigma();
+    let sway = cfg.fine.sway.as_ref().map(|model| (model, &couplings));
+    let coarse = coarse::coarse_align_on_base(log, &cfg.site, &cfg.coarse, &cfg.fine.lever_arm, sway)?;
     let (mut fine_cfg, handover_findings, mode) = handover(cfg, &coarse)?;
     let mut wide_answer = None;
     findings.extend(handover_findings);

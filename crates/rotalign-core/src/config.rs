@@ -33,6 +33,16 @@ pub struct AlignConfig {
     pub heading_prior: HeadingPrior,
 }
 
+impl AlignConfig {
+    /// The coarse stage's prior 1σ of the six gyro cross-couplings [xy, xz, yx, yz, zx, zy],
+    /// rad, on a swaying base (where the sway rates make them matter): each the larger of the
+    /// sensor specification's value and the tuning's one axis-misalignment figure, so a tuning
+    /// whose other couplings are larger is not underbounded, and none is narrower than before.
+    pub fn coupling_sigma(&self) -> [f64; 6] {
+        self.fine.spec.gyro_misalignment.map(|m| m.max(self.coarse.gyro_misalignment))
+    }
+}
+
 /// Source of the fine filter's initial heading 1σ.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum HeadingPrior {

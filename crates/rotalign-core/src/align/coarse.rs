@@ -102,15 +102,16 @@ pub fn coarse_align(
     coarse_align_on_base(log, site, cfg, lever_arm, None)
 }
 
-/// [`coarse_align`] with a base model: `Some` for a swaying base (the inertial method then
-/// solves for the lever arm and the start velocity too, and carries the linear motion in its
-/// rows, module `sway`; needs the encoder angle).
+/// [`coarse_align`] with a base model: `Some((model, couplings))` for a swaying base (the
+/// inertial method then solves for the lever arm, the start velocity and the six gyro
+/// cross-couplings too, `couplings` their prior 1σ in `coarse::sea::COUPLINGS`' order, rad, and
+/// carries the linear motion in its rows, module `sway`; needs the encoder angle).
 pub fn coarse_align_on_base(
     log: &ImuLog,
     site: &Site,
     cfg: &CoarseConfig,
     lever_arm: &Vector3<f64>,
-    sway: Option<&super::sway::SwayModel>,
+    sway: Option<(&super::sway::SwayModel, &[f64; 6])>,
 ) -> CoreResult<CoarseResult> {
     let t0 = log.t_start;
     let end = log.t.partition_point(|&t| t <= t0 + cfg.duration + 1e-9).max(2).min(log.len());
@@ -262,17 +263,9 @@ pub fn coarse_align_on_base(
                 accel_bias: cfg.accel_bias,
             };
             let (sol, sea) = match sway {
-                Some(model) => {
-                    let (sol, mut sea) = sea::solve_at_sea(
-                        &epochs,
-                        &g_epochs,
-                        &m_epochs,
-                        &priors,
-                        cfg.gyro_misalignment,
-                        model,
-                        window,
-                        &headings,
-                    )?;
+                Some((model, couplings)) => {
+                    let (sol, mut sea) =
+                        sea::solve_at_sea(&epochs, &g_epochs, &m_epochs, &priors, couplings, model, window, &headings)?;
                     // ib0 is the p frame at t0: the start velocity in n through the solution.
                     sea.velocity_start = sol.c * sea.velocity_start;
                     (sol, Some(sea))

@@ -83,7 +83,7 @@ fn gls(
     g: &[Matrix3<f64>],
     couplings: &[Matrix3x6<f64>],
     pr: &Priors,
-    sigma_m: f64,
+    sigma_m: &[f64; 6],
     lever_sigma: f64,
     lines: &[Line; 3],
     c_start: &Matrix3<f64>,
@@ -113,8 +113,8 @@ fn gls(
     let with_bias = pr.accel_bias > 0.0;
     let nx = 18;
     let rows = ne + 15;
-    // A zero coupling prior pins m at zero (as a zero bias prior does ∇).
-    let sig_m = if sigma_m > 0.0 { sigma_m } else { 1e-12 };
+    // A zero coupling prior pins that coupling at zero (as a zero bias prior does ∇).
+    let sig_m = sigma_m.map(|s| if s > 0.0 { s } else { 1e-12 });
     let mut m = nalgebra::Vector6::<f64>::zeros();
     let mut c = *c_start;
     let (mut bias, mut lever, mut offset) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
@@ -151,8 +151,8 @@ fn gls(
             et[ne + 6 + i] = -offset[i] / SIGMA_C;
         }
         for i in 0..6 {
-            jt[(ne + 9 + i, 12 + i)] = 1.0 / sig_m;
-            et[ne + 9 + i] = -m[i] / sig_m;
+            jt[(ne + 9 + i, 12 + i)] = 1.0 / sig_m[i];
+            et[ne + 9 + i] = -m[i] / sig_m[i];
         }
         let svd = jt.svd(true, true);
         pinv = svd
@@ -205,7 +205,8 @@ fn lines_from_residuals(res: &[Vector3<f64>], spacing: f64, window: f64) -> [Lin
 
 /// The inertial-frame coarse attitude on a swaying base: (δ, ∇, l, c, m) by GLS, twice (default
 /// lines, then the residuals' own). `g[k]` is epoch k's lever Jacobian in ib0, `couplings[k]`
-/// its [`CouplingIntegrals::columns`], `sigma_m` the couplings' prior 1σ (rad). Returns the
+/// its [`CouplingIntegrals::columns`], `sigma_m` the couplings' prior 1σ in [`COUPLINGS`]' order
+/// (rad). Returns the
 /// solution (as the still solve's) and the sway seen, with the start velocity still in ib0.
 #[allow(clippy::too_many_arguments)]
 pub fn solve_at_sea(
@@ -213,7 +214,7 @@ pub fn solve_at_sea(
     g: &[Matrix3<f64>],
     couplings: &[Matrix3x6<f64>],
     pr: &Priors,
-    sigma_m: f64,
+    sigma_m: &[f64; 6],
     model: &SwayModel,
     window: f64,
     headings: &[f64],
