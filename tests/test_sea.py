@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from conftest import DATA, Run, assert_user_error
+from rotalign._errors import ConfigError
 from rotalign.align import align
 from rotalign.base import detect_base
 from rotalign.readers import read_log
@@ -425,6 +426,43 @@ def test_montecarlo_at_sea_records_the_sea_and_a_still_sea_changes_nothing() -> 
     assert moving.config["sea"]["lever_arm_to_motion_centre_m"] == list(ARM)
 
 
+def test_sea_phases_random_draws_a_new_sea_per_run_and_fixed_repeats_one(
+    tmp_path: Path, cli: Callable[..., Run]
+) -> None:
+    # An ideal sensor has no noise: two runs on one sea realisation ("fixed") must give the
+    # same errors to the bit (the runs differ only by their seeds' noise, here none), two runs
+    # on their own seas ("random", the default of the API, the command and the sweep) must
+    # not. The command records which it used.
+    import json
+
+    common = [
+        "montecarlo",
+        "--sensor",
+        "ideal",
+        "--runs",
+        "2",
+        "--duration-s",
+        "90",
+        "--imu-rate-hz",
+        "50",
+        "--sea",
+        "calm",
+        "--lever-arm-to-motion-centre-m",
+        *map(str, ARM),
+    ]
+    errors = {}
+    for phases in ("fixed", None):
+        out = tmp_path / f"{phases}.json"
+        extra = [] if phases is None else ["--sea-phases", phases]
+        run = cli(*common, *extra, "--json", out)
+        assert run.rc == 0, run.err
+        d = json.loads(out.read_text())
+        assert d["config"]["sea_phases"] == (phases or "random")
+        errors[phases] = np.array(d["runs"]["error_arcsec"])
+    assert np.array_equal(errors["fixed"][0], errors["fixed"][1])
+    assert not np.allclose(errors[None][0], errors[None][1])
+
+
 def test_sweep_axes_gain_the_sea_state_and_the_lever_arm(tmp_path: Path) -> None:
     from rotalign.sweep.spec import load_spec
 
@@ -443,6 +481,16 @@ def test_sweep_axes_gain_the_sea_state_and_the_lever_arm(tmp_path: Path) -> None
     g.write_text("[sweep]\nseeds = 1\n[base]\nduration_s = 120.0\n")
     assert load_spec(g).points()[0].key == by[("none", (0.0, 0.0, 0.0))].key
     assert len({p.key for p in points}) == 4
+    # The sea's phases: random by default, fixed when asked, part of a swaying point's key.
+    assert by[("calm", (0.5, 2.0, 3.0))].sea_phases == "random"
+    h = tmp_path / "u.toml"
+    h.write_text(f.read_text().replace("[axes]", '[axes]\nsea_phases = ["random", "fixed"]'))
+    # 8 points, 7 keys: on the still carrier without a lever arm the phases change nothing.
+    assert len({p.key for p in load_spec(h).points()}) == 7
+    bad = tmp_path / "v.toml"
+    bad.write_text(f.read_text().replace("[base]", '[base]\nsea_phases = "sometimes"'))
+    with pytest.raises(ConfigError, match="sea_phases: expected random or fixed"):
+        load_spec(bad).points()
 
 
 def test_a_swing_at_anchor_is_aligned_with_an_honest_sigma() -> None:

@@ -366,7 +366,7 @@ def monte_carlo(
     sea: SeaSpec | str | Path | None = None,
     lever_arm_to_motion_centre_m: tuple[float, float, float] = (0.0, 0.0, 0.0),
     base: str = "auto",
-    sea_phases: str = "fixed",
+    sea_phases: str = "random",
 ) -> McResult:
     """Run N seeded simulate + align runs.
 
@@ -414,9 +414,10 @@ def monte_carlo(
         detects as swaying), ``"still"`` (the still-base filter whatever the sea) or
         ``"swaying"``.
     sea_phases : str
-        ``"fixed"`` (every run on the sea file's phases: one sea realisation) or ``"random"``
-        (each run draws every sinusoid's phase uniformly from its seed: the sea as a random
-        process, which is what the filter's sigma describes).
+        ``"random"`` (default: each run draws every sinusoid's phase uniformly from its seed,
+        the sea as a random process, which is what the filter's sigma describes) or ``"fixed"``
+        (every run on the sea file's phases: one sea realisation repeated, so the RMS over the
+        runs leaves that realisation's own error out).
 
     Returns
     -------

@@ -74,6 +74,14 @@ __all__ = ["montecarlo"]
     help="Threads of the core [default: all cores]; the results do not depend on it.",
 )
 @sea_options
+@click.option(
+    "--sea-phases",
+    type=click.Choice(["random", "fixed"]),
+    default="random",
+    show_default=True,
+    help="With --sea: random draws every sway line's phase per run (the sea as a random "
+    "process); fixed repeats the sea file's one realisation in every run.",
+)
 @filter_options
 @json_option
 @plot_option
@@ -95,6 +103,7 @@ def montecarlo(
     jobs: int | None,
     sea: str | None,
     motion_lever: tuple[float, float, float],
+    sea_phases: str,
     json_out: Path | None,
     plot_dir: Path | None,
     **opts: Any,
@@ -149,6 +158,7 @@ def montecarlo(
             jobs=jobs,
             sea=sea,
             lever_arm_to_motion_centre_m=motion_lever,
+            sea_phases=sea_phases,
         )
     print_montecarlo(result, _console(stderr=table_to_stderr(json_out)))
     if plot_dir is not None:

@@ -61,8 +61,11 @@ RUN_DEFAULTS: dict[str, Any] = {
     # position from the ship's centre of rotation, m.
     "sea": "none",
     "lever_arm_to_motion_centre_m": (0.0, 0.0, 0.0),
+    # "random": each run draws the sway lines' phases (the sea as a random process); "fixed":
+    # every run repeats the sea file's one realisation.
+    "sea_phases": "random",
 }
-_NOT_NUMBERS = ("sensor", "tune", "sea", "lever_arm_to_motion_centre_m")
+_NOT_NUMBERS = ("sensor", "tune", "sea", "lever_arm_to_motion_centre_m", "sea_phases")
 PARAMETERS = SCHEME_PARAMETERS + tuple(RUN_DEFAULTS)
 _PREFIXES = ("sensor.", "tune.", "align.")
 _TUNE_FIELDS = {f.name for f in dataclasses.fields(Tuning)} - {"name"}
@@ -119,6 +122,8 @@ class Point:
         The carrier's sway (None: still).
     motion_lever : tuple of float
         The IMU's position from the ship's centre of rotation, m.
+    sea_phases : str
+        ``"random"`` (each run draws the sway lines' phases) or ``"fixed"``.
     """
 
     key: str
@@ -131,6 +136,7 @@ class Point:
     index: tuple[int, ...] = ()
     sea: SeaSpec | None = None
     motion_lever: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    sea_phases: str = "random"
 
 
 @dataclass(frozen=True)
@@ -344,6 +350,9 @@ def _resolve(params: dict[str, Any], root: Path) -> Point:
             raise ConfigError(f"{k}: expected a number >= 0, got {numbers[k]!r}")
     sea = None if run["sea"] == "none" else load_sea(_file(run["sea"], root))
     arm = lever_arm(run["lever_arm_to_motion_centre_m"])
+    phases = run["sea_phases"]
+    if phases not in ("random", "fixed"):
+        raise ConfigError(f"sea_phases: expected random or fixed, got {_show(phases)}")
     identity: dict[str, Any] = {
         "scheme": scheme,
         "scheme_file": _file_digest(scheme.name) if scheme.is_schedule_file else None,
@@ -356,9 +365,21 @@ def _resolve(params: dict[str, Any], root: Path) -> Point:
         # Only then: a still point keeps the key it had before sea states existed.
         identity["sea"] = sea
         identity["motion_lever"] = arm
+        identity["sea_phases"] = phases
     key = hashlib.sha256(_canon(identity).encode()).hexdigest()[:16]
     shown = {k: _column_value(v) for k, v in params.items()}
-    return Point(key, shown, scheme, sensor, tuning, options, numbers, sea=sea, motion_lever=arm)
+    return Point(
+        key,
+        shown,
+        scheme,
+        sensor,
+        tuning,
+        options,
+        numbers,
+        sea=sea,
+        motion_lever=arm,
+        sea_phases=phases,
+    )
 
 
 def _file_digest(name: str) -> str:

@@ -98,6 +98,7 @@ def _study(task: Task, first: int, count: int) -> Any:
         jobs=task.threads,
         sea=p.sea,
         lever_arm_to_motion_centre_m=p.motion_lever,
+        sea_phases=p.sea_phases,
     )
 
 
