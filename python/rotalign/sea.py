@@ -33,7 +33,8 @@ from pydantic_core import PydanticCustomError
 
 from rotalign import units as u
 from rotalign._errors import ConfigError
-from rotalign.config import _ERR, Finite, _scalar, _show, read_table, tomllib, validate
+from rotalign.config import _ERR, Finite, _scalar, _show, read_table, validate
+from rotalign.sensor_values import tomllib
 from rotalign.wavespectrum import draw_lines
 
 __all__ = [
