@@ -83,3 +83,44 @@ def test_default_tuning_says_what_it_considers() -> None:
     # The x/y-to-z misalignment is the term the turntable turns into level error.
     assert "gyro_axis_misalignment" in r.config["considered"]
     assert r.to_dict()["config"]["considered"] == r.config["considered"]
+
+
+def test_default_tuning_covers_the_bias_settling_after_turn_on() -> None:
+    # The paper's FOG settles by 0.005 deg/h over its first 200 s; a two-position log reads the
+    # change between its positions as heading. The same seed with and without the ramp has the
+    # same noise, so the difference of the two headings is the ramp's own effect. The ramp is
+    # one fixed error (+1 of the considered amplitude's 1-sigma on every axis) in the IMU frame;
+    # its east share turns with the heading, so over eight headings 45 deg apart (a sinusoid's
+    # mean square exactly) its RMS is the considered share of sigma,
+    # sqrt(sigma_default^2 - sigma_without^2), up to the filter's x/y anisotropy and the z
+    # axis's share: 0.7-1.4 of it. Without the term the share is 0 (1,000 runs: RMS/sigma 1.08).
+    from dataclasses import replace
+
+    from rotalign import simulate
+    from rotalign.align import DEFAULT_FOG_SPEC, align
+    from rotalign.config import load_sensor
+
+    paper = load_sensor("paper")
+    flat = paper.model_copy(update={"gyro": paper.gyro.model_copy(update={"ramp": None})})
+    gyro = {k: v for k, v in DEFAULT_FOG_SPEC["gyro"].items() if k != "ramp"}
+    without = replace(Tuning.default(), spec={**DEFAULT_FOG_SPEC, "gyro": gyro})
+    effect, share = [], []
+    for k in range(8):
+        logs = [
+            simulate(
+                "two-position",
+                lat_deg=45.0,
+                rate_hz=50.0,
+                duration_s=480.0,
+                sensor=s,
+                seed=140,
+                heading_deg=45.0 * k,
+            )
+            for s in (paper, flat)
+        ]
+        ramped, level = (align(x, lat_deg=45.0) for x in logs)
+        effect.append((ramped.imu.heading_deg - level.imu.heading_deg) * 3600.0)
+        s_without = align(logs[0], lat_deg=45.0, tuning=without).imu.heading_sigma_arcsec
+        share.append(np.sqrt(ramped.imu.heading_sigma_arcsec**2 - s_without**2))
+    rms, covered = float(np.sqrt(np.mean(np.square(effect)))), float(np.mean(share))
+    assert 0.7 * covered <= rms <= 1.4 * covered, (rms, covered)

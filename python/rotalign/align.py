@@ -85,14 +85,18 @@ _FLOOR = {"arw": 1e-5, "vrw": 0.1, "gyro_bias": 2e-4, "accel_bias": 0.5}
 #: ``gyro`` table). Only the terms a turntable turns into attitude error are worth their states:
 #: the x/y gyros' share of the rotation rate M_xz, M_yz times 18 deg/s tilts the IMU by up to
 #: 2|M| (20 arcsec covers typical FOG triads, the paper's 10 arcsec among them), and the z scale
-#: factor and asymmetry drive the heading through the turns. The x/y scale factors and the other
-#: misalignments see only the Earth rate (20 ppm of 15 deg/h is 3e-4 deg/h, 1/60 of the bias
-#: prior) and are left out.
+#: factor and asymmetry drive the heading through the turns. A FOG's bias also settles after
+#: turn-on (the paper's 0.005 deg/h over the first 200 s): a two-position log reads the change
+#: between its positions as heading (up to 28 arcsec at 45 deg N against a 63 arcsec sigma;
+#: left out, RMS/sigma was 1.08 over 1,000 runs), so the ramp is considered too. The x/y scale
+#: factors and the other misalignments see only the Earth rate (20 ppm of 15 deg/h is 3e-4
+#: deg/h, 1/60 of the bias prior) and are left out.
 DEFAULT_FOG_SPEC: dict[str, Any] = {
     "gyro": {
         "scale_factor_ppm": (0.0, 0.0, 20.0),
         "asymmetry_ppm": (0.0, 0.0, 10.0),
         "misalignment_arcsec": {"xz": 20.0, "yz": 20.0},
+        "ramp": {"delta_dph": (0.005, 0.005, 0.005), "duration_s": 200.0},
     },
     "accel": {},
 }
@@ -182,14 +186,16 @@ class Tuning:
 
         ``navigation_grade()`` and, considered so that the 1-sigma covers them
         (``DEFAULT_FOG_SPEC``), the typical FOG terms that reach the attitude on a turntable:
-        the x/y gyros' sensitivity to the rotation rate (20 arcsec) and the rotation-axis scale
-        factor and asymmetry (20, 10 ppm).
+        the x/y gyros' sensitivity to the rotation rate (20 arcsec), the rotation-axis scale
+        factor and asymmetry (20, 10 ppm) and the bias's settling after turn-on (a 0.005 deg/h
+        ramp over the first 200 s).
         """
         return replace(
             cls.navigation_grade(),
             name="navigation-grade FOG default (ARW 0.001 deg/sqrt(h), VRW 10 ug/sqrt(Hz), "
             "gyro bias 0.02 deg/h, accel bias 50 ug; considers 20 arcsec x/y-to-z "
-            "misalignment, 20 ppm / 10 ppm z scale factor / asymmetry)",
+            "misalignment, 20 ppm / 10 ppm z scale factor / asymmetry, a 0.005 deg/h "
+            "gyro bias ramp over 200 s)",
             spec=DEFAULT_FOG_SPEC,
         )
 
