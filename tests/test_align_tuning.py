@@ -89,3 +89,57 @@ def test_tune_auto_refuses_a_log_too_short_to_tell() -> None:
     log = simulate("improved", sensor="paper", seed=1, duration_s=10.0)
     with pytest.raises(ConfigError, match="too short to estimate its noise"):
         align(log, lat_deg=39.9, options=AlignOptions(tune="auto"))
+
+
+def test_tune_auto_books_round_off_as_angle_noise_not_arw() -> None:
+    # A tactical MEMS whose gyros count 2" pulses: the per-sample noise (1.3" at 50 Hz) moves
+    # the angle across several pulses, so the round-off is uniform and independent, sigma_a =
+    # q/sqrt(12) = 0.58", and its one-sample scatter is sqrt(N^2 + 20 sigma_a^2/(6h)) = 1.5 N.
+    # Bounded, the round-off adds (q/sqrt(6))/(Omega cos L T) to the heading (1% of the ARW
+    # share here); booked as ARW (as before) it widened the heading sigma 1.29-fold against the
+    # sensor file's (RMS/sigma 0.80). 60 runs, turn-on biases drawn per run (the preset's
+    # values as 1-sigma, which its tuning reads them as); the 99 % band of RMS/sigma for 60
+    # normal errors is [0.77, 1.24], and --tune auto's sigma must be the sensor file's
+    # within 10 % (its ARW estimate is good to ~2 %; 0.98 now).
+    import numpy as np
+
+    from rotalign.montecarlo import chi_ratio_band
+
+    spec = load_sensor("mems")
+    runs, errors, auto_sigma, spec_sigma = 60, [], [], []
+    for i in range(runs):
+        rng = np.random.default_rng(1400 + i)
+        drawn = spec.model_copy(
+            update={
+                "gyro": spec.gyro.model_copy(
+                    update={
+                        "quantization_arcsec": 2.0,
+                        "bias_dph": tuple(rng.normal(0.0, spec.gyro.bias_dph[0], 3)),
+                    }
+                ),
+                "accel": spec.accel.model_copy(
+                    update={"bias_ug": tuple(rng.normal(0.0, spec.accel.bias_ug[0], 3))}
+                ),
+            }
+        )
+        log = simulate(
+            "improved",
+            lat_deg=45.0,
+            rate_hz=50.0,
+            duration_s=240.0,
+            sensor=drawn,
+            seed=1400 + i,
+            heading_deg=97.0 * i % 360.0,
+        )
+        auto = align(log, lat_deg=45.0, tuning="mems", options=AlignOptions(tune="auto"))
+        own = align(log, lat_deg=45.0, tuning="mems")
+        truth = log.meta["truth"]["imu_end"]["heading_deg"]
+        errors.append(((auto.imu.heading_deg - truth + 180.0) % 360.0 - 180.0) * 3600.0)
+        auto_sigma.append(auto.imu.heading_sigma_arcsec)
+        spec_sigma.append(own.imu.heading_sigma_arcsec)
+    assert "not ARW" in auto.config["tuning"]["name"], auto.config["tuning"]
+    ratio = float(np.sqrt(np.mean(np.square(errors)) / np.mean(np.square(auto_sigma))))
+    lo, hi = chi_ratio_band(runs, 0.99)
+    assert lo <= ratio <= hi, (ratio, lo, hi)
+    widening = float(np.mean(auto_sigma) / np.mean(spec_sigma))
+    assert abs(widening - 1.0) < 0.1, widening

@@ -282,38 +282,65 @@ class Tuning:
         )
 
     def with_log_noise(self, noise: dict[str, list[float]]) -> Tuning:
-        """Return a copy whose white noises are the log's own (``_core.estimate_noise``).
+        """Return a copy whose noise terms are the log's own (``_core.estimate_noise``).
 
-        The ARW is the x/y gyros' (the rotation axis's second differences carry the
-        turntable's accelerations) on all three axes; the VRW all three accelerometers'. The
-        log's bounded angle noise (dither, vibration) is used by the core on every log and is
-        not a tuning term.
+        Two IEEE-952 terms, each with its 1-sigma: the white rate noise (ARW, the x/y gyros'
+        cluster slope; the rotation axis's second differences carry the turntable's
+        accelerations) on all three axes, and the bounded angle noise sigma_a (quantisation,
+        dither, vibration: the cluster line's intercept), booked as the quantisation step
+        sqrt(12) sigma_a. That term does not accumulate: it enters the heading as a
+        measurement-like noise of the increments, (Q/sqrt(6))/(Omega cos L T), and the
+        expected one-sample scatter of the tuning check, never the ARW. Where the gyro noise
+        is not white plus round-off (the cluster line's misfit beyond the core's gate: an
+        undithered pulse counter, a rocking vehicle) the slope is no ARW; the larger of it
+        and the one-sample scatter is taken there, which only widens sigma. The VRW is all
+        three accelerometers' (the larger of white estimate and scatter); their bounded
+        velocity noise is the zero-velocity measurement's, which the core takes from the log.
 
         Parameters
         ----------
         noise : dict
-            ``{"gyro_white": [rad/sqrt(s), 1-sigma], "accel_white": [m/s/sqrt(s), 1-sigma], ...}``.
+            ``{"gyro_white": [rad/sqrt(s), 1-sigma], "gyro_angle": [rad, 1-sigma],
+            "accel_white": [m/s/sqrt(s), 1-sigma], "gyro_white_fits": [1 or 0, 0], ...}``.
 
         Returns
         -------
         Tuning
             The tuning, named with the estimates and their 1-sigma.
         """
-        # The larger of the white estimate and the one-sample scatter (the scale the core's
-        # tuning check and noise-excess test judge), so the tuning is never quieter than the log.
         g, gs = noise["gyro_white"]
+        angle, angle_s = noise["gyro_angle"]
         a, a_s = noise["accel_white"]
-        g, a = max(g, noise["gyro_scatter"][0]), max(a, noise["accel_scatter"][0])
+        fits = noise["gyro_white_fits"][0] > 0.0
+        # Not the model: the scatter bounds the per-sample noise from above (conservative).
+        g = g if fits else max(g, noise["gyro_scatter"][0])
+        # The accelerometers' scatter is the scale the core's tuning check judges them at.
+        a = max(a, noise["accel_scatter"][0])
         arw, arw_s = g / u.DEG_PER_SQRT_HOUR, gs / u.DEG_PER_SQRT_HOUR
         vrw, vrw_s = a / u.MICRO_G_PER_SQRT_HZ, a_s / u.MICRO_G_PER_SQRT_HZ
         # An ideal log has no noise: keep the floors that keep the filter well posed.
         arw, vrw = max(arw, _FLOOR["arw"]), max(vrw, _FLOOR["vrw"])
+        name = f"{self.name} with the log's own noise (ARW {arw:.3g} +- {arw_s:.2g} deg/sqrt(h)"
+        spec = self.spec
+        if fits:
+            # The step of a uniform round-off with the log's sigma_a (estimate + 3 sigma, as
+            # the core floors its own), unless the tuning's own step is larger.
+            gyro = dict((spec or {}).get("gyro", {}))
+            step = math.sqrt(12.0) * (angle + 3.0 * angle_s) / u.ARCSEC
+            gyro["quantization_arcsec"] = max(float(gyro.get("quantization_arcsec", 0.0)), step)
+            spec = {**(spec or {"accel": {}}), "gyro": gyro}
+            name += (
+                f", angle noise {angle / u.ARCSEC:.3g} +- {angle_s / u.ARCSEC:.2g} arcsec "
+                f"as quantisation {step:.3g} arcsec, not ARW"
+            )
+        else:
+            name += " (the gyro noise is not white plus round-off: its scatter taken)"
         return replace(
             self,
-            name=f"{self.name} with the log's own noise (ARW {arw:.3g} +- {arw_s:.2g} "
-            f"deg/sqrt(h), VRW {vrw:.3g} +- {vrw_s:.2g} ug/sqrt(Hz))",
+            name=f"{name}, VRW {vrw:.3g} +- {vrw_s:.2g} ug/sqrt(Hz))",
             arw_dpsh=(arw,) * 3,
             vrw_ug_per_sqrt_hz=(vrw,) * 3,
+            spec=spec,
         )
 
     def with_overrides(

@@ -359,7 +359,7 @@ fn align_arrays<'py>(
 
 /// The log's own noise terms (SI, `rotalign_core::noise`): {"gyro_white", "gyro_angle",
 /// "accel_white", "accel_velocity", "gyro_scatter", "accel_scatter", "gyro_misfit", "accel_misfit"} each
-/// [value, 1σ]; None
+/// [value, 1σ], and "gyro_white_fits" [1 or 0, 0] ([`rotalign_core::noise::MISFIT_GATE`]); None
 /// for a log too short to tell.
 #[pyfunction]
 #[pyo3(signature = (t, dtheta, dv, t_start))]
@@ -385,6 +385,9 @@ fn estimate_noise<'py>(
     ] {
         d.set_item(name, vec![term.value, term.sigma])?;
     }
+    // Whether the gyro misfit is within the core's gate (white plus round-off: the slope is an
+    // ARW), as [1 or 0, 0] like the terms, so that the gate has one definition.
+    d.set_item("gyro_white_fits", vec![f64::from(u8::from(e.gyro_white_fits())), 0.0])?;
     Ok(Some(d))
 }
 
