@@ -121,7 +121,13 @@ def main() -> None:
         turn_on_accel_ug=accel_ug,
     )
     print(
-        line("paper FOG, default tuning", r.error_arcsec, r.sigma_arcsec, time.perf_counter() - t0)
+        line(
+            "paper FOG, default tuning",
+            r.error_arcsec,
+            r.sigma_arcsec,
+            time.perf_counter() - t0,
+            upper_only=True,
+        )
     )
 
 
