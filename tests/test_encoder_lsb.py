@@ -62,3 +62,18 @@ def test_an_exact_encoder_is_not_taken_for_a_quantised_one() -> None:
     log = simulate("improved", lat_deg=LAT, duration_s=120.0, sensor="paper", seed=7)
     r = align(log, lat_deg=LAT, tuning=Tuning.from_sensor("paper"))
     assert "encoder_lsb_rad" not in r.diagnostics
+
+
+@pytest.mark.parametrize("scheme", ["improved", "two-position"])
+def test_a_pulse_counting_z_gyro_floors_the_encoder_aid(scheme: str) -> None:
+    # The encoder row compares theta with the z gyro's integrated angle, which a 2" RLG rounds
+    # to whole pulses: a reading error of 2/sqrt(12) = 0.58" RMS, uniform, repeated while the
+    # table rests - an encoder LSB's kind. With a 0.2" encoder sigma it was a mean encoder NIS
+    # of 7.5 (0.58^2/0.2^2 = 8.4) and a false innovation_encoder; with the aid's sigma floored
+    # at 0.75 pulse (1.5") one update's round-off is at most (0.5/0.75)^2 = 0.44 of its
+    # variance, so the mean NIS stays below 1 and nothing is flagged.
+    log = simulate(scheme, lat_deg=LAT, duration_s=480.0, sensor="rlg", seed=5)
+    r = align(log, lat_deg=LAT, tuning="rlg", options=AlignOptions(encoder_sigma_arcsec=0.2))
+    assert "innovation_encoder" not in [w.code for w in r.warnings], r.warnings
+    assert r.diagnostics["encoder_mean_nis"] < 1.0, r.diagnostics["encoder_mean_nis"]
+    assert abs(_carrier_z(r, log)) < 3.0, _carrier_z(r, log)

@@ -272,6 +272,11 @@ pub fn run_filter(log: &ImuLog, cfg: &AlignConfig, search: Search) -> CoreResult
     let sway = cfg.fine.sway.as_ref().map(|model| (model, &couplings));
     let coarse = coarse::coarse_align_on_base(log, &cfg.site, &cfg.coarse, &cfg.fine.lever_arm, sway)?;
     let (mut fine_cfg, handover_findings, mode) = handover(cfg, &coarse)?;
+    // The rotation-axis gyro's pulse: the integrated z angle the encoder row is compared with is
+    // rounded to it, a bounded reading error like an encoder's LSB (uniform, repeated while the
+    // table rests), so the aid's σ takes the same floor. A 2″ RLG with a 0.2″ encoder σ had a
+    // mean encoder NIS of 7.5 (the round-off's 0.58″ RMS) and a false `innovation_encoder`.
+    fine_cfg.encoder = with_lsb_floor(fine_cfg.encoder, fine_cfg.spec.gyro_quantization);
     let mut wide_answer = None;
     findings.extend(handover_findings);
     if let (Some(model), Some(sea)) = (fine_cfg.sway.as_mut(), &coarse.sway) {
