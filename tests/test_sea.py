@@ -10,12 +10,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from conftest import DATA, Run, assert_user_error
+from rotalign._errors import ConfigError
 from rotalign.align import align
 from rotalign.base import detect_base
 from rotalign.readers import read_log
@@ -341,18 +343,38 @@ def test_rough_sea_heading_does_not_depend_on_the_xy_scale_anisotropy() -> None:
     assert np.sqrt(np.mean((a - b) ** 2)) < 0.25 * sigma, (a - b, sigma)
 
 
-def test_coarse_stage_sigma_holds_at_sea_with_the_couplings_drawn_per_unit() -> None:
+#: Coupling 1-sigma sets, arcsec: the paper sensor's, and one whose cross-couplings (xy, yx,
+#: zx, zy) are six times its axis misalignments (xz, yz), the one figure a tuning carries.
+COUPLING_SETS = {
+    "paper": dict.fromkeys(("xy", "xz", "yx", "yz", "zx", "zy"), 10.0),
+    "cross 60": {"xy": 60.0, "xz": 10.0, "yx": 60.0, "yz": 10.0, "zx": 60.0, "zy": 60.0},
+}
+
+
+@pytest.mark.parametrize("couplings", sorted(COUPLING_SETS))
+def test_coarse_stage_sigma_holds_at_sea_with_the_couplings_drawn_per_unit(
+    tmp_path: Path, couplings: str
+) -> None:
     # The coarse stage at sea solves for the six gyro cross-couplings with the tuning's prior
-    # (10 arcsec): the sway's rates through them rectify into a drift the still model reads as
-    # heading. A coupling is a constant of the instrument, so each run is one unit with its own
-    # couplings drawn from that prior (and its own sea phases and noise), and the coarse
+    # (each the sensor file's value, at least the axis misalignment): the sway's rates through
+    # them rectify into a drift the still model reads as heading. A coupling is a constant of
+    # the instrument, so each run is one unit with its own couplings drawn from the file's
+    # values (and its own sea phases and noise), tuned by that file, and the coarse
     # attitude at the log's start against the coarse sigma must give RMS/sigma of heading,
     # pitch and roll inside the two-sided 99 % chi-square band of 16 runs ([0.56, 1.46]; one
     # level sigma for pitch and roll). The couplings' share of the velocity is checked against
     # the strapdown in the core (coarse::sea tests). 240 s logs: the coarse window is 120 s.
+    # With one prior for all six (the tuning's 10" axis figure), "cross 60" gave heading
+    # RMS/sigma 5.0 on 24 runs (the prior pulls the large couplings to zero).
     from rotalign.align import AlignOptions
     from rotalign.montecarlo import chi_ratio_band, monte_carlo, with_drawn_couplings
 
+    sigma = COUPLING_SETS[couplings]
+    text = (resources.files("rotalign") / "data" / "sensors" / "paper.toml").read_text()
+    line = next(x for x in text.splitlines() if x.startswith("misalignment_arcsec"))
+    sensor = tmp_path / "sensor.toml"
+    values = ", ".join(f"{k} = {v}" for k, v in sigma.items())
+    sensor.write_text(text.replace(line, f"misalignment_arcsec = {{ {values} }}"))
     runs, rng = 16, np.random.default_rng(15)
     err, sig = [], []
     for i in range(runs):
@@ -362,8 +384,8 @@ def test_coarse_stage_sigma_holds_at_sea_with_the_couplings_drawn_per_unit() -> 
             first=i,
             seed=15,
             duration_s=240.0,
-            sensor=with_drawn_couplings("paper", 10.0, rng),
-            tuning="paper",
+            sensor=with_drawn_couplings(sensor, sigma, rng),
+            tuning=sensor,
             sea="calm",
             lever_arm_to_motion_centre_m=ARM,
             options=AlignOptions(encoder="off"),
@@ -404,6 +426,43 @@ def test_montecarlo_at_sea_records_the_sea_and_a_still_sea_changes_nothing() -> 
     assert moving.config["sea"]["lever_arm_to_motion_centre_m"] == list(ARM)
 
 
+def test_sea_phases_random_draws_a_new_sea_per_run_and_fixed_repeats_one(
+    tmp_path: Path, cli: Callable[..., Run]
+) -> None:
+    # An ideal sensor has no noise: two runs on one sea realisation ("fixed") must give the
+    # same errors to the bit (the runs differ only by their seeds' noise, here none), two runs
+    # on their own seas ("random", the default of the API, the command and the sweep) must
+    # not. The command records which it used.
+    import json
+
+    common = [
+        "montecarlo",
+        "--sensor",
+        "ideal",
+        "--runs",
+        "2",
+        "--duration-s",
+        "90",
+        "--imu-rate-hz",
+        "50",
+        "--sea",
+        "calm",
+        "--lever-arm-to-motion-centre-m",
+        *map(str, ARM),
+    ]
+    errors = {}
+    for phases in ("fixed", None):
+        out = tmp_path / f"{phases}.json"
+        extra = [] if phases is None else ["--sea-phases", phases]
+        run = cli(*common, *extra, "--json", out)
+        assert run.rc == 0, run.err
+        d = json.loads(out.read_text())
+        assert d["config"]["sea_phases"] == (phases or "random")
+        errors[phases] = np.array(d["runs"]["error_arcsec"])
+    assert np.array_equal(errors["fixed"][0], errors["fixed"][1])
+    assert not np.allclose(errors[None][0], errors[None][1])
+
+
 def test_sweep_axes_gain_the_sea_state_and_the_lever_arm(tmp_path: Path) -> None:
     from rotalign.sweep.spec import load_spec
 
@@ -422,6 +481,16 @@ def test_sweep_axes_gain_the_sea_state_and_the_lever_arm(tmp_path: Path) -> None
     g.write_text("[sweep]\nseeds = 1\n[base]\nduration_s = 120.0\n")
     assert load_spec(g).points()[0].key == by[("none", (0.0, 0.0, 0.0))].key
     assert len({p.key for p in points}) == 4
+    # The sea's phases: random by default, fixed when asked, part of a swaying point's key.
+    assert by[("calm", (0.5, 2.0, 3.0))].sea_phases == "random"
+    h = tmp_path / "u.toml"
+    h.write_text(f.read_text().replace("[axes]", '[axes]\nsea_phases = ["random", "fixed"]'))
+    # 8 points, 7 keys: on the still carrier without a lever arm the phases change nothing.
+    assert len({p.key for p in load_spec(h).points()}) == 7
+    bad = tmp_path / "v.toml"
+    bad.write_text(f.read_text().replace("[base]", '[base]\nsea_phases = "sometimes"'))
+    with pytest.raises(ConfigError, match="sea_phases: expected random or fixed"):
+        load_spec(bad).points()
 
 
 def test_a_swing_at_anchor_is_aligned_with_an_honest_sigma() -> None:

@@ -47,6 +47,7 @@ from rotalign.integrity import IntegrityWarning, check_time_base, from_finding, 
 from rotalign.io import ImuLog, validate_log
 from rotalign.readers import read_log
 from rotalign.schema import SCHEMA_VERSION
+from rotalign.sensor_values import k_a_ppm, sensor_values, triad_si, triad_values
 
 if TYPE_CHECKING:
     from rotalign.config import SensorSpec
@@ -85,17 +86,46 @@ _FLOOR = {"arw": 1e-5, "vrw": 0.1, "gyro_bias": 2e-4, "accel_bias": 0.5}
 #: ``gyro`` table). Only the terms a turntable turns into attitude error are worth their states:
 #: the x/y gyros' share of the rotation rate M_xz, M_yz times 18 deg/s tilts the IMU by up to
 #: 2|M| (20 arcsec covers typical FOG triads, the paper's 10 arcsec among them), and the z scale
-#: factor and asymmetry drive the heading through the turns. The x/y scale factors and the other
-#: misalignments see only the Earth rate (20 ppm of 15 deg/h is 3e-4 deg/h, 1/60 of the bias
-#: prior) and are left out.
+#: factor and asymmetry drive the heading through the turns. A FOG's bias also settles after
+#: turn-on (the paper's 0.005 deg/h over the first 200 s): a two-position log reads the change
+#: between its positions as heading (up to 28 arcsec at 45 deg N against a 63 arcsec sigma;
+#: left out, RMS/sigma was 1.08 over 1,000 runs), so the ramp is considered too. The x/y scale
+#: factors and the other misalignments see only the Earth rate (20 ppm of 15 deg/h is 3e-4
+#: deg/h, 1/60 of the bias prior) and are left out.
 DEFAULT_FOG_SPEC: dict[str, Any] = {
     "gyro": {
         "scale_factor_ppm": (0.0, 0.0, 20.0),
         "asymmetry_ppm": (0.0, 0.0, 10.0),
         "misalignment_arcsec": {"xz": 20.0, "yz": 20.0},
+        "ramp": {"delta_dph": (0.005, 0.005, 0.005), "duration_s": 200.0},
     },
     "accel": {},
 }
+
+
+def _three(v: list[float] | tuple[float, ...]) -> Vec3:
+    return (v[0], v[1], v[2])
+
+
+def _sensor_values(sensor: SensorSpec | str | Path) -> dict[str, Any]:
+    """Return the sensor's full value dict (config validates a table that is not plain)."""
+    if isinstance(sensor, (str, Path)):
+        values = sensor_values(sensor)
+        if values is not None:
+            return values
+    from rotalign.config import load_sensor
+
+    return load_sensor(sensor).model_dump()
+
+
+def _triad(kind: str, data: dict[str, Any]) -> dict[str, Any]:
+    """Return a ``Tuning.spec`` triad's full value dict (config validates one not plain)."""
+    values = triad_values(kind, data)
+    if values is not None:
+        return values
+    from rotalign.config import AccelSpec, GyroSpec
+
+    return (GyroSpec if kind == "gyro" else AccelSpec)(**data).model_dump()
 
 
 def _vec3(v: float | tuple[float, ...] | list[float], name: str) -> Vec3:
@@ -182,14 +212,16 @@ class Tuning:
 
         ``navigation_grade()`` and, considered so that the 1-sigma covers them
         (``DEFAULT_FOG_SPEC``), the typical FOG terms that reach the attitude on a turntable:
-        the x/y gyros' sensitivity to the rotation rate (20 arcsec) and the rotation-axis scale
-        factor and asymmetry (20, 10 ppm).
+        the x/y gyros' sensitivity to the rotation rate (20 arcsec), the rotation-axis scale
+        factor and asymmetry (20, 10 ppm) and the bias's settling after turn-on (a 0.005 deg/h
+        ramp over the first 200 s).
         """
         return replace(
             cls.navigation_grade(),
             name="navigation-grade FOG default (ARW 0.001 deg/sqrt(h), VRW 10 ug/sqrt(Hz), "
             "gyro bias 0.02 deg/h, accel bias 50 ug; considers 20 arcsec x/y-to-z "
-            "misalignment, 20 ppm / 10 ppm z scale factor / asymmetry)",
+            "misalignment, 20 ppm / 10 ppm z scale factor / asymmetry, a 0.005 deg/h "
+            "gyro bias ramp over 200 s)",
             spec=DEFAULT_FOG_SPEC,
         )
 
@@ -215,99 +247,121 @@ class Tuning:
         Tuning
             The tuning.
         """
-        from rotalign.config import SensorSpec, load_sensor
+        values = _sensor_values(sensor)
+        g, a = values["gyro"], values["accel"]
 
-        spec = load_sensor(sensor)
-        g, a = spec.gyro, spec.accel
-
-        def floored(v: tuple[float, ...], floor: float) -> Vec3:
+        def floored(v: list[float], floor: float) -> Vec3:
             return (max(abs(v[0]), floor), max(abs(v[1]), floor), max(abs(v[2]), floor))
 
-        m = g.misalignment_arcsec
+        m = g["misalignment_arcsec"]
         # A constant accelerometer scale factor, asymmetry or misalignment times gravity is a
         # constant bias in the IMU frame at rest (f^p ~ g z): it widens the bias prior.
-        am = a.misalignment_arcsec
+        am = a["misalignment_arcsec"]
         mis_ug = (
-            am.xz * u.ARCSEC / u.MICRO_G * u.STANDARD_GRAVITY,
-            am.yz * u.ARCSEC / u.MICRO_G * u.STANDARD_GRAVITY,
-            (abs(a.scale_factor_ppm[2]) + abs(a.k_a_ppm[2]))
+            am["xz"] * u.ARCSEC / u.MICRO_G * u.STANDARD_GRAVITY,
+            am["yz"] * u.ARCSEC / u.MICRO_G * u.STANDARD_GRAVITY,
+            (abs(a["scale_factor_ppm"][2]) + abs(k_a_ppm(a)[2]))
             * u.PPM
             / u.MICRO_G
             * u.STANDARD_GRAVITY,
         )
-        accel_bias = tuple(math.hypot(b, x) for b, x in zip(a.bias_ug, mis_ug, strict=True))
+        accel_bias = tuple(math.hypot(b, x) for b, x in zip(a["bias_ug"], mis_ug, strict=True))
+        gyro_spec = (
+            "scale_factor_ppm",
+            "asymmetry_ppm",
+            "asymmetry_datasheet_ppm",
+            "misalignment_arcsec",
+            "drift_linear_dph_per_s",
+            "drift_quadratic_dph_per_s2",
+            "ramp",
+            "warmup",
+            "quantization_arcsec",
+        )
+        accel_spec = ("drift_linear_ug_per_s", "drift_quadratic_ug_per_s2", "ramp", "warmup")
         spec_terms = {
-            "gyro": g.model_dump(
-                include={
-                    "scale_factor_ppm",
-                    "asymmetry_ppm",
-                    "asymmetry_datasheet_ppm",
-                    "misalignment_arcsec",
-                    "drift_linear_dph_per_s",
-                    "drift_quadratic_dph_per_s2",
-                    "ramp",
-                    "warmup",
-                    "quantization_arcsec",
-                },
-                exclude_none=True,
-            ),
-            "accel": a.model_dump(
-                include={"drift_linear_ug_per_s", "drift_quadratic_ug_per_s2", "ramp", "warmup"},
-                exclude_none=True,
-            ),
+            "gyro": {k: v for k, v in g.items() if k in gyro_spec and v is not None},
+            "accel": {k: v for k, v in a.items() if k in accel_spec and v is not None},
         }
+        markov = g["markov"]
         return cls(
             name=name
             if name is not None
-            else (str(sensor) if not isinstance(sensor, SensorSpec) else "spec"),
-            arw_dpsh=floored(g.arw_dpsh, _FLOOR["arw"]),
-            vrw_ug_per_sqrt_hz=floored(a.vrw_ug_per_sqrt_hz, _FLOOR["vrw"]),
-            gyro_bias_dph=floored(g.bias_dph, _FLOOR["gyro_bias"]),
-            accel_bias_ug=floored(accel_bias, _FLOOR["accel_bias"]),
-            gyro_rrw_dph_per_sqrt_h=tuple(g.rrw_dph_per_sqrt_h),  # type: ignore[arg-type]
-            accel_rw_ug_per_sqrt_h=tuple(a.random_walk_ug_per_sqrt_h),  # type: ignore[arg-type]
-            gyro_markov_dph=tuple(g.markov.sigma_dph) if g.markov else None,  # type: ignore[arg-type]
-            gyro_markov_tau_s=g.markov.tau_s if g.markov else 0.0,
-            gyro_scale_z_ppm=max(abs(g.scale_factor_ppm[2]), 1.0),
-            gyro_asymmetry_z_ppm=max(abs(g.k_a_ppm[2]), 1.0),
-            axis_misalignment_arcsec=max(abs(m.xz), abs(m.yz), 1.0),
-            lever_arm_m=tuple(spec.mounting.lever_arm_m),  # type: ignore[arg-type]
+            else (str(sensor) if isinstance(sensor, (str, Path)) else "spec"),
+            arw_dpsh=floored(g["arw_dpsh"], _FLOOR["arw"]),
+            vrw_ug_per_sqrt_hz=floored(a["vrw_ug_per_sqrt_hz"], _FLOOR["vrw"]),
+            gyro_bias_dph=floored(g["bias_dph"], _FLOOR["gyro_bias"]),
+            accel_bias_ug=floored(list(accel_bias), _FLOOR["accel_bias"]),
+            gyro_rrw_dph_per_sqrt_h=_three(g["rrw_dph_per_sqrt_h"]),
+            accel_rw_ug_per_sqrt_h=_three(a["random_walk_ug_per_sqrt_h"]),
+            gyro_markov_dph=_three(markov["sigma_dph"]) if markov else None,
+            gyro_markov_tau_s=markov["tau_s"] if markov else 0.0,
+            gyro_scale_z_ppm=max(abs(g["scale_factor_ppm"][2]), 1.0),
+            gyro_asymmetry_z_ppm=max(abs(k_a_ppm(g)[2]), 1.0),
+            axis_misalignment_arcsec=max(abs(m["xz"]), abs(m["yz"]), 1.0),
+            lever_arm_m=_three(values["mounting"]["lever_arm_m"]),
             spec=spec_terms,
         )
 
     def with_log_noise(self, noise: dict[str, list[float]]) -> Tuning:
-        """Return a copy whose white noises are the log's own (``_core.estimate_noise``).
+        """Return a copy whose noise terms are the log's own (``_core.estimate_noise``).
 
-        The ARW is the x/y gyros' (the rotation axis's second differences carry the
-        turntable's accelerations) on all three axes; the VRW all three accelerometers'. The
-        log's bounded angle noise (dither, vibration) is used by the core on every log and is
-        not a tuning term.
+        Two IEEE-952 terms, each with its 1-sigma: the white rate noise (ARW, the x/y gyros'
+        cluster slope; the rotation axis's second differences carry the turntable's
+        accelerations) on all three axes, and the bounded angle noise sigma_a (quantisation,
+        dither, vibration: the cluster line's intercept), booked as the quantisation step
+        sqrt(12) sigma_a. That term does not accumulate: it enters the heading as a
+        measurement-like noise of the increments, (Q/sqrt(6))/(Omega cos L T), and the
+        expected one-sample scatter of the tuning check, never the ARW. Where the gyro noise
+        is not white plus round-off (the cluster line's misfit beyond the core's gate: an
+        undithered pulse counter, a rocking vehicle) the slope is no ARW; the larger of it
+        and the one-sample scatter is taken there, which only widens sigma. The VRW is all
+        three accelerometers' (the larger of white estimate and scatter); their bounded
+        velocity noise is the zero-velocity measurement's, which the core takes from the log.
 
         Parameters
         ----------
         noise : dict
-            ``{"gyro_white": [rad/sqrt(s), 1-sigma], "accel_white": [m/s/sqrt(s), 1-sigma], ...}``.
+            ``{"gyro_white": [rad/sqrt(s), 1-sigma], "gyro_angle": [rad, 1-sigma],
+            "accel_white": [m/s/sqrt(s), 1-sigma], "gyro_white_fits": [1 or 0, 0], ...}``.
 
         Returns
         -------
         Tuning
             The tuning, named with the estimates and their 1-sigma.
         """
-        # The larger of the white estimate and the one-sample scatter (the scale the core's
-        # tuning check and noise-excess test judge), so the tuning is never quieter than the log.
         g, gs = noise["gyro_white"]
+        angle, angle_s = noise["gyro_angle"]
         a, a_s = noise["accel_white"]
-        g, a = max(g, noise["gyro_scatter"][0]), max(a, noise["accel_scatter"][0])
+        fits = noise["gyro_white_fits"][0] > 0.0
+        # Not the model: the scatter bounds the per-sample noise from above (conservative).
+        g = g if fits else max(g, noise["gyro_scatter"][0])
+        # The accelerometers' scatter is the scale the core's tuning check judges them at.
+        a = max(a, noise["accel_scatter"][0])
         arw, arw_s = g / u.DEG_PER_SQRT_HOUR, gs / u.DEG_PER_SQRT_HOUR
         vrw, vrw_s = a / u.MICRO_G_PER_SQRT_HZ, a_s / u.MICRO_G_PER_SQRT_HZ
         # An ideal log has no noise: keep the floors that keep the filter well posed.
         arw, vrw = max(arw, _FLOOR["arw"]), max(vrw, _FLOOR["vrw"])
+        name = f"{self.name} with the log's own noise (ARW {arw:.3g} +- {arw_s:.2g} deg/sqrt(h)"
+        spec = self.spec
+        if fits:
+            # The step of a uniform round-off with the log's sigma_a (estimate + 3 sigma, as
+            # the core floors its own), unless the tuning's own step is larger.
+            gyro = dict((spec or {}).get("gyro", {}))
+            step = math.sqrt(12.0) * (angle + 3.0 * angle_s) / u.ARCSEC
+            gyro["quantization_arcsec"] = max(float(gyro.get("quantization_arcsec", 0.0)), step)
+            spec = {**(spec or {"accel": {}}), "gyro": gyro}
+            name += (
+                f", angle noise {angle / u.ARCSEC:.3g} +- {angle_s / u.ARCSEC:.2g} arcsec "
+                f"as quantisation {step:.3g} arcsec, not ARW"
+            )
+        else:
+            name += " (the gyro noise is not white plus round-off: its scatter taken)"
         return replace(
             self,
-            name=f"{self.name} with the log's own noise (ARW {arw:.3g} +- {arw_s:.2g} "
-            f"deg/sqrt(h), VRW {vrw:.3g} +- {vrw_s:.2g} ug/sqrt(Hz))",
+            name=f"{name}, VRW {vrw:.3g} +- {vrw_s:.2g} ug/sqrt(Hz))",
             arw_dpsh=(arw,) * 3,
             vrw_ug_per_sqrt_hz=(vrw,) * 3,
+            spec=spec,
         )
 
     def with_overrides(
@@ -747,12 +801,8 @@ def core_config(
     if sway is not None:
         fine["sway"] = sway
     if tuning.spec is not None:
-        from rotalign.config import AccelSpec, GyroSpec
-
-        fine["spec"] = {
-            "gyro": GyroSpec(**tuning.spec.get("gyro", {})).to_core(),
-            "accel": AccelSpec(**tuning.spec.get("accel", {})).to_core(),
-        }
+        spec = tuning.spec
+        fine["spec"] = {k: triad_si(k, _triad(k, spec.get(k, {}))) for k in ("gyro", "accel")}
     if tuning.gyro_markov_dph is not None:
         fine["gyro_markov"] = {
             "sigma": [x * dph for x in tuning.gyro_markov_dph],
