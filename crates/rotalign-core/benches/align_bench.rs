@@ -1,4 +1,4 @@
-//! Alignment benchmarks (harness = false): prints medians (wall, best, thread CPU), throughput and the ratio to each
+//! Alignment benchmarks (harness = false): prints medians (wall; best wall and mean thread CPU beside), throughput and the ratio to each
 //! budget of the issue.
 //!
 //! * align 480 s at 100 Hz, 12-state filter at 10 Hz, one core — budget 20 ms (> 2.4 M samples/s),
@@ -34,13 +34,16 @@ use std::sync::atomic::AtomicUsize;
 use std::time::{Duration, Instant};
 
 /// This thread's CPU time (Linux: the first field of /proc/thread-self/schedstat, ns), None
-/// elsewhere: on a shared machine the figure other processes do not inflate.
+/// elsewhere: on a shared machine the figure other processes do not inflate. The kernel
+/// brings it up to date only at its ticks and context switches, so it is read around all the
+/// repetitions together (an error of a tick, ~4 ms, over all of them), not around each.
 fn thread_cpu() -> Option<Duration> {
     let stat = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
     stat.split_whitespace().next()?.parse().ok().map(Duration::from_nanos)
 }
 
-/// Wall-clock median, best, and median CPU time (wall when no CPU clock) of a row.
+/// Wall-clock median and best of a row, and its mean CPU time per call (the median wall
+/// time when no CPU clock).
 struct Timing {
     median: Duration,
     best: Duration,
@@ -50,17 +53,16 @@ struct Timing {
 /// Time `reps` calls of `f` (after one warm-up call).
 fn timing(reps: usize, mut f: impl FnMut()) -> Timing {
     f();
-    let (mut walls, mut cpus) = (Vec::with_capacity(reps), Vec::with_capacity(reps));
+    let mut walls = Vec::with_capacity(reps);
+    let cpu_start = thread_cpu();
     for _ in 0..reps {
-        let (t, c) = (Instant::now(), thread_cpu());
+        let t = Instant::now();
         f();
-        let wall = t.elapsed();
-        walls.push(wall);
-        cpus.push(c.zip(thread_cpu()).map_or(wall, |(a, b)| b.saturating_sub(a)));
+        walls.push(t.elapsed());
     }
+    let cpu = cpu_start.zip(thread_cpu()).map(|(a, b)| b.saturating_sub(a) / reps as u32);
     walls.sort();
-    cpus.sort();
-    Timing { median: walls[reps / 2], best: walls[0], cpu: cpus[reps / 2] }
+    Timing { median: walls[reps / 2], best: walls[0], cpu: cpu.unwrap_or(walls[reps / 2]) }
 }
 
 /// Noise and biases of the §7 tuning (white noise, constant biases).
