@@ -96,15 +96,17 @@ fn robust_variance(d2: &[f64], keep: &[bool], scale: f64) -> Option<f64> {
     let zero = RESIDUE * scale;
     let square = |v: &f64| if v * v <= zero { 0.0 } else { v * v };
     let kept = || d2.iter().zip(keep).filter(|(_, k)| **k).map(|(v, _)| square(v));
-    let mut sq: Vec<f64> = kept().collect();
+    // Selected as their bits: for squares (≥ +0) the integers' order is `total_cmp`'s.
+    let mut sq: Vec<u64> = Vec::with_capacity(d2.len());
+    sq.extend(kept().map(f64::to_bits));
     if sq.len() < MIN_CLUSTERS {
         return None;
     }
     let k = ((0.9 * sq.len() as f64) as usize).min(sq.len() - 1);
-    let (_, p90, _) = sq.select_nth_unstable_by(k, f64::total_cmp);
+    let p90 = f64::from_bits(*sq.select_nth_unstable(k).1);
     // Nine in ten exactly zero: a pulse counter's increments (an RLG on a still base), whose
     // few non-zero second differences are the signal, not outliers.
-    let limit = if *p90 > 0.0 { OUTLIER_FACTOR * *p90 } else { f64::INFINITY };
+    let limit = if p90 > 0.0 { OUTLIER_FACTOR * p90 } else { f64::INFINITY };
     // The mean in the series' own order (the selection reordered `sq`), as it always was summed.
     let (sum, count) = kept().filter(|v| *v <= limit).fold((0.0, 0usize), |(s, c), v| (s + v, c + 1));
     (count > 0).then(|| sum / count as f64)
@@ -121,11 +123,12 @@ fn still_rate_masks(z: &[f64]) -> Vec<Vec<bool>> {
     let mut sums = z.to_vec();
     while sums.len() >= MIN_CLUSTERS + 2 {
         let d2 = second_differences(&sums);
-        let mut sq: Vec<f64> = d2.iter().map(|v| v * v).collect();
+        // Selected as their bits (squares: the integers' order is `total_cmp`'s).
+        let mut sq: Vec<u64> = d2.iter().map(|v| (v * v).to_bits()).collect();
         let k = sq.len() / 4;
-        let (_, q25, _) = sq.select_nth_unstable_by(k, f64::total_cmp);
+        let q25 = f64::from_bits(*sq.select_nth_unstable(k).1);
         // A quarter exactly zero: a pulse-counting z gyro on a still base, nothing to mask.
-        let limit = if *q25 > 0.0 { 100.0 * *q25 / 0.1015 } else { f64::INFINITY };
+        let limit = if q25 > 0.0 { 100.0 * q25 / 0.1015 } else { f64::INFINITY };
         out.push(d2.iter().map(|v| v * v <= limit).collect());
         sums = sums.chunks_exact(4).map(|c| c.iter().sum()).collect();
     }
