@@ -143,3 +143,28 @@ def test_tune_auto_books_round_off_as_angle_noise_not_arw() -> None:
     assert lo <= ratio <= hi, (ratio, lo, hi)
     widening = float(np.mean(auto_sigma) / np.mean(spec_sigma))
     assert abs(widening - 1.0) < 0.1, widening
+
+
+def test_the_bounded_noise_terms_are_reported_with_their_sigma() -> None:
+    # IEEE-952's bounded terms in the result's diagnostics, each with its 1-sigma: a MEMS
+    # whose gyros count 2" pulses and whose accelerometers count 0.2 mm/s (per-sample noise
+    # 1.3" and 0.14 mm/s at 50 Hz: the round-off is uniform and independent), sigma_a = q/sqrt(12)
+    # each, 0.58" and 58 um/s. Within 4 of their own sigma (a biased estimate fails).
+    spec = load_sensor("mems")
+    q_v = 2e-4
+    spec = spec.model_copy(
+        update={
+            "gyro": spec.gyro.model_copy(update={"quantization_arcsec": 2.0}),
+            "accel": spec.accel.model_copy(update={"quantization_mps": q_v}),
+        }
+    )
+    log = simulate("improved", lat_deg=45.0, rate_hz=50.0, duration_s=480.0, sensor=spec, seed=3)
+    d = align(log, lat_deg=45.0, tuning="mems").diagnostics
+    for key, truth in (
+        ("log_gyro_angle_noise", 2.0 * u.ARCSEC / 12**0.5),
+        ("log_accel_velocity_noise", q_v / 12**0.5),
+    ):
+        unit = "_rad" if "gyro" in key else "_m_per_s"
+        value, sigma = d[key + unit], d[key + "_sigma" + unit]
+        assert abs(value - truth) < 4.0 * sigma, (key, value, sigma, truth)
+        assert sigma < 0.2 * truth, (key, value, sigma, truth)

@@ -494,6 +494,10 @@ fn push_noise_diagnostics(d: &mut Diagnostics, ne: &crate::noise::NoiseEstimate)
     d.push(("log_gyro_angle_noise_sigma_rad", ne.gyro_angle.sigma));
     d.push(("log_accel_white_m_per_s_per_sqrt_s", ne.accel_white.value));
     d.push(("log_accel_white_sigma_m_per_s_per_sqrt_s", ne.accel_white.sigma));
+    // The accelerometers' bounded velocity noise (round-off, vibration): the zero-velocity
+    // measurement's σ_v is its estimate + 3σ.
+    d.push(("log_accel_velocity_noise_m_per_s", ne.accel_velocity.value));
+    d.push(("log_accel_velocity_noise_sigma_m_per_s", ne.accel_velocity.sigma));
 }
 
 /// `tuning_mismatch` when the tuning's gyro (x/y) or accelerometer white noise disagrees with
