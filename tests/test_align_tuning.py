@@ -132,11 +132,13 @@ def test_tune_auto_books_round_off_as_angle_noise_not_arw() -> None:
             heading_deg=97.0 * i % 360.0,
         )
         auto = align(log, lat_deg=45.0, tuning="mems", options=AlignOptions(tune="auto"))
-        own = align(log, lat_deg=45.0, tuning="mems")
         truth = log.meta["truth"]["imu_end"]["heading_deg"]
         errors.append(((auto.imu.heading_deg - truth + 180.0) % 360.0 - 180.0) * 3600.0)
         auto_sigma.append(auto.imu.heading_sigma_arcsec)
-        spec_sigma.append(own.imu.heading_sigma_arcsec)
+        if i % 10 == 0:
+            # The sensor file's sigma hardly varies between runs (the same tuning and window).
+            own = align(log, lat_deg=45.0, tuning="mems")
+            spec_sigma.append(own.imu.heading_sigma_arcsec)
     assert "not ARW" in auto.config["tuning"]["name"], auto.config["tuning"]
     ratio = float(np.sqrt(np.mean(np.square(errors)) / np.mean(np.square(auto_sigma))))
     lo, hi = chi_ratio_band(runs, 0.99)
