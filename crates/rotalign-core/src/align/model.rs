@@ -189,8 +189,8 @@ pub struct Discretizer {
     reach: Vec<usize>,
     phi_block: Vec<f64>,
     w: Vec<f64>,
-    /// The rows of Q_d the last step wrote (all others are zero).
-    qd_rows: Vec<usize>,
+    /// Per row of Q_d: whether the last step wrote it (all others are zero).
+    qd_rows: Vec<bool>,
     /// Φ of the last step, by its non-zeros.
     pub phi_sparse: SparseRows,
 }
@@ -207,7 +207,7 @@ impl Discretizer {
             reach: Vec::with_capacity(n),
             phi_block: Vec::new(),
             w: Vec::new(),
-            qd_rows: Vec::with_capacity(2 * n),
+            qd_rows: vec![false; n],
             phi_sparse: SparseRows::default(),
         }
     }
@@ -218,13 +218,18 @@ impl Discretizer {
         system_matrix(layout, s, noise, &mut self.f);
         // F's non-zero rows (a bitwise OR of the magnitudes vectorises, unlike a branch per
         // element); only they are scaled: the others are zero and never read.
+        // F·Δt (a row that Δt scales to zero, an underflow, is no longer one of them; the sign
+        // changes below keep the magnitudes); the Gauss–Markov decay stays forward in |Δt|
+        // (see the module notes).
         let nonzero = |row: &[f64]| row.iter().fold(0u64, |acc, v| acc | (v.to_bits() << 1)) != 0;
         self.rows.clear();
-        self.rows.extend((0..n).filter(|&i| nonzero(&self.f.data()[i * n..(i + 1) * n])));
-        // F·Δt; the Gauss–Markov decay stays forward in |Δt| (see the module notes).
-        for &i in &self.rows {
-            for x in &mut self.f.data_mut()[i * n..(i + 1) * n] {
-                *x *= s.dt;
+        for i in 0..n {
+            let row = &mut self.f.data_mut()[i * n..(i + 1) * n];
+            if nonzero(row) {
+                row.iter_mut().for_each(|x| *x *= s.dt);
+                if nonzero(row) {
+                    self.rows.push(i);
+                }
             }
         }
         if let (Some(g), true) = (layout.index(Block::GyroMarkov), s.dt < 0.0) {
@@ -235,10 +240,8 @@ impl Discretizer {
         if let (Some(lines), true) = (&s.sway, s.dt < 0.0) {
             super::sway::reverse_damping(layout, lines, &mut self.f);
         }
-        // Φ = I + FΔt + (FΔt)²/2, row by row; (F²)_i = Σ_k F_ik F_k sums only F's non-zero rows
-        // (a row that Δt scaled to zero, an underflow, is no longer one).
+        // Φ = I + FΔt + (FΔt)²/2, row by row; (F²)_i = Σ_k F_ik F_k sums only F's non-zero rows.
         let f = self.f.data();
-        self.rows.retain(|&i| nonzero(&f[i * n..(i + 1) * n]));
         self.phi_sparse.clear(n);
         for i in 0..n {
             if self.rows.binary_search(&i).is_err() {
@@ -267,10 +270,11 @@ impl Discretizer {
         // each over the rows of Φ that reach the block. Only the rows of Q_d written last step
         // are cleared (the others are still zero), and only the rows written now (those
         // reaching a block, and the blocks' own: Q_c is block-diagonal) are finished below.
-        for &i in &self.qd_rows {
-            self.qd.data_mut()[i * n..(i + 1) * n].fill(0.0);
+        for (i, written) in self.qd_rows.iter_mut().enumerate() {
+            if std::mem::take(written) {
+                self.qd.data_mut()[i * n..(i + 1) * n].fill(0.0);
+            }
         }
-        self.qd_rows.clear();
         for &(block, start) in layout.blocks() {
             let k = block.size();
             let cols = start..start + k;
@@ -300,8 +304,10 @@ impl Discretizer {
                     self.phi_block[base + j - start] = *x;
                 }
             }
-            self.qd_rows.extend_from_slice(&self.reach);
-            self.qd_rows.extend(cols.clone());
+            for &i in &self.reach {
+                self.qd_rows[i] = true;
+            }
+            self.qd_rows[cols.clone()].iter_mut().for_each(|w| *w = true);
             // W = Φ[reach, b]·Q_bb.
             let m = self.reach.len();
             self.w.clear();
@@ -323,10 +329,8 @@ impl Discretizer {
                 }
             }
         }
-        self.qd_rows.sort_unstable();
-        self.qd_rows.dedup();
         let half_dt = 0.5 * s.dt.abs();
-        for &i in &self.qd_rows {
+        for i in (0..n).filter(|&i| self.qd_rows[i]) {
             let (qd, qc) = (&mut self.qd.data_mut()[i * n..(i + 1) * n], &self.qc.data()[i * n..(i + 1) * n]);
             for (q, qc) in qd.iter_mut().zip(qc) {
                 *q = (*q + qc) * half_dt;
