@@ -127,3 +127,25 @@ def _toml_with_warmup() -> str:
     return text.replace(
         "[accel]", f"[gyro.warmup]\ndelta_dph = {WARMUP_DPH}\ntau_s = {TAU_S}\n\n[accel]", 1
     )
+
+
+def test_a_considered_drift_is_shared_by_the_halves() -> None:
+    # The default tuning considers a 0.005 deg/h gyro ramp over the first 200 s. Its amplitude
+    # is one for both halves, so only the difference of its means over the halves enters d
+    # (at 1,800 s: 0.005 x 0.11 deg/h, 11"); as each half's own sigma it counted twice what
+    # cancels (sigma_d 138" on a still paper FOG log, against 57" of noise). A 0.05 deg/h
+    # warm-up (tau 300 s) the tuning does not model changes the east bias between the halves by
+    # 0.05 x 0.30 deg/h: d about 290" (5 sigma_d), caught; the clean log stays quiet.
+    paper = load_sensor("paper")
+    warm = GyroWarmup(delta_dph=(0.05,) * 3, tau_s=TAU_S)
+    warmed = paper.model_copy(update={"gyro": paper.gyro.model_copy(update={"warmup": warm})})
+    for sensor, caught in ((paper, False), (warmed, True)):
+        log = simulate(
+            "static", lat_deg=LAT, rate_hz=50.0, duration_s=1800.0, sensor=sensor, seed=8
+        )
+        r = align(log, lat_deg=LAT)
+        d = r.diagnostics
+        sigma_d = d["stationarity_heading_difference_sigma_rad"] * 206264.8
+        assert sigma_d < 80.0, sigma_d
+        codes = [w.code for w in r.warnings]
+        assert ("bias_not_stationary" in codes) == caught, (codes, d["stationarity_z"])

@@ -1344,8 +1344,11 @@ fn sub_log(log: &ImuLog, a: usize, b: usize) -> ImuLog {
 /// (first half less second, reported: a still IMU's heading error is −b_E/(Ω cos L)). The halves
 /// run the 12-state model with only the terms that change with time: a still IMU's constant
 /// rates make the scale factors, asymmetries and misalignments act on both halves alike, so they
-/// cancel in d. A specified warm-up or drift (considered) widens σ₁ and σ₂ and acts on both
-/// halves with the same sign, so σ_d then overstates the difference's σ.
+/// cancel in d. A specified warm-up or drift that is considered (not estimated) acts on both
+/// halves through one amplitude, so it is left out of the halves and its share of d, the
+/// difference of the profile's means over the halves, is added to σ_d by
+/// [`stationarity_verdict`] (as σ₁ and σ₂ it counted twice what cancels: the default tuning's
+/// 0.005 °/h ramp made σ_d of a still 1,800 s FOG log 138″ against 57″).
 ///
 /// Runs only on a still IMU (a turning one estimates its x/y biases, and its heading is not
 /// bias-limited) with halves at least twice the coarse window: None when the log is too short.
@@ -1373,9 +1376,12 @@ pub fn stationarity_halves(log: &ImuLog, cfg: &AlignConfig) -> Option<[(ImuLog, 
         // and cancel in d (as considered blocks they only widened σ₁ and σ₂, and cost two
         // thirds of the time: 28 states against 12). What changes with time stays: the
         // specified drift profiles and a Gauss–Markov bias, and the quantisation (heading σ).
+        // A considered drift profile is one amplitude for both halves: its share of d is the
+        // verdict's (`drift_difference_variance`), not each half's σ. An estimated one stays.
+        let estimated = |b: Block| cfg.fine.optional.contains(&b);
         sub.fine.spec = SpecPriors {
-            gyro_drift: cfg.fine.spec.gyro_drift,
-            accel_drift: cfg.fine.spec.accel_drift,
+            gyro_drift: cfg.fine.spec.gyro_drift.filter(|_| estimated(Block::GyroDrift)),
+            accel_drift: cfg.fine.spec.accel_drift.filter(|_| estimated(Block::AccelDrift)),
             gyro_quantization: cfg.fine.spec.gyro_quantization,
             ..SpecPriors::default()
         };
@@ -1390,13 +1396,47 @@ pub fn stationarity_halves(log: &ImuLog, cfg: &AlignConfig) -> Option<[(ImuLog, 
     Some([half(0, mid), half(mid, n)])
 }
 
+/// Variance (rad²) that the considered drift profiles (not estimated, so left out of the
+/// halves) add to the halves' heading difference on a still IMU of attitude `c_pn` over a log of
+/// `duration` s: each axis's amplitude (prior 1) moves a half's heading by the profile's mean
+/// east share over that half, p̄_E/(Ω cos L) for the gyros, tan L·p̄_E/g for the accelerometers
+/// (docs/theory.md: the static heading), so d moves by the difference of the two means. The
+/// means are the average of 64 points per half (midpoint rule; the profiles are smooth).
+fn drift_difference_variance(cfg: &AlignConfig, c_pn: &Matrix3<f64>, duration: f64) -> f64 {
+    const POINTS: usize = 64;
+    let mean = |p: &crate::config::DriftProfile, a: f64, b: f64| -> Vector3<f64> {
+        let h = (b - a) / POINTS as f64;
+        (0..POINTS).map(|k| p.value(a + (k as f64 + 0.5) * h)).sum::<Vector3<f64>>() / POINTS as f64
+    };
+    let half = 0.5 * duration;
+    let east = c_pn.row(0).transpose();
+    let lat = cfg.site.lat;
+    let share = |p: &Option<crate::config::DriftProfile>, scale: f64, estimated: Block| -> f64 {
+        match p {
+            Some(p) if !cfg.fine.optional.contains(&estimated) => {
+                let diff = mean(p, 0.0, half) - mean(p, half, duration);
+                diff.component_mul(&east).map(|x| (x * scale).powi(2)).sum()
+            }
+            _ => 0.0,
+        }
+    };
+    let gravity = cfg.site.gravity();
+    share(&cfg.fine.spec.gyro_drift, 1.0 / (OMEGA_IE * lat.cos()), Block::GyroDrift)
+        + share(&cfg.fine.spec.accel_drift, lat.tan() / gravity, Block::AccelDrift)
+}
+
 /// Bias stationarity of a static log, second half: the halves' headings and σ (rad), from
-/// [`stationarity_halves`], compared. Returns the finding (|d| above [`STATIONARITY_GATE`]·σ_d)
-/// and the statistics.
-pub fn stationarity_verdict(log: &ImuLog, cfg: &AlignConfig, heads: [(f64, f64); 2]) -> (Option<Finding>, Diagnostics) {
+/// [`stationarity_halves`], and the first half's attitude C_p^n, compared. Returns the finding
+/// (|d| above [`STATIONARITY_GATE`]·σ_d) and the statistics.
+pub fn stationarity_verdict(
+    log: &ImuLog,
+    cfg: &AlignConfig,
+    heads: [(f64, f64); 2],
+    c_pn: &Matrix3<f64>,
+) -> (Option<Finding>, Diagnostics) {
     let duration = log.t.last().map_or(0.0, |t| t - log.t_start);
     let d = crate::attitude::wrap_pi(heads[0].0 - heads[1].0);
-    let sigma = heads[0].1.hypot(heads[1].1);
+    let sigma = (heads[0].1.powi(2) + heads[1].1.powi(2) + drift_difference_variance(cfg, c_pn, duration)).sqrt();
     let omega_h = OMEGA_IE * cfg.site.lat.cos();
     let z = d / sigma;
     let diag: Diagnostics = vec![

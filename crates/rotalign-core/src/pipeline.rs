@@ -71,9 +71,11 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
 fn bias_stationarity(log: &ImuLog, cfg: &AlignConfig) -> Option<(Option<Finding>, Diagnostics)> {
     let halves = checks::stationarity_halves(log, cfg)?;
     let mut heads = [(0.0, 0.0); 2];
+    let mut c_pn = None;
     for (head, (part, sub)) in heads.iter_mut().zip(&halves) {
         let r = run_filter(part, sub, Search::LinearOnly).ok()?.result;
         *head = (r.imu.heading, r.imu.sigma[0]);
+        c_pn = c_pn.or(Some(r.imu.c_n));
     }
-    Some(checks::stationarity_verdict(log, cfg, heads))
+    Some(checks::stationarity_verdict(log, cfg, heads, &c_pn?))
 }
