@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import Run
+from conftest import DATA, Run
 from rotalign import _core, simulate
 from rotalign import units as u
 from rotalign.align import AlignOptions, align
@@ -170,3 +170,21 @@ def test_the_bounded_noise_terms_are_reported_with_their_sigma() -> None:
         value, sigma = d[key + unit], d[key + "_sigma" + unit]
         assert abs(value - truth) < 4.0 * sigma, (key, value, sigma, truth)
         assert sigma < 0.2 * truth, (key, value, sigma, truth)
+
+
+def test_the_terminal_names_the_log_noise_terms(cli: Callable[..., Run], tmp_path: Path) -> None:
+    # Every run prints the log's four terms with their 1-sigma; a log whose cluster line does
+    # not fit (the real RLG log: its pulses and the vehicle's rocking, misfit 144) says its
+    # slope is no ARW rather than printing it as one.
+    from rotalign.io import write_log
+
+    path = tmp_path / "fog.csv"
+    write_log(path, simulate("improved", lat_deg=39.9, duration_s=120.0, sensor="paper", seed=2))
+    r = cli("align", path, "--lat-deg", "39.9", "--json", tmp_path / "a.json")
+    assert r.rc == 0, r.err
+    out = " ".join(r.out.split())
+    assert "the log's own noise (1-sigma): ARW" in out and "angle noise" in out, out
+    assert "no ARW" not in out, out
+    real = cli("align", DATA / "psins-lasergyro" / "lasergyro.imu", "--json", tmp_path / "b.json")
+    assert real.rc == 0, real.err
+    assert "(not white noise: no ARW)" in " ".join(real.out.split()), real.out

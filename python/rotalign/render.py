@@ -90,6 +90,9 @@ def print_alignment(
     if considered:
         # Terms in every sigma without being estimated: the user sees what the sigma covers.
         console.print(f"considered in the 1-sigma (not estimated): {', '.join(considered)}")
+    noise = log_noise_line(result.diagnostics)
+    if noise:
+        console.print(noise)
     wide_note = wide_heading_note(result.diagnostics)
     if wide_note:
         console.print(wide_note)
@@ -109,6 +112,48 @@ def print_alignment(
     console.print(
         "not checkable from the data: the IMU's yaw on its plate, an axis mapping turned about "
         "z, the encoder's zero"
+    )
+
+
+def log_noise_line(d: dict[str, float]) -> str | None:
+    """Return the terminal line of the log's own noise terms with their 1-sigma, if estimated.
+
+    The IEEE-952 terms the core reads from every log (``noise.rs``): white rate and specific-
+    force noise (ARW, VRW) and the bounded gyro angle and velocity noise (round-off, dither,
+    vibration), which does not accumulate and is never booked as ARW.
+
+    Parameters
+    ----------
+    d : dict
+        The result's diagnostics (SI).
+
+    Returns
+    -------
+    str or None
+        The line, or None when the log was too short to estimate them.
+    """
+    from rotalign import units as u
+
+    keys = (
+        ("ARW", "log_gyro_white", "_rad_per_sqrt_s", u.DEG_PER_SQRT_HOUR, "deg/sqrt(h)"),
+        ("angle noise", "log_gyro_angle_noise", "_rad", u.ARCSEC, "arcsec"),
+        ("VRW", "log_accel_white", "_m_per_s_per_sqrt_s", u.MICRO_G_PER_SQRT_HZ, "ug/sqrt(Hz)"),
+        ("velocity noise", "log_accel_velocity_noise", "_m_per_s", 1e-3, "mm/s"),
+    )
+    if any(stem + unit not in d for _, stem, unit, _, _ in keys):
+        return None
+    parts = []
+    for name, stem, unit, k, label in keys:
+        value, sigma = d[stem + unit] / k, d[stem + "_sigma" + unit] / k
+        text = f"{name} {fmt.sig(value, 3)} +- {fmt.sig(sigma, 2)}"
+        fits = {"ARW": "log_gyro_white_fits", "VRW": "log_accel_white_fits"}.get(name)
+        # A cluster line that does not fit (a pulse train, a vibration): its slope is no density.
+        note = " (not white noise: no ARW)" if name == "ARW" else " (not white noise: no VRW)"
+        parts.append(f"{text} {label}" + (note if fits and d.get(fits, 1.0) == 0.0 else ""))
+    return (
+        "the log's own noise (1-sigma): "
+        + ", ".join(parts)
+        + " (the angle and velocity noise are bounded: round-off, dither, vibration)"
     )
 
 

@@ -498,6 +498,9 @@ fn push_noise_diagnostics(d: &mut Diagnostics, ne: &crate::noise::NoiseEstimate)
     // measurement's σ_v is its estimate + 3σ.
     d.push(("log_accel_velocity_noise_m_per_s", ne.accel_velocity.value));
     d.push(("log_accel_velocity_noise_sigma_m_per_s", ne.accel_velocity.sigma));
+    // 0: the cluster line does not fit (a pulse train, a vibration), its slope is no ARW/VRW.
+    d.push(("log_gyro_white_fits", f64::from(u8::from(ne.gyro_white_fits()))));
+    d.push(("log_accel_white_fits", f64::from(u8::from(ne.accel_white_fits()))));
 }
 
 /// `tuning_mismatch` when the tuning's gyro (x/y) or accelerometer white noise disagrees with
