@@ -1350,7 +1350,7 @@ fn sub_log(log: &ImuLog, a: usize, b: usize) -> ImuLog {
 /// Runs only on a still IMU (a turning one estimates its x/y biases, and its heading is not
 /// bias-limited) with halves at least twice the coarse window: None when the log is too short.
 /// [`stationarity_verdict`] judges the halves' headings.
-pub fn stationarity_halves(log: &ImuLog, cfg: &AlignConfig) -> Option<[(ImuLog, AlignConfig); 2]> {
+pub fn stationarity_halves(log: &ImuLog, cfg: &AlignConfig) -> Option<[Half; 2]> {
     let n = log.len();
     let t0 = log.t_start;
     let duration = log.t.last()? - t0;
@@ -1359,8 +1359,7 @@ pub fn stationarity_halves(log: &ImuLog, cfg: &AlignConfig) -> Option<[(ImuLog, 
     }
     let mid = log.t.partition_point(|&t| t - t0 < 0.5 * duration);
     let half = |a: usize, b: usize| {
-        let part = sub_log(log, a, b);
-        let since = part.t_start - t0;
+        let since = if a == 0 { 0.0 } else { log.t[a - 1] - t0 };
         let mut sub = cfg.clone();
         let walk = |q: [f64; 3]| q.map(|x| x * since.sqrt());
         sub.fine.sigma_gyro_bias = walk(cfg.fine.noise.gyro_bias_walk);
@@ -1385,9 +1384,27 @@ pub fn stationarity_halves(log: &ImuLog, cfg: &AlignConfig) -> Option<[(ImuLog, 
             sub.initial_c_pn = None;
             sub.heading_prior = HeadingPrior::FromCoarse;
         }
-        (part, sub)
+        Half { range: a..b, config: sub }
     };
     Some([half(0, mid), half(mid, n)])
+}
+
+/// One half of [`stationarity_halves`]: its samples and the configuration to align it with. The
+/// half's log is made on demand ([`Half::log`]), one at a time: both halves at once would hold
+/// a second copy of the whole log (92 MB for 4 h at 100 Hz).
+#[derive(Clone, Debug)]
+pub struct Half {
+    /// The half's sample indices in the whole log.
+    pub range: std::ops::Range<usize>,
+    /// Its configuration.
+    pub config: AlignConfig,
+}
+
+impl Half {
+    /// The half's samples as a log of their own (the first sample's interval start kept).
+    pub fn log(&self, log: &ImuLog) -> ImuLog {
+        sub_log(log, self.range.start, self.range.end)
+    }
 }
 
 /// Bias stationarity of a static log, second half: the halves' headings and σ (rad), from

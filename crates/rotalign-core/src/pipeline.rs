@@ -71,8 +71,10 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
 fn bias_stationarity(log: &ImuLog, cfg: &AlignConfig) -> Option<(Option<Finding>, Diagnostics)> {
     let halves = checks::stationarity_halves(log, cfg)?;
     let mut heads = [(0.0, 0.0); 2];
-    for (head, (part, sub)) in heads.iter_mut().zip(&halves) {
-        let r = run_filter(part, sub, Search::LinearOnly).ok()?.result;
+    for (head, half) in heads.iter_mut().zip(&halves) {
+        // Each half's log lives only while it is aligned (memory: one half at a time).
+        let part = half.log(log);
+        let r = run_filter(&part, &half.config, Search::LinearOnly).ok()?.result;
         *head = (r.imu.heading, r.imu.sigma[0]);
     }
     Some(checks::stationarity_verdict(log, cfg, heads))
