@@ -72,8 +72,10 @@ fn bias_stationarity(log: &ImuLog, cfg: &AlignConfig) -> Option<(Option<Finding>
     let halves = checks::stationarity_halves(log, cfg)?;
     let mut heads = [(0.0, 0.0); 2];
     let mut c_pn = None;
-    for (head, (part, sub)) in heads.iter_mut().zip(&halves) {
-        let r = run_filter(part, sub, Search::LinearOnly).ok()?.result;
+    for (head, half) in heads.iter_mut().zip(&halves) {
+        // Each half's log lives only while it is aligned (memory: one half at a time).
+        let part = half.log(log);
+        let r = run_filter(&part, &half.config, Search::LinearOnly).ok()?.result;
         *head = (r.imu.heading, r.imu.sigma[0]);
         c_pn = c_pn.or(Some(r.imu.c_n));
     }
