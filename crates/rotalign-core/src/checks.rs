@@ -237,7 +237,8 @@ struct RecordSteps {
 /// The window holds `total_key`s, so a rank is a binary search over integers (with `total_cmp`
 /// each comparison transformed both values again: most of the checks' time).
 fn neighbour_medians(e: &[f64], w: usize) -> Vec<f64> {
-    let keys: Vec<i64> = e.iter().map(|&x| total_key(x)).collect();
+    // Keys made on use (a transform of the bits; a stored copy would be another series in memory).
+    let key = |j: usize| total_key(e[j]);
     let rank = |win: &[i64], x: i64| win.partition_point(|&v| v < x);
     let mut win: Vec<i64> = Vec::with_capacity(2 * w + 2);
     let (mut lo, mut hi) = (0, 0);
@@ -245,18 +246,18 @@ fn neighbour_medians(e: &[f64], w: usize) -> Vec<f64> {
     for i in 0..e.len() {
         let (want_lo, want_hi) = (i.saturating_sub(w), (i + w + 1).min(e.len()));
         while hi < want_hi {
-            let at = rank(&win, keys[hi]);
-            win.insert(at, keys[hi]);
+            let at = rank(&win, key(hi));
+            win.insert(at, key(hi));
             hi += 1;
         }
         while lo < want_lo {
-            let at = rank(&win, keys[lo]);
+            let at = rank(&win, key(lo));
             win.remove(at);
             lo += 1;
         }
         // Removing one copy of e[i] (any copy: equal keys are the same bits) shifts the ranks
         // above it down by one.
-        let p = rank(&win, keys[i]);
+        let p = rank(&win, key(i));
         let mid = (win.len() - 1) / 2;
         out.push(if win.len() < 2 {
             f64::NAN
@@ -312,16 +313,18 @@ fn sample_steps(log: &ImuLog, theta: &[f64], earth_z: f64, floor: f64, gyro_sigm
     let rate = |k: usize| log.dtheta[k][2] / h(k) - earth_z;
     // The scale s: the median per-sample ratio where the table turns (the fit's own is pulled
     // by the very steps sought: 50 lost at 18°/s made it 0.17), any encoder unit.
-    let mut ratios: Vec<f64> = (1..n)
+    // Memory: the per-sample series transform in place and are dropped when done, at most three
+    // at once (a 4 h log at 100 Hz is 11.5 MB a series; eight at once were most of its peak).
+    let mut scratch: Vec<f64> = (1..n)
         .filter(|&k| (theta[k] - theta[k - 1]).abs() > 100.0 * floor)
         .map(|k| (log.dtheta[k][2] - earth_z * h(k)) / (theta[k] - theta[k - 1]))
         .collect();
-    if ratios.len() < 2 * STEP_BASELINE {
+    if scratch.len() < 2 * STEP_BASELINE {
         return out;
     }
-    let mid = ratios.len() / 2;
-    let s = *ratios.select_nth_unstable_by(mid, f64::total_cmp).1;
-    let raw: Vec<f64> = (1..n).map(|k| log.dtheta[k][2] - earth_z * h(k) - s * (theta[k] - theta[k - 1])).collect();
+    let mid = scratch.len() / 2;
+    let s = *scratch.select_nth_unstable_by(mid, f64::total_cmp).1;
+    let mut e: Vec<f64> = (1..n).map(|k| log.dtheta[k][2] - earth_z * h(k) - s * (theta[k] - theta[k - 1])).collect();
     // An encoder late by τ reads Δθ_k short by τ·(r_k − r_(k−1)): a step of e where a ramp starts
     // or ends (a one-sample latency there is as large as a record). τ from the median ratio
     // over the samples whose rate changes well beyond its noise, and taken out.
@@ -329,26 +332,35 @@ fn sample_steps(log: &ImuLog, theta: &[f64], earth_z: f64, floor: f64, gyro_sigm
     // Least squares of e on the rate change, over the samples where the rate changes beyond its
     // noise, with the gross outliers (the steps sought) left out; taken only where significant
     // (5σ): a MEMS gyro's noisy τ put an 80" false step where a ramp ends.
-    let mut abs_e: Vec<f64> = raw.iter().map(|x| x.abs()).collect();
-    let mid = abs_e.len() / 2;
-    let scale_e = (1.4826 * *abs_e.select_nth_unstable_by(mid, f64::total_cmp).1).max(floor);
+    scratch.clear();
+    scratch.extend(e.iter().map(|x| x.abs()));
+    let mid = scratch.len() / 2;
+    let scale_e = (1.4826 * *scratch.select_nth_unstable_by(mid, f64::total_cmp).1).max(floor);
     let (mut sxy, mut sxx) = (0.0, 0.0);
     for k in 2..n {
         let dr = rate(k) - rate(k - 1);
-        if dr.abs() > 2.0 * rate_noise && raw[k - 1].abs() < 10.0 * scale_e {
-            sxy += raw[k - 1] * dr;
+        if dr.abs() > 2.0 * rate_noise && e[k - 1].abs() < 10.0 * scale_e {
+            sxy += e[k - 1] * dr;
             sxx += dr * dr;
         }
     }
     let tau = if sxx > 0.0 && (sxy / sxx).abs() > BAND * scale_e / sxx.sqrt() { sxy / sxx } else { 0.0 };
-    let e: Vec<f64> =
-        raw.iter().enumerate().map(|(i, &x)| if i >= 1 { x - tau * (rate(i + 1) - rate(i)) } else { x }).collect();
-    // d[i] for sample i + 1: e against its neighbours' median.
+    drop(scratch);
+    // The raw residual less the latency's share, in place (each sample reads only its own).
+    for (i, x) in e.iter_mut().enumerate().skip(1) {
+        *x -= tau * (rate(i + 1) - rate(i));
+    }
+    // d[i] for sample i + 1: e against its neighbours' median (the medians' buffer becomes d).
     let w = STEP_BASELINE;
-    let d: Vec<f64> = e.iter().zip(neighbour_medians(&e, w)).map(|(x, m)| x - m).collect();
+    let mut d = neighbour_medians(&e, w);
+    for (m, &x) in d.iter_mut().zip(&e) {
+        *m = x - *m;
+    }
+    drop(e);
     let mut abs: Vec<f64> = d.iter().map(|x| x.abs()).collect();
     let mid = abs.len() / 2;
     let mad = *abs.select_nth_unstable_by(mid, f64::total_cmp).1;
+    drop(abs);
     let band = BAND * (1.4826 * mad).max(floor);
     // Judged only with a full baseline on both sides (the first and last samples have none: a
     // column starting on a repeated reading looks like a repeated record there).
