@@ -99,6 +99,9 @@ def test_gyros_in_degrees_read_as_radians_name_gyro_units_first(
     # 57-fold rates as a sway, may accompany it).
     assert "gyro_units" in codes, (codes, r.err)
     assert not {"encoder_units", "encoder_scale", "latitude_mismatch"} & set(codes), codes
+    # Nor the tuning check, whose advice (an ARW 57 times the sensor's, read from the misread
+    # rates) would be a second, wrong fix.
+    assert "tuning_mismatch" not in codes, codes
     message = next(w["message"] for w in d["warnings"] if w["code"] == "gyro_units")
     assert "--gyro-units deg" in message
     r2, d2 = _run(cli, path, tmp_path / "b.json", "--gyro-units", "deg")

@@ -29,8 +29,15 @@ pub fn align(log: &ImuLog, cfg: &AlignConfig) -> CoreResult<AlignResult> {
     // A data finding already names the cause; the filter's monitors and odd biases would only be
     // its symptoms (and would name the wrong fix).
     let data_fault = !findings.is_empty();
+    let gyro_units = findings.iter().any(|f| f.code == "gyro_units");
     let run = run_filter(log, cfg, Search::Circle)?;
     let mut result = run.result;
+    if gyro_units {
+        // Rates in the wrong unit scale the log's own gyro noise by the same factor (57.3 for
+        // degrees read as radians): the tuning check would advise an ARW that many times the
+        // sensor's, a second and wrong fix. Once the unit is right it speaks for itself.
+        result.findings.retain(|f| f.code != "tuning_mismatch");
+    }
     findings.append(&mut result.findings);
     diagnostics.append(&mut result.diagnostics);
     if !data_fault {
