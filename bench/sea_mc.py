@@ -28,7 +28,7 @@ import time
 import numpy as np
 
 from rotalign.align import AlignOptions
-from rotalign.montecarlo import chi_ratio_band, monte_carlo, with_drawn_couplings
+from rotalign.montecarlo import McResult, chi_ratio_band, monte_carlo, with_drawn_couplings
 
 RUNS = 60
 SEED = 15
@@ -79,6 +79,20 @@ def coarse_table(runs: int) -> None:
         )
 
 
+def sea_runs(sea: str, aid: str, runs: int, duration_s: float = 480.0) -> McResult:
+    """Return ``runs`` alignments at sea (the paper FOG, improved, the sea's phases per run)."""
+    return monte_carlo(
+        "improved",
+        runs=runs,
+        seed=SEED,
+        duration_s=duration_s,
+        sea=sea,
+        lever_arm_to_motion_centre_m=ARM_M,
+        options=AlignOptions(encoder=aid),
+        sea_phases="random",
+    )
+
+
 def time_to_table(runs: int, duration_s: float, level: float = 60.0) -> None:
     """Print how long each sea state needs for a heading sigma of ``level`` arcsec.
 
@@ -90,16 +104,7 @@ def time_to_table(runs: int, duration_s: float, level: float = 60.0) -> None:
     for sea in ("calm", "moderate", "rough", "anchor"):
         for aid in ("heading", "off"):
             t0 = time.time()
-            r = monte_carlo(
-                "improved",
-                runs=runs,
-                seed=SEED,
-                duration_s=duration_s,
-                sea=sea,
-                lever_arm_to_motion_centre_m=ARM_M,
-                options=AlignOptions(encoder=aid),
-                sea_phases="random",
-            )
+            r = sea_runs(sea, aid, runs, duration_s)
             t = r.history_t_s
             t_level = time_to(r.history_sigma_arcsec, t, level)
             rms = np.sqrt(np.mean(r.history_error_arcsec[:, :, 0] ** 2, axis=0))
@@ -120,15 +125,7 @@ def main(runs: int = RUNS) -> None:
     for sea in ("calm", "moderate", "rough", "anchor"):
         for aid in ("heading", "off"):
             t0 = time.time()
-            r = monte_carlo(
-                "improved",
-                runs=runs,
-                seed=SEED,
-                sea=sea,
-                lever_arm_to_motion_centre_m=ARM_M,
-                options=AlignOptions(encoder=aid),
-                sea_phases="random",
-            )
+            r = sea_runs(sea, aid, runs)
             err, sig = r.error_arcsec, r.sigma_arcsec
             rms = np.sqrt(np.mean(err**2, axis=0))
             sigma = np.sqrt(np.mean(sig**2, axis=0))

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, ClassVar, Literal
 
 from pydantic import BaseModel, ConfigDict, PlainValidator, StrictStr, model_validator
 from pydantic_core import PydanticCustomError
@@ -129,11 +129,37 @@ class _Spectrum(_Model):
             )
         return self
 
-    def _lines(self, significant: float) -> list[tuple[float, float, float]]:
+    #: The significant amplitude's unit, for the record's text.
+    _UNIT: ClassVar[str] = ""
+
+    def _significant(self) -> float:
+        raise NotImplementedError
+
+    def _wave(
+        self, amplitude: float, period_s: float, phase_deg: float
+    ) -> AngularWave | LinearWave:
+        raise NotImplementedError
+
+    def waves(self) -> tuple[AngularWave | LinearWave, ...]:
+        """Return the drawn sinusoids."""
         # gamma = 1 is Pierson-Moskowitz, whatever the shape's name.
         gamma = self.gamma if self.spectrum == "jonswap" else 1.0
-        return draw_lines(
-            self.spectrum, significant, self.peak_period_s, gamma, self.components, self.seed
+        lines = draw_lines(
+            self.spectrum,
+            self._significant(),
+            self.peak_period_s,
+            gamma,
+            self.components,
+            self.seed,
+        )
+        return tuple(self._wave(a, t, p) for a, t, p in lines)
+
+    def summary(self) -> str:
+        """Return a short text: shape, significant amplitude, peak, lines, seed."""
+        gamma = f" gamma {self.gamma:g}" if self.spectrum == "jonswap" else ""
+        return (
+            f"{self._significant():g} {self._UNIT} significant, {self.spectrum}{gamma}, "
+            f"peak {self.peak_period_s:g} s, {self.components} lines, seed {self.seed}"
         )
 
 
@@ -141,42 +167,26 @@ class AngularSpectrum(_Spectrum):
     """Pitch, roll or yaw by its spectrum: significant amplitude (deg, 2 sigma), peak (s)."""
 
     significant_amplitude_deg: SignificantAngle
+    _UNIT: ClassVar[str] = "deg"
 
-    def waves(self) -> tuple[AngularWave, ...]:
-        """Return the drawn sinusoids."""
-        return tuple(
-            AngularWave(amplitude_deg=a, period_s=t, phase_deg=p)
-            for a, t, p in self._lines(self.significant_amplitude_deg)
-        )
+    def _significant(self) -> float:
+        return self.significant_amplitude_deg
 
-    def summary(self) -> str:
-        """Return a short text: shape, significant amplitude, peak, lines, seed."""
-        return f"{self.significant_amplitude_deg:g} deg {_shape_text(self)}"
+    def _wave(self, amplitude: float, period_s: float, phase_deg: float) -> AngularWave:
+        return AngularWave(amplitude_deg=amplitude, period_s=period_s, phase_deg=phase_deg)
 
 
 class LinearSpectrum(_Spectrum):
     """Surge, sway or heave by its spectrum: significant amplitude (m, 2 sigma), peak (s)."""
 
     significant_amplitude_m: SignificantLinear
+    _UNIT: ClassVar[str] = "m"
 
-    def waves(self) -> tuple[LinearWave, ...]:
-        """Return the drawn sinusoids."""
-        return tuple(
-            LinearWave(amplitude_m=a, period_s=t, phase_deg=p)
-            for a, t, p in self._lines(self.significant_amplitude_m)
-        )
+    def _significant(self) -> float:
+        return self.significant_amplitude_m
 
-    def summary(self) -> str:
-        """Return a short text: shape, significant amplitude, peak, lines, seed."""
-        return f"{self.significant_amplitude_m:g} m {_shape_text(self)}"
-
-
-def _shape_text(s: _Spectrum) -> str:
-    gamma = f" gamma {s.gamma:g}" if s.spectrum == "jonswap" else ""
-    return (
-        f"significant, {s.spectrum}{gamma}, peak {s.peak_period_s:g} s, "
-        f"{s.components} lines, seed {s.seed}"
-    )
+    def _wave(self, amplitude: float, period_s: float, phase_deg: float) -> LinearWave:
+        return LinearWave(amplitude_m=amplitude, period_s=period_s, phase_deg=phase_deg)
 
 
 def _draw_spectra(data: dict[str, Any], source: str) -> dict[str, Any]:
