@@ -38,7 +38,7 @@ from rotalign.base import BaseMotion, SwayLine, fit_to_base
 from rotalign.config import SchemeSpec, SensorSpec, load_sensor
 from rotalign.schema import SCHEMA_VERSION
 from rotalign.schemes import build_scheme
-from rotalign.sea import SeaSpec, lever_arm, load_sea
+from rotalign.sea import SeaSpec, check_sea_phases, lever_arm, load_sea
 
 __all__ = [
     "McResult",
@@ -452,8 +452,7 @@ def monte_carlo(
     opts, _ = opts.fitted_to(duration_s)
     if base not in ("auto", "still", "swaying"):
         raise ConfigError(f"base: expected auto, still or swaying, got {base!r}")
-    if sea_phases not in ("fixed", "random"):
-        raise ConfigError(f"sea_phases: expected fixed or random, got {sea_phases!r}")
+    check_sea_phases(sea_phases)
     moving = sea_spec is not None and not sea_spec.is_still
     sway = None
     if base == "swaying" or (base == "auto" and moving):

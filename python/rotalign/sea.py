@@ -19,6 +19,8 @@ load_sea(spec)
     A ``SeaSpec`` from itself, a preset name or a file.
 SEA_PRESETS
     Names of the packaged sea states.
+SEA_PHASES, check_sea_phases(value)
+    How a Monte Carlo draws the sea's phases, and the check of that choice.
 """
 
 from __future__ import annotations
@@ -37,16 +39,29 @@ from rotalign.sensor_values import packaged_table
 from rotalign.wavespectrum import draw_lines
 
 __all__ = [
+    "SEA_PHASES",
     "SEA_PRESETS",
     "AngularSpectrum",
     "AngularWave",
     "LinearSpectrum",
     "LinearWave",
     "SeaSpec",
+    "check_sea_phases",
     "load_sea",
 ]
 
 SEA_PRESETS: tuple[str, ...] = ("calm", "moderate", "rough", "anchor")
+#: A Monte Carlo's sea: "random" draws every line's phase per run (the sea as a random process),
+#: "fixed" repeats the file's one realisation in every run.
+SEA_PHASES: tuple[str, ...] = ("random", "fixed")
+
+
+def check_sea_phases(value: object) -> str:
+    """Return ``value`` if it is one of ``SEA_PHASES``, else raise ``ConfigError`` naming it."""
+    if value not in SEA_PHASES:
+        raise ConfigError(f"sea_phases: expected random or fixed, got {_show(value)}")
+    return str(value)
+
 
 # The core's limits, stated here too so that a file's error names its field and line.
 AngleAmp = Annotated[float, _scalar("an amplitude in [0, 30] deg", lambda x: 0.0 <= x <= 30.0)]

@@ -38,7 +38,7 @@ from rotalign.config import (
     read_table,
     validate,
 )
-from rotalign.sea import SeaSpec, lever_arm, load_sea
+from rotalign.sea import SeaSpec, check_sea_phases, lever_arm, load_sea
 
 __all__ = ["PARAMETERS", "Criterion", "Point", "SweepSpec", "load_spec"]
 
@@ -350,9 +350,7 @@ def _resolve(params: dict[str, Any], root: Path) -> Point:
             raise ConfigError(f"{k}: expected a number >= 0, got {numbers[k]!r}")
     sea = None if run["sea"] == "none" else load_sea(_file(run["sea"], root))
     arm = lever_arm(run["lever_arm_to_motion_centre_m"])
-    phases = run["sea_phases"]
-    if phases not in ("random", "fixed"):
-        raise ConfigError(f"sea_phases: expected random or fixed, got {_show(phases)}")
+    phases = check_sea_phases(run["sea_phases"])
     identity: dict[str, Any] = {
         "scheme": scheme,
         "scheme_file": _file_digest(scheme.name) if scheme.is_schedule_file else None,
