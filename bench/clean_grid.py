@@ -110,19 +110,34 @@ def _wrap_deg(x: float) -> float:
     return (x + 180.0) % 360.0 - 180.0
 
 
-def worst_z(result: AlignResult, truth: dict[str, dict[str, float]]) -> float:
-    """Largest |error| over 1-sigma of every printed attitude axis."""
-    pairs = [(result.imu, truth["imu_end"])]
+def z_scores(result: AlignResult, truth: dict[str, dict[str, float]]) -> dict[str, float]:
+    """Signed error over 1-sigma of every printed attitude axis (IMU, and carrier if any)."""
+    pairs = [("", result.imu, truth["imu_end"])]
     if result.carrier is not None:
-        pairs.append((result.carrier, truth["carrier"]))
-    worst = 0.0
-    for est, true in pairs:
+        pairs.append(("carrier ", result.carrier, truth["carrier"]))
+    out = {}
+    for prefix, est, true in pairs:
         for axis in ("heading", "pitch", "roll"):
             err = getattr(est, f"{axis}_deg") - true[f"{axis}_deg"]
             err = _wrap_deg(err) if axis == "heading" else err
             sigma = getattr(est, f"{axis}_sigma_arcsec") / 3600.0
-            worst = max(worst, abs(err) / sigma if sigma > 0 else math.inf)
-    return worst
+            out[prefix + axis] = err / sigma if sigma > 0 else math.copysign(math.inf, err)
+    return out
+
+
+def worst_z(result: AlignResult, truth: dict[str, dict[str, float]]) -> float:
+    """Largest |error| over 1-sigma of every printed attitude axis."""
+    return max(abs(z) for z in z_scores(result, truth).values())
+
+
+def user_codes(log: ImuLog, result: AlignResult) -> list[str]:
+    """Return the codes a user sees: the result's warnings and the reader's burst check.
+
+    As ``rotalign align`` runs it ("segments" is a description, not a warning).
+    """
+    return [w.code for w in result.warnings] + [
+        w.code for w in find_segments(log) if w.code == "disturbance"
+    ]
 
 
 def run(cell: Cell, seed: int, matched: bool) -> Outcome:
@@ -135,13 +150,10 @@ def run(cell: Cell, seed: int, matched: bool) -> Outcome:
     except (RotalignError, InputError):
         # Refused with a one-line reason: no answer, so never a wrong one.
         return Outcome(("refused",), False, 0.0)
-    warnings = list(result.warnings)
-    # The reader's burst check, as ``rotalign align`` runs it ("segments" is a description).
-    codes = [w.code for w in warnings] + [
-        w.code for w in find_segments(log) if w.code == "disturbance"
-    ]
+    codes = user_codes(log, result)
     names = any(
-        w.code == "tuning_mismatch" or any(o in w.message for o in TUNING_OPTIONS) for w in warnings
+        w.code == "tuning_mismatch" or any(o in w.message for o in TUNING_OPTIONS)
+        for w in result.warnings
     )
     return Outcome(tuple(sorted(set(codes))), names, worst_z(result, log.meta["truth"]))
 

@@ -24,35 +24,18 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from clean_grid import user_codes, z_scores  # this directory's: one reading of a result
 
 from rotalign._errors import InputError, RotalignError
 from rotalign.align import AlignOptions, AlignResult, align
 from rotalign.config import SchemeSpec
 from rotalign.io import ImuLog
 from rotalign.readers import read_log
-from rotalign.readers.segments import find_segments
 from rotalign.sim import simulate
 
 LASERGYRO = Path(__file__).resolve().parents[1] / "tests" / "data" / "psins-lasergyro"
 HEADER_HEADING_DEG = 90.6
 FLIP_XY = np.diag([-1.0, -1.0, 1.0])
-
-
-def _wrap_arcsec(deg: float) -> float:
-    return ((deg + 180.0) % 360.0 - 180.0) * 3600.0
-
-
-def z_scores(result: AlignResult, truth: dict[str, Any]) -> dict[str, float]:
-    """Error over 1 sigma of the IMU's heading, pitch, roll (and the carrier's heading)."""
-    out = {}
-    end = truth["imu_end"]
-    for axis in ("heading", "pitch", "roll"):
-        err = _wrap_arcsec(getattr(result.imu, f"{axis}_deg") - end[f"{axis}_deg"])
-        out[axis] = err / getattr(result.imu, f"{axis}_sigma_arcsec")
-    if result.carrier is not None:
-        err = _wrap_arcsec(result.carrier.heading_deg - truth["carrier"]["heading_deg"])
-        out["carrier heading"] = err / result.carrier.heading_sigma_arcsec
-    return out
 
 
 def aligned(
@@ -63,10 +46,7 @@ def aligned(
         r = align(log, lat_deg=lat_deg, tuning=tuning, **kw)
     except (RotalignError, InputError) as e:
         return None, ["refused"], str(e)
-    codes = [w.code for w in r.warnings] + [
-        w.code for w in find_segments(log) if w.code == "disturbance"
-    ]
-    return r, sorted(set(codes)), ""
+    return r, sorted(set(user_codes(log, r))), ""
 
 
 def one(
