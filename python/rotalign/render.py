@@ -134,22 +134,30 @@ def log_noise_line(d: dict[str, float]) -> str | None:
     """
     from rotalign import units as u
 
+    # (name, diagnostic stem, unit suffix, SI per shown unit, shown unit, its fit flag or None)
     keys = (
-        ("ARW", "log_gyro_white", "_rad_per_sqrt_s", u.DEG_PER_SQRT_HOUR, "deg/sqrt(h)"),
-        ("angle noise", "log_gyro_angle_noise", "_rad", u.ARCSEC, "arcsec"),
-        ("VRW", "log_accel_white", "_m_per_s_per_sqrt_s", u.MICRO_G_PER_SQRT_HZ, "ug/sqrt(Hz)"),
-        ("velocity noise", "log_accel_velocity_noise", "_m_per_s", 1e-3, "mm/s"),
+        ("ARW", "log_gyro_white", "_rad_per_sqrt_s", u.DEG_PER_SQRT_HOUR, "deg/sqrt(h)", "gyro"),
+        ("angle noise", "log_gyro_angle_noise", "_rad", u.ARCSEC, "arcsec", None),
+        (
+            "VRW",
+            "log_accel_white",
+            "_m_per_s_per_sqrt_s",
+            u.MICRO_G_PER_SQRT_HZ,
+            "ug/sqrt(Hz)",
+            "accel",
+        ),
+        ("velocity noise", "log_accel_velocity_noise", "_m_per_s", 1e-3, "mm/s", None),
     )
-    if any(stem + unit not in d for _, stem, unit, _, _ in keys):
+    if any(stem + unit not in d for _, stem, unit, _, _, _ in keys):
         return None
     parts = []
-    for name, stem, unit, k, label in keys:
+    for name, stem, unit, k, label, triad in keys:
         value, sigma = d[stem + unit] / k, d[stem + "_sigma" + unit] / k
-        text = f"{name} {fmt.sig(value, 3)} +- {fmt.sig(sigma, 2)}"
-        fits = {"ARW": "log_gyro_white_fits", "VRW": "log_accel_white_fits"}.get(name)
+        part = f"{name} {fmt.sig(value, 3)} +- {fmt.sig(sigma, 2)} {label}"
         # A cluster line that does not fit (a pulse train, a vibration): its slope is no density.
-        note = " (not white noise: no ARW)" if name == "ARW" else " (not white noise: no VRW)"
-        parts.append(f"{text} {label}" + (note if fits and d.get(fits, 1.0) == 0.0 else ""))
+        if triad is not None and d.get(f"log_{triad}_white_fits", 1.0) == 0.0:
+            part += f" (not white noise: no {name})"
+        parts.append(part)
     return (
         "the log's own noise (1-sigma): "
         + ", ".join(parts)
