@@ -216,11 +216,11 @@ impl Discretizer {
     pub fn step(&mut self, layout: &StateLayout, s: &StepInputs, noise: &ProcessNoise) -> (&SparseRows, &Mat) {
         let n = layout.len();
         system_matrix(layout, s, noise, &mut self.f);
-        // F's non-zero rows (a bitwise OR of the magnitudes vectorises, unlike a branch per
-        // element); only they are scaled: the others are zero and never read.
-        // F·Δt (a row that Δt scales to zero, an underflow, is no longer one of them; the sign
-        // changes below keep the magnitudes); the Gauss–Markov decay stays forward in |Δt|
-        // (see the module notes).
+        // F·Δt over F's non-zero rows only (the others are zero and never read), which are kept
+        // in `rows`; a row Δt scales to zero (an underflow) is not one of them, and the sign
+        // changes below keep the magnitudes. A bitwise OR of the magnitudes finds them (it
+        // vectorises, unlike a branch per element). The Gauss–Markov decay stays forward in
+        // |Δt| (see the module notes).
         let nonzero = |row: &[f64]| row.iter().fold(0u64, |acc, v| acc | (v.to_bits() << 1)) != 0;
         self.rows.clear();
         for i in 0..n {
